@@ -1,0 +1,50 @@
+# CoCo-TAMP runtime: top-level build.
+#
+# One library target (coco_<module>) and one node target per module; libraries hold the
+# logic and link neither LCM nor ROS (except coco_transport, which exists to wrap LCM).
+# Source lists are explicit: add a file to the module's CMakeLists.txt when you add it.
+cmake_minimum_required(VERSION 3.22)
+project(coco_tamp VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+option(COCO_WERROR "Treat warnings in project code as errors" ON)
+option(COCO_BUILD_ROS "Build the ROS 1 bridge (needs the Debian ROS packages)" ON)
+option(COCO_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+set(COCO_SANITIZE "" CACHE STRING "Sanitizers, e.g. address,undefined")
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+  set(CMAKE_C_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+if(COCO_SANITIZE)
+  add_compile_options(-fsanitize=${COCO_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${COCO_SANITIZE})
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
+include(CocoDependencies)
+include(CocoHelpers)
+
+enable_testing()
+
+add_subdirectory(lcmtypes)
+add_subdirectory(modules)
+add_subdirectory(sim)
+if(COCO_BUILD_ROS)
+  add_subdirectory(ros1_bridge)
+endif()
+add_subdirectory(bench)
+add_subdirectory(tests)

@@ -1,0 +1,62 @@
+# Helpers that give every module the same shape.
+#
+#   coco_library(NAME coco_x SOURCES ... DEPS ...)      library with include/ as public headers
+#   coco_executable(NAME coco_x_node SOURCES ... DEPS ...)   binary in build/bin
+#   coco_gtest(NAME x_test SOURCES ... DEPS ... LABELS unit)   gtest registered with ctest
+
+set(COCO_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wno-unused-parameter)
+if(COCO_WERROR)
+  list(APPEND COCO_WARNINGS -Werror)
+endif()
+
+function(coco_warnings target)
+  target_compile_options(${target} PRIVATE ${COCO_WARNINGS})
+endfunction()
+
+function(coco_library)
+  cmake_parse_arguments(A "" "NAME" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(${A_NAME} STATIC ${A_SOURCES})
+  target_include_directories(${A_NAME} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(${A_NAME} PUBLIC ${A_DEPS} PRIVATE ${A_PRIVATE_DEPS})
+  set_target_properties(${A_NAME} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  coco_warnings(${A_NAME})
+endfunction()
+
+function(coco_executable)
+  cmake_parse_arguments(A "" "NAME" "SOURCES;DEPS" ${ARGN})
+  add_executable(${A_NAME} ${A_SOURCES})
+  target_link_libraries(${A_NAME} PRIVATE ${A_DEPS})
+  coco_warnings(${A_NAME})
+endfunction()
+
+# Tests run with the source root as working directory so they can name config/ files.
+# COCO_SOURCE_DIR and COCO_BINARY_DIR are compiled in for the same purpose.
+function(coco_gtest)
+  cmake_parse_arguments(A "" "NAME;TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
+  if(NOT A_LABELS)
+    set(A_LABELS unit)
+  endif()
+  if(NOT A_TIMEOUT)
+    set(A_TIMEOUT 300)
+  endif()
+  add_executable(${A_NAME} ${A_SOURCES})
+  target_link_libraries(${A_NAME} PRIVATE ${A_DEPS} GTest::gtest GTest::gtest_main Threads::Threads)
+  target_compile_definitions(${A_NAME} PRIVATE
+    COCO_SOURCE_DIR="${CMAKE_SOURCE_DIR}" COCO_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  coco_warnings(${A_NAME})
+  gtest_discover_tests(${A_NAME}
+    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+    PROPERTIES LABELS "${A_LABELS}" TIMEOUT ${A_TIMEOUT}
+    DISCOVERY_TIMEOUT 60)
+endfunction()
+
+# A test that runs a script (integration / e2e): registered directly with ctest.
+function(coco_script_test)
+  cmake_parse_arguments(A "" "NAME;TIMEOUT" "COMMAND;LABELS" ${ARGN})
+  if(NOT A_TIMEOUT)
+    set(A_TIMEOUT 600)
+  endif()
+  add_test(NAME ${A_NAME} COMMAND ${A_COMMAND} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(${A_NAME} PROPERTIES LABELS "${A_LABELS}" TIMEOUT ${A_TIMEOUT}
+    ENVIRONMENT "COCO_BUILD_DIR=${CMAKE_BINARY_DIR};COCO_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+endfunction()

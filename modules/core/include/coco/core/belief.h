@@ -1,0 +1,49 @@
+// The belief as other modules see it: what the estimator exports and the planner consumes.
+// Plain data, indexed like the Household's rooms and surfaces.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "coco/core/household.h"
+
+namespace coco::core {
+
+struct Particle {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< [m], map
+  double weight = 0.0;  ///< normalised within its (object, surface) filter
+};
+
+struct ObjectBelief {
+  std::string object;                     ///< task object class
+  std::vector<double> room_prob;          ///< bel(x_r), one per household room
+  std::vector<double> surface_given_room; ///< bel(x_s | x_r of s), one per surface
+  std::vector<double> surface_visibility; ///< v_s of the last look, one per surface
+  /// Pose particles per surface (possibly a heaviest-first summary), one list per surface.
+  std::vector<std::vector<Particle>> particles;
+  bool found = false;                     ///< detected at least once
+  Eigen::Vector3d found_position = Eigen::Vector3d::Zero();
+  int found_surface = -1;
+
+  /// bel(x_r, x_s) for surface s.
+  double SurfaceJoint(const Household& h, int s) const {
+    return room_prob.at(h.RoomOfSurface(s)) * surface_given_room.at(s);
+  }
+};
+
+struct BeliefState {
+  int64_t seq = 0;
+  std::string method;
+  int64_t last_command_id = 0;
+  std::vector<ObjectBelief> objects;
+  const ObjectBelief* Find(const std::string& object) const {
+    for (const auto& o : objects)
+      if (o.object == object) return &o;
+    return nullptr;
+  }
+};
+
+}  // namespace coco::core

@@ -1,0 +1,123 @@
+#include "coco/core/config.h"
+
+#include <gtest/gtest.h>
+
+namespace coco::core {
+namespace {
+
+struct DemoEstimatorConfig {
+  double p_fn = 0.01;
+  double p_fp = 0.01;
+  int particles = 1000;
+  std::string method = "baseline";
+  void Read(ConfigReader& r) {
+    r.Get("p_fn", &p_fn, Range::Unit(), Presence::kRequired);
+    r.Get("p_fp", &p_fp, Range::Unit());
+    r.Get("particles", &particles, Range::Positive());
+    r.GetChoice("method", &method, {"baseline", "comodel"});
+  }
+};
+
+std::string ErrorOf(const std::string& yaml) {
+  try {
+    ConfigReader root = ConfigReader::FromString(yaml, "config/x.yaml");
+    DemoEstimatorConfig cfg;
+    ReadSection(root, "estimator", &cfg);
+    root.FinishSections(KnownConfigSections());
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Config, ReadsValuesAndKeepsDefaults) {
+  ConfigReader root = ConfigReader::FromString("estimator:\n  p_fn: 0.2\n", "x.yaml");
+  DemoEstimatorConfig cfg;
+  ReadSection(root, "estimator", &cfg);
+  EXPECT_DOUBLE_EQ(cfg.p_fn, 0.2);
+  EXPECT_DOUBLE_EQ(cfg.p_fp, 0.01);
+  EXPECT_EQ(cfg.particles, 1000);
+}
+
+TEST(Config, WrongTypeNamesFileLineColumnAndKey) {
+  // Line 12, column 3: the key p_fn of the estimator section.
+  std::string yaml;
+  for (int i = 0; i < 10; ++i) yaml += "# comment\n";
+  yaml += "estimator:\n  p_fn: high\n";
+  EXPECT_EQ(ErrorOf(yaml),
+            "config/x.yaml:12:3: key 'estimator.p_fn': expected a number in [0,1], got \"high\"");
+}
+
+TEST(Config, OutOfRange) {
+  EXPECT_EQ(ErrorOf("estimator:\n  p_fn: 1.5\n"),
+            "config/x.yaml:2:3: key 'estimator.p_fn': expected a number in [0,1], got 1.5");
+}
+
+TEST(Config, TypoedKeyIsUnknownWithSuggestion) {
+  EXPECT_EQ(ErrorOf("estimator:\n  p_fn: 0.1\n  p_fpp: 0.2\n"),
+            "config/x.yaml:3:3: key 'estimator.p_fpp': unknown key (did you mean 'p_fp'?)");
+}
+
+TEST(Config, MissingRequiredKey) {
+  EXPECT_EQ(ErrorOf("estimator:\n  p_fp: 0.1\n"),
+            "config/x.yaml:2:3: key 'estimator.p_fn': missing required key");
+}
+
+TEST(Config, UnknownSection) {
+  EXPECT_EQ(ErrorOf("estimator:\n  p_fn: 0.1\nplaner:\n  x: 1\n"),
+            "config/x.yaml:3:1: key 'planer': unknown section (did you mean 'planner'?)");
+}
+
+TEST(Config, ChoiceAndInteger) {
+  EXPECT_EQ(ErrorOf("estimator:\n  p_fn: 0.1\n  method: comodle\n"),
+            "config/x.yaml:3:3: key 'estimator.method': expected one of baseline, comodel, got "
+            "\"comodle\" (did you mean 'comodel'?)");
+  EXPECT_EQ(ErrorOf("estimator:\n  p_fn: 0.1\n  particles: 2.5\n"),
+            "config/x.yaml:3:3: key 'estimator.particles': expected an integer > 0, got 2.5");
+}
+
+TEST(Config, YamlSyntaxErrorNamesFile) {
+  const std::string e = ErrorOf("estimator:\n  p_fn: [1, 2\n");
+  EXPECT_EQ(e.rfind("config/x.yaml:", 0), 0u) << e;
+  EXPECT_NE(e.find("YAML syntax error"), std::string::npos) << e;
+}
+
+TEST(Config, MissingFile) {
+  EXPECT_THROW(ConfigReader::FromFile("/nonexistent/coco.yaml"), ConfigError);
+}
+
+TEST(Config, ListsAndVectors) {
+  ConfigReader root = ConfigReader::FromString(
+      "v: [1, 2, 3]\nnames: [a, b]\nitems:\n  - {k: 1}\n  - {k: 2}\n", "x.yaml");
+  std::vector<double> v;
+  std::vector<std::string> names;
+  root.Get("v", &v, 3);
+  root.Get("names", &names);
+  int sum = 0;
+  for (auto& item : root.List("items")) {
+    int k = 0;
+    item.Get("k", &k);
+    item.Finish();
+    sum += k;
+  }
+  root.Finish();
+  EXPECT_EQ(v, (std::vector<double>{1, 2, 3}));
+  EXPECT_EQ(names, (std::vector<std::string>{"a", "b"}));
+  EXPECT_EQ(sum, 3);
+  std::vector<double> two;
+  try {
+    root.Get("v", &two, 2);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(), "x.yaml:1:1: key 'v': expected a list of 2 numbers, got 3 elements");
+  }
+}
+
+TEST(Config, ShippedConfigLoads) {
+  // config/coco.yaml has only known sections.
+  ConfigReader root = ConfigReader::FromFile(std::string(COCO_SOURCE_DIR) + "/config/coco.yaml");
+  EXPECT_NO_THROW(root.FinishSections(KnownConfigSections()));
+}
+
+}  // namespace
+}  // namespace coco::core

@@ -1,0 +1,12 @@
+# coco_transport: the only library that links LCM. Nodes use it; logic libraries do not.
+coco_library(NAME coco_transport
+  SOURCES src/bus.cpp
+  DEPS coco_lcmtypes coco_core PkgConfig::LCM spdlog::spdlog)
+
+coco_gtest(NAME transport_test
+  SOURCES test/bus_test.cpp test/lcmtypes_test.cpp
+  DEPS coco_transport)
+
+# Small tools: publish/receive a project type (used by the supervisor integration test and
+# handy for checking a network namespace by hand).
+coco_executable(NAME coco_ping SOURCES tools/coco_ping.cpp DEPS coco_transport CLI11::CLI11)

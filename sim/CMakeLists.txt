@@ -1,0 +1,1 @@
+# Simulator, visibility library, household generator, renderer (issue: simulator).
