@@ -60,3 +60,13 @@ function(coco_script_test)
   set_tests_properties(${A_NAME} PROPERTIES LABELS "${A_LABELS}" TIMEOUT ${A_TIMEOUT}
     ENVIRONMENT "COCO_BUILD_DIR=${CMAKE_BINARY_DIR};COCO_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 endfunction()
+
+# Adds benchmark sources (absolute paths) and their link deps to build/bin/coco_microbench.
+function(coco_microbench_add)
+  cmake_parse_arguments(A "" "" "SOURCES;DEPS" ${ARGN})
+  foreach(s ${A_SOURCES})
+    get_filename_component(abs ${s} ABSOLUTE)
+    set_property(GLOBAL APPEND PROPERTY COCO_MICROBENCH_SOURCES ${abs})
+  endforeach()
+  set_property(GLOBAL APPEND PROPERTY COCO_MICROBENCH_DEPS ${A_DEPS})
+endfunction()

@@ -5,6 +5,7 @@ coco_library(NAME coco_core
     src/household.cpp
     src/camera.cpp
     src/util.cpp
+    src/robot.cpp
   DEPS Eigen3::Eigen yaml-cpp spdlog::spdlog)
 
 coco_gtest(NAME core_test

@@ -1,0 +1,69 @@
+// Robot state, actions and observations as plain data (no LCM): what the executor sends,
+// what the robot (sim or HSR bridge) reports, what the estimator consumes.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "coco/core/camera.h"
+#include "coco/core/geometry.h"
+
+namespace coco::core {
+
+struct RobotState {
+  Pose2 base;             ///< map frame
+  double head_pan = 0.0;  ///< [rad]
+  double head_tilt = 0.0; ///< [rad]
+  std::string held_object;  ///< "" if the gripper is empty
+};
+
+/// Numeric values equal the action_command_t constants.
+enum class ActionKind : int8_t { kMoveBase = 1, kMoveHead = 2, kDetect = 3, kPick = 4, kPlace = 5 };
+const char* ToString(ActionKind k);
+
+struct Action {
+  ActionKind kind = ActionKind::kMoveBase;
+  std::string object;   ///< detect/pick/place: object (class) the action is about
+  std::string surface;  ///< detect/pick/place: surface
+  std::string room;     ///< room of that surface
+  std::vector<Pose2> path;  ///< move_base: waypoints including start and goal
+  double head_pan = 0.0;    ///< move_head/detect: head joints [rad]
+  double head_tilt = 0.0;
+  Eigen::Vector3d target = Eigen::Vector3d::Zero();  ///< detect: belief pose; place: point
+  double cost = 0.0;        ///< planner cost
+  double timeout_s = 0.0;   ///< 0 = robot default
+};
+
+/// Numeric values equal the action_status_t constants.
+enum class ActionOutcome : int8_t {
+  kRunning = 1, kSucceeded = 2, kFailed = 3, kPreempted = 4, kRejected = 5
+};
+const char* ToString(ActionOutcome o);
+
+struct ActionResult {
+  ActionOutcome outcome = ActionOutcome::kSucceeded;
+  std::string reason;      ///< why, if not succeeded
+  double duration_s = 0.0; ///< simulated (sim) or measured (HSR) execution time [s]
+};
+
+struct Detection {
+  std::string object_class;  ///< e.g. "banana"
+  std::string object_id;     ///< instance label if known, else the class
+  double confidence = 1.0;   ///< [0,1]
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< [m], map
+  std::string surface;       ///< surface it rests on ("" if unknown)
+};
+
+/// What one detect action saw.
+struct Observation {
+  int64_t command_id = 0;
+  RobotState robot;            ///< robot state at capture
+  CameraPose camera;           ///< camera pose at capture
+  std::string looked_at_surface;
+  std::vector<Detection> detections;
+};
+
+}  // namespace coco::core
