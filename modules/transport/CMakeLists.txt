@@ -1,10 +1,10 @@
 # coco_transport: the only library that links LCM. Nodes use it; logic libraries do not.
 coco_library(NAME coco_transport
-  SOURCES src/bus.cpp
+  SOURCES src/bus.cpp src/codec.cpp
   DEPS coco_lcmtypes coco_core PkgConfig::LCM spdlog::spdlog)
 
 coco_gtest(NAME transport_test
-  SOURCES test/bus_test.cpp test/lcmtypes_test.cpp
+  SOURCES test/bus_test.cpp test/lcmtypes_test.cpp test/codec_test.cpp
   DEPS coco_transport)
 
 # Small tools: publish/receive a project type (used by the supervisor integration test and

@@ -1,0 +1,47 @@
+// Pure conversions between the plain-data core types and the coco_lcm messages.
+// Decoders validate what they read and throw transport::InvalidMessage naming the field,
+// so a handler that calls them gets the channel + field in the logged error.
+#pragma once
+
+#include <string>
+
+#include "coco/core/belief.h"
+#include "coco/core/household.h"
+#include "coco/core/robot.h"
+#include "coco/transport/bus.h"
+#include "coco_lcm/action_command_t.hpp"
+#include "coco_lcm/action_status_t.hpp"
+#include "coco_lcm/belief_t.hpp"
+#include "coco_lcm/observation_t.hpp"
+#include "coco_lcm/robot_state_t.hpp"
+#include "coco_lcm/world_layout_t.hpp"
+
+namespace coco::transport {
+
+/// Known layout -> message. Ground-truth objects are never encoded.
+coco_lcm::world_layout_t EncodeWorld(const core::Household& known, int64_t utime);
+core::Household DecodeWorld(const coco_lcm::world_layout_t& msg);
+
+coco_lcm::robot_state_t EncodeRobotState(const core::RobotState& s, int64_t utime);
+core::RobotState DecodeRobotState(const coco_lcm::robot_state_t& msg);
+
+coco_lcm::action_command_t EncodeAction(const core::Action& a, int64_t command_id, int64_t utime);
+core::Action DecodeAction(const coco_lcm::action_command_t& msg);
+
+coco_lcm::action_status_t EncodeActionStatus(const core::ActionResult& r, int64_t command_id,
+                                             core::ActionKind kind, int64_t utime);
+core::ActionResult DecodeActionStatus(const coco_lcm::action_status_t& msg);
+
+coco_lcm::observation_t EncodeObservation(const core::Observation& o,
+                                          const core::CameraConfig& cam, int64_t utime);
+core::Observation DecodeObservation(const coco_lcm::observation_t& msg);
+
+/// `known` gives the room/surface names and order; `max_particles_per_surface` truncates the
+/// particle summary (heaviest first is the exporter's job).
+coco_lcm::belief_t EncodeBelief(const core::BeliefState& b, const core::Household& known,
+                                int64_t utime, int max_particles_per_surface = 64);
+/// Decodes against `known`: rooms and surfaces are matched by name; throws InvalidMessage if
+/// they do not match the layout.
+core::BeliefState DecodeBelief(const coco_lcm::belief_t& msg, const core::Household& known);
+
+}  // namespace coco::transport

@@ -1,0 +1,116 @@
+#include "coco/transport/codec.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+namespace coco::transport {
+namespace {
+
+core::Household Tiny() {
+  core::ConfigReader r = core::ConfigReader::FromString(R"(name: tiny
+object_classes: [apple, banana]
+rooms:
+  - {name: living_room, min: [0, 0], max: [4, 4]}
+  - {name: kitchen, min: [4, 0], max: [8, 4]}
+surfaces:
+  - {name: coffee_table, room: living_room, center: [2, 2], size: [1.0, 0.6, 0.45]}
+  - {name: bench, room: living_room, center: [1, 3.5], size: [1.2, 0.4, 0.45]}
+  - {name: table, room: kitchen, center: [6, 2], size: [1.2, 0.8, 0.75], yaw: 0.5}
+walls:
+  - {from: [4, 0], to: [4, 1.5]}
+obstacles:
+  - {name: box1, center: [6, 2, 0.85], size: [0.2, 0.1, 0.2]}
+objects:
+  - {name: apple, surface: table, position: [6.2, 2.1, 0.79]}
+)", "tiny.yaml");
+  return core::ParseLayout(r);
+}
+
+TEST(Codec, WorldRoundTripDropsGroundTruth) {
+  const core::Household h = Tiny();
+  const core::Household back = DecodeWorld(EncodeWorld(h, 1));
+  EXPECT_TRUE(back.objects.empty());
+  EXPECT_EQ(core::LayoutToYaml(back), core::LayoutToYaml(h.KnownLayout()));
+}
+
+TEST(Codec, WorldWithDanglingRoomIsRejectedNamingIt) {
+  auto m = EncodeWorld(Tiny(), 1);
+  m.surfaces[2].room = "garage";
+  try {
+    DecodeWorld(m);
+    FAIL();
+  } catch (const InvalidMessage& e) {
+    EXPECT_NE(std::string(e.what()).find("room 'garage'"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Codec, ActionRoundTripAndValidation) {
+  core::Action a;
+  a.kind = core::ActionKind::kMoveBase;
+  a.path = {{0, 0, 0}, {1, 2, 0.5}};
+  a.cost = 3.2;
+  auto m = EncodeAction(a, 7, 1);
+  core::Action b = DecodeAction(m);
+  EXPECT_EQ(b.path.size(), 2u);
+  EXPECT_DOUBLE_EQ(b.path[1].y, 2.0);
+  m.kind = 9;
+  EXPECT_THROW(DecodeAction(m), InvalidMessage);
+  m = EncodeAction(a, 7, 1);
+  m.path[1][0] = std::numeric_limits<double>::quiet_NaN();
+  try {
+    DecodeAction(m);
+    FAIL();
+  } catch (const InvalidMessage& e) {
+    EXPECT_STREQ(e.what(), "field path[1] is not a finite number");
+  }
+}
+
+TEST(Codec, ObservationRoundTrip) {
+  core::Observation o;
+  o.command_id = 4;
+  o.robot.base = {1, 2, 0.3};
+  o.camera.position = {1, 2, 1.1};
+  o.looked_at_surface = "table";
+  core::Detection d;
+  d.object_class = "banana";
+  d.position = {6, 2, 0.8};
+  d.surface = "table";
+  o.detections.push_back(d);
+  const core::Observation back = DecodeObservation(EncodeObservation(o, core::CameraConfig{}, 1));
+  ASSERT_EQ(back.detections.size(), 1u);
+  EXPECT_EQ(back.detections[0].object_id, "banana");
+  EXPECT_EQ(back.looked_at_surface, "table");
+  auto m = EncodeObservation(o, core::CameraConfig{}, 1);
+  m.num_detections = 3;
+  EXPECT_THROW(DecodeObservation(m), InvalidMessage);
+}
+
+TEST(Codec, BeliefRoundTrip) {
+  const core::Household h = Tiny();
+  core::BeliefState b;
+  b.seq = 5;
+  b.method = "comodel";
+  core::ObjectBelief ob;
+  ob.object = "apple";
+  ob.room_prob = {0.25, 0.75};
+  ob.surface_given_room = {0.5, 0.5, 1.0};
+  ob.surface_visibility = {0, 0.3, 0};
+  ob.particles.resize(3);
+  ob.particles[2] = {{{6, 2, 0.76}, 0.6}, {{6.1, 2, 0.76}, 0.4}};
+  ob.found_surface = 2;
+  b.objects.push_back(ob);
+  const core::BeliefState back = DecodeBelief(EncodeBelief(b, h, 1), h);
+  ASSERT_EQ(back.objects.size(), 1u);
+  EXPECT_EQ(back.seq, 5);
+  EXPECT_DOUBLE_EQ(back.objects[0].SurfaceJoint(h, 2), 0.75);
+  EXPECT_EQ(back.objects[0].particles[2].size(), 2u);
+  EXPECT_EQ(back.objects[0].found_surface, 2);
+  auto m = EncodeBelief(b, h, 1);
+  m.objects[0].rooms[1] = "attic";
+  EXPECT_THROW(DecodeBelief(m, h), InvalidMessage);
+}
+
+}  // namespace
+}  // namespace coco::transport
