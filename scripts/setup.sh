@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# One-command set-up: Debian packages, the offline model servers in .venv/, and the build.
+# Idempotent: every step checks what is already there and skips it.
+#
+#   scripts/setup.sh                 # everything
+#   COCO_SKIP_APT=1 scripts/setup.sh # no apt (packages already installed by hand)
+#   COCO_SKIP_LLM=1 scripts/setup.sh # no model servers (tests labelled llm then skip)
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+BUILD="${COCO_BUILD_DIR:-$ROOT/build}"
+JOBS="${COCO_JOBS:-2}"
+cd "$ROOT"
+
+step() { printf '\n==> [setup] %s\n' "$*"; }
+fail() { printf '\n!!! [setup] step failed: %s\n' "$*" >&2; exit 1; }
+run_step() {  # run_step "description" command...
+  local what="$1"; shift
+  step "$what"
+  "$@" || fail "$what"
+}
+
+# 1. Debian packages -----------------------------------------------------------------------
+apt_missing() {
+  local pkgs=() p
+  while read -r p; do
+    p="${p%%#*}"; p="$(echo "$p" | tr -d '[:space:]')"
+    [ -n "$p" ] && pkgs+=("$p")
+  done < "$ROOT/scripts/apt-packages.txt"
+  for p in "${pkgs[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || echo "$p"
+  done
+}
+if [ "${COCO_SKIP_APT:-0}" != 1 ]; then
+  step "checking Debian packages (scripts/apt-packages.txt)"
+  missing="$(apt_missing | tr '\n' ' ')"
+  if [ -n "${missing// /}" ]; then
+    SUDO=""; [ "$(id -u)" = 0 ] || SUDO="sudo"
+    run_step "apt-get update" $SUDO apt-get update
+    # shellcheck disable=SC2086
+    run_step "apt-get install $missing" env DEBIAN_FRONTEND=noninteractive \
+      $SUDO apt-get install -y --no-install-recommends $missing
+  else
+    echo "all Debian packages present"
+  fi
+fi
+
+# 2. Offline model servers (.venv) ---------------------------------------------------------
+if [ "${COCO_SKIP_LLM:-0}" != 1 ] && [ -x "$ROOT/scripts/setup-llm.sh" ]; then
+  run_step "offline model servers (scripts/setup-llm.sh)" "$ROOT/scripts/setup-llm.sh"
+elif [ ! -d "$ROOT/.venv" ]; then
+  run_step "python virtual environment .venv" /usr/bin/python3 -m venv "$ROOT/.venv"
+fi
+
+# 3. Build ---------------------------------------------------------------------------------
+if [ ! -f "$BUILD/build.ninja" ]; then
+  run_step "cmake configure into $BUILD" cmake -S "$ROOT" -B "$BUILD" -G Ninja \
+    -DCMAKE_BUILD_TYPE=RelWithDebInfo
+fi
+run_step "build (ninja -j$JOBS) into $BUILD/bin" cmake --build "$BUILD" -- -j"$JOBS"
+step "done: binaries in $BUILD/bin"
