@@ -1,5 +1,7 @@
 #include "coco/core/robot.h"
 
+#include "coco/core/episode.h"
+
 namespace coco::core {
 
 const char* ToString(ActionKind k) {
@@ -20,6 +22,16 @@ const char* ToString(ActionOutcome o) {
     case ActionOutcome::kFailed: return "failed";
     case ActionOutcome::kPreempted: return "preempted";
     case ActionOutcome::kRejected: return "rejected";
+  }
+  return "unknown";
+}
+
+const char* ToString(PlanStatus s) {
+  switch (s) {
+    case PlanStatus::kSolved: return "solved";
+    case PlanStatus::kNoPlan: return "no plan";
+    case PlanStatus::kTimeout: return "timeout";
+    case PlanStatus::kInvalidInput: return "invalid input";
   }
   return "unknown";
 }

@@ -383,4 +383,123 @@ core::BeliefState DecodeBelief(const coco_lcm::belief_t& m, const core::Househol
   return b;
 }
 
+coco_lcm::plan_request_t EncodePlanRequest(const core::PlanRequest& r, int64_t utime) {
+  coco_lcm::plan_request_t m;
+  m.utime = utime;
+  m.request_id = r.request_id;
+  m.target_object = r.target_object;
+  m.goal_surface = r.goal_surface;
+  m.belief_seq = r.belief_seq;
+  m.robot = EncodeRobotState(r.robot, utime);
+  m.time_budget_s = r.time_budget_s;
+  m.seed = static_cast<int64_t>(r.seed);
+  return m;
+}
+
+core::PlanRequest DecodePlanRequest(const coco_lcm::plan_request_t& m) {
+  if (m.target_object.empty()) throw InvalidMessage("field target_object is empty");
+  if (m.goal_surface.empty()) throw InvalidMessage("field goal_surface is empty");
+  CheckFinite(m.time_budget_s, "time_budget_s");
+  if (m.time_budget_s <= 0) throw InvalidMessage("field time_budget_s must be > 0");
+  core::PlanRequest r;
+  r.request_id = m.request_id;
+  r.target_object = m.target_object;
+  r.goal_surface = m.goal_surface;
+  r.belief_seq = m.belief_seq;
+  r.robot = DecodeRobotState(m.robot);
+  r.time_budget_s = m.time_budget_s;
+  r.seed = static_cast<uint64_t>(m.seed);
+  return r;
+}
+
+coco_lcm::plan_t EncodePlan(const core::Plan& p, int64_t utime) {
+  coco_lcm::plan_t m;
+  m.utime = utime;
+  m.request_id = p.request_id;
+  m.status = static_cast<int8_t>(p.status);
+  m.reason = p.reason;
+  m.cost = p.cost;
+  m.planning_time_s = p.planning_time_s;
+  m.belief_seq = p.belief_seq;
+  for (const auto& a : p.actions) m.actions.push_back(EncodeAction(a, 0, utime));
+  m.num_actions = static_cast<int32_t>(m.actions.size());
+  return m;
+}
+
+core::Plan DecodePlan(const coco_lcm::plan_t& m) {
+  if (m.status < 1 || m.status > 4) {
+    throw InvalidMessage("field status has unknown value " + std::to_string(m.status));
+  }
+  CheckCount(m.num_actions, m.actions.size(), "actions");
+  core::Plan p;
+  p.request_id = m.request_id;
+  p.status = static_cast<core::PlanStatus>(m.status);
+  p.reason = m.reason;
+  p.cost = m.cost;
+  p.planning_time_s = m.planning_time_s;
+  p.belief_seq = m.belief_seq;
+  for (size_t i = 0; i < m.actions.size(); ++i) {
+    try {
+      p.actions.push_back(DecodeAction(m.actions[i]));
+    } catch (const InvalidMessage& e) {
+      throw InvalidMessage("actions[" + std::to_string(i) + "]: " + e.what());
+    }
+  }
+  return p;
+}
+
+coco_lcm::episode_report_t EncodeEpisodeReport(const core::EpisodeReport& r, int64_t utime) {
+  coco_lcm::episode_report_t m;
+  m.utime = utime;
+  m.episode_id = r.episode_id;
+  m.method = r.method;
+  m.target_object = r.target_object;
+  m.goal_surface = r.goal_surface;
+  m.finished = r.finished;
+  m.success = r.success;
+  m.reason = r.reason;
+  m.replans = r.replans;
+  m.planning_s = r.planning_s;
+  m.execution_s = r.execution_s;
+  m.base_distance = r.base_distance;
+  for (const auto& d : r.detects) {
+    coco_lcm::detect_record_t dm;
+    dm.object = d.object;
+    dm.surface = d.surface;
+    dm.room = d.room;
+    dm.found = d.found;
+    dm.belief = d.belief;
+    dm.co_detected = d.co_detected;
+    dm.num_co_detected = static_cast<int32_t>(dm.co_detected.size());
+    m.detects.push_back(dm);
+  }
+  m.num_detects = static_cast<int32_t>(m.detects.size());
+  m.fallbacks = r.fallbacks;
+  m.num_fallbacks = static_cast<int32_t>(m.fallbacks.size());
+  return m;
+}
+
+core::EpisodeReport DecodeEpisodeReport(const coco_lcm::episode_report_t& m) {
+  CheckCount(m.num_detects, m.detects.size(), "detects");
+  CheckCount(m.num_fallbacks, m.fallbacks.size(), "fallbacks");
+  core::EpisodeReport r;
+  r.episode_id = m.episode_id;
+  r.method = m.method;
+  r.target_object = m.target_object;
+  r.goal_surface = m.goal_surface;
+  r.finished = m.finished;
+  r.success = m.success;
+  r.reason = m.reason;
+  r.replans = m.replans;
+  r.planning_s = m.planning_s;
+  r.execution_s = m.execution_s;
+  r.base_distance = m.base_distance;
+  for (const auto& dm : m.detects) {
+    CheckCount(dm.num_co_detected, dm.co_detected.size(), "detects.co_detected");
+    r.detects.push_back({dm.object, dm.surface, dm.room, dm.found, dm.belief, dm.co_detected});
+  }
+  r.fallbacks = m.fallbacks;
+  return r;
+}
+
 }  // namespace coco::transport

@@ -114,3 +114,41 @@ TEST(Codec, BeliefRoundTrip) {
 
 }  // namespace
 }  // namespace coco::transport
+
+namespace coco::transport {
+namespace {
+
+TEST(Codec, PlanAndReportRoundTrip) {
+  core::Plan p;
+  p.request_id = 3;
+  p.status = core::PlanStatus::kSolved;
+  p.cost = 4.5;
+  core::Action d;
+  d.kind = core::ActionKind::kDetect;
+  d.object = "apple";
+  d.surface = "table";
+  d.cost = 1.5;
+  p.actions = {d};
+  const core::Plan back = DecodePlan(EncodePlan(p, 1));
+  ASSERT_EQ(back.actions.size(), 1u);
+  EXPECT_EQ(back.actions[0].kind, core::ActionKind::kDetect);
+  EXPECT_EQ(back.status, core::PlanStatus::kSolved);
+  core::EpisodeReport r;
+  r.success = true;
+  r.replans = 2;
+  r.detects.push_back({"apple", "table", "kitchen", true, 0.4, {"banana"}});
+  const core::EpisodeReport rb = DecodeEpisodeReport(EncodeEpisodeReport(r, 1));
+  EXPECT_EQ(rb.replans, 2);
+  ASSERT_EQ(rb.detects.size(), 1u);
+  EXPECT_EQ(rb.detects[0].co_detected, std::vector<std::string>{"banana"});
+  core::PlanRequest q;
+  q.target_object = "apple";
+  q.goal_surface = "coffee_table";
+  auto qm = EncodePlanRequest(q, 1);
+  EXPECT_EQ(DecodePlanRequest(qm).goal_surface, "coffee_table");
+  qm.goal_surface = "";
+  EXPECT_THROW(DecodePlanRequest(qm), InvalidMessage);
+}
+
+}  // namespace
+}  // namespace coco::transport

@@ -6,13 +6,17 @@
 #include <string>
 
 #include "coco/core/belief.h"
+#include "coco/core/episode.h"
 #include "coco/core/household.h"
 #include "coco/core/robot.h"
 #include "coco/transport/bus.h"
 #include "coco_lcm/action_command_t.hpp"
 #include "coco_lcm/action_status_t.hpp"
 #include "coco_lcm/belief_t.hpp"
+#include "coco_lcm/episode_report_t.hpp"
 #include "coco_lcm/observation_t.hpp"
+#include "coco_lcm/plan_request_t.hpp"
+#include "coco_lcm/plan_t.hpp"
 #include "coco_lcm/robot_state_t.hpp"
 #include "coco_lcm/world_layout_t.hpp"
 
@@ -43,5 +47,14 @@ coco_lcm::belief_t EncodeBelief(const core::BeliefState& b, const core::Househol
 /// Decodes against `known`: rooms and surfaces are matched by name; throws InvalidMessage if
 /// they do not match the layout.
 core::BeliefState DecodeBelief(const coco_lcm::belief_t& msg, const core::Household& known);
+
+coco_lcm::plan_request_t EncodePlanRequest(const core::PlanRequest& r, int64_t utime);
+core::PlanRequest DecodePlanRequest(const coco_lcm::plan_request_t& msg);
+
+coco_lcm::plan_t EncodePlan(const core::Plan& p, int64_t utime);
+core::Plan DecodePlan(const coco_lcm::plan_t& msg);
+
+coco_lcm::episode_report_t EncodeEpisodeReport(const core::EpisodeReport& r, int64_t utime);
+core::EpisodeReport DecodeEpisodeReport(const coco_lcm::episode_report_t& msg);
 
 }  // namespace coco::transport
