@@ -496,7 +496,7 @@ core::EpisodeReport DecodeEpisodeReport(const coco_lcm::episode_report_t& m) {
   r.base_distance = m.base_distance;
   for (const auto& dm : m.detects) {
     CheckCount(dm.num_co_detected, dm.co_detected.size(), "detects.co_detected");
-    r.detects.push_back({dm.object, dm.surface, dm.room, dm.found, dm.belief, dm.co_detected});
+    r.detects.push_back({dm.object, dm.surface, dm.room, dm.found != 0, dm.belief, dm.co_detected});
   }
   r.fallbacks = m.fallbacks;
   return r;
