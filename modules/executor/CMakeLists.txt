@@ -1,0 +1,6 @@
+# coco_executor: the episode state machine (no LCM). The node drives it over LCM.
+coco_library(NAME coco_executor
+  SOURCES src/episode.cpp
+  DEPS coco_core PRIVATE_DEPS nlohmann_json::nlohmann_json spdlog::spdlog)
+
+coco_gtest(NAME executor_test SOURCES test/episode_test.cpp DEPS coco_executor)

@@ -1,0 +1,200 @@
+#include "coco/executor/episode.h"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+namespace coco::executor {
+namespace {
+
+struct RecordingPort : EpisodePort {
+  std::vector<core::PlanRequest> requests;
+  std::vector<std::pair<int64_t, core::Action>> actions;
+  std::vector<core::EpisodeReport> reports;
+  void RequestPlan(const core::PlanRequest& r) override { requests.push_back(r); }
+  void SendAction(int64_t id, const core::Action& a) override { actions.push_back({id, a}); }
+  void Report(const core::EpisodeReport& r) override { reports.push_back(r); }
+};
+
+core::Action Move(double x) {
+  core::Action a;
+  a.kind = core::ActionKind::kMoveBase;
+  a.path = {{0, 0, 0}, {x, 0, 0}};
+  a.cost = 1 + x;
+  return a;
+}
+
+core::Action Detect(const std::string& surface, double bel) {
+  core::Action a;
+  a.kind = core::ActionKind::kDetect;
+  a.object = "apple";
+  a.surface = surface;
+  a.room = "kitchen";
+  a.cost = 1.0 / bel;
+  return a;
+}
+
+core::Action Simple(core::ActionKind k) {
+  core::Action a;
+  a.kind = k;
+  a.object = "apple";
+  return a;
+}
+
+core::Plan Solved(int64_t id, std::vector<core::Action> actions, double t = 0.5) {
+  core::Plan p;
+  p.request_id = id;
+  p.status = core::PlanStatus::kSolved;
+  p.actions = std::move(actions);
+  p.planning_time_s = t;
+  return p;
+}
+
+core::ActionResult Ok(double d) { return {core::ActionOutcome::kSucceeded, "", d}; }
+
+core::Observation Obs(int64_t id, std::vector<std::string> classes) {
+  core::Observation o;
+  o.command_id = id;
+  for (auto& c : classes) {
+    core::Detection d;
+    d.object_class = c;
+    o.detections.push_back(d);
+  }
+  return o;
+}
+
+Task AppleTask() { return {"ep1", "apple", "coffee_table", "mcqa_comodel", 0}; }
+
+TEST(Episode, MissThenFindThenFetch) {
+  RecordingPort port;
+  ExecutorConfig cfg;
+  Episode ep(cfg, &port);
+  ep.Start(AppleTask(), {}, 0, 0.0);
+  ASSERT_EQ(port.requests.size(), 1u);
+  // Plan 1: move, detect (table), then pick/move/place which must NOT be sent yet.
+  ep.OnPlan(Solved(1, {Move(2), Detect("table", 0.5), Simple(core::ActionKind::kPick),
+                       Move(1), Simple(core::ActionKind::kPlace)}), 0.1);
+  ASSERT_EQ(port.actions.size(), 1u);
+  ep.OnActionStatus(port.actions[0].first, Ok(7.0), 1);
+  ASSERT_EQ(port.actions.size(), 2u);
+  EXPECT_EQ(port.actions[1].second.kind, core::ActionKind::kDetect);
+  // The observation arrives before the status (as coco_sim publishes them).
+  ep.OnObservation(Obs(port.actions[1].first, {"banana"}));
+  ep.OnActionStatus(port.actions[1].first, Ok(2.0), 2);
+  EXPECT_EQ(ep.state(), Episode::State::kWaitingBelief);
+  EXPECT_EQ(port.actions.size(), 2u);  // cut after the detect
+  ep.OnBelief(1, port.actions[1].first, 3);
+  ASSERT_EQ(port.requests.size(), 2u);
+  EXPECT_EQ(ep.report().replans, 1);
+  EXPECT_EQ(port.requests[1].belief_seq, 1);
+  // Plan 2: detect the table from elsewhere: found.
+  ep.OnPlan(Solved(2, {Move(0.5), Detect("table", 0.8)}), 4);
+  ep.OnActionStatus(port.actions[2].first, Ok(3.0), 5);
+  ep.OnActionStatus(port.actions[3].first, Ok(2.0), 6);
+  ep.OnObservation(Obs(port.actions[3].first, {"apple", "banana"}));  // after the status
+  ep.OnBelief(2, port.actions[3].first, 7);
+  EXPECT_EQ(ep.report().replans, 1);  // finding it is not a failure
+  // Plan 3: fetch.
+  ep.OnPlan(Solved(3, {Simple(core::ActionKind::kPick), Move(3), Simple(core::ActionKind::kPlace)}), 8);
+  ep.OnActionStatus(port.actions[4].first, Ok(8), 9);
+  ep.OnActionStatus(port.actions[5].first, Ok(10), 10);
+  ep.OnActionStatus(port.actions[6].first, Ok(8), 11);
+  ASSERT_TRUE(ep.finished());
+  const core::EpisodeReport& r = ep.report();
+  EXPECT_TRUE(r.success);
+  EXPECT_EQ(r.plans, 3);
+  EXPECT_EQ(r.replans, 1);
+  EXPECT_DOUBLE_EQ(r.planning_s, 1.5);
+  EXPECT_DOUBLE_EQ(r.execution_s, 7 + 2 + 3 + 2 + 8 + 10 + 8);
+  EXPECT_DOUBLE_EQ(r.base_distance, 2 + 0.5 + 3);
+  ASSERT_EQ(r.detects.size(), 2u);
+  EXPECT_FALSE(r.detects[0].found);
+  EXPECT_EQ(r.detects[0].co_detected, std::vector<std::string>{"banana"});
+  EXPECT_DOUBLE_EQ(r.detects[0].belief, 0.5);
+  EXPECT_TRUE(r.detects[1].found);
+  EXPECT_TRUE(port.reports.back().finished);
+}
+
+TEST(Episode, FailedActionReplansAndLimitStops) {
+  RecordingPort port;
+  ExecutorConfig cfg;
+  Task t = AppleTask();
+  t.replan_limit = 2;
+  Episode ep(cfg, &port);
+  ep.Start(t, {}, 0, 0.0);
+  for (int i = 0; i < 3; ++i) {
+    ep.OnPlan(Solved(port.requests.back().request_id, {Move(1), Detect("table", 0.5)}), i);
+    ep.OnActionStatus(port.actions.back().first, {core::ActionOutcome::kFailed, "path collides", 1.0}, i);
+  }
+  ASSERT_TRUE(ep.finished());
+  EXPECT_FALSE(ep.report().success);
+  EXPECT_EQ(ep.report().replans, 3);
+  EXPECT_NE(ep.report().reason.find("replan limit 2"), std::string::npos);
+  EXPECT_NE(ep.report().reason.find("path collides"), std::string::npos);
+}
+
+TEST(Episode, StaleAndRepeatedMessagesAreIgnored) {
+  RecordingPort port;
+  Episode ep(ExecutorConfig{}, &port);
+  ep.Start(AppleTask(), {}, 0, 0.0);
+  ep.OnPlan(Solved(99, {Move(1)}), 0);  // not our request
+  EXPECT_TRUE(port.actions.empty());
+  ep.OnPlan(Solved(1, {Move(1), Detect("table", 0.5)}), 0);
+  ep.OnActionStatus(port.actions[0].first + 100, Ok(1), 0);  // unknown command
+  EXPECT_EQ(port.actions.size(), 1u);
+  ep.OnActionStatus(port.actions[0].first, {core::ActionOutcome::kRunning, "", 0}, 0);
+  EXPECT_EQ(port.actions.size(), 1u);
+  ep.OnActionStatus(port.actions[0].first, Ok(1), 0);
+  ep.OnActionStatus(port.actions[0].first, Ok(1), 0);  // repeated status
+  EXPECT_EQ(port.actions.size(), 2u);
+  EXPECT_DOUBLE_EQ(ep.report().execution_s, 1.0);
+}
+
+TEST(Episode, NoPlanCountsAsReplanAndTimeoutsResend) {
+  RecordingPort port;
+  ExecutorConfig cfg;
+  cfg.plan_timeout_s = 10;
+  cfg.action_timeout_s = 10;
+  Episode ep(cfg, &port);
+  ep.Start(AppleTask(), {}, 0, 0.0);
+  core::Plan none;
+  none.request_id = 1;
+  none.status = core::PlanStatus::kNoPlan;
+  none.reason = "no base pose sees the table";
+  ep.OnPlan(none, 1);
+  EXPECT_EQ(ep.report().replans, 1);
+  ASSERT_EQ(port.requests.size(), 2u);
+  ep.Tick(5);
+  EXPECT_EQ(port.requests.size(), 2u);
+  ep.Tick(12);
+  ASSERT_EQ(port.requests.size(), 3u);  // re-asked, not counted as a replan
+  EXPECT_EQ(ep.report().replans, 1);
+  ep.OnPlan(Solved(port.requests.back().request_id, {Move(1)}), 13);
+  ep.Tick(30);
+  ASSERT_EQ(port.actions.size(), 2u);
+  EXPECT_EQ(port.actions[0].first, port.actions[1].first);  // same id re-sent
+}
+
+TEST(Episode, SnapshotRestoreResumesInFlightCommand) {
+  RecordingPort port;
+  Episode ep(ExecutorConfig{}, &port);
+  ep.Start(AppleTask(), {}, 0, 0.0);
+  ep.OnPlan(Solved(1, {Move(2), Detect("table", 0.25)}), 0);
+  ep.OnActionStatus(port.actions[0].first, Ok(4), 1);
+  const std::string snap = ep.Snapshot();
+
+  RecordingPort port2;
+  Episode back(ExecutorConfig{}, &port2);
+  back.Restore(snap);
+  EXPECT_EQ(back.Snapshot(), snap);
+  back.Resume({}, 0, 2);
+  ASSERT_EQ(port2.actions.size(), 1u);
+  EXPECT_EQ(port2.actions[0].first, port.actions[1].first);
+  EXPECT_EQ(port2.actions[0].second.kind, core::ActionKind::kDetect);
+  back.OnActionStatus(port2.actions[0].first, Ok(2), 3);
+  EXPECT_DOUBLE_EQ(back.report().execution_s, 6.0);
+  EXPECT_EQ(back.state(), Episode::State::kWaitingBelief);
+}
+
+}  // namespace
+}  // namespace coco::executor
