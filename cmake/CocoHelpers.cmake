@@ -70,3 +70,13 @@ function(coco_microbench_add)
   endforeach()
   set_property(GLOBAL APPEND PROPERTY COCO_MICROBENCH_DEPS ${A_DEPS})
 endfunction()
+
+# A process binary build/bin/<NAME> whose target is <NAME>_node, so that the library
+# coco_<module> and the node binary coco_<module> can share a name.
+function(coco_node)
+  cmake_parse_arguments(A "" "NAME" "SOURCES;DEPS" ${ARGN})
+  add_executable(${A_NAME}_node ${A_SOURCES})
+  set_target_properties(${A_NAME}_node PROPERTIES OUTPUT_NAME ${A_NAME})
+  target_link_libraries(${A_NAME}_node PRIVATE ${A_DEPS})
+  coco_warnings(${A_NAME}_node)
+endfunction()

@@ -4,3 +4,6 @@ coco_library(NAME coco_executor
   DEPS coco_core PRIVATE_DEPS nlohmann_json::nlohmann_json spdlog::spdlog)
 
 coco_gtest(NAME executor_test SOURCES test/episode_test.cpp DEPS coco_executor)
+
+coco_node(NAME coco_executor SOURCES executor_node.cpp
+  DEPS coco_executor coco_transport CLI11::CLI11 spdlog::spdlog)
