@@ -1,0 +1,99 @@
+// coco_run_task: sends a fetch task to coco_executor and narrates the episode for a person:
+// each plan, each action and its outcome, each detect result and the top of the belief,
+// a top-down PNG of the belief per step, and one final line
+//   episode: success=1 replans=N detects=M planning_s=X execution_s=Y
+// Exit code: 0 success, 1 episode failed, 2 timeout.
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <sstream>
+
+#include "coco/core/util.h"
+#include "coco/executor/narrator.h"
+#include "coco/transport/bus.h"
+#include "coco/transport/channels.h"
+#include "coco/transport/codec.h"
+#include "coco_lcm/task_t.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"coco_run_task: run one fetch episode and narrate it"};
+  std::string url, target, goal, episode_id, artifacts;
+  double timeout_s = 900;
+  int replan_limit = 0;
+  app.add_option("--target", target, "object to fetch")->required();
+  app.add_option("--goal", goal, "surface to put it on")->required();
+  app.add_option("--episode-id", episode_id, "episode id (default: target-goal-time)");
+  app.add_option("--replan-limit", replan_limit, "override executor.replan_limit");
+  app.add_option("--timeout-s", timeout_s, "give up after this wall time [s]");
+  app.add_option("--artifacts", artifacts, "directory for per-step belief PNGs (\"\" = none)");
+  app.add_option("--lcm-url", url, "LCM URL (default: $LCM_DEFAULT_URL)");
+  CLI11_PARSE(app, argc, argv);
+  if (episode_id.empty()) episode_id = target + "-" + goal + "-" + std::to_string(coco::core::NowUtime() / 1000000);
+  try {
+    coco::core::InitLogging("coco_run_task", "warn");
+    coco::transport::Bus bus(url);
+    coco::transport::Loop loop(&bus);
+    coco::executor::Narrator narrator(target, artifacts, &std::cout);
+    int exit_code = 2;
+    bool acknowledged = false;
+    using namespace coco::transport;
+    bus.Subscribe<coco_lcm::world_layout_t>(kWorld, [&](const coco_lcm::world_layout_t& m) {
+      narrator.OnWorld(DecodeWorld(m));
+    });
+    bus.Subscribe<coco_lcm::robot_state_t>(kRobotState, [&](const coco_lcm::robot_state_t& m) {
+      narrator.OnRobotState(DecodeRobotState(m));
+    });
+    bus.Subscribe<coco_lcm::plan_t>(kPlan, [&](const coco_lcm::plan_t& m) { narrator.OnPlan(DecodePlan(m)); });
+    bus.Subscribe<coco_lcm::action_command_t>(kActionCommand, [&](const coco_lcm::action_command_t& m) {
+      narrator.OnCommand(m.command_id, DecodeAction(m));
+    });
+    bus.Subscribe<coco_lcm::action_status_t>(kActionStatus, [&](const coco_lcm::action_status_t& m) {
+      narrator.OnStatus(m.command_id, DecodeActionStatus(m));
+    });
+    bus.Subscribe<coco_lcm::observation_t>(kObservation, [&](const coco_lcm::observation_t& m) {
+      narrator.OnObservation(DecodeObservation(m));
+    });
+    bus.Subscribe<coco_lcm::belief_t>(kBelief, [&](const coco_lcm::belief_t& m) {
+      if (narrator.world()) narrator.OnBelief(DecodeBelief(m, *narrator.world()));
+    });
+    bus.Subscribe<coco_lcm::episode_report_t>(kEpisodeReport, [&](const coco_lcm::episode_report_t& m) {
+      if (m.episode_id != episode_id) return;
+      acknowledged = true;
+      const coco::core::EpisodeReport r = DecodeEpisodeReport(m);
+      if (r.finished) {
+        narrator.OnFinished(r);
+        exit_code = r.success ? 0 : 1;
+        loop.Stop();
+      }
+    });
+    coco_lcm::task_t task;
+    task.episode_id = episode_id;
+    task.target_object = target;
+    task.goal_surface = goal;
+    task.replan_limit = replan_limit;
+    const double start = coco::core::MonotonicSeconds();
+    auto send = [&] {
+      if (!acknowledged) {
+        task.utime = coco::core::NowUtime();
+        bus.Publish(kTask, task);
+      }
+      if (coco::core::MonotonicSeconds() - start > timeout_s) {
+        std::cout << "episode: timeout after " << timeout_s << " s" << std::endl;
+        loop.Stop();
+      }
+    };
+    send();
+    loop.AddTimer(1.0, send);
+    std::cout << "task " << episode_id << ": bring the " << target << " to the " << goal << std::endl;
+    loop.Run();
+    return exit_code;
+  } catch (const std::exception& e) {
+    std::cerr << "coco_run_task: " << e.what() << std::endl;
+    return 2;
+  }
+}
