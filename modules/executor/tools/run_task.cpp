@@ -25,14 +25,31 @@ int main(int argc, char** argv) {
   std::string url, target, goal, episode_id, artifacts;
   double timeout_s = 900;
   int replan_limit = 0;
-  app.add_option("--target", target, "object to fetch")->required();
-  app.add_option("--goal", goal, "surface to put it on")->required();
+  std::string layout;
+  app.add_option("--layout", layout, "layout file: its task gives --target/--goal defaults")
+      ->check(CLI::ExistingFile);
+  app.add_option("--target", target, "object to fetch");
+  app.add_option("--goal", goal, "surface to put it on");
   app.add_option("--episode-id", episode_id, "episode id (default: target-goal-time)");
   app.add_option("--replan-limit", replan_limit, "override executor.replan_limit");
   app.add_option("--timeout-s", timeout_s, "give up after this wall time [s]");
   app.add_option("--artifacts", artifacts, "directory for per-step belief PNGs (\"\" = none)");
   app.add_option("--lcm-url", url, "LCM URL (default: $LCM_DEFAULT_URL)");
   CLI11_PARSE(app, argc, argv);
+  if (!layout.empty()) {
+    try {
+      const coco::core::Household h = coco::core::LoadLayout(layout);
+      if (target.empty()) target = h.task.target;
+      if (goal.empty()) goal = h.task.goal_surface;
+    } catch (const std::exception& e) {
+      std::cerr << "coco_run_task: " << e.what() << std::endl;
+      return 2;
+    }
+  }
+  if (target.empty() || goal.empty()) {
+    std::cerr << "coco_run_task: give --target and --goal, or a --layout with a task" << std::endl;
+    return 2;
+  }
   if (episode_id.empty()) episode_id = target + "-" + goal + "-" + std::to_string(coco::core::NowUtime() / 1000000);
   try {
     coco::core::InitLogging("coco_run_task", "warn");
