@@ -122,6 +122,8 @@ void Episode::OnActionStatus(int64_t command_id, const core::ActionResult& resul
     wait_since_s_ = now_s;
     state_ = State::kWaitingBelief;
     port_->Report(report_);
+    // The belief that folds in this look may have arrived before the status did.
+    if (last_belief_command_ >= command_id) OnBelief(belief_seq_, last_belief_command_, now_s);
     return;
   }
   SendNext(now_s);
@@ -151,6 +153,7 @@ void Episode::FillDetect(const ObservedClasses& seen) {
 
 void Episode::OnBelief(int64_t seq, int64_t last_command_id, double now_s) {
   belief_seq_ = std::max(belief_seq_, seq);
+  last_belief_command_ = std::max(last_belief_command_, last_command_id);
   if (state_ != State::kWaitingBelief || last_command_id < wait_for_command_) return;
   const bool found = !report_.detects.empty() && report_.detects.back().found;
   port_->Report(report_);
@@ -272,6 +275,7 @@ std::string Episode::Snapshot() const {
       {"request_id", request_id_},
       {"belief_seq", belief_seq_},
       {"wait_for_command", wait_for_command_},
+      {"last_belief_command", last_belief_command_},
       {"next_command_id", next_command_id_},
   };
   return j.dump();
@@ -319,6 +323,7 @@ void Episode::Restore(const std::string& snapshot) {
   request_id_ = j.at("request_id");
   belief_seq_ = j.at("belief_seq");
   wait_for_command_ = j.at("wait_for_command");
+  last_belief_command_ = j.at("last_belief_command");
   next_command_id_ = j.at("next_command_id");
 }
 

@@ -133,6 +133,21 @@ TEST(Episode, FailedActionReplansAndLimitStops) {
   EXPECT_NE(ep.report().reason.find("path collides"), std::string::npos);
 }
 
+TEST(Episode, BeliefBeforeStatusStillContinues) {
+  RecordingPort port;
+  Episode ep(ExecutorConfig{}, &port);
+  ep.Start(AppleTask(), {}, 0, 0.0);
+  ep.OnPlan(Solved(1, {Detect("table", 0.5)}), 0);
+  const int64_t id = port.actions[0].first;
+  ep.OnObservation(Obs(id, {}));
+  ep.OnBelief(4, id, 1);  // the estimator was faster than the status
+  EXPECT_EQ(port.requests.size(), 1u);
+  ep.OnActionStatus(id, Ok(2), 2);
+  ASSERT_EQ(port.requests.size(), 2u);
+  EXPECT_EQ(port.requests[1].belief_seq, 4);
+  EXPECT_EQ(ep.report().replans, 1);
+}
+
 TEST(Episode, StaleAndRepeatedMessagesAreIgnored) {
   RecordingPort port;
   Episode ep(ExecutorConfig{}, &port);

@@ -106,6 +106,7 @@ class Episode {
   double requested_at_s_ = 0.0;
   int64_t belief_seq_ = 0;        ///< newest belief seen
   int64_t wait_for_command_ = 0;  ///< detect whose belief we wait for
+  int64_t last_belief_command_ = 0;  ///< newest detect folded into a belief we saw
   double wait_since_s_ = 0.0;
   int64_t next_command_id_ = 1;
   std::map<int64_t, ObservedClasses> observed_;  ///< recent observations by command id
