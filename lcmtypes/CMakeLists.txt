@@ -39,7 +39,8 @@ add_custom_command(
   OUTPUT ${HPP_OUT}
   COMMAND ${CMAKE_COMMAND} -E make_directory ${CPP_OUT}
   COMMAND ${LCM_GEN} -x --cpp-std c++11 --cpp-hpath ${CPP_OUT} ${LCM_ABS}
-  DEPENDS ${LCM_ABS}
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/harden_decode.sh ${HPP_OUT}
+  DEPENDS ${LCM_ABS} ${CMAKE_CURRENT_SOURCE_DIR}/harden_decode.sh
   COMMENT "lcm-gen C++ (coco_lcm)")
 add_custom_target(coco_lcmtypes_gen DEPENDS ${HPP_OUT})
 

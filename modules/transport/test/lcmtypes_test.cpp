@@ -264,6 +264,34 @@ TEST(LcmTypes, LlmEpisodeTaskHeartbeat) {
   CheckRoundTrip(hb);
 }
 
+// Regressions found by tests/fuzz/fuzz_lcm_decode: lcmtypes/harden_decode.sh rejects these.
+TEST(LcmTypes, NegativeCountAndZeroStringLengthFailCleanly) {
+  coco_lcm::task_t t;
+  t.episode_id = "e";
+  std::vector<uint8_t> buf = Encode(t);
+  // Layout: 8-byte fingerprint, 8-byte utime, then episode_id's int32 length (big endian).
+  buf[16] = buf[17] = buf[18] = buf[19] = 0;
+  coco_lcm::task_t back;
+  EXPECT_LT(back.decode(buf.data(), 0, static_cast<int>(buf.size())), 0);
+  coco_lcm::heartbeat_t hb;
+  coco_lcm::llm_request_t rq;
+  rq.num_options = 1;
+  rq.options = {"kitchen"};
+  std::vector<uint8_t> b2 = Encode(rq);
+  // Find the num_options field (value 1 followed by the string length 8) and make it -1.
+  bool patched = false;
+  for (size_t i = 8; i + 8 <= b2.size(); ++i) {
+    if (b2[i] == 0 && b2[i + 1] == 0 && b2[i + 2] == 0 && b2[i + 3] == 1 && b2[i + 7] == 8) {
+      b2[i] = b2[i + 1] = b2[i + 2] = b2[i + 3] = 0xff;
+      patched = true;
+      break;
+    }
+  }
+  ASSERT_TRUE(patched);
+  coco_lcm::llm_request_t back2;
+  EXPECT_LT(back2.decode(b2.data(), 0, static_cast<int>(b2.size())), 0);
+}
+
 TEST(LcmTypes, WrongTypeFailsToDecode) {
   coco_lcm::heartbeat_t hb;
   hb.process = "x";

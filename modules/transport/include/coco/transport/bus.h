@@ -57,7 +57,13 @@ class Bus {
   void Subscribe(const std::string& channel, std::function<void(const Msg&)> handler) {
     SubscribeRaw(channel, [this, channel, handler](const void* data, int size) {
       Msg msg;
-      if (msg.decode(data, 0, size) < 0) {
+      int decoded = -1;
+      try {
+        decoded = msg.decode(data, 0, size);
+      } catch (const std::exception&) {  // e.g. std::bad_alloc from a hostile count
+        decoded = -1;
+      }
+      if (decoded < 0) {
         ++stats_.decode_errors;
         NoteError(channel, "cannot decode " + std::to_string(size) + " bytes as " +
                                std::string(Msg::getTypeName()) +
