@@ -1,0 +1,37 @@
+# The simulated stack: offline model servers, LLM gateway, simulator, estimator, planner,
+# executor, and (for the demo) one oneshot task runner whose exit ends the set.
+# Run isolated (udpm may only run inside a private network namespace here):
+#   scripts/coco-launch config/launch/sim.yaml --isolated
+# scripts/demo.sh sets COCO_SCENARIO, COCO_METHOD and COCO_STATE; the defaults below are
+# the demo's. Format: docs/supervisor.md.
+name: sim
+env:
+  LCM_DEFAULT_URL: "udpm://239.255.76.67:7667?ttl=0"
+grace_s: 5.0
+defaults:
+  restart: on-failure
+  max_restarts: 5
+  backoff: {initial_s: 0.5, max_s: 5.0, reset_after_s: 30.0}
+  required: true
+processes:
+  - name: models
+    command: ${ROOT}/modules/llm/server/run_model_servers.sh --wait-ready
+    ready: {log: "model servers ready", timeout_s: 180}
+  - name: gateway
+    command: ${BUILD}/bin/coco_llm_gateway --config ${ROOT}/config/coco.yaml
+    ready: {heartbeat: true, timeout_s: 30}
+  - name: sim
+    command: ${BUILD}/bin/coco_sim --config ${ROOT}/config/coco.yaml --layout ${env:COCO_SCENARIO}
+    ready: {heartbeat: true, timeout_s: 30}
+  - name: estimator
+    command: ${BUILD}/bin/coco_estimator --config ${ROOT}/config/coco.yaml --method ${env:COCO_METHOD} --snapshot ${env:COCO_STATE}/estimator.snapshot
+    ready: {heartbeat: true, timeout_s: 30}
+  - name: planner
+    command: ${BUILD}/bin/coco_planner --config ${ROOT}/config/coco.yaml
+    ready: {heartbeat: true, timeout_s: 30}
+  - name: executor
+    command: ${BUILD}/bin/coco_executor --config ${ROOT}/config/coco.yaml --state ${env:COCO_STATE}/executor.json
+    ready: {heartbeat: true, timeout_s: 30}
+  - name: task
+    command: ${BUILD}/bin/coco_run_task --layout ${env:COCO_SCENARIO} --artifacts ${env:COCO_ARTIFACTS} --timeout-s 900
+    oneshot: true
