@@ -1,0 +1,6 @@
+"""coco-launch: a small process supervisor for CoCo-TAMP launch sets (see docs/supervisor.md).
+
+config.py reads and validates a launch file (no processes, no I/O beyond reading the file);
+supervisor.py runs one event loop over child pipes, signals and timers; status.py formats
+the status table and the status file; cli.py parses flags and handles --isolated.
+"""
