@@ -1,1 +1,33 @@
 # Simulator, visibility library, household generator, renderer (issue: simulator).
+#
+#   coco_visibility  Bullet ray-cast visibility (core::VisibilityModel) for estimator and sim
+#   coco_generator   Housekeep placement model + household generator; tool coco_generate
+#   coco_simulator   ground-truth world, robot, time model, detection; node coco_sim
+#   coco_render      top-down OpenCV renderer; tool coco_render
+add_subdirectory(visibility)
+add_subdirectory(generator)
+add_subdirectory(simulator)
+add_subdirectory(render)
+
+# The node: message side in coco_sim_node_lib (links coco_transport; tested over memq://),
+# main() in coco_sim_node.cpp.
+coco_library(NAME coco_sim_node_lib
+  SOURCES node/src/sim_node.cpp
+  DEPS coco_simulator coco_transport spdlog::spdlog)
+target_include_directories(coco_sim_node_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node/include)
+coco_executable(NAME coco_sim SOURCES coco_sim_node.cpp
+  DEPS coco_sim_node_lib CLI11::CLI11 spdlog::spdlog)
+coco_gtest(NAME sim_node_test
+  SOURCES node/test/sim_node_test.cpp
+  DEPS coco_sim_node_lib)
+
+# The real-world scene of Sec. IV-B (config/scenarios/hsr_apartment.yaml) checked with real
+# ray casts.
+coco_gtest(NAME sim_scenario_test
+  SOURCES scenario_test/hsr_apartment_test.cpp
+  DEPS coco_simulator coco_visibility)
+
+# coco_sim as a process on udpm inside a private network namespace (needs coco_ping).
+coco_script_test(NAME sim_process_test
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/node/test/coco_sim_process_test.sh
+  LABELS integration TIMEOUT 60)

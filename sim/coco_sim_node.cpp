@@ -1,0 +1,66 @@
+// coco_sim: the headless simulator as a process. Publishes what a real robot would publish
+// (never ground truth): COCO_WORLD (the known layout, periodically for late joiners),
+// COCO_ROBOT_STATE, COCO_ACTION_STATUS and COCO_OBSERVATION; executes COCO_ACTION_CMD.
+//
+//   coco_sim --config config/coco.yaml --layout config/scenarios/hsr_apartment.yaml
+//            [--lcm-url URL]
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <iostream>
+
+#include "coco/core/config.h"
+#include "coco/core/util.h"
+#include "coco/sim_node/sim_node.h"
+#include "coco/simulator/simulator.h"
+#include "coco/transport/bus.h"
+
+namespace {
+
+using namespace coco;
+
+int Run(const std::string& config_path, const std::string& layout_path, const std::string& url) {
+  auto root = core::ConfigReader::FromFile(config_path);
+  int64_t seed = 1;
+  root.Get("seed", &seed, core::Range::NonNegative());
+  sim::SimConfig cfg;
+  core::CameraConfig camera;
+  core::RobotConfig robot;
+  core::ReadSection(root, "sim", &cfg);
+  core::ReadSection(root, "camera", &camera);
+  core::ReadSection(root, "robot", &robot);
+  root.FinishSections(core::KnownConfigSections());
+
+  const core::Household truth = core::LoadLayout(layout_path);
+  sim::Simulator simulator(truth, cfg, camera, robot,
+                           core::DeriveSeed(static_cast<uint64_t>(seed), "sim"));
+  transport::Bus bus(url);
+  transport::Loop loop(&bus);
+  transport::Heartbeat heartbeat(&bus, &loop, "coco_sim");
+  sim::SimNode node(&simulator, &bus, camera);
+  loop.AddTimer(cfg.world_period_s, [&] { node.PublishWorld(); });
+  loop.AddTimer(cfg.robot_state_period_s, [&] { node.PublishRobotState(); });
+  node.PublishWorld();
+  node.PublishRobotState();
+  spdlog::info("{}: {} rooms, {} surfaces, {} objects; LCM {}", truth.name, truth.rooms.size(),
+               truth.surfaces.size(), truth.objects.size(), url.empty() ? "(default)" : url);
+  return loop.Run();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"coco_sim: headless Bullet simulator of a household and an HSR-like robot"};
+  std::string config_path = "config/coco.yaml", layout, url;
+  app.add_option("--config", config_path, "config file (seed, sim, camera, robot sections)");
+  app.add_option("--layout", layout, "layout YAML with ground-truth objects")->required();
+  app.add_option("--lcm-url", url, "LCM provider URL (default: $LCM_DEFAULT_URL)");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    coco::core::InitLogging("coco_sim");
+    return Run(config_path, layout, url);
+  } catch (const std::exception& e) {
+    std::cerr << "coco_sim: " << e.what() << "\n";
+    return 1;
+  }
+}

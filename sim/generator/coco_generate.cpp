@@ -1,0 +1,49 @@
+// coco_generate: writes one Housekeep-sampled household layout (YAML, core::SaveLayout).
+//
+//   coco_generate --housekeep ../shared/housekeep/housekeep_rankings.csv --layout 6r12s
+//                 --seed 3 --out build/layouts/6r12s_3.yaml [--adversarial] [--config FILE]
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <iostream>
+
+#include "coco/core/config.h"
+#include "coco/core/util.h"
+#include "coco/generator/generator.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"Generate a household layout from the Housekeep annotations"};
+  std::string config_path, housekeep, layout = "6r12s", out;
+  int64_t seed = 1;
+  bool adversarial = false;
+  app.add_option("--config", config_path, "config file with a generator: section");
+  app.add_option("--housekeep", housekeep, "housekeep_rankings.csv (overrides the config)");
+  app.add_option("--layout", layout, "4r8s, 4r16s, 6r12s, 6r24s, 8r16s or 8r32s");
+  app.add_option("--seed", seed, "household seed")->check(CLI::NonNegativeNumber);
+  app.add_option("--out", out, "output layout YAML")->required();
+  app.add_flag("--adversarial", adversarial, "place objects uniformly over surfaces");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    coco::core::InitLogging("coco_generate");
+    coco::generator::GeneratorConfig cfg;
+    if (!config_path.empty()) {
+      auto root = coco::core::ConfigReader::FromFile(config_path);
+      coco::core::ReadSection(root, "generator", &cfg);
+    }
+    if (!housekeep.empty()) cfg.housekeep_csv = housekeep;
+    const auto spec = coco::generator::LayoutSpec::Parse(layout);
+    const auto model = coco::generator::PlacementModel::Load(
+        cfg.housekeep_csv, coco::generator::ParseNormalisation(cfg.normalisation),
+        coco::generator::ParseIncorrectOrder(cfg.incorrect_rank1));
+    const auto h = coco::generator::Generate(model, cfg, spec, static_cast<uint64_t>(seed),
+                                             adversarial);
+    coco::core::SaveLayout(h, out);
+    spdlog::info("wrote {} ({} rooms, {} surfaces, {} obstacles, {} objects; task {} -> {})", out,
+                 h.rooms.size(), h.surfaces.size(), h.obstacles.size(), h.objects.size(),
+                 h.task.target, h.task.goal_surface);
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "coco_generate: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,101 @@
+// The Housekeep placement distribution of the paper's appendix "Simulation Environment
+// Generation", built from housekeep_rankings.csv (docs/simulator.md gives every choice).
+//
+// Per (object, room type) the N receptacle types of that room are scored by each of the ten
+// annotators:
+//   correct rank k   (CSV value  k > 0): score  N - (k - 1)   (rank 1 = most likely = N)
+//   incorrect rank k (CSV value -k < 0): score -N + (k - 1)   (rank 1 = least likely = -N)
+//   implausible      (CSV value 0)     : score 0
+// The incorrect list is ranked "from least to most likely" (paper), so its rank 1 is the
+// least likely placement. A receptacle that more than half of the annotators (> 5 of 10) call
+// implausible is dropped. Scores are summed over annotators (S in [-10N, 10N]) and
+// normalised to a weight in [0, 1]:
+//   absolute (default):  w = (S + 10 N) / (20 N)
+//   room_minmax:         w = (S - min_room S) / (max_room S - min_room S) over the room's
+//                        remaining receptacles for that object (1 if they are all equal).
+// Data are organised room type -> receptacle type -> object.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "coco/core/household.h"
+
+namespace coco::generator {
+
+enum class Normalisation { kAbsolute, kRoomMinMax };
+Normalisation ParseNormalisation(const std::string& s);  ///< "absolute" | "room_minmax"
+
+/// How the CSV's incorrect rank maps to likelihood (the paper: rank 1 = least likely).
+enum class IncorrectOrder { kRank1LeastLikely, kRank1MostLikely };
+IncorrectOrder ParseIncorrectOrder(const std::string& s);  ///< "least_likely" | "most_likely"
+
+struct PlacementEntry {
+  double score = 0.0;    ///< summed over annotators, in [-10N, 10N]
+  int n = 0;             ///< receptacles in that room type (N)
+  int implausible = 0;   ///< annotators who gave 0
+  bool dropped = false;  ///< implausible > half the annotators
+  double weight = 0.0;   ///< normalised to [0,1]; 0 if dropped
+};
+
+class PlacementModel {
+ public:
+  /// Reads housekeep_rankings.csv. Throws std::runtime_error naming the file and line.
+  static PlacementModel Load(const std::string& csv_path,
+                             Normalisation norm = Normalisation::kAbsolute,
+                             IncorrectOrder order = IncorrectOrder::kRank1LeastLikely);
+  /// Same, from CSV text (tests).
+  static PlacementModel Parse(const std::string& csv_text, const std::string& source,
+                              Normalisation norm = Normalisation::kAbsolute,
+                              IncorrectOrder order = IncorrectOrder::kRank1LeastLikely);
+
+  /// nullptr if (room, receptacle, object) is not in the data.
+  const PlacementEntry* Find(const std::string& room_type, const std::string& receptacle,
+                             const std::string& object) const;
+  bool Known(const std::string& object) const;
+  /// Normalised weight; kUnknownWeight if the triple is not in the data, 0 if dropped.
+  double Weight(const std::string& room_type, const std::string& receptacle,
+                const std::string& object) const;
+  /// P(surface_type | room_type, object): weight normalised over the room type's receptacles
+  /// (0 for an unknown room or dropped receptacle; uniform if every weight is 0).
+  double PSurfaceGivenRoom(const std::string& room_type, const std::string& receptacle,
+                           const std::string& object) const;
+  /// P(room, surface | object) over the surfaces of `h` (one entry per h.surfaces, sums to
+  /// 1): weight of (room type, surface type) normalised over the household. Surfaces whose
+  /// (room type, type) pair the data do not contain get kUnknownWeight. All zero (object
+  /// implausible everywhere) gives all zeros.
+  std::vector<double> PlacementDistribution(const core::Household& h,
+                                            const std::string& object) const;
+  /// P(surface | its room, object) over h.surfaces: PlacementDistribution renormalised within
+  /// each room (the layout of ObjectBelief::surface_given_room). A room whose surfaces all
+  /// have weight 0 gets 0 on each of them.
+  std::vector<double> SurfaceGivenRoomDistribution(const core::Household& h,
+                                                   const std::string& object) const;
+  /// P(room | object) over h.rooms: sums of PlacementDistribution per room.
+  std::vector<double> RoomDistribution(const core::Household& h, const std::string& object) const;
+
+  std::vector<std::string> RoomTypes() const;
+  std::vector<std::string> Receptacles(const std::string& room_type) const;
+  std::vector<std::string> Objects() const;
+  Normalisation normalisation() const { return norm_; }
+  /// Labels whose |rank| exceeded the room's receptacle count and were clamped to N.
+  int clamped_labels() const { return clamped_; }
+
+  /// Weight of a (room, surface) pair absent from the data: the weight of a summed score of
+  /// 0 (neutral) under the absolute normalisation.
+  static constexpr double kUnknownWeight = 0.5;
+  static constexpr int kAnnotators = 10;
+
+ private:
+  // room type -> receptacle type -> object -> entry
+  std::map<std::string, std::map<std::string, std::map<std::string, PlacementEntry>>> data_;
+  std::map<std::string, int> objects_;
+  Normalisation norm_ = Normalisation::kAbsolute;
+  int clamped_ = 0;
+};
+
+/// One annotator's score for a CSV label in a room of n receptacles (see the header comment).
+double AnnotatorScore(int label, int n, IncorrectOrder order, int incorrect_list_length);
+
+}  // namespace coco::generator

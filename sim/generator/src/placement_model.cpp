@@ -1,0 +1,268 @@
+#include "coco/generator/placement_model.h"
+
+#include <algorithm>
+#include <array>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "coco/core/util.h"
+
+namespace coco::generator {
+
+Normalisation ParseNormalisation(const std::string& s) {
+  if (s == "absolute") return Normalisation::kAbsolute;
+  if (s == "room_minmax") return Normalisation::kRoomMinMax;
+  throw std::invalid_argument("normalisation '" + s + "': expected absolute or room_minmax");
+}
+
+IncorrectOrder ParseIncorrectOrder(const std::string& s) {
+  if (s == "least_likely") return IncorrectOrder::kRank1LeastLikely;
+  if (s == "most_likely") return IncorrectOrder::kRank1MostLikely;
+  throw std::invalid_argument("incorrect_rank1 '" + s + "': expected least_likely or most_likely");
+}
+
+double AnnotatorScore(int label, int n, IncorrectOrder order, int incorrect_list_length) {
+  if (label > 0) return n - (label - 1);
+  if (label == 0) return 0.0;
+  const int k = -label;
+  if (order == IncorrectOrder::kRank1LeastLikely) return -n + (k - 1);
+  return -n + (incorrect_list_length - k);
+}
+
+namespace {
+
+struct Row {
+  std::string object, room, receptacle;
+  std::array<int, PlacementModel::kAnnotators> labels{};
+  int line = 0;
+};
+
+std::vector<std::string> SplitCsv(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char c : line) {
+    if (c == ',') {
+      out.push_back(cur);
+      cur.clear();
+    } else if (c != '\r') {
+      cur.push_back(c);
+    }
+  }
+  out.push_back(cur);
+  return out;
+}
+
+}  // namespace
+
+PlacementModel PlacementModel::Load(const std::string& path, Normalisation norm,
+                                    IncorrectOrder order) {
+  std::string text;
+  if (!core::ReadFile(path, &text))
+    throw std::runtime_error(path + ": cannot read the Housekeep rankings CSV (set "
+                             "generator.housekeep_csv or pass --housekeep)");
+  return Parse(text, path, norm, order);
+}
+
+PlacementModel PlacementModel::Parse(const std::string& text, const std::string& source,
+                                     Normalisation norm, IncorrectOrder order) {
+  std::istringstream in(text);
+  std::string line;
+  int line_no = 0;
+  std::vector<Row> rows;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.empty() || line == "\r") continue;
+    const auto f = SplitCsv(line);
+    if (line_no == 1) {
+      if (f.size() != 3 + kAnnotators || f[0] != "object")
+        throw std::runtime_error(source + ":1: expected header object,room,receptacle,a0..a9");
+      continue;
+    }
+    if (f.size() != 3 + kAnnotators)
+      throw std::runtime_error(source + ":" + std::to_string(line_no) + ": expected " +
+                               std::to_string(3 + kAnnotators) + " fields, got " +
+                               std::to_string(f.size()));
+    Row r;
+    r.object = f[0];
+    r.room = f[1];
+    r.receptacle = f[2];
+    r.line = line_no;
+    for (int a = 0; a < kAnnotators; ++a) {
+      try {
+        size_t used = 0;
+        r.labels[a] = std::stoi(f[3 + a], &used);
+        if (used != f[3 + a].size()) throw std::invalid_argument("trailing");
+      } catch (const std::exception&) {
+        throw std::runtime_error(source + ":" + std::to_string(line_no) + ": annotator a" +
+                                 std::to_string(a) + ": expected an integer rank, got '" +
+                                 f[3 + a] + "'");
+      }
+    }
+    rows.push_back(std::move(r));
+  }
+  if (rows.empty()) throw std::runtime_error(source + ": no data rows");
+
+  // Group the rows of one (object, room): N and each annotator's incorrect-list length.
+  std::map<std::pair<std::string, std::string>, std::vector<const Row*>> groups;
+  for (const auto& r : rows) groups[{r.object, r.room}].push_back(&r);
+
+  PlacementModel m;
+  m.norm_ = norm;
+  for (const auto& [key, group] : groups) {
+    const int n = static_cast<int>(group.size());
+    std::array<int, kAnnotators> incorrect_len{};
+    for (const Row* r : group)
+      for (int a = 0; a < kAnnotators; ++a)
+        if (r->labels[a] < 0) ++incorrect_len[a];
+    for (const Row* r : group) {
+      PlacementEntry e;
+      e.n = n;
+      for (int a = 0; a < kAnnotators; ++a) {
+        int label = r->labels[a];
+        // One cell of the public data (clock, dining_room, carpet, a5 = -8 with N = 7) ranks
+        // beyond the room's receptacle count; clamp so every score stays in [-N, N].
+        if (label > n || -label > n) {
+          label = label > 0 ? n : -n;
+          ++m.clamped_;
+        }
+        if (label == 0) ++e.implausible;
+        e.score += AnnotatorScore(label, n, order, incorrect_len[a]);
+      }
+      e.dropped = 2 * e.implausible > kAnnotators;
+      m.data_[r->room][r->receptacle][r->object] = e;
+    }
+    m.objects_[key.first] = 1;
+  }
+
+  // Normalise.
+  for (auto& [room, recs] : m.data_) {
+    std::map<std::string, std::pair<double, double>> range;  // object -> (min, max) kept S
+    if (norm == Normalisation::kRoomMinMax) {
+      for (auto& [rec, objs] : recs)
+        for (auto& [obj, e] : objs) {
+          if (e.dropped) continue;
+          auto it = range.find(obj);
+          if (it == range.end())
+            range[obj] = {e.score, e.score};
+          else
+            it->second = {std::min(it->second.first, e.score),
+                          std::max(it->second.second, e.score)};
+        }
+    }
+    for (auto& [rec, objs] : recs)
+      for (auto& [obj, e] : objs) {
+        if (e.dropped) {
+          e.weight = 0.0;
+        } else if (norm == Normalisation::kAbsolute) {
+          const double tenn = kAnnotators * static_cast<double>(e.n);
+          e.weight = (e.score + tenn) / (2.0 * tenn);
+        } else {
+          const auto [lo, hi] = range.at(obj);
+          e.weight = hi > lo ? (e.score - lo) / (hi - lo) : 1.0;
+        }
+      }
+  }
+  return m;
+}
+
+const PlacementEntry* PlacementModel::Find(const std::string& room, const std::string& rec,
+                                           const std::string& object) const {
+  auto r = data_.find(room);
+  if (r == data_.end()) return nullptr;
+  auto s = r->second.find(rec);
+  if (s == r->second.end()) return nullptr;
+  auto o = s->second.find(object);
+  if (o == s->second.end()) return nullptr;
+  return &o->second;
+}
+
+bool PlacementModel::Known(const std::string& object) const { return objects_.count(object) > 0; }
+
+double PlacementModel::Weight(const std::string& room, const std::string& rec,
+                              const std::string& object) const {
+  const PlacementEntry* e = Find(room, rec, object);
+  return e == nullptr ? kUnknownWeight : e->weight;
+}
+
+double PlacementModel::PSurfaceGivenRoom(const std::string& room, const std::string& rec,
+                                         const std::string& object) const {
+  auto r = data_.find(room);
+  if (r == data_.end()) return 0.0;
+  double total = 0.0;
+  int count = 0;
+  for (const auto& [name, objs] : r->second) {
+    auto o = objs.find(object);
+    if (o == objs.end()) continue;
+    total += o->second.weight;
+    ++count;
+  }
+  const PlacementEntry* e = Find(room, rec, object);
+  if (e == nullptr || e->dropped) return 0.0;
+  if (total <= 0.0) {
+    int kept = 0;
+    for (const auto& [name, objs] : r->second) {
+      auto o = objs.find(object);
+      if (o != objs.end() && !o->second.dropped) ++kept;
+    }
+    return kept > 0 ? 1.0 / kept : 0.0;
+  }
+  (void)count;
+  return e->weight / total;
+}
+
+std::vector<double> PlacementModel::PlacementDistribution(const core::Household& h,
+                                                          const std::string& object) const {
+  std::vector<double> p(h.surfaces.size(), 0.0);
+  double total = 0.0;
+  for (size_t s = 0; s < h.surfaces.size(); ++s) {
+    const int room = h.RoomOfSurface(static_cast<int>(s));
+    p[s] = Weight(h.rooms.at(room).type, h.surfaces[s].type, object);
+    total += p[s];
+  }
+  if (total > 0.0)
+    for (double& v : p) v /= total;
+  return p;
+}
+
+std::vector<double> PlacementModel::RoomDistribution(const core::Household& h,
+                                                     const std::string& object) const {
+  const std::vector<double> ps = PlacementDistribution(h, object);
+  std::vector<double> pr(h.rooms.size(), 0.0);
+  for (size_t s = 0; s < ps.size(); ++s) pr[h.RoomOfSurface(static_cast<int>(s))] += ps[s];
+  return pr;
+}
+
+std::vector<double> PlacementModel::SurfaceGivenRoomDistribution(const core::Household& h,
+                                                                 const std::string& object) const {
+  const std::vector<double> ps = PlacementDistribution(h, object);
+  const std::vector<double> pr = RoomDistribution(h, object);
+  std::vector<double> out(ps.size(), 0.0);
+  for (size_t s = 0; s < ps.size(); ++s) {
+    const double room = pr[h.RoomOfSurface(static_cast<int>(s))];
+    out[s] = room > 0.0 ? ps[s] / room : 0.0;
+  }
+  return out;
+}
+
+std::vector<std::string> PlacementModel::RoomTypes() const {
+  std::vector<std::string> out;
+  for (const auto& [room, recs] : data_) out.push_back(room);
+  return out;
+}
+
+std::vector<std::string> PlacementModel::Receptacles(const std::string& room) const {
+  std::vector<std::string> out;
+  auto r = data_.find(room);
+  if (r == data_.end()) return out;
+  for (const auto& [rec, objs] : r->second) out.push_back(rec);
+  return out;
+}
+
+std::vector<std::string> PlacementModel::Objects() const {
+  std::vector<std::string> out;
+  for (const auto& [o, one] : objects_) out.push_back(o);
+  return out;
+}
+
+}  // namespace coco::generator

@@ -1,0 +1,142 @@
+#include "coco/generator/placement_model.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace coco::generator {
+namespace {
+
+const std::string kCsv =
+    std::string(COCO_SOURCE_DIR) + "/../shared/housekeep/housekeep_rankings.csv";
+
+TEST(AnnotatorScore, PaperExampleWithFifteenSurfaces) {
+  // Appendix: N = 15; correct carpet=15 ... sink=11; incorrect chest=-15 ... stove=-11.
+  const auto least = IncorrectOrder::kRank1LeastLikely;
+  EXPECT_EQ(AnnotatorScore(1, 15, least, 5), 15);
+  EXPECT_EQ(AnnotatorScore(5, 15, least, 5), 11);
+  EXPECT_EQ(AnnotatorScore(-1, 15, least, 5), -15);
+  EXPECT_EQ(AnnotatorScore(-5, 15, least, 5), -11);
+  EXPECT_EQ(AnnotatorScore(0, 15, least, 5), 0);
+  // The other reading of the incorrect list: its last rank is the least likely.
+  const auto most = IncorrectOrder::kRank1MostLikely;
+  EXPECT_EQ(AnnotatorScore(-5, 15, most, 5), -15);
+  EXPECT_EQ(AnnotatorScore(-1, 15, most, 5), -11);
+}
+
+// One object in a 3-receptacle room, scores worked out by hand:
+//   table:  ranks 1,1,1,1,1,2,2,2,-1,0  -> 3*5 + 2*3 + (-3) + 0 = 18
+//   sink:   ranks 2,2,2,2,2,1,1,1,-2,-1 -> 2*5 + 3*3 + (-2) + (-3) = 14
+//   toilet: 0 x 6, -1 x 4               -> dropped (6 > 5 implausible)
+const char* kSmall =
+    "object,room,receptacle,a0,a1,a2,a3,a4,a5,a6,a7,a8,a9\n"
+    "apple,bathroom,sink,2,2,2,2,2,1,1,1,-2,-1\n"
+    "apple,bathroom,table,1,1,1,1,1,2,2,2,-1,0\n"
+    "apple,bathroom,toilet,0,0,0,0,0,0,-1,-1,-1,-1\n";
+
+TEST(PlacementModel, ScoresDropsAndNormalisesByHand) {
+  const PlacementModel m = PlacementModel::Parse(kSmall, "small.csv");
+  const PlacementEntry* table = m.Find("bathroom", "table", "apple");
+  const PlacementEntry* sink = m.Find("bathroom", "sink", "apple");
+  const PlacementEntry* toilet = m.Find("bathroom", "toilet", "apple");
+  ASSERT_TRUE(table && sink && toilet);
+  EXPECT_EQ(table->n, 3);
+  EXPECT_DOUBLE_EQ(table->score, 18);
+  EXPECT_DOUBLE_EQ(sink->score, 14);
+  EXPECT_TRUE(toilet->dropped);
+  EXPECT_FALSE(table->dropped);
+  EXPECT_EQ(table->implausible, 1);
+  // absolute: (S + 10N) / (20N) with N = 3.
+  EXPECT_DOUBLE_EQ(table->weight, (18.0 + 30.0) / 60.0);
+  EXPECT_DOUBLE_EQ(sink->weight, (14.0 + 30.0) / 60.0);
+  EXPECT_DOUBLE_EQ(toilet->weight, 0.0);
+  EXPECT_NEAR(m.PSurfaceGivenRoom("bathroom", "table", "apple"), 0.8 / (0.8 + 44.0 / 60.0), 1e-12);
+  EXPECT_DOUBLE_EQ(m.PSurfaceGivenRoom("bathroom", "toilet", "apple"), 0.0);
+  // room min-max: the best kept receptacle 1, the worst 0.
+  const PlacementModel mm = PlacementModel::Parse(kSmall, "small.csv", Normalisation::kRoomMinMax);
+  EXPECT_DOUBLE_EQ(mm.Find("bathroom", "table", "apple")->weight, 1.0);
+  EXPECT_DOUBLE_EQ(mm.Find("bathroom", "sink", "apple")->weight, 0.0);
+  EXPECT_DOUBLE_EQ(mm.Weight("kitchen", "table", "apple"), PlacementModel::kUnknownWeight);
+}
+
+TEST(PlacementModel, HouseholdDistribution) {
+  const PlacementModel m = PlacementModel::Parse(kSmall, "small.csv");
+  core::Household h;
+  h.rooms.push_back({"bath", "bathroom", {{0, 0}, {4, 4}}});
+  h.rooms.push_back({"lab", "laboratory", {{4, 0}, {8, 4}}});
+  for (auto [name, type, room] : {std::tuple{"t", "table", "bath"}, {"s", "sink", "bath"},
+                                  {"w", "toilet", "bath"}, {"x", "bench", "lab"}}) {
+    core::Surface s;
+    s.name = name;
+    s.type = type;
+    s.room = room;
+    h.surfaces.push_back(s);
+  }
+  const auto p = m.PlacementDistribution(h, "apple");
+  const double z = 48.0 / 60 + 44.0 / 60 + 0.0 + 0.5;  // unknown pair -> 0.5
+  ASSERT_EQ(p.size(), 4u);
+  EXPECT_NEAR(p[0], 0.8 / z, 1e-12);
+  EXPECT_NEAR(p[1], (44.0 / 60) / z, 1e-12);
+  EXPECT_EQ(p[2], 0.0);
+  EXPECT_NEAR(p[3], 0.5 / z, 1e-12);
+  const auto pr = m.RoomDistribution(h, "apple");
+  EXPECT_NEAR(pr[0] + pr[1], 1.0, 1e-12);
+  EXPECT_NEAR(pr[1], 0.5 / z, 1e-12);
+  const auto sg = m.SurfaceGivenRoomDistribution(h, "apple");
+  EXPECT_NEAR(sg[0], 0.8 / (0.8 + 44.0 / 60), 1e-12);
+  EXPECT_EQ(sg[2], 0.0);
+  EXPECT_NEAR(sg[3], 1.0, 1e-12);  // the lab's only surface
+}
+
+TEST(PlacementModel, BadCsvNamesFileAndLine) {
+  try {
+    PlacementModel::Parse("object,room,receptacle,a0,a1,a2,a3,a4,a5,a6,a7,a8,a9\n"
+                          "apple,bathroom,sink,2,2,x,2,2,1,1,1,-2,-1\n",
+                          "bad.csv");
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.csv:2: annotator a2"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(PlacementModel::Load("/nonexistent.csv"), std::runtime_error);
+}
+
+TEST(PlacementModel, RealHousekeepData) {
+  const PlacementModel m = PlacementModel::Load(kCsv);
+  EXPECT_EQ(m.Objects().size(), 269u);
+  EXPECT_EQ(m.RoomTypes().size(), 17u);
+  EXPECT_EQ(m.Receptacles("kitchen").size(), 16u);
+  EXPECT_EQ(m.clamped_labels(), 1);  // clock / dining_room / carpet / a5 = -8 with N = 7
+  // The appendix example's annotator (a2) is in the data: multiport_hub in the kitchen,
+  // N = 16 here (coffee_machine is ranked first by a2). Check one summed score by hand:
+  // stove labels -6,0,-5,0,-1,0,0,-1,-2,0 -> (-16+5) + (-16+4) + (-16) + (-16) + (-16+1)
+  // = -11 - 12 - 16 - 16 - 15 = -70; 5 zeros: kept (dropping needs more than half).
+  const PlacementEntry* stove = m.Find("kitchen", "stove", "multiport_hub");
+  ASSERT_NE(stove, nullptr);
+  EXPECT_DOUBLE_EQ(stove->score, -70);
+  EXPECT_FALSE(stove->dropped);
+  // coffee_machine -9,0,1,0,0,0,0,-9,-10,0 -> -8 + 16 - 8 - 7 = -7; 6 zeros: dropped.
+  const PlacementEntry* cm = m.Find("kitchen", "coffee_machine", "multiport_hub");
+  ASSERT_NE(cm, nullptr);
+  EXPECT_DOUBLE_EQ(cm->score, -7);
+  EXPECT_TRUE(cm->dropped);
+  EXPECT_EQ(cm->weight, 0.0);
+  // table: -2,-2,4,-3,2,-1,-2,-2,-1,6 -> correct 13 + 15 + 11 = 39, incorrect
+  // (-15) x4 [ranks 2] + (-14) [rank 3] + (-16) x2 [rank 1] = -60 - 14 - 32 = -106 -> -67.
+  const PlacementEntry* table = m.Find("kitchen", "table", "multiport_hub");
+  ASSERT_NE(table, nullptr);
+  EXPECT_DOUBLE_EQ(table->score, -67);
+  EXPECT_NEAR(table->weight, (-67.0 + 160.0) / 320.0, 1e-12);
+  for (const auto& room : m.RoomTypes())
+    for (const auto& rec : m.Receptacles(room)) {
+      const PlacementEntry* e = m.Find(room, rec, "apple");
+      ASSERT_NE(e, nullptr);
+      EXPECT_GE(e->weight, 0.0);
+      EXPECT_LE(e->weight, 1.0);
+      if (e->dropped) {
+        EXPECT_EQ(e->weight, 0.0);
+      }
+    }
+}
+
+}  // namespace
+}  // namespace coco::generator

@@ -1,0 +1,126 @@
+// coco_sim's message side over memq://, with the real simulator and codecs.
+#include "coco/sim_node/sim_node.h"
+
+#include <gtest/gtest.h>
+
+#include "coco/core/util.h"
+#include "coco/transport/channels.h"
+#include "coco/transport/codec.h"
+
+namespace coco::sim {
+namespace {
+
+struct Status {
+  int64_t id;
+  core::ActionOutcome outcome;
+  std::string reason;
+  double duration_s;
+};
+
+class SimNodeTest : public ::testing::Test {
+ protected:
+  SimNodeTest()
+      : sim_(core::LoadLayout(std::string(COCO_SOURCE_DIR) +
+                              "/config/scenarios/hsr_apartment.yaml"),
+             SimConfig{}, core::CameraConfig{}, core::RobotConfig{}, 1),
+        bus_("memq://"),
+        node_(&sim_, &bus_, core::CameraConfig{}) {
+    bus_.Subscribe<coco_lcm::action_status_t>(
+        transport::kActionStatus, [this](const coco_lcm::action_status_t& m) {
+          const auto r = transport::DecodeActionStatus(m);
+          statuses_.push_back({m.command_id, r.outcome, r.reason, r.duration_s});
+        });
+    bus_.Subscribe<coco_lcm::observation_t>(
+        transport::kObservation, [this](const coco_lcm::observation_t& m) {
+          observations_.push_back(transport::DecodeObservation(m));
+        });
+    bus_.Subscribe<coco_lcm::world_layout_t>(
+        transport::kWorld,
+        [this](const coco_lcm::world_layout_t& m) {
+          worlds_.push_back(transport::DecodeWorld(m));
+        });
+    bus_.Subscribe<coco_lcm::robot_state_t>(
+        transport::kRobotState,
+        [this](const coco_lcm::robot_state_t& m) {
+          states_.push_back(transport::DecodeRobotState(m));
+        });
+  }
+
+  void Send(int64_t id, const core::Action& a) {
+    bus_.Publish(transport::kActionCommand, transport::EncodeAction(a, id, core::NowUtime()));
+    bus_.Drain();
+  }
+
+  Simulator sim_;
+  transport::Bus bus_;
+  SimNode node_;
+  std::vector<Status> statuses_;
+  std::vector<core::Observation> observations_;
+  std::vector<core::Household> worlds_;
+  std::vector<core::RobotState> states_;
+};
+
+TEST_F(SimNodeTest, WorldCarriesTheLayoutButNoObjects) {
+  node_.PublishWorld();
+  bus_.Drain();
+  ASSERT_EQ(worlds_.size(), 1u);
+  EXPECT_EQ(worlds_[0].surfaces.size(), 3u);
+  EXPECT_TRUE(worlds_[0].objects.empty());
+  EXPECT_EQ(worlds_[0].name, "hsr_apartment");
+}
+
+TEST_F(SimNodeTest, MoveThenDetectReportsRunningThenResult) {
+  core::Action move;
+  move.kind = core::ActionKind::kMoveBase;
+  move.path = {{1.0, 1.0, 0.0}, {4.0, 1.0, 0.0}, {4.0, 2.0, 0.0}, {6.0, 2.0, 0.0}};
+  Send(1, move);
+  ASSERT_EQ(statuses_.size(), 2u);
+  EXPECT_EQ(statuses_[0].outcome, core::ActionOutcome::kRunning);
+  EXPECT_EQ(statuses_[1].outcome, core::ActionOutcome::kSucceeded) << statuses_[1].reason;
+  EXPECT_NEAR(statuses_[1].duration_s,
+              MoveBaseDuration(TimeModel{}, 0.0, move.path), 1e-9);
+  ASSERT_FALSE(states_.empty());
+  EXPECT_NEAR(states_.back().base.x, 6.0, 1e-9);
+
+  core::Action detect;
+  detect.kind = core::ActionKind::kDetect;
+  detect.object = "apple";
+  detect.surface = "table";
+  detect.room = "kitchen";
+  core::AimHead(core::CameraConfig{}, {6.0, 2.0, 0.0}, {7.2, 2.0, 0.75}, &detect.head_pan,
+                &detect.head_tilt);
+  Send(2, detect);
+  ASSERT_EQ(observations_.size(), 1u);
+  EXPECT_EQ(observations_[0].command_id, 2);
+  bool banana = false, apple = false;
+  for (const auto& d : observations_[0].detections) {
+    banana |= d.object_class == "banana";
+    apple |= d.object_class == "apple";
+  }
+  EXPECT_TRUE(banana);
+  EXPECT_FALSE(apple);  // hidden behind the boxes
+  ASSERT_EQ(statuses_.size(), 4u);
+  EXPECT_EQ(statuses_[2].outcome, core::ActionOutcome::kRunning);
+  EXPECT_EQ(statuses_[3].outcome, core::ActionOutcome::kFailed);
+  EXPECT_EQ(statuses_[3].id, 2);
+
+  // Resent (executor restart): the same answer, no RUNNING, no second execution.
+  const double t = sim_.sim_time_s();
+  Send(2, detect);
+  ASSERT_EQ(statuses_.size(), 5u);
+  EXPECT_EQ(statuses_[4].outcome, core::ActionOutcome::kFailed);
+  EXPECT_EQ(statuses_[4].reason, statuses_[3].reason);
+  EXPECT_EQ(observations_.size(), 2u);
+  EXPECT_EQ(sim_.sim_time_s(), t);
+}
+
+TEST_F(SimNodeTest, NonPositiveIdIsRejected) {
+  core::Action a;
+  a.kind = core::ActionKind::kMoveHead;
+  Send(0, a);
+  ASSERT_EQ(statuses_.size(), 1u);
+  EXPECT_EQ(statuses_[0].outcome, core::ActionOutcome::kRejected);
+}
+
+}  // namespace
+}  // namespace coco::sim
