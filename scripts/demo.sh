@@ -8,7 +8,8 @@
 # Prints each plan, action, detect result and the top of the belief; writes a top-down PNG
 # of the belief per step to build/artifacts/demo/; the last line is
 #   episode: success=1 replans=N detects=M planning_s=X execution_s=Y
-# Exits non-zero if the episode fails.
+# Exits non-zero if the episode fails. The whole run is recorded with lcm-logger to
+# build/state/demo-NAME/run.lcmlog (COCO_LCM_LOG overrides).
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${COCO_BUILD_DIR:-$ROOT/build}"
@@ -35,6 +36,7 @@ done
 export COCO_METHOD="$METHOD" COCO_SCENARIO="$SCENARIO"
 export COCO_STATE="$BUILD/state/demo-$METHOD"
 export COCO_ARTIFACTS="$BUILD/artifacts/demo"
+export COCO_LCM_LOG="${COCO_LCM_LOG:-$COCO_STATE/run.lcmlog}"  # lcm-logger records the run
 [ "$KEEP" = 1 ] || rm -rf "$COCO_STATE"
 mkdir -p "$COCO_STATE"
 rm -f "$COCO_ARTIFACTS"/belief_*.png

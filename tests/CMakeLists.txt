@@ -5,3 +5,9 @@ coco_script_test(NAME launch_supervisor
 coco_script_test(NAME lcm_spy
   COMMAND ${CMAKE_SOURCE_DIR}/tests/integration/lcm_spy_test.sh
   LABELS integration TIMEOUT 180)
+
+# End-to-end: the whole simulated stack (needs the offline model servers from setup).
+coco_script_test(NAME e2e_demo_methods
+  COMMAND ${CMAKE_SOURCE_DIR}/tests/e2e/demo_methods_test.sh LABELS e2e TIMEOUT 1200)
+coco_script_test(NAME e2e_equivalence
+  COMMAND ${CMAKE_SOURCE_DIR}/tests/e2e/equivalence_test.sh comodel LABELS e2e TIMEOUT 900)

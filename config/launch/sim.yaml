@@ -14,6 +14,11 @@ defaults:
   backoff: {initial_s: 0.5, max_s: 5.0, reset_after_s: 30.0}
   required: true
 processes:
+  # Records every channel of the run (replay with lcm-logplayer, or tests/e2e/log_replay_test.sh).
+  - name: logger
+    command: lcm-logger --force ${env:COCO_LCM_LOG:-build/state/sim/run.lcmlog}
+    required: false
+    ready: {after_s: 0.2}
   - name: models
     command: ${ROOT}/modules/llm/server/run_model_servers.sh --wait-ready
     ready: {log: "model servers ready", timeout_s: 180}
