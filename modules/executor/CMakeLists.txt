@@ -9,7 +9,7 @@ coco_node(NAME coco_executor SOURCES executor_node.cpp
   DEPS coco_executor coco_transport CLI11::CLI11 spdlog::spdlog)
 
 coco_executable(NAME coco_run_task SOURCES tools/run_task.cpp
-  DEPS coco_executor coco_transport CLI11::CLI11 spdlog::spdlog)
+  DEPS coco_executor coco_transport coco_render CLI11::CLI11 spdlog::spdlog)
 
 # In-process episodes: the same libraries the nodes use, no LCM (benchmark, equivalence test).
 if(NOT "sim" IN_LIST COCO_SKIP AND NOT "estimator" IN_LIST COCO_SKIP AND

@@ -15,6 +15,7 @@
 
 #include "coco/core/util.h"
 #include "coco/executor/narrator.h"
+#include "coco/render/render.h"
 #include "coco/transport/bus.h"
 #include "coco/transport/channels.h"
 #include "coco/transport/codec.h"
@@ -56,6 +57,15 @@ int main(int argc, char** argv) {
     coco::transport::Bus bus(url);
     coco::transport::Loop loop(&bus);
     coco::executor::Narrator narrator(target, artifacts, &std::cout);
+    // Ground truth (from --layout) is drawn for the person watching; the robot never sees it.
+    std::optional<coco::core::Household> truth;
+    if (!layout.empty()) truth = coco::core::LoadLayout(layout);
+    coco::render::RenderOptions ropt;
+    narrator.set_renderer([&](const coco::core::Household& known, const coco::core::RobotState& robot,
+                              const coco::core::BeliefState& belief, const std::string& object,
+                              const std::string& path) {
+      coco::render::SavePng(coco::render::Render(truth ? *truth : known, ropt, &robot, &belief, object), path);
+    });
     int exit_code = 2;
     bool acknowledged = false;
     using namespace coco::transport;
