@@ -14,3 +14,144 @@ camera:
 robot:
   base_radius_m: 0.22
   reach_m: 0.9
+
+llm:
+  # Servers (OpenAI HTTP API). Defaults: modules/llm/server/run_model_servers.sh on loopback.
+  # For a hosted model (e.g. GPT-4o) see docs/llm.md: set the URL, model, api_key_env and
+  # prior_mode: mcqa.
+  completions_base_url: "http://127.0.0.1:18081/v1"   # /completions, /chat/completions
+  embeddings_base_url: "http://127.0.0.1:18082/v1"    # /embeddings
+  model: "gemma-3-270m-q4_k_m"
+  embedding_model: "all-MiniLM-L6-v2"
+  api_key_env: ""              # NAME of the env var holding the key ("" = none); never the key
+  connect_timeout_s: 2.0
+  request_timeout_s: 60.0
+  max_retries: 3               # extra attempts on HTTP 429/5xx
+  backoff_initial_s: 0.25      # doubled per retry, jittered (seeded); Retry-After honoured
+  backoff_max_s: 8.0
+  max_concurrency: 2           # HTTP requests in flight
+  seed: 1
+  # Priors (Sec. III-A): cloze scoring for small local models, mcqa (lettered) for GPT-4o.
+  prior_mode: cloze            # cloze | mcqa
+  mcqa_orders: 4               # cyclic option orders averaged
+  mcqa_top_logprobs: 20
+  mcqa_endpoint: chat          # chat | completions
+  letter_token_ids: []         # token ids of "A","B",... for logit_bias (model-specific)
+  logit_bias: 100.0
+  prob_floor: 0.01
+  cloze_logprobs: 500          # top-N first tokens in one request
+  cloze_max_tokens: 1          # option tokens scored
+  cloze_room_template: "In a house, {a_object} is usually found in the"
+  cloze_surface_template: "In {a_room}, {a_object} is usually found on the"
+  cloze_null_object: "thing"
+  # Co-location model (Sec. III-B, Appendix A).
+  similarity_source: description   # description | name
+  description_max_tokens: 120
+  # Toggler (Appendix B): list, because the small model is at chance (docs/llm.md).
+  toggle_mode: list            # llm | list
+  toggle_spread_classes: [light_switch, doorknob, door_handle, power_outlet, smoke_detector,
+    light_bulb, lamp, trash_can, wastebasket, tissue_box, clock, picture_frame, cushion, candle,
+    plant, houseplant, rug, curtain, towel, battery, remote_control, charger, phone, book, cup,
+    mug, water_bottle, shoe, coat_hanger, mirror]
+  lgbu_orders: 1
+  cache_path: "build/llm_cache.sqlite"   # SQLite response cache ("" = off)
+  node_workers: 1
+  heartbeat_period_s: 1.0
+
+estimator:
+  method: mcqa_comodel          # baseline | comodel | lgbu | mcqa | mcqa_comodel | mcqa_lgbu | oracle | human_prior
+  p_fn: 0.01                    # detector false-negative rate (Sec. III-B)
+  p_fp: 0.01                    # detector false-positive rate
+  similarity_transform: affine_clamp   # identity | affine_clamp: clamp(a (sim - b), -c, c)
+  sim_scale: 2.0                # a
+  sim_offset: 0.20              # b: mean MiniLM cosine of Housekeep pairs (docs/estimator.md)
+  sim_clamp: 0.9                # c
+  same_class_sim: 0.95          # two instances of one class
+  toggle_threshold: 0.5         # P(spread through house) above this: no co-location for the class
+  num_particles: 1000           # N per (task object, surface)
+  particle_height_m: 0.04       # particles sit this far above the surface top [m]
+  measurement_sigma_m: 0.05     # Gaussian detection model sigma, eq. 13 [m]
+  colocation_lambda_m: 0.5      # lambda of eq. 15 [m]
+  jitter_sigma_m: [0.05, 0.05, 0.0]   # resampling jitter x, y, z [m]
+  lgbu_floor: 0.01              # floor on LGBU answers before normalising
+  prior_floor: 0.01             # floor on MCQA priors before normalising
+  human_prior_colocation: false # human_prior method with the co-location model
+  summary_particles: 64         # particles per surface in the exported belief
+  detect_cost_radius_m: 0.35    # neighbourhood for bel(x_p) in DetectCost [m]
+  detect_cost_max: 1000000.0    # DetectCost clip
+  detected_object_half_m: 0.04  # half extent of a detected object's occluder box [m]
+  seed: 0                       # 0 = derive from the top-level seed
+  node_resend_period_s: 2.0     # coco_estimator: re-ask unanswered LLM queries [s]
+  node_publish_period_s: 1.0    # coco_estimator: re-publish the belief [s]
+
+sim:
+  time:                         # HSR-like time model (docs/simulator.md)
+    base_speed_mps: 0.3         # base translation [m/s]
+    turn_rate_radps: 0.5        # base rotation [rad/s]
+    head_speed_radps: 1.0       # head pan/tilt joints [rad/s]
+    detect_dwell_s: 2.0         # capture + detector per detect [s]
+    pick_s: 8.0                 # one grasp [s]
+    place_s: 8.0                # one placement [s]
+  detect_min_visible_fraction: 0.3  # share of an object's sample points that must be visible
+  detect_pose_sigma_m: 0.01     # Gaussian noise on detected positions [m]
+  p_false_negative: 0.0         # per visible object per detect (0: deterministic demo)
+  p_false_positive: 0.0         # one spurious detection per detect
+  path_step_m: 0.05             # move_base collision-check spacing [m]
+  path_start_tolerance_m: 0.1   # path[0] must be this close to the base [m]
+  place_height_tolerance_m: 0.15  # |place target z - surface top| [m]
+  robot_state_period_s: 0.1     # coco_sim: COCO_ROBOT_STATE period [s]
+  world_period_s: 1.0           # coco_sim: COCO_WORLD period [s]
+
+generator:
+  housekeep_csv: ../shared/housekeep/housekeep_rankings.csv  # relative to the working dir
+  normalisation: absolute       # absolute: (S + 10N) / (20N); room_minmax
+  incorrect_rank1: least_likely # CSV incorrect rank 1 = least likely (the paper's reading)
+  object_classes: [apple, banana, orange, lemon, peach, mug, bowl, book, cracker_box, flat_screwdriver, hammer, toothbrush_holder]
+  target: apple                 # task object ("" = drawn from object_classes)
+  obstacles_per_surface: 1      # thin occluders on each surface top
+  obstacle_height_m: 0.25
+  obstacle_thickness_m: 0.04
+  obstacle_length_frac: 0.5     # occluder length / surface edge length
+  room_size_m: 5.0              # square rooms [m]
+  grid_columns: 2
+  doorway_m: 1.0
+  wall_thickness_m: 0.1
+  wall_height_m: 2.0
+  wall_gap_m: 0.1               # surface back to wall [m]
+  object_size_m: 0.08           # object cube side [m]
+
+render:
+  pixels_per_m: 100.0
+  margin_px: 30
+  draw_objects: true            # ground truth: debugging / simulator views only
+  draw_labels: true
+  draw_frustum: true
+  font_scale: 0.4
+
+planner:
+  domain_file: config/pddl/domain.pddl   # relative to the working directory
+  stream_file: config/pddl/stream.pddl
+  heuristic: hff                # hff, hadd, hmax or blind
+  search_weight: 1.0            # weighted A*: f = g + w h (< 0: greedy best-first)
+  default_time_budget_s: 10.0   # when a request gives none (SS-Replan: 10 s per call)
+  max_detect_cost: 1000.0       # DetectCost = min(this, 1 / bel(x_r, x_s))
+  vis_min_dist_m: 0.5           # inverse-visibility ring around the belief pose
+  vis_max_dist_m: 1.5
+  vis_attempts: 500             # base samples per inverse-visibility call
+  ik_attempts: 300              # base samples per inverse-kinematics call
+  place_inset_m: 0.08           # place points stay this far inside the top face
+  place_max_samples: 10         # place points per (object, surface)
+  clearance_m: 0.03             # extra base radius kept from geometry when planning
+  collision_step_m: 0.02        # collision-check spacing along base paths
+  robot_height_m: 1.0           # base collision cylinder height
+  motion_planner: rrtconnect    # rrtconnect or prm
+  motion_time_s: 0.5            # OMPL limit per base motion
+  ompl_seed: 1                  # OMPL global seed (per-query samplers are seeded from the request)
+  max_optimistic_level: 3       # stream instance depth bound
+  stream_max_failures: 2        # empty calls before a stream instance is given up
+  max_iterations: 60            # focused-solver iterations per solve
+  cost_slack: 0.0               # accept a plan within (1 + slack) x the optimistic bound
+  geodesic_cell_m: 0.25         # grid of the MoveCost estimate / grid-path map
+  grid_paths: true              # try a shortcut grid path before OMPL
+  sample_candidates: 4          # valid base samples per call; the nearest is kept
+  belief_wait_s: 0.5            # node: wait this long for a belief newer than the request's

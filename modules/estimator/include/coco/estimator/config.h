@@ -1,0 +1,71 @@
+// Configuration of the hierarchical Bayes filter (Sec. III-B) and the method table
+// (Sec. IV-A, Table I, plus the two references of docs/design.md).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "coco/core/config.h"
+
+namespace coco::estimator {
+
+/// Where the initial bel(x_r,0), bel(x_s,0) come from.
+enum class PriorSource { kUniform, kLlm, kGiven };
+const char* ToString(PriorSource p);
+
+/// What a method name means (docs/design.md method table).
+struct MethodSpec {
+  std::string name;                       ///< e.g. "mcqa_comodel"
+  PriorSource prior = PriorSource::kUniform;
+  bool colocation = false;                ///< eqs. 5-9 and eq. 15
+  bool lgbu = false;                      ///< Appendix C: the LLM replaces the discrete update
+};
+
+/// All method names, in the order of the design table.
+const std::vector<std::string>& MethodNames();
+/// Throws std::invalid_argument listing the valid names if `name` is unknown.
+/// `human_prior_colocation` switches co-location on for human_prior ("optional" in the table).
+MethodSpec ParseMethod(const std::string& name, bool human_prior_colocation = false);
+
+struct EstimatorConfig {
+  std::string method = "mcqa_comodel";  ///< one of MethodNames()
+  double p_fn = 0.01;                   ///< false-negative rate of the detector (Sec. III-B)
+  double p_fp = 0.01;                   ///< false-positive rate of the detector (Sec. III-B)
+
+  // Similarity transform applied to the gateway's raw cosine before eqs. 8-9 and 15.
+  std::string similarity_transform = "affine_clamp";  ///< identity | affine_clamp
+  double sim_scale = 2.0;        ///< a in clamp(a (sim - b), -c, c)
+  /// b: the raw cosine that maps to 0 (no co-location). 0.20 = mean all-MiniLM-L6-v2 cosine
+  /// of Housekeep object pairs (measured, docs/estimator.md); the reference used 0.57 with
+  /// another embedding model.
+  double sim_offset = 0.20;
+  double sim_clamp = 0.9;        ///< c, in [0,1]
+  double same_class_sim = 0.95;  ///< similarity used for two instances of one class
+  double toggle_threshold = 0.5; ///< P(spread through house) above this switches co-location off
+
+  // Pose particle filter (Algorithm 1).
+  int num_particles = 1000;              ///< N per (task object, surface)
+  double particle_height_m = 0.04;       ///< particles sit this far above the surface top [m]
+  double measurement_sigma_m = 0.05;     ///< sigma of the Gaussian detection model, eq. 13 [m]
+  double colocation_lambda_m = 0.5;      ///< lambda of eq. 15 [m]
+  std::vector<double> jitter_sigma_m = {0.05, 0.05, 0.0};  ///< resampling jitter x,y,z [m]
+
+  double lgbu_floor = 0.01;   ///< floor on LGBU answers before normalising (Appendix C)
+  double prior_floor = 0.01;  ///< floor on MCQA priors before normalising (0 = none)
+  bool human_prior_colocation = false;  ///< human_prior method uses the co-location model
+
+  int summary_particles = 64;           ///< particles per surface in the exported belief
+  double detect_cost_radius_m = 0.35;   ///< neighbourhood for bel(x_p) in DetectCost [m]
+  double detect_cost_max = 1.0e6;       ///< DetectCost clip
+  double detected_object_half_m = 0.04; ///< half extent of a detected object's occluder box [m]
+  int64_t seed = 0;                     ///< 0 = derive from the top-level seed
+
+  // Node (coco_estimator) only.
+  double node_resend_period_s = 2.0;    ///< re-ask unanswered LLM queries this often [s]
+  double node_publish_period_s = 1.0;   ///< re-publish the belief this often [s]
+
+  void Read(core::ConfigReader& r);
+};
+
+}  // namespace coco::estimator

@@ -1,0 +1,601 @@
+#include "coco/estimator/estimator.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "coco/estimator/models.h"
+
+namespace coco::estimator {
+
+namespace {
+
+// A detection proves that part of its surface was visible even when the particles say
+// otherwise (e.g. all of them were removed there by a jittered earlier miss). Eq. 6 needs
+// v > 0 for a detection; any positive value gives the same posterior when this is the only
+// detection term (v multiplies every hypothesis), so a small floor is used.
+constexpr double kMinDetectionVisibility = 1e-3;
+// Particles further than this beyond the depth range cannot be visible; such surfaces skip the
+// ray casts. [m]
+constexpr double kRangeMarginM = 0.05;
+
+bool Finite(const Eigen::Vector3d& p) { return p.allFinite(); }
+
+void NormalizeInPlace(std::vector<double>* v, const char* what) {
+  double sum = 0.0;
+  for (double x : *v) sum += x;
+  if (!(sum > 0.0) || !std::isfinite(sum))
+    throw std::invalid_argument(std::string(what) + ": no positive mass to normalise");
+  for (double& x : *v) x /= sum;
+}
+
+}  // namespace
+
+const char* ToString(UpdateStatus s) {
+  switch (s) {
+    case UpdateStatus::kApplied: return "applied";
+    case UpdateStatus::kDuplicate: return "duplicate";
+  }
+  return "?";
+}
+
+std::string ValidateObservation(const core::Household& known, const core::Observation& obs) {
+  if (obs.command_id < 0) return "command_id: negative";
+  if (!Finite(obs.camera.position)) return "camera.position: not finite";
+  if (!std::isfinite(obs.camera.yaw) || !std::isfinite(obs.camera.pitch))
+    return "camera.yaw/pitch: not finite";
+  if (!obs.looked_at_surface.empty() && known.SurfaceIndex(obs.looked_at_surface) < 0)
+    return "looked_at_surface: unknown surface '" + obs.looked_at_surface + "'";
+  for (size_t i = 0; i < obs.detections.size(); ++i) {
+    const auto& d = obs.detections[i];
+    const std::string f = "detections[" + std::to_string(i) + "]";
+    if (d.object_class.empty()) return f + ".object_class: empty";
+    if (!Finite(d.position)) return f + ".position: not finite";
+    if (!std::isfinite(d.confidence) || d.confidence < 0.0 || d.confidence > 1.0)
+      return f + ".confidence: outside [0,1]";
+    if (!d.surface.empty() && known.SurfaceIndex(d.surface) < 0)
+      return f + ".surface: unknown surface '" + d.surface + "'";
+  }
+  return "";
+}
+
+Estimator::Estimator(core::Household known, EstimatorConfig cfg, core::CameraConfig camera,
+                     core::VisibilityModel* vis, uint64_t seed)
+    : known_(std::move(known)),
+      cfg_(std::move(cfg)),
+      method_(ParseMethod(cfg_.method, cfg_.human_prior_colocation)),
+      camera_(camera),
+      vis_(vis),
+      rng_(seed) {
+  if (vis_ == nullptr) throw std::invalid_argument("Estimator needs a visibility model");
+  if (known_.rooms.empty() || known_.surfaces.empty())
+    throw std::invalid_argument("household '" + known_.name + "' has no rooms or no surfaces");
+  if (cfg_.jitter_sigma_m.size() != 3)
+    throw std::invalid_argument("estimator.jitter_sigma_m: needs 3 values");
+  room_surfaces_.resize(known_.rooms.size());
+  for (int s = 0; s < static_cast<int>(known_.surfaces.size()); ++s) {
+    const int r = known_.RoomOfSurface(s);
+    if (r < 0) throw std::invalid_argument("surface '" + known_.surfaces[s].name + "': no room");
+    room_surfaces_[r].push_back(s);
+  }
+}
+
+std::vector<LlmQuery> Estimator::RequiredQueries(
+    const std::vector<std::string>& task_objects) const {
+  return estimator::RequiredQueries(known_, task_objects, method_);
+}
+
+void Estimator::Initialize(const std::vector<std::string>& task_objects,
+                           const SemanticInputs& inputs) {
+  if (task_objects.empty()) throw std::invalid_argument("Initialize: no task objects");
+  const int R = static_cast<int>(known_.rooms.size());
+  const int S = static_cast<int>(known_.surfaces.size());
+  std::vector<ObjectState> objs;
+  for (const auto& k : task_objects) {
+    ObjectState o;
+    o.name = k;
+    if (method_.prior == PriorSource::kUniform) {
+      o.room_prob.assign(R, 1.0 / R);
+      o.surface_given_room.assign(S, 0.0);
+      for (int s = 0; s < S; ++s)
+        o.surface_given_room[s] = 1.0 / room_surfaces_[known_.RoomOfSurface(s)].size();
+    } else {
+      auto rp = inputs.room_prior.find(k);
+      auto sp = inputs.surface_prior.find(k);
+      if (rp == inputs.room_prior.end() || sp == inputs.surface_prior.end())
+        throw std::invalid_argument("Initialize: method " + method_.name +
+                                    " needs room_prior and surface_prior for '" + k + "'");
+      if (static_cast<int>(rp->second.size()) != R || static_cast<int>(sp->second.size()) != S)
+        throw std::invalid_argument("Initialize: prior for '" + k + "' has " +
+                                    std::to_string(rp->second.size()) + " rooms / " +
+                                    std::to_string(sp->second.size()) +
+                                    " surfaces, household has " +
+                                    std::to_string(R) + " / " + std::to_string(S));
+      const double floor = method_.prior == PriorSource::kLlm ? cfg_.prior_floor : 0.0;
+      o.room_prob = rp->second;
+      for (double& p : o.room_prob) {
+        if (!std::isfinite(p) || p < 0.0)
+          throw std::invalid_argument("Initialize: room prior of '" + k + "' not a probability");
+        p = std::max(p, floor);
+      }
+      NormalizeInPlace(&o.room_prob, "room prior");
+      o.surface_given_room = sp->second;
+      for (double& p : o.surface_given_room) {
+        if (!std::isfinite(p) || p < 0.0)
+          throw std::invalid_argument("Initialize: surface prior of '" + k +
+                                      "' not a probability");
+        p = std::max(p, floor);
+      }
+      // The surface prior is a distribution over all surfaces; bel(x_s | x_r) is it
+      // conditioned on each room. A room with no surface mass gets uniform.
+      for (int r = 0; r < R; ++r) {
+        double sum = 0.0;
+        for (int s : room_surfaces_[r]) sum += o.surface_given_room[s];
+        for (int s : room_surfaces_[r])
+          o.surface_given_room[s] =
+              sum > 0.0 ? o.surface_given_room[s] / sum : 1.0 / room_surfaces_[r].size();
+      }
+    }
+    o.visibility.assign(S, 0.0);
+    o.filters.reserve(S);
+    for (int s = 0; s < S; ++s) {
+      o.filters.emplace_back(known_.surfaces[s].box, cfg_.num_particles, cfg_.particle_height_m);
+      o.filters.back().InitUniform(rng_);
+    }
+    objs.push_back(std::move(o));
+  }
+  objects_ = std::move(objs);
+  task_names_ = task_objects;
+  inputs_ = inputs;
+}
+
+void Estimator::UpdateSemantics(const SemanticInputs& more) {
+  for (const auto& [k, v] : more.similarity) inputs_.similarity[k] = v;
+  for (const auto& [k, v] : more.toggle) inputs_.toggle[k] = v;
+}
+
+Estimator::ObjectState& Estimator::Obj(const std::string& name) {
+  for (auto& o : objects_)
+    if (o.name == name) return o;
+  throw std::invalid_argument("unknown task object '" + name + "'");
+}
+const Estimator::ObjectState& Estimator::Obj(const std::string& name) const {
+  for (const auto& o : objects_)
+    if (o.name == name) return o;
+  throw std::invalid_argument("unknown task object '" + name + "'");
+}
+
+const SurfaceParticleFilter& Estimator::filter(const std::string& object, int surface) const {
+  return Obj(object).filters.at(surface);
+}
+
+int Estimator::ResolveSurface(const core::Detection& d) const {
+  if (!d.surface.empty()) return known_.SurfaceIndex(d.surface);
+  // No surface given: the surface whose footprint holds the point and whose top is nearest
+  // below it.
+  int best = -1;
+  double best_dz = 0.5;  // [m] farther above a top than this is not "on" it
+  for (int s = 0; s < static_cast<int>(known_.surfaces.size()); ++s) {
+    const auto& b = known_.surfaces[s].box;
+    if (!b.FootprintContains(d.position.head<2>(), 0.05)) continue;
+    const double dz = std::abs(d.position.z() - b.TopZ());
+    if (dz < best_dz) {
+      best_dz = dz;
+      best = s;
+    }
+  }
+  return best;
+}
+
+bool Estimator::SurfaceInRange(const core::CameraPose& cam, int s) const {
+  // Nearest point of the top-face rectangle (in the box frame) to the camera.
+  const auto& b = known_.surfaces[s].box;
+  Eigen::Vector3d l = b.ToLocal(cam.position);
+  l.x() = std::clamp(l.x(), -b.half.x(), b.half.x());
+  l.y() = std::clamp(l.y(), -b.half.y(), b.half.y());
+  l.z() = b.half.z() + cfg_.particle_height_m;
+  return (b.ToWorld(l) - cam.position).norm() <= camera_.max_range_m + kRangeMarginM;
+}
+
+void Estimator::RefreshOccluders() {
+  std::vector<core::Box> boxes;
+  boxes.reserve(detected_.size());
+  for (const auto& [id, d] : detected_) boxes.push_back(d.box);
+  vis_->SetDynamicOccluders(boxes);
+}
+
+UpdateReport Estimator::Update(const core::Observation& obs) {
+  if (!initialized()) throw std::logic_error("Estimator::Update before Initialize");
+  const std::string bad = ValidateObservation(known_, obs);
+  if (!bad.empty()) throw std::invalid_argument("observation: " + bad);
+  UpdateReport report;
+  if (obs.command_id > 0 && applied_commands_.count(obs.command_id)) {
+    report.status = UpdateStatus::kDuplicate;
+    report.seq = seq_;
+    return report;
+  }
+  const int S = static_cast<int>(known_.surfaces.size());
+
+  // Resolve detections (surface, room); reject those on no known surface.
+  using Resolved = ResolvedDetection;
+  std::vector<Resolved> dets;
+  for (size_t i = 0; i < obs.detections.size(); ++i) {
+    const int s = ResolveSurface(obs.detections[i]);
+    if (s < 0)
+      throw std::invalid_argument("observation: detections[" + std::to_string(i) +
+                                  "].surface: empty and the position is on no known surface");
+    dets.push_back({&obs.detections[i], s});
+  }
+
+  // Detected objects become dynamic occluders, for this look and later ones.
+  if (!dets.empty()) {
+    for (const auto& r : dets) {
+      const std::string id =
+          r.d->object_id.empty() ? r.d->object_class : r.d->object_id;
+      core::Box b;
+      b.name = "detected:" + id;
+      b.center = r.d->position;
+      b.half = Eigen::Vector3d::Constant(cfg_.detected_object_half_m);
+      detected_[id] = {b};
+    }
+    RefreshOccluders();
+  }
+
+  std::vector<bool> in_range(S);
+  for (int s = 0; s < S; ++s) in_range[s] = SurfaceInRange(obs.camera, s);
+
+  std::set<std::string> unknown;
+  for (auto& o : objects_) {
+    // The task object's own detection (highest confidence if several).
+    const Resolved* own = nullptr;
+    for (const auto& r : dets)
+      if (r.d->object_class == o.name && (!own || r.d->confidence > own->d->confidence)) own = &r;
+    const int det_surface = own ? own->surface : -1;
+
+    // Co-detections: every other detected class, through the co-location model unless the
+    // method has none or the toggler says the class is spread through the house.
+    std::vector<CoDetection> co;
+    if (method_.colocation) {
+      for (const auto& r : dets) {
+        if (r.d->object_class == o.name) continue;
+        if (inputs_.Spread(r.d->object_class, cfg_.toggle_threshold)) continue;
+        const auto raw = inputs_.Similarity(o.name, r.d->object_class);
+        if (!raw) {
+          unknown.insert(r.d->object_class);
+          continue;
+        }
+        CoDetection c;
+        c.cls = r.d->object_class;
+        c.surface = r.surface;
+        c.room = known_.RoomOfSurface(r.surface);
+        c.position = r.d->position;
+        c.sim = TransformSimilarity(cfg_, *raw);
+        co.push_back(c);
+      }
+    }
+
+    // Eq. 3: v_s = n_seen / n_{s,0} from this object's particles on s.
+    std::vector<std::vector<uint8_t>> masks(S);
+    for (int s = 0; s < S; ++s) {
+      o.visibility[s] = 0.0;
+      if (!in_range[s]) continue;
+      vis_->Visible(obs.camera, o.filters[s].positions(), &masks[s]);
+      o.visibility[s] = o.filters[s].VisibleMass(masks[s]);
+    }
+
+    if (!method_.lgbu) UpdateDiscrete(o, det_surface, co);
+    if (method_.lgbu) {
+      auto q = LgbuQueries(o, obs, det_surface, dets);
+      report.lgbu_queries.insert(report.lgbu_queries.end(), q.begin(), q.end());
+    }
+    UpdatePose(o, det_surface, own ? own->d->position : Eigen::Vector3d::Zero(), masks, co,
+               &report);
+    if (own) {
+      o.found = true;
+      o.found_position = own->d->position;
+      o.found_surface = own->surface;
+      report.detected_task_objects.push_back(o.name);
+    }
+  }
+  report.unknown_classes.assign(unknown.begin(), unknown.end());
+  if (obs.command_id > 0) applied_commands_.insert(obs.command_id);
+  last_command_id_ = obs.command_id;
+  report.seq = ++seq_;
+  return report;
+}
+
+void Estimator::UpdateDiscrete(ObjectState& o, int det_s, const std::vector<CoDetection>& co) {
+  const int S = static_cast<int>(known_.surfaces.size());
+  const int R = static_cast<int>(known_.rooms.size());
+  const double pfn = cfg_.p_fn, pfp = cfg_.p_fp;
+  std::vector<double> vs = o.visibility;
+  if (det_s >= 0) vs[det_s] = std::max(vs[det_s], kMinDetectionVisibility);
+  // Eq. 3, room level: sum of seen particles over the room's surfaces / sum of n_{s,0};
+  // every n_{s,0} is N, so it is the mean of v_s over the room's surfaces.
+  std::vector<double> vr(R, 0.0);
+  for (int r = 0; r < R; ++r) {
+    for (int s : room_surfaces_[r]) vr[r] += o.visibility[s];
+    vr[r] /= room_surfaces_[r].size();
+  }
+  const int det_r = det_s >= 0 ? known_.RoomOfSurface(det_s) : -1;
+  if (det_r >= 0) vr[det_r] = std::max(vr[det_r], kMinDetectionVisibility);
+
+  // Surface level (surface appendix): P(Z_s | x_s) = prod over observed surfaces o of
+  // P(z_o | x_s, v_o) (Case 1 if x_s = o, else Case 2) x prod_j P(z^j | x_s) (eq. 7 with the
+  // joint (surface, room) co-location model over all S surfaces).
+  std::vector<double> ls(S, 1.0);
+  for (int os = 0; os < S; ++os) {
+    if (!(vs[os] > 0.0) && os != det_s) continue;
+    const bool det = os == det_s;
+    for (int s = 0; s < S; ++s) ls[s] *= VisibilityAwareLikelihood(s == os, det, vs[os], pfn, pfp);
+  }
+  for (const auto& c : co)
+    for (int s = 0; s < S; ++s) ls[s] *= CoDetectionLikelihood(c.sim, s == c.surface, S, pfn, pfp);
+  // Eq. 2 within each room (bel(x_s | x_r) is normalised per room).
+  for (int r = 0; r < R; ++r) {
+    double sum = 0.0;
+    for (int s : room_surfaces_[r]) sum += ls[s] * o.surface_given_room[s];
+    if (!(sum > 0.0)) continue;  // room ruled out entirely; its conditional keeps the prior
+    for (int s : room_surfaces_[r]) o.surface_given_room[s] = ls[s] * o.surface_given_room[s] / sum;
+  }
+
+  // Room level, eqs. 2, 5-9.
+  std::vector<double> lr(R, 1.0);
+  for (int orm = 0; orm < R; ++orm) {
+    if (!(vr[orm] > 0.0) && orm != det_r) continue;
+    const bool det = orm == det_r;
+    for (int r = 0; r < R; ++r)
+      lr[r] *= VisibilityAwareLikelihood(r == orm, det, vr[orm], pfn, pfp);
+  }
+  for (const auto& c : co)
+    for (int r = 0; r < R; ++r) lr[r] *= CoDetectionLikelihood(c.sim, r == c.room, R, pfn, pfp);
+  double sum = 0.0;
+  for (int r = 0; r < R; ++r) sum += lr[r] * o.room_prob[r];
+  if (!(sum > 0.0) || !std::isfinite(sum)) {
+    spdlog::error("estimator: room posterior of '{}' has no mass; keeping the prior", o.name);
+    return;
+  }
+  for (int r = 0; r < R; ++r) o.room_prob[r] = lr[r] * o.room_prob[r] / sum;
+}
+
+void Estimator::UpdatePose(ObjectState& o, int det_s, const Eigen::Vector3d& det_pos,
+                           const std::vector<std::vector<uint8_t>>& masks,
+                           const std::vector<CoDetection>& co, UpdateReport* report) {
+  const int S = static_cast<int>(known_.surfaces.size());
+  const Eigen::Vector3d jitter(cfg_.jitter_sigma_m[0], cfg_.jitter_sigma_m[1],
+                               cfg_.jitter_sigma_m[2]);
+  for (int s = 0; s < S; ++s) {
+    auto& f = o.filters[s];
+    bool changed = false;
+    if (s == det_s) {
+      f.ApplyDetection(det_pos, cfg_.measurement_sigma_m);  // eq. 13
+      changed = true;
+    } else {
+      if (!masks[s].empty() && f.ApplyMiss(masks[s]) > 0) changed = true;  // eq. 14
+      if (det_s < 0) {
+        // Eq. 15 for objects detected in this surface's room (the pose-level effect is local;
+        // across rooms the discrete filters carry the co-location evidence).
+        const int r = known_.RoomOfSurface(s);
+        for (const auto& c : co) {
+          if (c.room != r) continue;
+          f.ApplyCoLocation(c.position, c.sim, cfg_.colocation_lambda_m);
+          changed = true;
+        }
+      }
+    }
+    if (!changed) continue;
+    if (!f.Normalize()) {
+      spdlog::info("estimator: every particle of '{}' on '{}' vanished; re-initialising "
+                   "uniformly on the surface",
+                   o.name, known_.surfaces[s].name);
+      f.InitUniform(rng_);
+      report->reinitialised.push_back(o.name + "/" + known_.surfaces[s].name);
+      continue;
+    }
+    f.Resample(rng_, jitter);
+  }
+}
+
+std::vector<LlmQuery> Estimator::LgbuQueries(const ObjectState& o, const core::Observation& obs,
+                                             int det_s,
+                                             const std::vector<ResolvedDetection>& dets) const {
+  const int S = static_cast<int>(known_.surfaces.size());
+  const int R = static_cast<int>(known_.rooms.size());
+  // The inspected location: the surface the detect aimed at, else where the object was
+  // found, else the most visible surface.
+  int loc = obs.looked_at_surface.empty() ? -1 : known_.SurfaceIndex(obs.looked_at_surface);
+  if (loc < 0) loc = det_s;
+  if (loc < 0) {
+    double best = 0.0;
+    for (int s = 0; s < S; ++s)
+      if (o.visibility[s] > best) best = o.visibility[s], loc = s;
+  }
+  const int loc_room = loc >= 0 ? known_.RoomOfSurface(loc) : -1;
+  double v_room = 0.0;
+  if (loc_room >= 0) {
+    for (int s : room_surfaces_[loc_room]) v_room += o.visibility[s];
+    v_room /= room_surfaces_[loc_room].size();
+  }
+  const bool found_here = det_s >= 0 && (loc < 0 || det_s == loc);
+  auto fmt = [](double p) {
+    char buf[32];
+    std::snprintf(buf, sizeof(buf), "%.3f", p);
+    return std::string(buf);
+  };
+  std::vector<LlmQuery> out;
+  for (LgbuLevel level : {LgbuLevel::kRoom, LgbuLevel::kSurface}) {
+    const bool room = level == LgbuLevel::kRoom;
+    nlohmann::json ctx;
+    ctx["object"] = o.name;
+    ctx["level"] = room ? "room" : "surface";
+    std::vector<std::string> options;
+    std::string text;
+    if (room) {
+      for (int r = 0; r < R; ++r) {
+        options.push_back(RoomOption(known_.rooms[r]));
+        text += (r ? ", " : "") + options.back() + ": " + fmt(o.room_prob[r]);
+      }
+    } else {
+      for (int s = 0; s < S; ++s) {
+        options.push_back(SurfaceOption(known_, s));
+        const double joint = o.room_prob[known_.RoomOfSurface(s)] * o.surface_given_room[s];
+        text += (s ? ", " : "") + options.back() + ": " + fmt(joint);
+      }
+    }
+    ctx["belief_text"] = text;
+    if (loc < 0) {
+      ctx["observation_location"] = "nowhere";
+      ctx["visibility"] = 0.0;
+    } else {
+      ctx["observation_location"] = room ? RoomOption(known_.rooms[loc_room])
+                                         : SurfaceOption(known_, loc);
+      ctx["visibility"] = room ? v_room : o.visibility[loc];
+    }
+    ctx["result"] = found_here ? "found" : "not found";
+    nlohmann::json co = nlohmann::json::array();
+    for (const auto& r : dets) {
+      if (r.d->object_class == o.name) continue;
+      const bool same = room ? (loc_room >= 0 && known_.RoomOfSurface(r.surface) == loc_room)
+                             : r.surface == loc;
+      if (same) co.push_back(r.d->object_class);
+    }
+    ctx["co_detected"] = co;
+    LlmQuery q;
+    q.kind = QueryKind::kLgbu;
+    q.object = o.name;
+    q.options = std::move(options);
+    q.context = ctx.dump();
+    out.push_back(std::move(q));
+  }
+  return out;
+}
+
+std::vector<LlmQuery> Estimator::BuildLgbuQueries(const core::Observation& obs) const {
+  const std::string bad = ValidateObservation(known_, obs);
+  if (!bad.empty()) throw std::invalid_argument("observation: " + bad);
+  std::vector<ResolvedDetection> dets;
+  for (size_t i = 0; i < obs.detections.size(); ++i) {
+    const int s = ResolveSurface(obs.detections[i]);
+    if (s < 0)
+      throw std::invalid_argument("observation: detections[" + std::to_string(i) +
+                                  "].surface: empty and the position is on no known surface");
+    dets.push_back({&obs.detections[i], s});
+  }
+  std::vector<LlmQuery> out;
+  for (const auto& o : objects_) {
+    int det_s = -1;
+    for (const auto& r : dets)
+      if (r.d->object_class == o.name) det_s = r.surface;
+    auto q = LgbuQueries(o, obs, det_s, dets);
+    out.insert(out.end(), q.begin(), q.end());
+  }
+  return out;
+}
+
+void Estimator::ApplyLgbu(const LlmQuery& query, const LlmAnswer& answer) {
+  if (query.kind != QueryKind::kLgbu) throw std::invalid_argument("ApplyLgbu: not an LGBU query");
+  LgbuLevel level;
+  try {
+    const auto ctx = nlohmann::json::parse(query.context);
+    const std::string l = ctx.at("level").get<std::string>();
+    if (l == "room") level = LgbuLevel::kRoom;
+    else if (l == "surface") level = LgbuLevel::kSurface;
+    else throw std::invalid_argument("level '" + l + "'");
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(std::string("ApplyLgbu: bad query context: ") + e.what());
+  }
+  // Reuse the prior alignment (options by text) through a scratch SemanticInputs.
+  SemanticInputs scratch;
+  LlmQuery as_prior = query;
+  as_prior.kind = QueryKind::kPriorRoom;
+  StoreAnswer(as_prior, answer, &scratch);
+  ApplyLgbu(query.object, level, scratch.room_prior.at(query.object));
+}
+
+void Estimator::ApplyLgbu(const std::string& object, LgbuLevel level,
+                          const std::vector<double>& dist) {
+  auto& o = Obj(object);
+  const size_t n = level == LgbuLevel::kRoom ? known_.rooms.size() : known_.surfaces.size();
+  if (dist.size() != n)
+    throw std::invalid_argument("ApplyLgbu: " + std::to_string(dist.size()) + " values for " +
+                                std::to_string(n) + " options");
+  std::vector<double> p = dist;
+  for (double& x : p) {
+    if (!std::isfinite(x) || x < 0.0) throw std::invalid_argument("ApplyLgbu: bad probability");
+    x = std::max(x, cfg_.lgbu_floor);
+  }
+  if (level == LgbuLevel::kRoom) {
+    NormalizeInPlace(&p, "LGBU room answer");
+    o.room_prob = p;
+  } else {
+    for (const auto& ss : room_surfaces_) {
+      double sum = 0.0;
+      for (int s : ss) sum += p[s];
+      for (int s : ss) o.surface_given_room[s] = sum > 0.0 ? p[s] / sum : 1.0 / ss.size();
+    }
+  }
+  ++seq_;
+}
+
+core::BeliefState Estimator::Export(int max_particles) const {
+  if (max_particles < 0) max_particles = cfg_.summary_particles;
+  core::BeliefState b;
+  b.seq = seq_;
+  b.method = method_.name;
+  b.last_command_id = last_command_id_;
+  for (const auto& o : objects_) {
+    core::ObjectBelief ob;
+    ob.object = o.name;
+    ob.room_prob = o.room_prob;
+    ob.surface_given_room = o.surface_given_room;
+    ob.surface_visibility = o.visibility;
+    ob.found = o.found;
+    ob.found_position = o.found_position;
+    ob.found_surface = o.found_surface;
+    ob.particles.resize(o.filters.size());
+    for (size_t s = 0; s < o.filters.size(); ++s) {
+      const auto& f = o.filters[s];
+      const int n = f.size();
+      std::vector<int> idx(n);
+      std::iota(idx.begin(), idx.end(), 0);
+      std::stable_sort(idx.begin(), idx.end(),
+                       [&](int a, int c) { return f.weights()[a] > f.weights()[c]; });
+      std::vector<int> pick;
+      if (max_particles <= 0 || max_particles >= n) {
+        pick = idx;
+      } else if (f.weights()[idx.front()] <= f.weights()[idx.back()] * (1.0 + 1e-9)) {
+        // All weights equal (after resampling): a strided subset represents the set.
+        for (int m = 0; m < max_particles; ++m)
+          pick.push_back(idx[static_cast<size_t>(m) * n / max_particles]);
+      } else {
+        pick.assign(idx.begin(), idx.begin() + max_particles);
+      }
+      double sum = 0.0;
+      for (int i : pick) sum += f.weights()[i];
+      for (int i : pick)
+        ob.particles[s].push_back({f.positions()[i], sum > 0.0 ? f.weights()[i] / sum : 0.0});
+    }
+    b.objects.push_back(std::move(ob));
+  }
+  return b;
+}
+
+double Estimator::DetectCost(const std::string& object, int surface,
+                             const Eigen::Vector3d& pose) const {
+  const auto& o = Obj(object);
+  if (surface < 0 || surface >= static_cast<int>(known_.surfaces.size()))
+    throw std::invalid_argument("DetectCost: surface index out of range");
+  const double joint = o.room_prob[known_.RoomOfSurface(surface)] * o.surface_given_room[surface];
+  const double pose_mass = o.filters[surface].MassWithin(pose, cfg_.detect_cost_radius_m);
+  const double bel = joint * pose_mass;
+  if (!(bel > 0.0)) return cfg_.detect_cost_max;
+  return std::min(cfg_.detect_cost_max, 1.0 / bel);  // c_a = 1
+}
+
+}  // namespace coco::estimator

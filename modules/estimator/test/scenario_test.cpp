@@ -1,0 +1,121 @@
+// The real-world scene of Sec. IV-B with real ray casts: the apple is on the kitchen table
+// behind a cracker box and a cereal box; a look at the table misses the apple but sees the
+// banana. The co-location model keeps the apple's belief in the kitchen (the paper's
+// "prompting the robot to detect the table from a different viewpoint"); the baseline drops it.
+#include <gtest/gtest.h>
+
+#include "coco/estimator/estimator.h"
+#include "test_support.h"
+#ifdef COCO_HAVE_BULLET_VISIBILITY
+#include "coco/visibility/bullet_visibility.h"
+#endif
+
+namespace coco::estimator {
+namespace {
+
+constexpr int kKitchen = 1, kTable = 2;
+
+core::Household Scene() {
+  core::Household h = test::TwoRoomHouse();
+  core::Box cracker, cereal;  // in front of the apple's half of the table, seen from x < 7.5
+  cracker.name = "cracker_box";
+  cracker.center = {7.35, 2.35, 0.7 + 0.12};
+  cracker.half = {0.04, 0.12, 0.12};
+  cereal.name = "cereal_box";
+  cereal.center = {7.35, 2.62, 0.7 + 0.15};
+  cereal.half = {0.04, 0.14, 0.15};
+  h.obstacles = {cracker, cereal};
+  return h;
+}
+
+core::Observation LookAtTable(const core::CameraConfig& cam) {
+  core::Observation obs;
+  obs.command_id = 1;
+  const core::Pose2 base{6.2, 2.5, 0.0};
+  double pan, tilt;
+  core::AimHead(cam, base, {7.5, 2.5, 0.7}, &pan, &tilt);
+  obs.camera = core::CameraFromRobot(cam, base, pan, tilt);
+  obs.looked_at_surface = "table";
+  core::Detection banana;
+  banana.object_class = "banana";
+  banana.surface = "table";
+  banana.position = {7.3, 2.05, 0.74};  // the visible front corner
+  obs.detections.push_back(banana);
+  return obs;
+}
+
+double KitchenAfterLook(const std::string& method, core::VisibilityModel* vis,
+                        const core::Household& h, const core::CameraConfig& cam, double* v) {
+  EstimatorConfig cfg;
+  cfg.method = method;
+  Estimator est(h, cfg, cam, vis, 21);
+  SemanticInputs in;
+  in.similarity[{"apple", "banana"}] = 0.421;  // measured MiniLM cosine (docs/estimator.md)
+  in.toggle["banana"] = 0.0;
+  est.Initialize({"apple"}, in);
+  est.Update(LookAtTable(cam));
+  const auto b = est.Export().objects[0];
+  *v = b.surface_visibility[kTable];
+  return b.room_prob[kKitchen];
+}
+
+void CheckScene(core::VisibilityModel* vis_base, core::VisibilityModel* vis_co,
+                const core::Household& h, const core::CameraConfig& cam) {
+  double v1 = 0, v2 = 0;
+  const double base = KitchenAfterLook("baseline", vis_base, h, cam, &v1);
+  const double co = KitchenAfterLook("comodel", vis_co, h, cam, &v2);
+  // The boxes hide part of the table: partial visibility, so even the baseline keeps some mass.
+  EXPECT_GT(v1, 0.2);
+  EXPECT_LT(v1, 0.95);
+  EXPECT_EQ(v1, v2);  // same seed, same particles
+  EXPECT_LT(base, 0.5);
+  // sim' = 2 (0.421 - 0.20) = 0.442: the banana multiplies kitchen by 0.98 (0.442 + 0.279) +
+  // 0.01 = 0.717 and the living room by 0.98 * 0.279 + 0.01 = 0.283 (odds x 2.53).
+  const double odds = (co / (1 - co)) / (base / (1 - base));
+  EXPECT_NEAR(odds, (0.98 * (0.442 + 0.558 / 2) + 0.01) / (0.98 * 0.558 / 2 + 0.01), 1e-9);
+  EXPECT_GT(co, base + 0.15);
+}
+
+TEST(Scene, BananaKeepsTheAppleInTheKitchenAnalytic) {
+  const auto h = Scene();
+  core::CameraConfig cam;
+  test::AnalyticVisibility a(h, cam), b(h, cam);
+  CheckScene(&a, &b, h, cam);
+}
+
+#ifdef COCO_HAVE_BULLET_VISIBILITY
+TEST(Scene, BananaKeepsTheAppleInTheKitchenBullet) {
+  const auto h = Scene();
+  core::CameraConfig cam;
+  visibility::BulletVisibility a(h, cam), b(h, cam);
+  CheckScene(&a, &b, h, cam);
+}
+
+TEST(Scene, BulletAndAnalyticVisibilityAgree) {
+  // The estimator's tests use both; they must agree on the particles of this scene except at
+  // grazing boundaries.
+  const auto h = Scene();
+  core::CameraConfig cam;
+  test::AnalyticVisibility analytic(h, cam);
+  visibility::BulletVisibility bullet(h, cam);
+  EstimatorConfig cfg;
+  cfg.method = "baseline";
+  Estimator est(h, cfg, cam, &analytic, 3);
+  est.Initialize({"apple"}, {});
+  const auto& pts = est.filter("apple", kTable).positions();
+  const auto obs = LookAtTable(cam);
+  std::vector<uint8_t> ma, mb;
+  analytic.Visible(obs.camera, pts, &ma);
+  bullet.Visible(obs.camera, pts, &mb);
+  int differ = 0, seen = 0;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    differ += ma[i] != mb[i];
+    seen += mb[i];
+  }
+  EXPECT_GT(seen, 100);
+  EXPECT_LE(differ, 10) << "of " << pts.size();
+}
+#endif
+
+}  // namespace
+}  // namespace coco::estimator
