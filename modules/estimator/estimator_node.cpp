@@ -117,11 +117,11 @@ int main(int argc, char** argv) {
 
     auto publish_belief = [&] {
       if (!session.ready()) return;
-      const auto belief = session.estimator()->Export();
+      // The same summary the in-process runner hands the planner (heaviest first, weights
+      // renormalised within it), so both paths plan on identical beliefs.
+      const auto belief = session.estimator()->Export(cfg.summary_particles);
       bus.Publish(transport::kBelief,
-                  transport::EncodeBelief(belief, *session.household(), core::NowUtime(),
-                                          cfg.summary_particles > 0 ? cfg.summary_particles
-                                                                    : 1 << 20));
+                  transport::EncodeBelief(belief, *session.household(), core::NowUtime(), 1 << 20));
     };
     auto send_pending = [&] {
       for (const auto& o : session.Pending()) bus.Publish(transport::kLlmRequest, EncodeRequest(o));

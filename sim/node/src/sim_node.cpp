@@ -46,8 +46,10 @@ void SimNode::OnCommand(const coco_lcm::action_command_t& msg) {
   if (done.observation)
     bus_->Publish(transport::kObservation,
                   transport::EncodeObservation(*done.observation, camera_, core::NowUtime()));
-  status(done.result);
+  // Robot state before the status: the executor plans from the state it holds when the
+  // status arrives, so it must already be the post-action state.
   PublishRobotState();
+  status(done.result);
   ++handled_;
   spdlog::info("command {} {}{}: {} ({:.2f} s simulated{}{})", msg.command_id,
                core::ToString(action.kind), repeated ? " (repeat)" : "",
