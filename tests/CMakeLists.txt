@@ -11,3 +11,5 @@ coco_script_test(NAME e2e_demo_methods
   COMMAND ${CMAKE_SOURCE_DIR}/tests/e2e/demo_methods_test.sh LABELS e2e TIMEOUT 1200)
 coco_script_test(NAME e2e_equivalence
   COMMAND ${CMAKE_SOURCE_DIR}/tests/e2e/equivalence_test.sh comodel LABELS e2e TIMEOUT 900)
+coco_script_test(NAME e2e_log_replay
+  COMMAND ${CMAKE_SOURCE_DIR}/tests/e2e/log_replay_test.sh mcqa_comodel LABELS e2e TIMEOUT 900)

@@ -70,3 +70,9 @@ if(EXISTS ${CMAKE_SOURCE_DIR}/modules/transport/include/coco/transport/codec.h
     LABELS integration TIMEOUT 120)
   add_dependencies(estimator_node_test coco_estimator_node)
 endif()
+
+# Replays a recorded run (lcm-logger file) into a fresh estimator: tests/e2e/log_replay_test.sh.
+if(COCO_EST_HAVE_BULLET)
+  coco_executable(NAME coco_replay_check SOURCES tools/replay_check.cpp
+    DEPS coco_estimator coco_transport coco_visibility CLI11::CLI11 spdlog::spdlog)
+endif()
