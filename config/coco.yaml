@@ -44,6 +44,7 @@ llm:
   cloze_room_template: "In a house, {a_object} is usually found in the"
   cloze_surface_template: "In {a_room}, {a_object} is usually found on the"
   cloze_null_object: "thing"
+  cloze_temperature: 1.0      # softmax temperature on cloze scores (fitted, docs/priors.md)
   # Co-location model (Sec. III-B, Appendix A).
   similarity_source: description   # description | name
   description_max_tokens: 120

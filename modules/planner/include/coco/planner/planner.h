@@ -1,0 +1,124 @@
+// The belief-space TAMP planner (SS-Replan style determinised replanning, CoCo-TAMP Sec. II):
+// PDDL domain + streams (config/pddl/), a focused stream solver (focused.h), streams in C++
+// (belief poses, inverse visibility, grasp, simplified HSR inverse kinematics, place poses,
+// OMPL base motion with FCL collisions). DetectCost = 1 / bel(x_r, x_s), MoveCost = 1 + base
+// distance, pick and place cost 0.
+//
+// The plan achieves the goal under the most-likely determinisation (the detect succeeds and
+// the object is at the detected belief pose); the executor runs it up to and including the
+// first detect and asks again with the updated belief.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "coco/core/belief.h"
+#include "coco/core/camera.h"
+#include "coco/core/config.h"
+#include "coco/core/household.h"
+#include "coco/core/robot.h"
+#include "coco/planner/collision.h"
+#include "coco/planner/geodesic.h"
+#include "coco/planner/motion.h"
+#include "coco/planner/pddl.h"
+#include "coco/planner/strips.h"
+
+namespace coco::planner {
+
+/// Section `planner:` of config/coco.yaml.
+struct PlannerConfig {
+  std::string domain_file = "config/pddl/domain.pddl";  ///< relative to the working dir
+  std::string stream_file = "config/pddl/stream.pddl";
+  std::string heuristic = "hff";    ///< hff, hadd, hmax or blind
+  double search_weight = 1.0;       ///< weighted A*: f = g + w h (< 0: greedy best-first)
+  double default_time_budget_s = 10.0;  ///< used when a request gives no budget [s]
+  double max_detect_cost = 1000.0;  ///< DetectCost = min(max, 1 / bel) [unitless]
+  double vis_min_dist_m = 0.5;      ///< inverse-visibility ring around the pose [m]
+  double vis_max_dist_m = 1.5;
+  int vis_attempts = 500;           ///< base samples per inverse-visibility call
+  int ik_attempts = 300;            ///< base samples per inverse-kinematics call
+  double place_inset_m = 0.08;      ///< place points keep this far inside the top face [m]
+  int place_max_samples = 10;       ///< place points per (object, surface) before giving up
+  double clearance_m = 0.03;        ///< extra radius kept from geometry when planning [m]
+  double collision_step_m = 0.02;   ///< collision-check spacing along base paths [m]
+  double robot_height_m = 1.0;      ///< height of the base collision cylinder [m]
+  std::string motion_planner = "rrtconnect";  ///< rrtconnect or prm
+  double motion_time_s = 0.5;       ///< OMPL time limit per base motion [s]
+  int64_t ompl_seed = 1;            ///< OMPL global seed (first planner in a process wins)
+  int max_optimistic_level = 3;     ///< stream instance depth bound
+  int stream_max_failures = 2;      ///< empty calls before a stream instance is given up
+  int max_iterations = 60;          ///< focused-solver iterations per solve
+  double cost_slack = 0.0;          ///< accept a plan within (1 + slack) x the lower bound
+  double geodesic_cell_m = 0.25;    ///< grid cell of the MoveCost estimate map [m]
+  bool grid_paths = true;           ///< try a shortcut geodesic-grid path before OMPL
+  int sample_candidates = 4;        ///< valid base samples drawn per call; the best is kept
+  double belief_wait_s = 0.5;       ///< node: wait this long for a newer belief [s]
+  void Read(core::ConfigReader& r);
+};
+
+/// Outcome of a solve, OMPL-PlannerStatus style.
+struct PlanStatus {
+  enum Code { kSolved = 1, kNoPlan = 2, kTimeout = 3, kInvalidInput = 4 };
+  PlanStatus(Code c = kNoPlan) : code(c) {}  // NOLINT: implicit like ompl::base::PlannerStatus
+  operator Code() const { return code; }     // NOLINT
+  std::string asString() const;
+  Code code;
+};
+
+struct PlanRequest {
+  core::RobotState robot;        ///< state to plan from (base pose, held object)
+  std::string target_object;     ///< object class to fetch
+  std::string goal_surface;      ///< surface name to place it on
+  core::BeliefState belief;      ///< latest belief (indexed like the known layout)
+  uint64_t seed = 1;             ///< samplers' seed
+  double time_budget_s = 0.0;    ///< wall seconds; <= 0 uses the config default
+};
+
+struct PlanResult {
+  PlanStatus status;
+  std::string reason;               ///< why, for anything but kSolved (or an early stop)
+  std::vector<core::Action> actions;
+  double total_cost = 0.0;
+  double planning_time_s = 0.0;     ///< wall time of Solve [s]
+  int iterations = 0;               ///< focused-solver iterations
+  int stream_calls = 0;
+  int stream_failures = 0;
+  int64_t ompl_calls = 0;
+};
+
+class Planner {
+ public:
+  /// Loads and checks the PDDL files (throws PddlError / std::runtime_error). `visibility` may
+  /// be null: then a view must be taken from the room of the surface (walls stand in for
+  /// occlusion); it must outlive the planner.
+  Planner(const core::Household& known, const PlannerConfig& config,
+          const core::CameraConfig& camera, const core::RobotConfig& robot,
+          const core::VisibilityModel* visibility);
+  ~Planner();
+
+  PlanResult Solve(const PlanRequest& request);
+
+  const core::Household& household() const { return known_; }
+  const CollisionWorld& collision() const { return *world_; }
+  const Domain& domain() const { return domain_; }
+  const StreamSet& streams() const { return streams_; }
+
+ private:
+  core::Household known_;
+  PlannerConfig cfg_;
+  core::CameraConfig cam_;
+  core::RobotConfig robot_;
+  const core::VisibilityModel* vis_;
+  Domain domain_;
+  StreamSet streams_;
+  std::unique_ptr<CollisionWorld> world_;
+  std::unique_ptr<BaseMotionPlanner> motion_;
+  std::unique_ptr<GeodesicMap> geodesic_;  // distance fields cached across solves
+  Heuristic heuristic_ = Heuristic::kHff;
+};
+
+}  // namespace coco::planner

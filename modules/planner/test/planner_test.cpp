@@ -1,0 +1,529 @@
+// The planner on the HSR apartment (config/scenarios/hsr_apartment.yaml, paper Sec. IV-B):
+// which surface the first detect targets under different beliefs, the shapes of the plans
+// for found / held objects, and an independent FCL check of every base path.
+#include "coco/planner/planner.h"
+
+#include "coco/core/util.h"
+
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/collision_object.h>
+#include <gtest/gtest.h>
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <memory>
+
+#if COCO_HAVE_VISIBILITY
+#include "coco/visibility/bullet_visibility.h"
+#endif
+
+namespace coco::planner {
+namespace {
+
+using core::ActionKind;
+
+core::Household Apartment() {
+  return core::LoadLayout(std::string(COCO_SOURCE_DIR) + "/config/scenarios/hsr_apartment.yaml")
+      .KnownLayout();
+}
+
+PlannerConfig Config() {
+  PlannerConfig c;
+  c.domain_file = std::string(COCO_SOURCE_DIR) + "/config/pddl/domain.pddl";
+  c.stream_file = std::string(COCO_SOURCE_DIR) + "/config/pddl/stream.pddl";
+  return c;
+}
+
+// 4 x 4 particles per surface on its top face, equal weights (heaviest-first order is then the
+// list order).
+core::ObjectBelief Belief(const core::Household& h, std::vector<double> rooms,
+                          std::vector<double> surfaces) {
+  core::ObjectBelief b;
+  b.object = "apple";
+  b.room_prob = std::move(rooms);
+  b.surface_given_room = std::move(surfaces);
+  b.surface_visibility.assign(h.surfaces.size(), 0.0);
+  for (const auto& s : h.surfaces) {
+    std::vector<core::Particle> ps;
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) {
+        core::Particle p;
+        p.position = s.box.ToWorld({(-0.75 + 0.5 * i) * s.box.half.x(),
+                                    (-0.75 + 0.5 * j) * s.box.half.y(), s.box.half.z() + 0.04});
+        p.weight = 1.0 / 16;
+        ps.push_back(p);
+      }
+    b.particles.push_back(ps);
+  }
+  return b;
+}
+
+PlanRequest Request(const core::Household& h, const core::ObjectBelief& b) {
+  PlanRequest r;
+  r.robot.base = h.robot_start;
+  r.target_object = "apple";
+  r.goal_surface = "coffee_table";
+  r.belief.objects.push_back(b);
+  r.seed = 7;
+  r.time_budget_s = 20.0;
+  return r;
+}
+
+// Independent of the planner's CollisionWorld: one FCL box per wall / surface / obstacle and
+// an upright cylinder of the bare base radius, checked every 2 cm along every segment.
+void ExpectPathsCollisionFree(const core::Household& h, const core::RobotConfig& robot,
+                              const PlanResult& plan) {
+  std::vector<std::unique_ptr<fcl::CollisionObject<double>>> boxes;
+  auto add = [&](const core::Box& b) {
+    auto shape = std::make_shared<fcl::Box<double>>(2 * b.half.x(), 2 * b.half.y(), 2 * b.half.z());
+    fcl::Transform3<double> tf = fcl::Transform3<double>::Identity();
+    tf.translation() = b.center;
+    tf.linear() = Eigen::AngleAxisd(b.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    boxes.push_back(std::make_unique<fcl::CollisionObject<double>>(shape, tf));
+  };
+  for (const auto& w : h.walls) add(w);
+  for (const auto& s : h.surfaces) add(s.box);
+  for (const auto& o : h.obstacles) add(o);
+  auto cyl = std::make_shared<fcl::Cylinder<double>>(robot.base_radius_m, 1.0);
+  fcl::CollisionObject<double> base(cyl);
+  int checked = 0;
+  for (const auto& a : plan.actions) {
+    if (a.kind != ActionKind::kMoveBase) continue;
+    ASSERT_GE(a.path.size(), 2u);
+    for (size_t i = 1; i < a.path.size(); ++i) {
+      const Eigen::Vector2d p0 = a.path[i - 1].xy(), p1 = a.path[i].xy();
+      const int n = std::max(1, static_cast<int>(std::ceil((p1 - p0).norm() / 0.02)));
+      for (int k = 0; k <= n; ++k) {
+        const Eigen::Vector2d p = p0 + (p1 - p0) * (static_cast<double>(k) / n);
+        EXPECT_TRUE(h.Bounds().Contains(p, -robot.base_radius_m)) << p.transpose();
+        fcl::Transform3<double> tf = fcl::Transform3<double>::Identity();
+        tf.translation() = Eigen::Vector3d(p.x(), p.y(), 0.5);
+        base.setTransform(tf);
+        for (const auto& b : boxes) {
+          fcl::CollisionRequest<double> req;
+          fcl::CollisionResult<double> res;
+          fcl::collide(&base, b.get(), req, res);
+          ASSERT_FALSE(res.isCollision()) << "base at " << p.transpose() << " hits a box";
+        }
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 0);
+}
+
+// Plan shape and continuity: each move starts where the robot is; detect aims at its target;
+// pick/place targets are within the arm's reach of the base.
+void ExpectConsistent(const core::Household& h, const core::CameraConfig& cam,
+                      const core::RobotConfig& robot, const PlanRequest& req,
+                      const PlanResult& plan) {
+  core::Pose2 at = req.robot.base;
+  double sum = 0.0;
+  for (const auto& a : plan.actions) {
+    sum += a.cost;
+    switch (a.kind) {
+      case ActionKind::kMoveBase:
+        EXPECT_NEAR(a.path.front().x, at.x, 1e-9);
+        EXPECT_NEAR(a.path.front().y, at.y, 1e-9);
+        EXPECT_NEAR(a.cost, 1.0 + core::PathLength(a.path), 1e-9);
+        at = a.path.back();
+        break;
+      case ActionKind::kDetect: {
+        const core::CameraPose cp = core::CameraFromRobot(cam, at, a.head_pan, a.head_tilt);
+        EXPECT_TRUE(core::InFrustum(cam, cp, a.target));
+        EXPECT_GE(a.head_pan, robot.pan_min_rad);
+        EXPECT_LE(a.head_pan, robot.pan_max_rad);
+        EXPECT_GE(a.head_tilt, robot.tilt_min_rad);
+        EXPECT_LE(a.head_tilt, robot.tilt_max_rad);
+        const double d = (a.target.head<2>() - at.xy()).norm();
+        EXPECT_GE(d, 0.5 - 1e-9);
+        EXPECT_LE(d, 1.5 + 1e-9);
+        break;
+      }
+      case ActionKind::kPick:
+      case ActionKind::kPlace: {
+        const double d = (a.target.head<2>() - at.xy()).norm();
+        EXPECT_LE(d, robot.reach_m + 1e-9);
+        EXPECT_GE(d, robot.min_reach_m - 1e-9);
+        const core::Box& b = h.surfaces[h.SurfaceIndex(a.surface)].box;
+        EXPECT_TRUE(b.FootprintContains(a.target.head<2>(), 1e-9));
+        EXPECT_DOUBLE_EQ(a.cost, 0.0);
+        break;
+      }
+      default:
+        ADD_FAILURE() << "unexpected action kind";
+    }
+  }
+  EXPECT_NEAR(sum, plan.total_cost, 1e-6);
+}
+
+std::vector<ActionKind> Kinds(const PlanResult& p) {
+  std::vector<ActionKind> k;
+  for (const auto& a : p.actions) k.push_back(a.kind);
+  return k;
+}
+
+const core::Action* FirstDetect(const PlanResult& p) {
+  for (const auto& a : p.actions)
+    if (a.kind == ActionKind::kDetect) return &a;
+  return nullptr;
+}
+
+class ApartmentTest : public ::testing::Test {
+ protected:
+  core::Household h = Apartment();
+  core::CameraConfig cam;
+  core::RobotConfig robot;
+  Planner planner{h, Config(), cam, robot, nullptr};
+};
+
+TEST_F(ApartmentTest, UniformOverSurfacesDetectsTheGoalSurfaceFirst) {
+  // bel = 1/3 for every surface (room 2/3 x 1/2, 1/3 x 1): every DetectCost is 3, so all
+  // surfaces are of highest belief and motion decides. The coffee table is closest to the
+  // start (1, 1) and is the goal surface: seeing the apple there ends the task (determinised
+  // detect adds (At ?o ?s)), so the plan is move + detect. The paper's Baseline, with a
+  // uniform prior, also looks at the coffee table first (real-world appendix).
+  const auto b = Belief(h, {2.0 / 3, 1.0 / 3}, {0.5, 0.5, 1.0});
+  const PlanRequest req = Request(h, b);
+  const PlanResult p = planner.Solve(req);
+  ASSERT_EQ(p.status, PlanStatus::kSolved) << p.reason;
+  EXPECT_EQ(Kinds(p), (std::vector<ActionKind>{ActionKind::kMoveBase, ActionKind::kDetect}));
+  const core::Action* d = FirstDetect(p);
+  ASSERT_NE(d, nullptr);
+  EXPECT_EQ(d->surface, "coffee_table");
+  EXPECT_EQ(d->room, "living_room");
+  EXPECT_NEAR(d->cost, 3.0, 1e-9);
+  ExpectConsistent(h, cam, robot, req, p);
+  ExpectPathsCollisionFree(h, robot, p);
+}
+
+TEST_F(ApartmentTest, UniformOverRoomsTradesBeliefAgainstMotion) {
+  // bel(kitchen, table) = 0.5 x 1 (DetectCost 2) > bel(living, coffee) = 0.25 (DetectCost 4).
+  // Any plan that detects on the table first costs at least (hand-computed lower bounds,
+  // halfdiag = half footprint diagonal): move to within 1.5 m of the table:
+  // 1 + (|(1,1)-(7.2,2)| - 1.5 - 0.72) = 1 + (6.28 - 2.22) = 5.06; detect 2; a move to the
+  // pick pose >= 1; a move to within reach of the coffee table:
+  // 1 + (4.7 - 0.9 - 0.72 - 0.9 - 0.58) = 2.6. Total >= 10.66. Detecting on the coffee table
+  // from the start costs 4 + 1 + (a few metres) and already reaches the goal: cheaper.
+  const auto b = Belief(h, {0.5, 0.5}, {0.5, 0.5, 1.0});
+  const PlanRequest req = Request(h, b);
+  const PlanResult p = planner.Solve(req);
+  ASSERT_EQ(p.status, PlanStatus::kSolved) << p.reason;
+  const core::Action* d = FirstDetect(p);
+  ASSERT_NE(d, nullptr);
+  EXPECT_EQ(d->surface, "coffee_table");
+  EXPECT_DOUBLE_EQ(d->cost, 4.0);
+  EXPECT_LT(p.total_cost, 10.66);
+  ExpectConsistent(h, cam, robot, req, p);
+  ExpectPathsCollisionFree(h, robot, p);
+}
+
+TEST_F(ApartmentTest, UniformBeliefFromTheKitchenStillLooksAtTheGoalSurface) {
+  // All surfaces 1/3 (DetectCost 3), robot at the far side of the kitchen table
+  // (8.4, 2.0, pi). Looking at the table first costs at least 3 + 1 (move) + 1 (to the pick
+  // pose) + 1 + (4.7 - 0.9 - 0.72 - 0.9 - 0.58 = 1.6) = 9.6 and is not done unless the apple
+  // is there; looking at the coffee table costs 3 + 1 + (|(8.4,2)-(2.5,2)| - 1.5 - 0.58
+  // = 3.82 at least, through the doorway) and ends the task when it succeeds. With real
+  // samples the coffee-table plan is about 3 + 1 + 5 = 9, the table plan about 12 or more.
+  const auto b = Belief(h, {2.0 / 3, 1.0 / 3}, {0.5, 0.5, 1.0});
+  PlanRequest req = Request(h, b);
+  req.robot.base = {8.4, 2.0, core::kPi};
+  const PlanResult p = planner.Solve(req);
+  ASSERT_EQ(p.status, PlanStatus::kSolved) << p.reason;
+  const core::Action* d = FirstDetect(p);
+  ASSERT_NE(d, nullptr);
+  EXPECT_EQ(d->surface, "coffee_table");
+  EXPECT_EQ(Kinds(p), (std::vector<ActionKind>{ActionKind::kMoveBase, ActionKind::kDetect}));
+  ExpectConsistent(h, cam, robot, req, p);
+  ExpectPathsCollisionFree(h, robot, p);
+}
+
+TEST_F(ApartmentTest, NonGoalSurfaceOfHighestBeliefIsLookedAtThenPickAndPlace) {
+  // bel(coffee table) = 0, bench 0.5 x 0.25 = 0.125 (DetectCost 8), table 0.5 x 1 = 0.5
+  // (DetectCost 2) with the robot at the table: the table plan (about 2 + 2 + 2 + 6 = 12)
+  // beats any bench plan (8 + 1 + 7 + ... > 16).
+  const auto b = Belief(h, {0.5, 0.5}, {0.0, 0.25, 1.0});
+  PlanRequest req = Request(h, b);
+  req.robot.base = {8.4, 2.0, core::kPi};
+  if (getenv("PLANNER_DEBUG")) spdlog::set_level(spdlog::level::debug);
+  const PlanResult p = planner.Solve(req);
+  ASSERT_EQ(p.status, PlanStatus::kSolved) << p.reason;
+  const core::Action* d = FirstDetect(p);
+  ASSERT_NE(d, nullptr);
+  EXPECT_EQ(d->surface, "table");
+  EXPECT_DOUBLE_EQ(d->cost, 2.0);
+  EXPECT_EQ(Kinds(p), (std::vector<ActionKind>{ActionKind::kMoveBase, ActionKind::kDetect,
+                                               ActionKind::kMoveBase, ActionKind::kPick,
+                                               ActionKind::kMoveBase, ActionKind::kPlace}));
+  EXPECT_EQ(p.actions.back().surface, "coffee_table");
+  ExpectConsistent(h, cam, robot, req, p);
+  ExpectPathsCollisionFree(h, robot, p);
+}
+
+TEST_F(ApartmentTest, ConcentratedBeliefDetectsTheKitchenTable) {
+  // bel(kitchen, table) = 0.9: DetectCost 1.11 against 1 / (0.1 x 0.5) = 20 elsewhere.
+  const auto b = Belief(h, {0.1, 0.9}, {0.5, 0.5, 1.0});
+  const PlanRequest req = Request(h, b);
+  const PlanResult p = planner.Solve(req);
+  ASSERT_EQ(p.status, PlanStatus::kSolved) << p.reason;
+  const core::Action* d = FirstDetect(p);
+  ASSERT_NE(d, nullptr);
+  EXPECT_EQ(d->surface, "table");
+  EXPECT_NEAR(d->cost, 1.0 / 0.9, 1e-9);
+  // The belief pose is the heaviest particle (all equal: the first one).
+  EXPECT_TRUE(d->target.isApprox(b.particles[2][0].position));
+  ExpectConsistent(h, cam, robot, req, p);
+  ExpectPathsCollisionFree(h, robot, p);
+  // The kitchen is behind the divider: the first move cannot be a straight line.
+  EXPECT_GT(p.actions[0].path.size(), 2u);
+}
+
+TEST_F(ApartmentTest, HeaviestParticleIsTheBeliefPose) {
+  auto b = Belief(h, {0.1, 0.9}, {0.5, 0.5, 1.0});
+  b.particles[2][5].weight = 0.5;
+  const PlanResult p = planner.Solve(Request(h, b));
+  ASSERT_EQ(p.status, PlanStatus::kSolved) << p.reason;
+  const core::Action* d = FirstDetect(p);
+  ASSERT_NE(d, nullptr);
+  EXPECT_TRUE(d->target.isApprox(b.particles[2][5].position));
+}
+
+TEST_F(ApartmentTest, FoundObjectIsPickedWithoutDetect) {
+  auto b = Belief(h, {0.1, 0.9}, {0.5, 0.5, 1.0});
+  b.found = true;
+  b.found_surface = 2;
+  b.found_position = {6.9, 1.8, 0.79};
+  const PlanRequest req = Request(h, b);
+  const PlanResult p = planner.Solve(req);
+  ASSERT_EQ(p.status, PlanStatus::kSolved) << p.reason;
+  EXPECT_EQ(Kinds(p), (std::vector<ActionKind>{ActionKind::kMoveBase, ActionKind::kPick,
+                                               ActionKind::kMoveBase, ActionKind::kPlace}));
+  EXPECT_TRUE(p.actions[1].target.isApprox(b.found_position));
+  EXPECT_EQ(p.actions[1].surface, "table");
+  EXPECT_EQ(p.actions[3].surface, "coffee_table");
+  ExpectConsistent(h, cam, robot, req, p);
+  ExpectPathsCollisionFree(h, robot, p);
+}
+
+TEST_F(ApartmentTest, HeldObjectIsPlaced) {
+  auto req = Request(h, Belief(h, {0.5, 0.5}, {0.5, 0.5, 1.0}));
+  req.robot.base = {7.0, 1.0, 0.0};
+  req.robot.held_object = "apple";
+  const PlanResult p = planner.Solve(req);
+  ASSERT_EQ(p.status, PlanStatus::kSolved) << p.reason;
+  EXPECT_EQ(Kinds(p), (std::vector<ActionKind>{ActionKind::kMoveBase, ActionKind::kPlace}));
+  EXPECT_EQ(p.actions[1].surface, "coffee_table");
+  const core::Box& top = h.surfaces[0].box;
+  EXPECT_NEAR(p.actions[1].target.z(), top.TopZ(), 1e-9);
+  ExpectConsistent(h, cam, robot, req, p);
+  ExpectPathsCollisionFree(h, robot, p);
+}
+
+TEST_F(ApartmentTest, ObjectAlreadyOnGoalGivesEmptyPlan) {
+  auto b = Belief(h, {0.5, 0.5}, {0.5, 0.5, 1.0});
+  b.found = true;
+  b.found_surface = 0;
+  b.found_position = {2.5, 2.0, 0.49};
+  const PlanResult p = planner.Solve(Request(h, b));
+  EXPECT_EQ(p.status, PlanStatus::kSolved);
+  EXPECT_TRUE(p.actions.empty());
+  EXPECT_DOUBLE_EQ(p.total_cost, 0.0);
+}
+
+TEST_F(ApartmentTest, InvalidInputsAndTimeout) {
+  const auto b = Belief(h, {0.5, 0.5}, {0.5, 0.5, 1.0});
+  auto req = Request(h, b);
+  req.goal_surface = "sofa";
+  PlanResult p = planner.Solve(req);
+  EXPECT_EQ(p.status, PlanStatus::kInvalidInput);
+  EXPECT_EQ(p.status.asString(), "Invalid input");
+  EXPECT_EQ(p.reason, "goal surface 'sofa' is not in the layout");
+  req = Request(h, b);
+  req.target_object = "pear";
+  EXPECT_EQ(planner.Solve(req).reason, "belief has no entry for target 'pear'");
+  req = Request(h, b);
+  req.robot.base = {2.5, 2.0, 0.0};  // inside the coffee table
+  EXPECT_EQ(planner.Solve(req).status, PlanStatus::kInvalidInput);
+  req = Request(h, b);
+  req.belief.objects[0].surface_given_room.pop_back();
+  EXPECT_EQ(planner.Solve(req).status, PlanStatus::kInvalidInput);
+  req = Request(h, b);
+  req.time_budget_s = 1e-7;
+  p = planner.Solve(req);
+  EXPECT_EQ(p.status, PlanStatus::kTimeout) << p.reason;
+  EXPECT_EQ(p.status.asString(), "Timeout");
+}
+
+TEST_F(ApartmentTest, UnreachableGoalSurfaceIsNoPlan) {
+  // A goal surface above arm_max_height_m: inverse kinematics always fails.
+  core::Household tall = h;
+  tall.surfaces[0].box.center.z() = 0.9;
+  tall.surfaces[0].box.half.z() = 0.6;  // top at 1.5 m > 1.35 m
+  Planner p2(tall, Config(), cam, robot, nullptr);
+  // bel(coffee table) = 0: a detect there cannot end the task, a place is needed.
+  const PlanResult p = p2.Solve(Request(tall, Belief(tall, {0.5, 0.5}, {0.0, 1.0, 1.0})));
+  EXPECT_EQ(p.status, PlanStatus::kNoPlan) << p.reason;
+  EXPECT_GT(p.stream_failures, 0);
+}
+
+TEST_F(ApartmentTest, SameSeedSameSkeleton) {
+  if (getenv("PLANNER_DEBUG")) spdlog::set_level(spdlog::level::debug);
+  const auto b = Belief(h, {0.1, 0.9}, {0.5, 0.5, 1.0});
+  const PlanResult p1 = planner.Solve(Request(h, b));
+  Planner other(h, Config(), cam, robot, nullptr);  // fresh caches, same answer
+  const PlanResult p2 = other.Solve(Request(h, b));
+  ASSERT_EQ(p1.actions.size(), p2.actions.size());
+  for (size_t i = 0; i < p1.actions.size(); ++i) {
+    EXPECT_EQ(p1.actions[i].kind, p2.actions[i].kind);
+    EXPECT_EQ(p1.actions[i].surface, p2.actions[i].surface);
+    EXPECT_TRUE(p1.actions[i].target.isApprox(p2.actions[i].target));
+    // Streams sample from per-instance seeds; grid paths, OMPL (per-query seed) and the
+    // shortcutting are deterministic, so even the waypoints repeat.
+    ASSERT_EQ(p1.actions[i].path.size(), p2.actions[i].path.size());
+    for (size_t k = 0; k < p1.actions[i].path.size(); ++k) {
+      EXPECT_DOUBLE_EQ(p1.actions[i].path[k].x, p2.actions[i].path[k].x);
+      EXPECT_DOUBLE_EQ(p1.actions[i].path[k].y, p2.actions[i].path[k].y);
+    }
+  }
+}
+
+TEST(Motion, OmplThroughTheDoorwayRepeatsForASeed) {
+  const core::Household h = Apartment();
+  CollisionWorld w(h, 1.0);
+  MotionOptions mo;  // no grid: straight line fails (divider), so OMPL plans
+  BaseMotionPlanner m1(w, mo), m2(w, mo);
+  const core::Pose2 a{1.0, 1.0, 0.0}, b{7.0, 1.0, core::kPi};
+  std::vector<core::Pose2> p1, p2;
+  ASSERT_EQ(m1.Plan(a, b, core::MonotonicSeconds() + 5.0, 42, &p1), MotionStatus::kPlanned);
+  ASSERT_EQ(m2.Plan(a, b, core::MonotonicSeconds() + 5.0, 42, &p2), MotionStatus::kPlanned);
+  EXPECT_EQ(m1.num_ompl_calls(), 1);
+  ASSERT_EQ(p1.size(), p2.size());
+  for (size_t i = 0; i < p1.size(); ++i) {
+    EXPECT_DOUBLE_EQ(p1[i].x, p2[i].x);
+    EXPECT_DOUBLE_EQ(p1[i].y, p2[i].y);
+  }
+  EXPECT_TRUE(w.PathFree(p1, mo.radius_m, 0.01));
+  // The path must pass the doorway (x = 5, 1.5 < y < 2.5): some waypoint pair straddles x = 5
+  // within it.
+  bool through = false;
+  for (size_t i = 1; i < p1.size(); ++i)
+    if ((p1[i - 1].x - 5.0) * (p1[i].x - 5.0) <= 0) {
+      const double t = (5.0 - p1[i - 1].x) / (p1[i].x - p1[i - 1].x);
+      const double y = p1[i - 1].y + t * (p1[i].y - p1[i - 1].y);
+      through = y > 1.5 && y < 2.5;
+    }
+  EXPECT_TRUE(through);
+  // Start and goal in collision are reported, not planned.
+  EXPECT_EQ(m1.Plan({2.5, 2.0, 0.0}, b, core::MonotonicSeconds() + 1.0, 1, &p1),
+            MotionStatus::kStartInvalid);
+  EXPECT_EQ(m1.Plan(a, {7.2, 2.0, 0.0}, core::MonotonicSeconds() + 1.0, 1, &p1),
+            MotionStatus::kGoalInvalid);
+}
+
+TEST(Geodesic, DistanceGoesThroughTheDoorway) {
+  const core::Household h = Apartment();
+  CollisionWorld w(h, 1.0);
+  GeodesicMap g(w, 0.1, 0.22);
+  // (4, 0.5) -> (6, 0.5): straight 2 m through the divider (x in [4.95, 5.05], y < 1.5).
+  // The disc centre must pass at y >= 1.5 + 0.22 = 1.72: shortest about
+  // 2 x hypot(0.95, 1.22) + 0.1 = 3.19 m; the 8-connected grid is up to 8% longer.
+  const double d = g.Distance({4.0, 0.5}, {6.0, 0.5});
+  EXPECT_GT(d, 3.1);
+  EXPECT_LT(d, 3.19 * 1.09 + 0.2);
+  EXPECT_NEAR(g.Distance({1.0, 1.0}, {3.0, 1.0}), 2.0, 0.15);  // open floor
+}
+
+TEST(PlannerConfig, RepositoryConfigEqualsDefaults) {
+  auto root = core::ConfigReader::FromFile(std::string(COCO_SOURCE_DIR) + "/config/coco.yaml");
+  PlannerConfig c;
+  c.domain_file = c.stream_file = "";  // must be read from the file
+  core::ReadSection(root, "planner", &c);
+  const PlannerConfig d;
+  EXPECT_EQ(c.domain_file, d.domain_file);
+  EXPECT_EQ(c.stream_file, d.stream_file);
+  EXPECT_EQ(c.heuristic, d.heuristic);
+  EXPECT_EQ(c.search_weight, d.search_weight);
+  EXPECT_EQ(c.default_time_budget_s, d.default_time_budget_s);
+  EXPECT_EQ(c.max_detect_cost, d.max_detect_cost);
+  EXPECT_EQ(c.vis_min_dist_m, d.vis_min_dist_m);
+  EXPECT_EQ(c.vis_max_dist_m, d.vis_max_dist_m);
+  EXPECT_EQ(c.vis_attempts, d.vis_attempts);
+  EXPECT_EQ(c.ik_attempts, d.ik_attempts);
+  EXPECT_EQ(c.place_inset_m, d.place_inset_m);
+  EXPECT_EQ(c.place_max_samples, d.place_max_samples);
+  EXPECT_EQ(c.clearance_m, d.clearance_m);
+  EXPECT_EQ(c.collision_step_m, d.collision_step_m);
+  EXPECT_EQ(c.robot_height_m, d.robot_height_m);
+  EXPECT_EQ(c.motion_planner, d.motion_planner);
+  EXPECT_EQ(c.motion_time_s, d.motion_time_s);
+  EXPECT_EQ(c.ompl_seed, d.ompl_seed);
+  EXPECT_EQ(c.max_optimistic_level, d.max_optimistic_level);
+  EXPECT_EQ(c.stream_max_failures, d.stream_max_failures);
+  EXPECT_EQ(c.max_iterations, d.max_iterations);
+  EXPECT_EQ(c.cost_slack, d.cost_slack);
+  EXPECT_EQ(c.geodesic_cell_m, d.geodesic_cell_m);
+  EXPECT_EQ(c.grid_paths, d.grid_paths);
+  EXPECT_EQ(c.sample_candidates, d.sample_candidates);
+  EXPECT_EQ(c.belief_wait_s, d.belief_wait_s);
+}
+
+TEST(PlannerConfig, BadValuesNameTheKey) {
+  auto root = core::ConfigReader::FromString("planner:\n  heuristic: fast\n", "p.yaml");
+  PlannerConfig c;
+  try {
+    core::ReadSection(root, "planner", &c);
+    FAIL();
+  } catch (const core::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("planner.heuristic"), std::string::npos) << e.what();
+  }
+  auto root2 = core::ConfigReader::FromString("planner:\n  vis_max_dist_m: 0.2\n", "p.yaml");
+  EXPECT_THROW(core::ReadSection(root2, "planner", &c), core::ConfigError);
+}
+
+TEST(Collision, HandComputedContacts) {
+  const core::Household h = Apartment();
+  CollisionWorld w(h, 1.0);
+  EXPECT_TRUE(w.Free({1.0, 1.0}, 0.22));
+  EXPECT_FALSE(w.Free({2.5, 2.0}, 0.22));   // on the coffee table
+  // West wall: 0.1 m thick centred on x = 0 -> face at x = 0.05. Bounds need x >= r = 0.22.
+  EXPECT_FALSE(w.Free({0.25, 1.0}, 0.22));  // disc edge at 0.03 < 0.05
+  EXPECT_TRUE(w.Free({0.28, 1.0}, 0.22));   // edge at 0.06
+  // Coffee table x in [2.0, 3.0]: a disc centred 0.23 m left of its edge is free, 0.21 is not.
+  EXPECT_TRUE(w.Free({2.0 - 0.23, 2.0}, 0.22));
+  EXPECT_FALSE(w.Free({2.0 - 0.21, 2.0}, 0.22));
+  // Straight through the divider (x = 5, solid for y < 1.5) vs through the doorway (y = 2).
+  EXPECT_FALSE(w.SegmentFree({4.0, 1.0}, {6.0, 1.0}, 0.22, 0.02));
+  EXPECT_TRUE(w.SegmentFree({4.0, 2.0}, {6.0, 2.0}, 0.22, 0.02));
+}
+
+#if COCO_HAVE_VISIBILITY
+TEST(ApartmentBullet, DetectViewIsUnoccludedPerBullet) {
+  const core::Household h = Apartment();
+  core::CameraConfig cam;
+  core::RobotConfig robot;
+  visibility::BulletVisibility vis(h, cam);
+  Planner planner(h, Config(), cam, robot, &vis);
+  const auto b = Belief(h, {0.1, 0.9}, {0.5, 0.5, 1.0});
+  const PlanRequest req = Request(h, b);
+  const PlanResult p = planner.Solve(req);
+  ASSERT_EQ(p.status, PlanStatus::kSolved) << p.reason;
+  const core::Action* d = FirstDetect(p);
+  ASSERT_NE(d, nullptr);
+  EXPECT_EQ(d->surface, "table");
+  core::Pose2 at = req.robot.base;
+  for (const auto& a : p.actions) {
+    if (&a == d) break;
+    if (a.kind == ActionKind::kMoveBase) at = a.path.back();
+  }
+  std::vector<uint8_t> mask;
+  vis.Visible(core::CameraFromRobot(cam, at, d->head_pan, d->head_tilt), {d->target}, &mask);
+  ASSERT_EQ(mask.size(), 1u);
+  EXPECT_EQ(mask[0], 1);
+  ExpectPathsCollisionFree(h, robot, p);
+}
+#endif
+
+}  // namespace
+}  // namespace coco::planner
