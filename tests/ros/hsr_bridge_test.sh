@@ -9,7 +9,8 @@
 #   1. the bridge, started before roscore, logs "ROS master at ... unreachable, retrying every
 #      2 s", keeps running, publishes COCO_WORLD, and rejects a command naming the master;
 #   2. after roscore + fake HSR come up it connects and publishes COCO_ROBOT_STATE;
-#   3. move_base along a path -> MoveBaseAction goal (final waypoint), SUCCEEDED, state at goal;
+#   3. move_base along a path -> MoveBaseAction goal (final waypoint), SUCCEEDED, state at goal
+#      (published before the status, as coco_sim does);
 #   4. move_head -> JointTrajectory seen by `rostopic echo -n 1`, SUCCEEDED, state has the head;
 #   5. detect in front of the kitchen table -> observation: banana on table, apple hidden behind
 #      the boxes (Bullet ground truth in the fake), camera pose from base + measured head;
@@ -38,7 +39,17 @@ fi
 
 cd "${COCO_SOURCE_DIR:-$(dirname "$0")/../..}" || exit 1
 : "${COCO_BUILD_DIR:=build}"
-COCO_BUILD_DIR="$(cd "$COCO_BUILD_DIR" && pwd)"
+if ! COCO_BUILD_DIR_ABS="$(cd "$COCO_BUILD_DIR" 2>/dev/null && pwd)"; then
+  echo "build directory '$COCO_BUILD_DIR' not found (set COCO_BUILD_DIR)"
+  exit 1
+fi
+COCO_BUILD_DIR="$COCO_BUILD_DIR_ABS"
+for b in coco_ros1_bridge coco_fake_hsr coco_hsr_lcm_client; do
+  if [[ ! -x "$COCO_BUILD_DIR/bin/$b" ]]; then
+    echo "missing $COCO_BUILD_DIR/bin/$b: ninja -C $COCO_BUILD_DIR $b (needs sim and ros1_bridge)"
+    exit 1
+  fi
+done
 source tests/ros/ros_stack.sh
 ros_stack_init "$COCO_BUILD_DIR/ros_test/hsr_bridge"
 LOG="$ROS_STACK_DIR"
@@ -122,6 +133,7 @@ check "move_base succeeded" client move1 move-base --id 1 --via 5,2,0 --to 6,2,0
 check "move_base status kind 1" has move1 "status id=1 kind=1 outcome=succeeded"
 check "fake got the final waypoint" grep -q "move_base goal accepted: (6.00, 2.00, 0.00)" "$LOG/fake_hsr.log"
 check "state at the goal" near move1 x=6.0 y=2.0 yaw=0.0
+check "post-action state published before the status" line_near state_before_status move1 x=6.0 y=2.0
 
 # 4. move_head, observed on the ROS topic.
 rostopic echo -n 1 /hsrb/head_trajectory_controller/command >"$LOG/head_echo.out" 2>&1 &
@@ -169,9 +181,11 @@ check "failure reason from move_base" has move3 "outcome=failed .*reason=move_ba
 # 8. pick + place (pre-set arm poses, gripper).
 check "pick succeeded" client pick pick --id 7 --object apple --surface table --timeout 30
 check "holding the apple" has pick "held=apple"
+check "held_object in the state before the status" has pick "^state_before_status .*held=apple$"
 check "arm and gripper commanded" bash -c "grep -q 'arm command arm_lift_joint=0.25' '$LOG/fake_hsr.log' && grep -q 'gripper command hand_motor_joint=-0.1' '$LOG/fake_hsr.log'"
 check "place succeeded" client place place --id 8 --object apple --surface table --timeout 30
-check "gripper empty" bash -c "grep '^state' '$LOG/place.out' | grep -q 'held=$'"
+check "gripper empty" bash -c "grep '^state ' '$LOG/place.out' | grep -q 'held=$'"
+check "empty gripper in the state before the status" has place "^state_before_status .*held=$"
 
 # 9. Shutdown cancels the active goal: a slow move (fake speed 2 m/s over ~8 m).
 check "long move started" client move4 move-base --id 9 --to 1.0,1.0,0 --no-wait --timeout 10

@@ -1,0 +1,72 @@
+# Toyota HSR (ROS 1) interfaces of coco_ros1_bridge and coco_fake_hsr. Every key is optional;
+# the values here are the defaults (ros1_bridge/include/coco/ros1_bridge/hsr_config.h), i.e. the
+# HSR's stock topics. Unknown keys are errors. Units are in the key names. See docs/hsr.md.
+
+frames:
+  map: map                       # frame of every pose published on LCM
+  base: base_footprint           # robot base frame (used when pose_source: tf)
+  pose_source: global_pose       # global_pose (PoseStamped on pose_topic) | tf (map -> base)
+  pose_topic: /global_pose
+  joint_states_topic: /hsrb/joint_states
+
+navigation:
+  action: /move_base/move        # move_base_msgs/MoveBaseAction
+  send_intermediate_waypoints: false  # false: one goal = final waypoint; true: each waypoint
+  timeout_s: 120.0               # when the command's timeout_s is 0
+  server_wait_s: 5.0             # reject move_base if the action server is not up by then
+
+head:
+  topic: /hsrb/head_trajectory_controller/command   # trajectory_msgs/JointTrajectory
+  pan_joint: head_pan_joint
+  tilt_joint: head_tilt_joint
+  move_time_s: 1.0               # time_from_start of the trajectory point
+  tolerance_rad: 0.05
+  done_when: joint_states        # joint_states (within tolerance) | time (move_time_s + settle_s)
+  settle_s: 0.2
+  timeout_s: 5.0
+
+arm:
+  topic: /hsrb/arm_trajectory_controller/command    # trajectory_msgs/JointTrajectory
+  joints: [arm_lift_joint, arm_flex_joint, arm_roll_joint, wrist_flex_joint, wrist_roll_joint]
+  carry_pose: [0.0, 0.0, -1.57, -1.57, 0.0]   # [m, rad, rad, rad, rad]: the HSR "go" pose
+  pick_pose: [0.25, -1.57, 0.0, 0.0, 0.0]     # arm forward at about table height
+  place_pose: [0.25, -1.57, 0.0, 0.0, 0.0]
+  move_time_s: 3.0
+
+gripper:
+  topic: /hsrb/gripper_controller/command           # trajectory_msgs/JointTrajectory
+  joint: hand_motor_joint
+  open_position: 1.2             # [rad]
+  closed_position: -0.1          # [rad]
+  move_time_s: 1.0
+
+perception:
+  topic: /coco/detections        # coco_ros_msgs/DetectionArray (ros1_bridge/msg/)
+  dwell_s: 1.0                   # detect: collect detections this long after the head settles
+  min_confidence: 0.3
+  merge_radius_m: 0.15           # same-class detections closer than this are one object
+  tf_wait_s: 0.3                 # wait for tf at a detection's stamp
+  tf_fallback_latest: true       # then use the latest transform (false: drop the array)
+  surface_margin_m: 0.1          # surface labelling of detections
+  surface_above_m: 0.4
+  aim: command                   # command (head pan/tilt of the command) | target (AimHead)
+
+bridge:
+  layout_file: config/scenarios/hsr_apartment.yaml  # known layout published on COCO_WORLD
+  spin_period_s: 0.01            # ros::spinOnce period (100 Hz)
+  state_period_s: 0.1            # COCO_ROBOT_STATE period
+  world_period_s: 1.0            # COCO_WORLD period
+  master_retry_s: 2.0            # ROS master check period while it is unreachable
+  pick_place_settle_s: 0.5       # wait after each arm/gripper motion beyond its move time
+  subscriber_wait_s: 5.0         # a head/arm/gripper command waits this long for a subscriber
+
+# Only coco_fake_hsr reads this (the stand-in robot of tests/ros/).
+fake_hsr:
+  base_speed_mps: 2.0            # 0 = jump to the goal
+  base_yaw_rate_radps: 3.0
+  publish_period_s: 0.02         # joint states, /global_pose, tf
+  detection_period_s: 0.2        # perception topic
+  camera_frame: head_rgbd_sensor_rgb_frame   # REP-103 optical frame the detections are in
+  confidence: 0.9
+  noise_m: 0.0                   # Gaussian position noise per axis (seeded)
+  seed: 1

@@ -1,0 +1,123 @@
+// Every ROS name, frame and timing the bridge (and the fake HSR) uses, read from
+// config/hsr.yaml. Defaults are the Toyota HSR's stock ROS 1 interfaces. No ROS here.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "coco/core/config.h"
+
+namespace coco::ros1_bridge {
+
+/// Frames and the robot pose source.
+struct FramesConfig {
+  std::string map = "map";              ///< frame of everything published on LCM
+  std::string base = "base_footprint";  ///< robot base frame (pose_source tf)
+  /// "global_pose": geometry_msgs/PoseStamped on pose_topic (HSR localisation output);
+  /// "tf": lookup map -> base on every state tick.
+  std::string pose_source = "global_pose";
+  std::string pose_topic = "/global_pose";
+  std::string joint_states_topic = "/hsrb/joint_states";
+  void Read(core::ConfigReader& r);
+};
+
+/// Base navigation through move_base's actionlib interface.
+struct NavigationConfig {
+  std::string action = "/move_base/move";  ///< move_base_msgs/MoveBaseAction server
+  /// false: one goal = the path's final waypoint (move_base plans its own path);
+  /// true: every waypoint after the start is sent as a goal in turn.
+  bool send_intermediate_waypoints = false;
+  double timeout_s = 120.0;        ///< default when the command's timeout_s is 0 [s]
+  double server_wait_s = 5.0;      ///< reject move_base if the server is not connected by then [s]
+  void Read(core::ConfigReader& r);
+};
+
+/// Head pan/tilt through a JointTrajectory command topic.
+struct HeadConfig {
+  std::string topic = "/hsrb/head_trajectory_controller/command";
+  std::string pan_joint = "head_pan_joint";
+  std::string tilt_joint = "head_tilt_joint";
+  double move_time_s = 1.0;      ///< time_from_start of the single trajectory point [s]
+  double tolerance_rad = 0.05;   ///< |joint - target| counted as reached [rad]
+  /// "joint_states": succeed when both joints are within tolerance (fail at timeout_s);
+  /// "time": succeed after move_time_s + settle_s regardless of joint states.
+  std::string done_when = "joint_states";
+  double settle_s = 0.2;         ///< extra wait after reaching the target [s]
+  double timeout_s = 5.0;        ///< default head timeout [s]
+  void Read(core::ConfigReader& r);
+};
+
+/// Arm joints through a JointTrajectory command topic, with fixed poses for pick/place.
+struct ArmConfig {
+  std::string topic = "/hsrb/arm_trajectory_controller/command";
+  std::vector<std::string> joints = {"arm_lift_joint", "arm_flex_joint", "arm_roll_joint",
+                                     "wrist_flex_joint", "wrist_roll_joint"};
+  /// Joint positions (order of `joints`) [m for arm_lift, rad otherwise].
+  std::vector<double> carry_pose = {0.0, 0.0, -1.57, -1.57, 0.0};  ///< HSR "go" pose
+  std::vector<double> pick_pose = {0.25, -1.57, 0.0, 0.0, 0.0};    ///< arm forward, table height
+  std::vector<double> place_pose = {0.25, -1.57, 0.0, 0.0, 0.0};
+  double move_time_s = 3.0;  ///< time_from_start of each arm motion [s]
+  void Read(core::ConfigReader& r);
+};
+
+/// Gripper through a JointTrajectory command topic.
+struct GripperConfig {
+  std::string topic = "/hsrb/gripper_controller/command";
+  std::string joint = "hand_motor_joint";
+  double open_position = 1.2;     ///< hand_motor_joint open [rad]
+  double closed_position = -0.1;  ///< hand_motor_joint closed [rad]
+  double move_time_s = 1.0;       ///< [s]
+  void Read(core::ConfigReader& r);
+};
+
+/// The perception adapter's topic (coco_ros_msgs/DetectionArray) and the detect window.
+struct PerceptionConfig {
+  std::string topic = "/coco/detections";
+  double dwell_s = 1.0;           ///< detect: collect this long after the head settles [s]
+  double min_confidence = 0.3;    ///< drop weaker detections [0,1]
+  double merge_radius_m = 0.15;   ///< same-class detections closer than this are one object [m]
+  double tf_wait_s = 0.3;         ///< wait this long for tf at a detection's stamp [s]
+  /// After tf_wait_s: use the latest transform (true) or drop the detection array (false).
+  bool tf_fallback_latest = true;
+  /// Surface labelling: a detection belongs to a surface whose footprint (grown by this) contains
+  /// it and whose top is at most surface_above_m below it [m].
+  double surface_margin_m = 0.1;
+  double surface_above_m = 0.4;
+  /// Head aim for detect: "command" uses the command's head pan/tilt, "target" aims the camera
+  /// at the command's target point from the current base pose (core::AimHead).
+  std::string aim = "command";
+  void Read(core::ConfigReader& r);
+};
+
+/// The bridge process itself.
+struct BridgeConfig {
+  std::string layout_file = "config/scenarios/hsr_apartment.yaml";  ///< known layout (COCO_WORLD)
+  double spin_period_s = 0.01;     ///< ros::spinOnce period [s] (100 Hz)
+  double state_period_s = 0.1;     ///< COCO_ROBOT_STATE period [s]
+  double world_period_s = 1.0;     ///< COCO_WORLD period [s]
+  double master_retry_s = 2.0;     ///< ROS master check period while unreachable [s]
+  double pick_place_settle_s = 0.5;  ///< wait after each arm/gripper step beyond its move time [s]
+  /// A head/arm/gripper command waits this long for the topic's first subscriber (the
+  /// controller), then the action is rejected (failed if part of it already ran) [s].
+  double subscriber_wait_s = 5.0;
+  void Read(core::ConfigReader& r);
+};
+
+struct HsrConfig {
+  std::string source;  ///< file it was read from ("" for defaults)
+  FramesConfig frames;
+  NavigationConfig navigation;
+  HeadConfig head;
+  ArmConfig arm;
+  GripperConfig gripper;
+  PerceptionConfig perception;
+  BridgeConfig bridge;
+  void Read(core::ConfigReader& r);
+};
+
+/// Reads config/hsr.yaml (every section optional, unknown keys are errors naming
+/// file:line:col and the key). Throws core::ConfigError.
+HsrConfig LoadHsrConfig(const std::string& path);
+HsrConfig ParseHsrConfig(const std::string& text, const std::string& source_name);
+
+}  // namespace coco::ros1_bridge
