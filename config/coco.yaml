@@ -32,7 +32,8 @@ llm:
   max_concurrency: 2           # HTTP requests in flight
   seed: 1
   # Priors (Sec. III-A): cloze scoring for small local models, mcqa (lettered) for GPT-4o.
-  prior_mode: cloze            # cloze | mcqa
+  prior_mode: cloze            # cloze | mcqa | embedding
+  embedding_temperature: 0.05  # softmax temperature on cosines (prior_mode embedding)
   mcqa_orders: 4               # cyclic option orders averaged
   mcqa_top_logprobs: 20
   mcqa_endpoint: chat          # chat | completions
@@ -44,12 +45,13 @@ llm:
   cloze_room_template: "In a house, {a_object} is usually found in the"
   cloze_surface_template: "In {a_room}, {a_object} is usually found on the"
   cloze_null_object: "thing"
-  cloze_temperature: 1.0      # softmax temperature on cloze scores (fitted, docs/priors.md)
+  cloze_temperature: 8.0      # softmax temperature on cloze scores (fitted, docs/priors.md)
   # Co-location model (Sec. III-B, Appendix A).
-  similarity_source: description   # description | name
+  similarity_source: name      # description (paper; for hosted models) | name (docs/llm.md)
   description_max_tokens: 120
   # Toggler (Appendix B): list, because the small model is at chance (docs/llm.md).
   toggle_mode: list            # llm | list
+  toggle_top_logprobs: 500     # True/False are far down the list of small models (OpenAI: <= 20)
   toggle_spread_classes: [light_switch, doorknob, door_handle, power_outlet, smoke_detector,
     light_bulb, lamp, trash_can, wastebasket, tissue_box, clock, picture_frame, cushion, candle,
     plant, houseplant, rug, curtain, towel, battery, remote_control, charger, phone, book, cup,
@@ -77,6 +79,7 @@ estimator:
   lgbu_floor: 0.01              # floor on LGBU answers before normalising
   prior_floor: 0.01             # floor on MCQA priors before normalising
   human_prior_colocation: false # human_prior method with the co-location model
+  colocation_once_per_object: true   # co-location evidence once per object placement
   summary_particles: 64         # particles per surface in the exported belief
   detect_cost_radius_m: 0.35    # neighbourhood for bel(x_p) in DetectCost [m]
   detect_cost_max: 1000000.0    # DetectCost clip
@@ -135,7 +138,8 @@ planner:
   heuristic: hff                # hff, hadd, hmax or blind
   search_weight: 1.0            # weighted A*: f = g + w h (< 0: greedy best-first)
   default_time_budget_s: 10.0   # when a request gives none (SS-Replan: 10 s per call)
-  max_detect_cost: 1000.0       # DetectCost = min(this, 1 / bel(x_r, x_s))
+  detect_cost_scale: 1.0        # c_a of DetectCost = c_a / bel(x_r, x_s), in MoveCost units
+  max_detect_cost: 1000.0       # DetectCost = min(this, c_a / bel(x_r, x_s))
   vis_min_dist_m: 0.5           # inverse-visibility ring around the belief pose
   vis_max_dist_m: 1.5
   vis_attempts: 500             # base samples per inverse-visibility call

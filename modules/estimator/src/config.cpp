@@ -68,6 +68,7 @@ void EstimatorConfig::Read(core::ConfigReader& r) {
   r.Get("lgbu_floor", &lgbu_floor, core::Range::Between(0.0, 0.5));
   r.Get("prior_floor", &prior_floor, core::Range::Between(0.0, 0.5));
   r.Get("human_prior_colocation", &human_prior_colocation);
+  r.Get("colocation_once_per_object", &colocation_once_per_object);
   r.Get("summary_particles", &summary_particles, core::Range::Between(0, 1e7));
   r.Get("detect_cost_radius_m", &detect_cost_radius_m, core::Range::Positive());
   r.Get("detect_cost_max", &detect_cost_max, core::Range::Positive());

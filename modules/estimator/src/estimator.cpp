@@ -15,6 +15,12 @@
 namespace coco::estimator {
 
 namespace {
+/// Two sightings of one object within this distance are the same placement [m].
+constexpr double kSamePlaceM = 0.3;
+}  // namespace
+
+
+namespace {
 
 // A detection proves that part of its surface was visible even when the particles say
 // otherwise (e.g. all of them were removed there by a jittered earlier miss). Eq. 6 needs
@@ -233,6 +239,20 @@ UpdateReport Estimator::Update(const core::Observation& obs) {
     dets.push_back({&obs.detections[i], s});
   }
 
+  // Objects are stationary, so seeing object j again where it was seen before says nothing
+  // new about where a task object is: its co-location evidence counts once (first sighting
+  // at a place). Without this, every look at a surface with a similar object compounds the
+  // same evidence and the planner looks there forever.
+  std::set<const core::Detection*> fresh;
+  for (const auto& r : dets) {
+    const std::string id = r.d->object_id.empty() ? r.d->object_class : r.d->object_id;
+    auto it = detected_.find(id);
+    if (!cfg_.colocation_once_per_object || it == detected_.end() ||
+        (it->second.box.center - r.d->position).norm() > kSamePlaceM) {
+      fresh.insert(r.d);
+    }
+  }
+
   // Detected objects become dynamic occluders, for this look and later ones.
   if (!dets.empty()) {
     for (const auto& r : dets) {
@@ -264,6 +284,7 @@ UpdateReport Estimator::Update(const core::Observation& obs) {
     if (method_.colocation) {
       for (const auto& r : dets) {
         if (r.d->object_class == o.name) continue;
+        if (!fresh.count(r.d)) continue;  // already counted at this place
         if (inputs_.Spread(r.d->object_class, cfg_.toggle_threshold)) continue;
         const auto raw = inputs_.Similarity(o.name, r.d->object_class);
         if (!raw) {

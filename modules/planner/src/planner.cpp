@@ -20,6 +20,7 @@ void PlannerConfig::Read(core::ConfigReader& r) {
   r.GetChoice("heuristic", &heuristic, {"hff", "hadd", "hmax", "blind"});
   r.Get("search_weight", &search_weight);
   r.Get("default_time_budget_s", &default_time_budget_s, core::Range::Positive());
+  r.Get("detect_cost_scale", &detect_cost_scale, core::Range::Positive());
   r.Get("max_detect_cost", &max_detect_cost, core::Range::Positive());
   r.Get("vis_min_dist_m", &vis_min_dist_m, core::Range::NonNegative());
   r.Get("vis_max_dist_m", &vis_max_dist_m, core::Range::Positive());
@@ -270,7 +271,8 @@ class Evaluator : public StreamEvaluator {
   double Cost(const std::string& fn, const std::vector<int>& args) override {
     if (fn == "detectcost") {
       const double bel = belief_ ? belief_->SurfaceJoint(h_, At(args[1]).index) : 0.0;
-      return bel > 0.0 ? std::min(cfg_.max_detect_cost, 1.0 / bel) : cfg_.max_detect_cost;
+      return bel > 0.0 ? std::min(cfg_.max_detect_cost, cfg_.detect_cost_scale / bel)
+                       : cfg_.max_detect_cost;
     }
     if (fn == "movecost") {
       const Payload& t = At(args[0]);
@@ -358,8 +360,22 @@ class Evaluator : public StreamEvaluator {
     return found > 0;
   }
 
+  // The arm reaches over furniture and clutter but not through a wall: true iff the
+  // straight reach from the base centre to the point crosses a wall footprint (2 cm steps).
+  bool ArmCrossesWall(const Eigen::Vector2d& from, const Eigen::Vector2d& to) const {
+    const double len = (to - from).norm();
+    const int n = std::max(1, static_cast<int>(std::ceil(len / 0.02)));
+    for (int i = 0; i <= n; ++i) {
+      const Eigen::Vector2d q = from + (to - from) * (static_cast<double>(i) / n);
+      for (const auto& w : h_.walls)
+        if (w.FootprintContains(q)) return true;
+    }
+    return false;
+  }
+
   // Simplified HSR arm: reachable iff the point is within [min_reach, reach] of the base
-  // centre horizontally and the surface top is at most arm_max_height.
+  // centre horizontally, the reach crosses no wall, and the surface top is at most
+  // arm_max_height.
   bool InverseKinematics(const Payload& p, core::Rng* rng, core::Pose2* base) {
     if (p.index >= 0 && h_.surfaces[p.index].box.TopZ() > robot_.arm_max_height_m) return false;
     const double radius = robot_.base_radius_m + cfg_.clearance_m;
@@ -378,6 +394,7 @@ class Evaluator : public StreamEvaluator {
       const Eigen::Vector2d xy = p.point.head<2>() + r * Eigen::Vector2d(std::cos(th), std::sin(th));
       if (h_.RoomAt(xy) < 0) continue;
       if (!world_.Free(xy, radius)) continue;
+      if (ArmCrossesWall(xy, p.point.head<2>())) continue;
       ++found;
       const double score = geo_->Distance(xy, toward);
       if (score < best) {

@@ -263,17 +263,24 @@ core::ActionResult Simulator::Pick(const core::Action& a) {
                 d);
   if (o.position.z() - o.half.z() > robot_.arm_max_height_m)
     return Fail("pick: '" + a.object + "' is above the arm's reach", d);
-  // The gripper needs a line of sight to what it grasps (the depth camera's field of view
-  // and minimum range are not required: HSR re-aims and the hand camera covers close range).
-  const core::CameraPose cam = CameraPose();
-  const auto pts = visibility::BoxSamplePoints(visibility::ObjectBox(o));
-  int clear = 0;
-  for (const auto& q : pts) clear += vis_->SegmentClear(cam.position, q, o.name) ? 1 : 0;
-  const double f = static_cast<double>(clear) / static_cast<double>(pts.size());
-  if (f < cfg_.detect_min_visible_fraction)
-    return Fail("pick: '" + a.object + "' is hidden from here (line-of-sight fraction " +
-                    Fmt(f) + ")",
+  // A top grasp: the hand travels out from the base at some height, then down onto the
+  // object. It reaches over clutter when it can: the lowest travel height (5 cm steps, from
+  // just above the object upwards) whose two segments hit nothing is used. A
+  // wall or a tall obstacle in between makes the pick fail. (The reach limit above is on
+  // the object itself; the hand may pass up to kMaxLiftM above it.)
+  constexpr double kMaxLiftM = 0.45;
+  const Eigen::Vector3d top = o.position + Eigen::Vector3d(0, 0, o.half.z());
+  bool clear = false;
+  for (double h = top.z() + 0.05; h <= top.z() + kMaxLiftM + 1e-9 && !clear; h += 0.05) {
+    const Eigen::Vector3d out(state_.base.x, state_.base.y, h), over(top.x(), top.y(), h);
+    clear = vis_->SegmentClear(out, over, o.name) && vis_->SegmentClear(over, top, o.name);
+  }
+  if (!clear) {
+    return Fail("pick: no clear top-grasp path to '" + a.object + "' at (" + Fmt(top.x()) + ", " +
+                    Fmt(top.y()) + ", " + Fmt(top.z()) + ") from the base at (" +
+                    Fmt(state_.base.x) + ", " + Fmt(state_.base.y) + ")",
                 d);
+  }
   state_.held_object = o.name;
   truth_.objects[i].surface = "";
   truth_.objects[i].position = {state_.base.x, state_.base.y, robot_.arm_max_height_m};

@@ -54,6 +54,9 @@ struct EstimatorConfig {
   double lgbu_floor = 0.01;   ///< floor on LGBU answers before normalising (Appendix C)
   double prior_floor = 0.01;  ///< floor on MCQA priors before normalising (0 = none)
   bool human_prior_colocation = false;  ///< human_prior method uses the co-location model
+  /// Apply an object's co-location evidence once per placement (its first sighting there),
+  /// not at every look that sees it again (objects are stationary; docs/estimator.md).
+  bool colocation_once_per_object = true;
 
   int summary_particles = 64;           ///< particles per surface in the exported belief
   double detect_cost_radius_m = 0.35;   ///< neighbourhood for bel(x_p) in DetectCost [m]
