@@ -138,7 +138,7 @@ planner:
   heuristic: hff                # hff, hadd, hmax or blind
   search_weight: 1.0            # weighted A*: f = g + w h (< 0: greedy best-first)
   default_time_budget_s: 10.0   # when a request gives none (SS-Replan: 10 s per call)
-  detect_cost_scale: 1.0        # c_a of DetectCost = c_a / bel(x_r, x_s), in MoveCost units
+  detect_cost_scale: 4.0        # c_a of DetectCost = c_a / bel(x_r, x_s), in MoveCost units
   max_detect_cost: 1000.0       # DetectCost = min(this, c_a / bel(x_r, x_s))
   vis_min_dist_m: 0.5           # inverse-visibility ring around the belief pose
   vis_max_dist_m: 1.5

@@ -29,8 +29,10 @@ core::Household Apartment() {
       .KnownLayout();
 }
 
+// The hand-worked costs below use the paper's c_a = 1 (DetectCost = 1 / bel).
 PlannerConfig Config() {
   PlannerConfig c;
+  c.detect_cost_scale = 1.0;
   c.domain_file = std::string(COCO_SOURCE_DIR) + "/config/pddl/domain.pddl";
   c.stream_file = std::string(COCO_SOURCE_DIR) + "/config/pddl/stream.pddl";
   return c;

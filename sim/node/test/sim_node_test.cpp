@@ -101,14 +101,14 @@ TEST_F(SimNodeTest, MoveThenDetectReportsRunningThenResult) {
   EXPECT_FALSE(apple);  // hidden behind the boxes
   ASSERT_EQ(statuses_.size(), 4u);
   EXPECT_EQ(statuses_[2].outcome, core::ActionOutcome::kRunning);
-  EXPECT_EQ(statuses_[3].outcome, core::ActionOutcome::kFailed);
+  EXPECT_EQ(statuses_[3].outcome, core::ActionOutcome::kSucceeded);  // a miss is still a look
   EXPECT_EQ(statuses_[3].id, 2);
 
   // Resent (executor restart): the same answer, no RUNNING, no second execution.
   const double t = sim_.sim_time_s();
   Send(2, detect);
   ASSERT_EQ(statuses_.size(), 5u);
-  EXPECT_EQ(statuses_[4].outcome, core::ActionOutcome::kFailed);
+  EXPECT_EQ(statuses_[4].outcome, core::ActionOutcome::kSucceeded);
   EXPECT_EQ(statuses_[4].reason, statuses_[3].reason);
   EXPECT_EQ(observations_.size(), 2u);
   EXPECT_EQ(sim_.sim_time_s(), t);

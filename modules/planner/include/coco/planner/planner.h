@@ -39,7 +39,7 @@ struct PlannerConfig {
   /// c_a of DetectCost = c_a / bel(x_r, x_s) (Sec. II), in the unit of MoveCost (1 + metres
   /// driven). The paper writes c_a = 1 with its own move-cost scale; docs/planner.md gives
   /// the measurement behind this default.
-  double detect_cost_scale = 1.0;
+  double detect_cost_scale = 4.0;
   double max_detect_cost = 1000.0;  ///< DetectCost = min(max, c_a / bel)
   double vis_min_dist_m = 0.5;      ///< inverse-visibility ring around the pose [m]
   double vis_max_dist_m = 1.5;
