@@ -50,7 +50,8 @@ set +e
   >"$LOG" 2>&1 &
 LAUNCH=$!
 trap 'kill -INT $LAUNCH 2>/dev/null; wait $LAUNCH' INT TERM
-tail -n +1 -f "$LOG" --pid=$LAUNCH | grep --line-buffered -E '^ *task +[|]|^ *coco-launch +[|].*(gave up|error|failed)' | sed -u -E 's/^ *task +[|] //'
+tail -n +1 -f "$LOG" --pid=$LAUNCH | grep --line-buffered -E '^ *task +[|]|^ *coco-launch +[|].*(gave up|error|failed)' \
+  | grep --line-buffered -v 'episode: ' | sed -u -E 's/^ *task +[|] //'
 wait $LAUNCH
 code=$?
 set -e

@@ -21,7 +21,7 @@ processes:
     ready: {after_s: 0.2}
   - name: models
     command: ${ROOT}/modules/llm/server/run_model_servers.sh --wait-ready
-    ready: {log: "model servers ready", timeout_s: 180}
+    ready: {log: "run_model_servers: ready", timeout_s: 180}
   - name: gateway
     command: ${BUILD}/bin/coco_llm_gateway --config ${ROOT}/config/coco.yaml
     ready: {heartbeat: true, timeout_s: 30}

@@ -2,11 +2,13 @@
 
 #include <spdlog/spdlog.h>
 
+#include <cstdio>
 #include <deque>
 #include <stdexcept>
 #include <variant>
 
 #include "coco/estimator/session.h"
+#include "coco/executor/narrator.h"
 #include "coco/llm/gateway.h"
 #include "coco/simulator/simulator.h"
 #include "coco/visibility/bullet_visibility.h"
@@ -74,6 +76,17 @@ void QuantizeLikeWire(core::BeliefState* b) {
         for (int i = 0; i < 3; ++i) p.position[i] = static_cast<float>(p.position[i]);
         p.weight = static_cast<float>(p.weight);
       }
+}
+
+std::string VisibilityText(const core::Household& h, const core::ObjectBelief& b) {
+  std::string out;
+  for (size_t s = 0; s < b.surface_visibility.size(); ++s) {
+    if (b.surface_visibility[s] <= 0.0) continue;
+    char buf[96];
+    std::snprintf(buf, sizeof(buf), " v(%s)=%.2f", h.surfaces[s].name.c_str(), b.surface_visibility[s]);
+    out += buf;
+  }
+  return out;
 }
 
 struct PlanEvent {
@@ -175,7 +188,12 @@ InProcessResult RunInProcess(const core::Household& truth, const StackConfig& cf
       plan.cost = res.total_cost;
       plan.planning_time_s = res.planning_time_s;
       plan.belief_seq = pr.belief.seq;
-      emit("plan " + std::to_string(plan.request_id) + ": " + core::ToString(plan.status));
+      std::string steps;
+      for (const auto& a : plan.actions) {
+        steps += std::string(" ") + core::ToString(a.kind);
+        if (a.kind == core::ActionKind::kDetect) steps += "(" + a.surface + ")";
+      }
+      emit("plan " + std::to_string(plan.request_id) + ": " + core::ToString(plan.status) + steps);
       episode.OnPlan(plan, clock);
     } else {
       const auto& ae = std::get<ActionEvent>(ev);
@@ -193,6 +211,13 @@ InProcessResult RunInProcess(const core::Household& truth, const StackConfig& cf
            (ex.result.reason.empty() ? "" : ": " + ex.result.reason));
       episode.OnActionStatus(ae.id, ex.result, clock);
       if (ex.observation) {
+        if (opt.on_event) {
+          const core::BeliefState b = session.estimator()->Export(est_cfg.summary_particles);
+          if (const core::ObjectBelief* ob = b.Find(task.target_object)) {
+            emit("belief " + task.target_object + " (seq " + std::to_string(b.seq) +
+                 "): " + Narrator::TopOfBelief(known, *ob, 3) + VisibilityText(known, *ob));
+          }
+        }
         episode.OnBelief(session.estimator()->seq(), session.estimator()->last_command_id(), clock);
       }
     }

@@ -59,7 +59,10 @@ int main(int argc, char** argv) {
     coco::executor::Narrator narrator(target, artifacts, &std::cout);
     // Ground truth (from --layout) is drawn for the person watching; the robot never sees it.
     std::optional<coco::core::Household> truth;
-    if (!layout.empty()) truth = coco::core::LoadLayout(layout);
+    if (!layout.empty()) {
+      truth = coco::core::LoadLayout(layout);
+      narrator.OnWorld(truth->KnownLayout());  // names for beliefs that beat COCO_WORLD here
+    }
     coco::render::RenderOptions ropt;
     narrator.set_renderer([&](const coco::core::Household& known, const coco::core::RobotState& robot,
                               const coco::core::BeliefState& belief, const std::string& object,
