@@ -1,0 +1,58 @@
+# coco_llm: OpenAI-compatible HTTP client (libcurl), the paper's prompts and scoring, an SQLite
+# response cache, and the Housekeep prior evaluation. No LCM here; the node adds the transport.
+coco_library(NAME coco_llm
+  SOURCES
+    src/config.cpp
+    src/http_client.cpp
+    src/cache.cpp
+    src/openai.cpp
+    src/prompts.cpp
+    src/scoring.cpp
+    src/gateway.cpp
+    src/housekeep.cpp
+  DEPS coco_core CURL::libcurl nlohmann_json::nlohmann_json SQLite::SQLite3 Threads::Threads
+  PRIVATE_DEPS spdlog::spdlog)
+
+# The LCM side of the node, a library so the node test can drive it over memq://.
+coco_library(NAME coco_llm_node
+  SOURCES node/request_server.cpp
+  DEPS coco_llm coco_transport coco_lcmtypes)
+target_include_directories(coco_llm_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
+coco_executable(NAME coco_llm_gateway
+  SOURCES llm_gateway_node.cpp
+  DEPS coco_llm_node CLI11::CLI11 spdlog::spdlog)
+
+coco_executable(NAME coco_prior_eval
+  SOURCES tools/prior_eval.cpp
+  DEPS coco_llm CLI11::CLI11 spdlog::spdlog)
+
+coco_executable(NAME coco_llm_cache
+  SOURCES tools/llm_cache.cpp
+  DEPS coco_llm CLI11::CLI11)
+
+# Unit: pure functions, the cache, and the client against a scripted HTTP server in-process.
+coco_gtest(NAME llm_unit_test
+  SOURCES test/prompts_test.cpp test/parse_test.cpp test/scoring_test.cpp test/cache_test.cpp
+          test/housekeep_test.cpp test/config_test.cpp
+  DEPS coco_llm
+  LABELS unit)
+
+# Integration: the gateway against a misbehaving HTTP server on 127.0.0.1 run by the test.
+coco_gtest(NAME llm_failure_test
+  SOURCES test/failure_test.cpp test/fake_server.cpp
+  DEPS coco_llm
+  LABELS integration)
+
+# The node over memq:// with a scripted server: request/reply, malformed requests.
+coco_gtest(NAME llm_node_test
+  SOURCES test/node_test.cpp test/fake_server.cpp
+  DEPS coco_llm_node
+  LABELS integration)
+
+# Real local model servers from .venv (skips with a message if they are not installed).
+coco_gtest(NAME llm_real_model_test
+  SOURCES test/real_model_test.cpp
+  DEPS coco_llm
+  LABELS llm
+  TIMEOUT 600)

@@ -1,0 +1,92 @@
+// Configuration of the LLM gateway (section `llm:` of config/coco.yaml).
+//
+// Two OpenAI-compatible servers: one for completions/chat (llama-server by default, or a hosted
+// model such as GPT-4o) and one for embeddings (modules/llm/server/embed_server.py by default).
+// The API key is never in config: `api_key_env` names the environment variable that holds it.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace coco::core {
+class ConfigReader;
+}
+
+namespace coco::llm {
+
+struct LlmConfig {
+  // --- servers ---
+  std::string completions_base_url = "http://127.0.0.1:18081/v1";  ///< /completions, /chat/completions
+  std::string embeddings_base_url = "http://127.0.0.1:18082/v1";   ///< /embeddings
+  std::string model = "gemma-3-270m-q4_k_m";        ///< model name sent for completions/chat
+  std::string embedding_model = "all-MiniLM-L6-v2";  ///< model name sent for embeddings
+  std::string api_key_env = "";  ///< NAME of the env var holding the API key ("" = no key)
+
+  // --- HTTP ---
+  double connect_timeout_s = 2.0;   ///< TCP connect timeout [s]
+  double request_timeout_s = 60.0;  ///< whole-request timeout [s]
+  int max_retries = 3;              ///< extra attempts on HTTP 429/5xx
+  double backoff_initial_s = 0.25;  ///< first retry delay [s], doubled per attempt
+  double backoff_max_s = 8.0;       ///< cap on any retry delay, Retry-After included [s]
+  int max_concurrency = 2;          ///< HTTP requests in flight at once (2 cores here)
+  int seed = 1;                     ///< seeds backoff jitter and the model's sampler
+
+  // --- priors (Sec. III-A) ---
+  /// cloze | mcqa | embedding. mcqa needs a strong model (GPT-4o); embedding = softmax of the
+  /// cosine between the object's and each option's name embeddings / embedding_temperature.
+  std::string prior_mode = "cloze";
+  double embedding_temperature = 0.05;  ///< softmax temperature on cosines (prior_mode embedding)
+  int mcqa_orders = 4;               ///< cyclic option orders averaged (1 = as given)
+  int mcqa_top_logprobs = 20;        ///< top_logprobs asked for (OpenAI allows <= 20)
+  std::string mcqa_endpoint = "chat";  ///< chat | completions
+  std::vector<double> letter_token_ids;  ///< token ids of "A","B",... for logit_bias (empty = none)
+  double logit_bias = 100.0;         ///< bias added to the letter tokens
+  double prob_floor = 0.01;          ///< every option gets at least this before normalising
+  int cloze_logprobs = 500;          ///< top-N first tokens asked for in one request
+  int cloze_max_tokens = 1;          ///< option tokens scored (1 = first token only)
+  std::string cloze_room_template = "In a house, {a_object} is usually found in the";
+  std::string cloze_surface_template = "In {a_room}, {a_object} is usually found on the";
+  std::string cloze_null_object = "thing";  ///< content-free subject for calibration
+  /// Softmax temperature on the calibrated cloze scores (> 1 flattens). The raw scores of a
+  /// 270M model are far too confident for the Housekeep placement distribution; the default
+  /// is fitted on the Housekeep train objects (docs/priors.md).
+  double cloze_temperature = 8.0;
+
+  // --- co-location model (Sec. III-B, Appendix A) ---
+  /// description (the paper: embed the model's three sentences) | name (embed the class name).
+  /// name by default: the offline base model only repeats the prompt (docs/llm.md).
+  std::string similarity_source = "name";
+  int description_max_tokens = 120;
+
+  // --- toggler (Appendix B) ---
+  /// top_logprobs for the toggler: small models put True/False far down the list (OpenAI: <= 20).
+  int toggle_top_logprobs = 500;
+  std::string toggle_mode = "list";  ///< llm | list (list: the small model is at chance, docs/llm.md)
+  /// Classes spread through a house (co-location model off for them). Used by toggle_mode
+  /// list and as the fallback when the model fails.
+  std::vector<std::string> toggle_spread_classes = {
+      "light_switch", "doorknob", "door_handle", "power_outlet", "smoke_detector",
+      "light_bulb", "lamp", "trash_can", "wastebasket", "tissue_box", "clock",
+      "picture_frame", "cushion", "candle", "plant", "houseplant", "rug", "curtain",
+      "towel", "battery", "remote_control", "charger", "phone", "book", "cup", "mug",
+      "water_bottle", "shoe", "coat_hanger", "mirror"};
+
+  // --- LGBU (Appendix C) ---
+  int lgbu_orders = 1;  ///< cyclic option orders averaged for LGBU
+
+  // --- cache ---
+  std::string cache_path = "build/llm_cache.sqlite";  ///< SQLite file ("" = no cache)
+
+  // --- node ---
+  int node_workers = 1;             ///< worker threads answering LCM requests
+  double heartbeat_period_s = 1.0;  ///< [s]
+
+  void Read(core::ConfigReader& r);
+  /// Throws std::invalid_argument naming the key if values are inconsistent.
+  void Validate() const;
+};
+
+/// Loads section `llm` of a config file (absent section = defaults).
+LlmConfig LoadLlmConfig(const std::string& path);
+
+}  // namespace coco::llm

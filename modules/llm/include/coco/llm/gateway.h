@@ -1,0 +1,115 @@
+// The LLM gateway: the paper's LLM services over an OpenAI-compatible HTTP API, with a
+// persistent cache. Used in-process by the benchmark and by the coco_llm_gateway node alike.
+//
+// Every service returns a Reply and never throws for server-side trouble (server down,
+// timeout, HTTP errors, malformed JSON, missing logprobs, no option token returned): the reply
+// then has status kFallback, the configured fallback value and a reason naming the cause.
+// Bad caller input (empty object, no options, > 26 MCQA options, bad LGBU context) gives
+// status kError with a reason naming the field. Thread-safe.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "coco/llm/config.h"
+#include "coco/llm/openai.h"
+
+
+namespace coco::llm {
+
+class HttpClient;
+class ResponseCache;
+
+enum class PriorKind { kRoom, kSurface };
+enum class ReplyStatus { kOk, kFallback, kError };
+const char* ToString(ReplyStatus s);
+
+struct Reply {
+  ReplyStatus status = ReplyStatus::kOk;
+  std::string reason;   ///< why kFallback / kError ("" when ok)
+  bool cached = false;  ///< every HTTP response came from the cache (none was needed)
+  int http_calls = 0;   ///< HTTP requests sent for this reply (0 when cached)
+  std::string model;    ///< model (or "config list"/"fallback") that produced the answer
+  std::vector<std::string> options;  ///< echoed options (Prior, Lgbu)
+  std::vector<double> distribution;  ///< probabilities in option order, sum 1 (Prior, Lgbu)
+  double value = 0;          ///< Similarity: cosine [-1,1]; Toggle: P(spread through house)
+  std::vector<float> vector;  ///< Embedding
+  std::string text;          ///< Description: the model's three sentences
+  bool ok() const { return status == ReplyStatus::kOk; }
+};
+
+struct GatewayStats {
+  int64_t http_calls = 0;  ///< HTTP requests sent (retries not counted; see http_attempts)
+  int64_t http_attempts = 0;
+  int64_t cache_hits = 0;
+  int64_t fallbacks = 0;
+  int64_t errors = 0;
+};
+
+class Gateway {
+ public:
+  /// Opens the cache (cfg.cache_path, "" = none). Throws on invalid config or unopenable cache.
+  explicit Gateway(LlmConfig cfg);
+  ~Gateway();
+  Gateway(const Gateway&) = delete;
+  Gateway& operator=(const Gateway&) = delete;
+
+  /// Sec. III-A: distribution over `options` (rooms, or surfaces written "surface in room")
+  /// for where `object` is, by cfg.prior_mode (cloze | mcqa). Fallback: uniform.
+  Reply Prior(PriorKind kind, const std::string& object, const std::vector<std::string>& options);
+  /// Sec. III-B / Appendix A: cosine similarity of the embeddings of the two classes'
+  /// three-sentence descriptions (or names, cfg.similarity_source). Same class: 1. Fallback: 0.
+  Reply Similarity(const std::string& a, const std::string& b);
+  /// Appendix B: value = P(class is spread through a house). Fallback: the config list.
+  Reply Toggle(const std::string& cls);
+  /// Appendix C: distribution over options given the context JSON (see prompts.h).
+  /// Fallback: uniform.
+  Reply Lgbu(const std::string& object, const std::vector<std::string>& options,
+             const std::string& context_json);
+  /// Embedding of `text` (cfg.embedding_model). Fallback: empty vector.
+  Reply Embedding(const std::string& text);
+  /// Appendix A: the three-sentence description of a class.
+  Reply Description(const std::string& object);
+
+  GatewayStats stats() const;
+  const LlmConfig& config() const { return cfg_; }
+  /// nullptr when the cache is off.
+  ResponseCache* cache() { return cache_.get(); }
+
+  /// One API call through the cache: POST base_url + "/" + endpoint with `body_json`
+  /// (canonical JSON text). On success *body is the response. Public for tools and tests.
+  struct CallResult {
+    bool ok = false;
+    bool cached = false;
+    std::string body;
+    std::string reason;
+  };
+  CallResult Call(const std::string& base_url, const std::string& endpoint,
+                  const std::string& body_json);
+
+ private:
+  struct Tally;
+  Reply PriorCloze(PriorKind kind, const std::string& object,
+                   const std::vector<std::string>& options);
+  Reply PriorMcqa(const std::string& object, const std::vector<std::string>& options);
+  Reply PriorEmbedding(const std::string& object, const std::vector<std::string>& options);
+  Reply McqaOverOrders(const std::string& system_prompt,
+                       const std::vector<std::string>& options, int orders,
+                       const std::function<std::string(const std::vector<std::string>&)>& prompt);
+  using ClozeMemo = std::map<std::string, TopLogprobs>;  // prompt -> first-position top list
+  double ClozeOptionLogprob(const std::string& prefix, const std::string& option,
+                            ClozeMemo* memo, Tally* t, std::string* fail, bool* found);
+  Reply Fallback(Reply r, const std::string& reason);
+
+  LlmConfig cfg_;
+  std::unique_ptr<HttpClient> http_;
+  std::unique_ptr<ResponseCache> cache_;
+  std::atomic<int64_t> http_calls_{0}, cache_hits_{0}, fallbacks_{0}, errors_{0};
+};
+
+}  // namespace coco::llm

@@ -1,0 +1,53 @@
+// coco_llm_gateway: answers COCO_LLM_REQUEST (llm_request_t) on COCO_LLM_REPLY (llm_reply_t)
+// with the same request_id, through coco::llm::Gateway (HTTP to OpenAI-compatible servers,
+// SQLite cache). Requests are answered on worker threads; replies are published from the loop.
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <iostream>
+
+#include "coco/core/util.h"
+#include "coco/llm/config.h"
+#include "coco/llm/gateway.h"
+#include "coco/transport/bus.h"
+#include "coco/transport/channels.h"
+#include "node/request_server.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"CoCo-TAMP LLM gateway node"};
+  std::string config_path = "config/coco.yaml", lcm_url, log_level = "info";
+  app.add_option("--config", config_path, "config file (section llm)");
+  app.add_option("--lcm-url", lcm_url, "LCM provider URL (default: $LCM_DEFAULT_URL)");
+  app.add_option("--log-level", log_level, "trace|debug|info|warn|error");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    coco::core::InitLogging("coco_llm_gateway", log_level);
+    coco::llm::LlmConfig cfg = coco::llm::LoadLlmConfig(config_path);
+    coco::llm::Gateway gateway(cfg);
+    coco::transport::Bus bus(lcm_url);
+    coco::transport::Loop loop(&bus);
+    coco::llm::RequestServer server(&gateway, &bus, cfg.node_workers, coco::transport::kLlmRequest,
+                                    coco::transport::kLlmReply);
+    coco::transport::Heartbeat heartbeat(&bus, &loop, "coco_llm_gateway", cfg.heartbeat_period_s);
+    loop.AddTimer(0.005, [&] { server.Pump(); });  // [s] reply latency bound
+    loop.AddTimer(cfg.heartbeat_period_s, [&] {
+      const auto s = server.stats();
+      const auto g = gateway.stats();
+      heartbeat.set_status(s.errors + s.malformed > 0 || g.fallbacks > 0 ? "degraded" : "ok",
+                           "received=" + std::to_string(s.received) +
+                               " answered=" + std::to_string(s.answered) +
+                               " malformed=" + std::to_string(s.malformed) +
+                               " fallbacks=" + std::to_string(s.fallbacks) +
+                               " queued=" + std::to_string(s.queued) +
+                               " http_calls=" + std::to_string(g.http_calls) +
+                               " cache_hits=" + std::to_string(g.cache_hits));
+    });
+    spdlog::info("model {} at {}, embeddings {} at {}, cache '{}'", cfg.model,
+                 cfg.completions_base_url, cfg.embedding_model, cfg.embeddings_base_url,
+                 cfg.cache_path);
+    return loop.Run();
+  } catch (const std::exception& e) {
+    std::cerr << "coco_llm_gateway: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,572 @@
+#include "coco/llm/gateway.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "coco/llm/cache.h"
+#include "coco/llm/http_client.h"
+#include "coco/llm/openai.h"
+#include "coco/llm/prompts.h"
+#include "coco/llm/scoring.h"
+
+namespace coco::llm {
+namespace {
+
+using nlohmann::json;
+
+std::string ClassKey(const std::string& s) {
+  std::string k;
+  for (char c : s) k += c == ' ' ? '_' : static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return k;
+}
+
+std::vector<double> Uniform(size_t n) { return std::vector<double>(n, n ? 1.0 / n : 0.0); }
+
+Reply Error(Reply r, const std::string& reason) {
+  r.status = ReplyStatus::kError;
+  r.reason = reason;
+  return r;
+}
+
+// Options must be non-empty, unique and non-blank: otherwise the distribution is meaningless.
+std::string CheckOptions(const std::vector<std::string>& options, size_t max_n) {
+  if (options.empty()) return "field 'options' is empty";
+  if (options.size() > max_n)
+    return "field 'options' has " + std::to_string(options.size()) + " entries; at most " +
+           std::to_string(max_n) + " (A-Z) in this mode";
+  for (size_t i = 0; i < options.size(); ++i) {
+    if (options[i].find_first_not_of(" \t") == std::string::npos)
+      return "field 'options[" + std::to_string(i) + "]' is empty";
+    for (size_t j = 0; j < i; ++j)
+      if (options[i] == options[j])
+        return "field 'options[" + std::to_string(i) + "]' repeats '" + options[i] + "'";
+  }
+  return "";
+}
+
+}  // namespace
+
+const char* ToString(ReplyStatus s) {
+  switch (s) {
+    case ReplyStatus::kOk: return "ok";
+    case ReplyStatus::kFallback: return "fallback";
+    case ReplyStatus::kError: return "error";
+  }
+  return "?";
+}
+
+struct Gateway::Tally {
+  int calls = 0;
+  bool all_cached = true;
+  void Note(const CallResult& r) {
+    if (!r.cached) {
+      all_cached = false;
+      ++calls;
+    }
+  }
+  void Apply(Reply* r) const {
+    r->http_calls = calls;
+    r->cached = all_cached;
+  }
+};
+
+Gateway::Gateway(LlmConfig cfg) : cfg_(std::move(cfg)) {
+  cfg_.Validate();
+  HttpConfig h;
+  h.connect_timeout_s = cfg_.connect_timeout_s;
+  h.request_timeout_s = cfg_.request_timeout_s;
+  h.max_retries = cfg_.max_retries;
+  h.backoff_initial_s = cfg_.backoff_initial_s;
+  h.backoff_max_s = cfg_.backoff_max_s;
+  h.max_concurrency = cfg_.max_concurrency;
+  h.seed = static_cast<uint64_t>(cfg_.seed);
+  h.api_key_env = cfg_.api_key_env;
+  http_ = std::make_unique<HttpClient>(h);
+  if (!cfg_.cache_path.empty()) cache_ = std::make_unique<ResponseCache>(cfg_.cache_path);
+}
+
+Gateway::~Gateway() = default;
+
+GatewayStats Gateway::stats() const {
+  GatewayStats s;
+  s.http_calls = http_calls_;
+  s.http_attempts = http_->attempts();
+  s.cache_hits = cache_hits_;
+  s.fallbacks = fallbacks_;
+  s.errors = errors_;
+  return s;
+}
+
+Gateway::CallResult Gateway::Call(const std::string& base_url, const std::string& endpoint,
+                                  const std::string& body_json) {
+  CallResult out;
+  std::string base = base_url;
+  while (!base.empty() && base.back() == '/') base.pop_back();
+  const std::string url = base + "/" + endpoint;
+  const std::string key = ResponseCache::MakeKey(url, body_json);
+  if (cache_) {
+    try {
+      if (auto hit = cache_->Get(key)) {
+        ++cache_hits_;
+        out.ok = out.cached = true;
+        out.body = std::move(*hit);
+        return out;
+      }
+    } catch (const std::exception&) {
+      // An unreadable cache row is a miss: the answer is fetched again.
+    }
+  }
+  ++http_calls_;
+  HttpResponse r = http_->PostJson(url, body_json);
+  if (r.status != HttpStatus::kOk) {
+    out.reason = r.reason;
+    return out;
+  }
+  // Only well-formed JSON is worth keeping; a garbled reply should be re-asked next time.
+  json parsed = json::parse(r.body, nullptr, false);
+  if (parsed.is_discarded() || !parsed.is_object()) {
+    out.reason = "malformed JSON in reply from " + url + ": " + http_->Scrub(r.body.substr(0, 120));
+    return out;
+  }
+  // llama-server sends a UTF-8 byte array with each of the (up to 500) top tokens; nothing
+  // reads it, and dropping it makes the cache ~3x smaller.
+  bool stripped = false;
+  if (parsed.contains("choices") && parsed["choices"].is_array()) {
+    for (json& ch : parsed["choices"]) {
+      if (!ch.is_object() || !ch.contains("logprobs") || !ch["logprobs"].is_object()) continue;
+      json& lp = ch["logprobs"];
+      if (!lp.contains("content") || !lp["content"].is_array()) continue;
+      for (json& pos : lp["content"]) {
+        if (!pos.is_object()) continue;
+        stripped = pos.erase("bytes") > 0 || stripped;
+        if (pos.contains("top_logprobs") && pos["top_logprobs"].is_array())
+          for (json& t : pos["top_logprobs"])
+            if (t.is_object()) stripped = t.erase("bytes") > 0 || stripped;
+      }
+    }
+  }
+  if (stripped) r.body = parsed.dump();
+  if (cache_ && !parsed.contains("error")) {
+    std::string model;
+    json req = json::parse(body_json, nullptr, false);
+    if (req.is_object() && req.contains("model") && req["model"].is_string())
+      model = req["model"].get<std::string>();
+    try {
+      cache_->Put(key, endpoint, model, r.body);
+    } catch (const std::exception&) {
+      // A full disk must not break answers; the next run simply asks again.
+    }
+  }
+  out.ok = true;
+  out.body = std::move(r.body);
+  return out;
+}
+
+Reply Gateway::Fallback(Reply r, const std::string& reason) {
+  ++fallbacks_;
+  r.status = ReplyStatus::kFallback;
+  r.reason = http_->Scrub(reason);
+  return r;
+}
+
+// ---------------------------------------------------------------- priors
+
+Reply Gateway::Prior(PriorKind kind, const std::string& object,
+                     const std::vector<std::string>& options) {
+  Reply r;
+  r.model = cfg_.model;
+  r.options = options;
+  const bool mcqa = cfg_.prior_mode == "mcqa";
+  if (object.find_first_not_of(" \t") == std::string::npos) {
+    ++errors_;
+    return Error(r, "field 'object' is empty");
+  }
+  if (std::string bad = CheckOptions(options, mcqa ? 26 : 100000); !bad.empty()) {
+    ++errors_;
+    return Error(r, bad);
+  }
+  if (cfg_.prior_mode == "embedding") return PriorEmbedding(object, options);
+  return mcqa ? PriorMcqa(object, options) : PriorCloze(kind, object, options);
+}
+
+Reply Gateway::PriorEmbedding(const std::string& object, const std::vector<std::string>& options) {
+  Reply r;
+  r.model = cfg_.embedding_model;
+  r.options = options;
+  const size_t n = options.size();
+  int calls = 0;
+  bool cached = true;
+  auto embed = [&](const std::string& text, std::vector<float>* v, std::string* why) {
+    Reply e = Embedding(text);
+    calls += e.http_calls;
+    cached = cached && e.cached;
+    if (!e.ok()) *why = e.reason;
+    *v = std::move(e.vector);
+    return e.ok();
+  };
+  std::vector<float> o;
+  std::string why;
+  std::vector<double> logits(n);
+  bool ok = embed(Humanize(object), &o, &why);
+  for (size_t i = 0; ok && i < n; ++i) {
+    std::vector<float> v;
+    ok = embed(Humanize(options[i]), &v, &why);
+    if (!ok || v.size() != o.size()) break;
+    double dot = 0, na = 0, nb = 0;
+    for (size_t k = 0; k < v.size(); ++k) {
+      dot += double(o[k]) * v[k];
+      na += double(o[k]) * o[k];
+      nb += double(v[k]) * v[k];
+    }
+    logits[i] = dot / std::sqrt(std::max(na * nb, 1e-30)) / cfg_.embedding_temperature;
+  }
+  r.http_calls = calls;
+  r.cached = cached;
+  if (!ok) {
+    r.distribution = Uniform(n);
+    return Fallback(r, "embedding prior: " + why);
+  }
+  r.distribution = FloorNormalise(Softmax(logits), cfg_.prob_floor);
+  return r;
+}
+
+double Gateway::ClozeOptionLogprob(const std::string& prefix, const std::string& option,
+                                   ClozeMemo* memo, Tally* t, std::string* fail, bool* found) {
+  double total = 0;
+  std::string prompt = prefix;
+  std::string remaining = option;
+  *found = false;
+  for (int step = 0; step < cfg_.cloze_max_tokens; ++step) {
+    // One request per distinct prompt: all options of a prior share the first one.
+    auto hit = memo->find(prompt);
+    if (hit == memo->end()) {
+      json req = {{"model", cfg_.model},     {"prompt", prompt},     {"max_tokens", 1},
+                  {"temperature", 0.0},       {"logprobs", cfg_.cloze_logprobs},
+                  {"seed", cfg_.seed}};
+      CallResult c = Call(cfg_.completions_base_url, "completions", req.dump());
+      t->Note(c);
+      if (!c.ok) {
+        *fail = c.reason;
+        return 0;
+      }
+      std::vector<TopLogprobs> pos;
+      ParseResult pr = ParseTopLogprobs(c.body, &pos);
+      if (!pr.ok()) {
+        *fail = pr.reason;
+        return 0;
+      }
+      hit = memo->emplace(prompt, std::move(pos[0])).first;
+    }
+    std::string matched;
+    const double lp = FirstTokenLogprob(hit->second, remaining, &matched);
+    total += lp;
+    if (matched.empty()) break;  // this token is not among the top N: lp is an upper bound
+    if (step == 0) *found = true;
+    prompt += remaining.substr(0, matched.size());
+    remaining = remaining.substr(matched.size());
+    if (remaining.find_first_not_of(' ') == std::string::npos) break;
+  }
+  return total;
+}
+
+Reply Gateway::PriorCloze(PriorKind kind, const std::string& object,
+                          const std::vector<std::string>& options) {
+  Reply r;
+  r.model = cfg_.model;
+  r.options = options;
+  Tally t;
+  const size_t n = options.size();
+  std::vector<double> lp_obj(n), lp_null(n);
+  int found_obj = 0;
+  ClozeMemo memo;
+  for (size_t i = 0; i < n; ++i) {
+    std::string tmpl = cfg_.cloze_room_template, room, surface = options[i];
+    if (kind == PriorKind::kSurface) {
+      tmpl = cfg_.cloze_surface_template;
+      if (!SplitSurfaceOption(options[i], &surface, &room)) room = "house";
+    }
+    const std::string cont = " " + Humanize(surface);
+    std::string fail;
+    bool found = false;
+    lp_obj[i] = ClozeOptionLogprob(FillTemplate(tmpl, object, room), cont, &memo, &t, &fail, &found);
+    if (!fail.empty()) {
+      t.Apply(&r);
+      r.distribution = Uniform(n);
+      return Fallback(r, "cloze request failed: " + fail);
+    }
+    found_obj += found ? 1 : 0;
+    lp_null[i] = ClozeOptionLogprob(FillTemplate(tmpl, cfg_.cloze_null_object, room), cont,
+                                    &memo, &t, &fail, &found);
+    if (!fail.empty()) {
+      t.Apply(&r);
+      r.distribution = Uniform(n);
+      return Fallback(r, "cloze request failed: " + fail);
+    }
+  }
+  t.Apply(&r);
+  if (found_obj == 0) {
+    r.distribution = Uniform(n);
+    return Fallback(r, "none of the option tokens among the top " +
+                           std::to_string(cfg_.cloze_logprobs) + " logprobs");
+  }
+  r.distribution =
+      FloorNormalise(ClozeDistribution(lp_obj, lp_null, cfg_.cloze_temperature), cfg_.prob_floor);
+  return r;
+}
+
+Reply Gateway::McqaOverOrders(
+    const std::string& system_prompt, const std::vector<std::string>& options, int orders,
+    const std::function<std::string(const std::vector<std::string>&)>& make_prompt) {
+  Reply r;
+  r.model = cfg_.model;
+  r.options = options;
+  Tally t;
+  const size_t n = options.size();
+  orders = std::max(1, std::min<int>(orders, static_cast<int>(n)));
+  std::vector<double> acc(n, 0.0);
+  int used = 0;
+  for (int k = 0; k < orders; ++k) {
+    const std::vector<size_t> order = CyclicOrder(n, k, orders);
+    std::vector<std::string> shown(n);
+    for (size_t j = 0; j < n; ++j) shown[j] = options[order[j]];
+    const std::string prompt = make_prompt(shown);
+    json req;
+    std::string endpoint;
+    if (cfg_.mcqa_endpoint == "chat") {
+      json msgs = json::array();
+      if (!system_prompt.empty()) msgs.push_back({{"role", "system"}, {"content", system_prompt}});
+      msgs.push_back({{"role", "user"}, {"content", prompt}});
+      req = {{"model", cfg_.model}, {"messages", msgs},  {"max_tokens", 1},
+             {"temperature", 0.0},  {"logprobs", true}, {"top_logprobs", cfg_.mcqa_top_logprobs},
+             {"seed", cfg_.seed}};
+      endpoint = "chat/completions";
+    } else {
+      const std::string full = system_prompt.empty() ? prompt : system_prompt + "\n\n" + prompt;
+      req = {{"model", cfg_.model},  {"prompt", full + " "}, {"max_tokens", 1},
+             {"temperature", 0.0},   {"logprobs", cfg_.mcqa_top_logprobs}, {"seed", cfg_.seed}};
+      endpoint = "completions";
+    }
+    if (!cfg_.letter_token_ids.empty()) {
+      json bias = json::object();
+      for (size_t j = 0; j < n && j < cfg_.letter_token_ids.size(); ++j)
+        bias[std::to_string(static_cast<long long>(cfg_.letter_token_ids[j]))] = cfg_.logit_bias;
+      req["logit_bias"] = bias;
+    }
+    CallResult c = Call(cfg_.completions_base_url, endpoint, req.dump());
+    t.Note(c);
+    if (!c.ok) {
+      t.Apply(&r);
+      r.distribution = Uniform(n);
+      return Fallback(r, "MCQA request failed: " + c.reason);
+    }
+    std::vector<TopLogprobs> pos;
+    ParseResult pr = ParseTopLogprobs(c.body, &pos);
+    if (!pr.ok()) {
+      t.Apply(&r);
+      r.distribution = Uniform(n);
+      return Fallback(r, pr.reason);
+    }
+    const std::vector<double> p = Softmax(LetterLogprobs(pos[0], n));
+    double mass = 0;
+    for (double v : p) mass += v;
+    if (mass <= 0) continue;  // this order gave no letter at all
+    for (size_t j = 0; j < n; ++j) acc[order[j]] += p[j];
+    ++used;
+  }
+  t.Apply(&r);
+  if (used == 0) {
+    r.distribution = Uniform(n);
+    return Fallback(r, "none of the option letters among the top " +
+                           std::to_string(cfg_.mcqa_top_logprobs) + " logprobs");
+  }
+  for (double& v : acc) v /= used;
+  r.distribution = FloorNormalise(acc, cfg_.prob_floor);
+  return r;
+}
+
+Reply Gateway::PriorMcqa(const std::string& object, const std::vector<std::string>& options) {
+  return McqaOverOrders("", options, cfg_.mcqa_orders,
+                        [&](const std::vector<std::string>& shown) {
+                          return McqaPrompt(object, shown);
+                        });
+}
+
+// ---------------------------------------------------------------- LGBU
+
+Reply Gateway::Lgbu(const std::string& object, const std::vector<std::string>& options,
+                    const std::string& context_json) {
+  Reply r;
+  r.model = cfg_.model;
+  r.options = options;
+  if (object.find_first_not_of(" \t") == std::string::npos) {
+    ++errors_;
+    return Error(r, "field 'object' is empty");
+  }
+  if (std::string bad = CheckOptions(options, 26); !bad.empty()) {
+    ++errors_;
+    return Error(r, bad);
+  }
+  LgbuContext ctx;
+  try {
+    ctx = ParseLgbuContext(context_json);
+  } catch (const std::invalid_argument& e) {
+    ++errors_;
+    return Error(r, e.what());
+  }
+  return McqaOverOrders(LgbuSystemPrompt(), options, cfg_.lgbu_orders,
+                        [&](const std::vector<std::string>& shown) {
+                          return LgbuUserPrompt(object, ctx, shown);
+                        });
+}
+
+// ---------------------------------------------------------------- toggler
+
+Reply Gateway::Toggle(const std::string& cls) {
+  Reply r;
+  if (cls.find_first_not_of(" \t") == std::string::npos) {
+    ++errors_;
+    return Error(r, "field 'object' is empty");
+  }
+  const std::string key = ClassKey(cls);
+  bool listed = false;
+  for (const std::string& c : cfg_.toggle_spread_classes) listed = listed || ClassKey(c) == key;
+  const double list_value = listed ? 1.0 : 0.0;
+  if (cfg_.toggle_mode == "list") {
+    r.model = "config list (llm.toggle_spread_classes)";
+    r.value = list_value;
+    return r;
+  }
+  r.model = cfg_.model;
+  json msgs = json::array({{{"role", "system"}, {"content", ToggleSystemPrompt()}},
+                           {{"role", "user"}, {"content", ToggleUserPrompt(cls)}}});
+  json req = {{"model", cfg_.model}, {"messages", msgs},  {"max_tokens", 1},
+              {"temperature", 0.0},  {"logprobs", true}, {"top_logprobs", cfg_.toggle_top_logprobs},
+              {"seed", cfg_.seed}};
+  Tally t;
+  CallResult c = Call(cfg_.completions_base_url, "chat/completions", req.dump());
+  t.Note(c);
+  t.Apply(&r);
+  r.value = list_value;
+  if (!c.ok) return Fallback(r, "toggle request failed: " + c.reason + " (value from config list)");
+  std::vector<TopLogprobs> pos;
+  ParseResult pr = ParseTopLogprobs(c.body, &pos);
+  if (!pr.ok()) return Fallback(r, pr.reason + " (value from config list)");
+  const double p = TrueProbability(pos[0]);
+  if (p < 0)
+    return Fallback(r, "neither True nor False among the top logprobs (value from config list)");
+  r.value = p;
+  return r;
+}
+
+// ---------------------------------------------------------------- descriptions, embeddings
+
+Reply Gateway::Description(const std::string& object) {
+  Reply r;
+  r.model = cfg_.model;
+  if (object.find_first_not_of(" \t") == std::string::npos) {
+    ++errors_;
+    return Error(r, "field 'object' is empty");
+  }
+  json msgs = json::array({{{"role", "user"}, {"content", DescriptionPrompt(object)}}});
+  json req = {{"model", cfg_.model},  {"messages", msgs}, {"max_tokens", cfg_.description_max_tokens},
+              {"temperature", 0.0},   {"seed", cfg_.seed}};
+  Tally t;
+  CallResult c = Call(cfg_.completions_base_url, "chat/completions", req.dump());
+  t.Note(c);
+  t.Apply(&r);
+  if (!c.ok) return Fallback(r, "description request failed: " + c.reason);
+  ParseResult pr = ParseText(c.body, &r.text);
+  if (!pr.ok()) return Fallback(r, pr.reason);
+  if (r.text.find_first_not_of(" \n\t") == std::string::npos)
+    return Fallback(r, "the model returned an empty description");
+  return r;
+}
+
+Reply Gateway::Embedding(const std::string& text) {
+  Reply r;
+  r.model = cfg_.embedding_model;
+  if (text.empty()) {
+    ++errors_;
+    return Error(r, "field 'object' (text to embed) is empty");
+  }
+  json req = {{"model", cfg_.embedding_model}, {"input", text}};
+  Tally t;
+  CallResult c = Call(cfg_.embeddings_base_url, "embeddings", req.dump());
+  t.Note(c);
+  t.Apply(&r);
+  if (!c.ok) return Fallback(r, "embedding request failed: " + c.reason);
+  ParseResult pr = ParseEmbedding(c.body, &r.vector);
+  if (!pr.ok()) return Fallback(r, pr.reason);
+  return r;
+}
+
+Reply Gateway::Similarity(const std::string& a, const std::string& b) {
+  Reply r;
+  r.model = cfg_.embedding_model;
+  if (a.find_first_not_of(" \t") == std::string::npos) {
+    ++errors_;
+    return Error(r, "field 'object' is empty");
+  }
+  if (b.find_first_not_of(" \t") == std::string::npos) {
+    ++errors_;
+    return Error(r, "field 'other_object' is empty");
+  }
+  if (ClassKey(a) == ClassKey(b)) {
+    r.value = 1.0;  // identical classes: the co-location model is the Kronecker delta
+    r.cached = true;
+    return r;
+  }
+  int calls = 0;
+  bool cached = true;
+  std::vector<float> vec[2];
+  const std::string* names[2] = {&a, &b};
+  for (int k = 0; k < 2; ++k) {
+    std::string text = Humanize(*names[k]);
+    if (cfg_.similarity_source == "description") {
+      Reply d = Description(*names[k]);
+      calls += d.http_calls;
+      cached = cached && d.cached;
+      if (!d.ok()) {
+        r.http_calls = calls;
+        r.cached = false;
+        r.value = 0.0;
+        return Fallback(r, "description of '" + *names[k] + "': " + d.reason);
+      }
+      text = d.text;
+    }
+    Reply e = Embedding(text);
+    calls += e.http_calls;
+    cached = cached && e.cached;
+    if (!e.ok()) {
+      r.http_calls = calls;
+      r.cached = false;
+      r.value = 0.0;
+      return Fallback(r, "embedding of '" + *names[k] + "': " + e.reason);
+    }
+    vec[k] = std::move(e.vector);
+  }
+  r.http_calls = calls;
+  r.cached = cached;
+  if (vec[0].size() != vec[1].size()) {
+    r.value = 0.0;
+    return Fallback(r, "embeddings differ in dimension");
+  }
+  double dot = 0, na = 0, nb = 0;
+  for (size_t i = 0; i < vec[0].size(); ++i) {
+    dot += double(vec[0][i]) * vec[1][i];
+    na += double(vec[0][i]) * vec[0][i];
+    nb += double(vec[1][i]) * vec[1][i];
+  }
+  if (na <= 0 || nb <= 0) {
+    r.value = 0.0;
+    return Fallback(r, "zero embedding vector");
+  }
+  r.value = std::clamp(dot / std::sqrt(na * nb), -1.0, 1.0);
+  return r;
+}
+
+}  // namespace coco::llm
