@@ -115,3 +115,10 @@ if(TARGET coco_fake_hsr)
     COMMAND ${CMAKE_SOURCE_DIR}/tests/ros/hsr_bridge_test.sh
     LABELS ros TIMEOUT 240)
 endif()
+
+# The whole stack from config/launch/hsr.yaml on the fake HSR (the HSR apartment task).
+if(TARGET coco_fake_hsr)
+  coco_script_test(NAME hsr_stack
+    COMMAND ${CMAKE_SOURCE_DIR}/tests/ros/hsr_stack_test.sh
+    LABELS ros TIMEOUT 900)
+endif()

@@ -1,0 +1,43 @@
+# The stack on a Toyota HSR through ROS 1: the same processes as config/launch/sim.yaml with
+# coco_ros1_bridge in place of coco_sim (the other processes cannot tell them apart).
+# ROS_MASTER_URI / ROS_IP come from the environment (docs/hsr.md); LCM stays on this
+# machine's loopback inside the private namespace of --isolated, while ROS traffic uses the
+# robot network, so run this one WITHOUT --isolated on the robot's PC only if LCM is set to
+# a loopback-only URL (see docs/hsr.md), or isolated when roscore runs in the same namespace
+# (the tests do that: tests/ros/).
+#   scripts/coco-launch config/launch/hsr.yaml --isolated
+name: hsr
+env:
+  LCM_DEFAULT_URL: "udpm://239.255.76.67:7667?ttl=0"
+grace_s: 5.0
+defaults:
+  restart: on-failure
+  max_restarts: 5
+  backoff: {initial_s: 0.5, max_s: 5.0, reset_after_s: 30.0}
+  required: true
+processes:
+  - name: logger
+    command: lcm-logger --force ${env:COCO_LCM_LOG:-build/state/hsr/run.lcmlog}
+    required: false
+    ready: {after_s: 0.2}
+  - name: models
+    command: ${ROOT}/modules/llm/server/run_model_servers.sh --wait-ready
+    ready: {log: "run_model_servers: ready", timeout_s: 180}
+  - name: gateway
+    command: ${BUILD}/bin/coco_llm_gateway --config ${ROOT}/config/coco.yaml
+    ready: {heartbeat: true, timeout_s: 30}
+  - name: bridge
+    command: ${BUILD}/bin/coco_ros1_bridge --hsr-config ${ROOT}/config/hsr.yaml --config ${ROOT}/config/coco.yaml --layout ${env:COCO_SCENARIO:-config/scenarios/hsr_apartment.yaml}
+    ready: {heartbeat: true, timeout_s: 60}
+  - name: estimator
+    command: ${BUILD}/bin/coco_estimator --config ${ROOT}/config/coco.yaml --method ${env:COCO_METHOD:-mcqa_comodel} --snapshot ${env:COCO_STATE:-build/state/hsr}/estimator.snapshot
+    ready: {heartbeat: true, timeout_s: 30}
+  - name: planner
+    command: ${BUILD}/bin/coco_planner --config ${ROOT}/config/coco.yaml
+    ready: {heartbeat: true, timeout_s: 30}
+  - name: executor
+    command: ${BUILD}/bin/coco_executor --config ${ROOT}/config/coco.yaml --state ${env:COCO_STATE:-build/state/hsr}/executor.json
+    ready: {heartbeat: true, timeout_s: 30}
+  - name: task
+    command: ${BUILD}/bin/coco_run_task --layout ${env:COCO_SCENARIO:-config/scenarios/hsr_apartment.yaml} --artifacts ${env:COCO_ARTIFACTS:-build/artifacts/hsr} --timeout-s 1800
+    oneshot: true
