@@ -10,3 +10,4 @@ coco_gtest(NAME transport_test
 # Small tools: publish/receive a project type (used by the supervisor integration test and
 # handy for checking a network namespace by hand).
 coco_executable(NAME coco_ping SOURCES tools/coco_ping.cpp DEPS coco_transport CLI11::CLI11)
+coco_executable(NAME coco_garbage SOURCES tools/coco_garbage.cpp DEPS coco_transport CLI11::CLI11)
