@@ -105,6 +105,7 @@ sim:
   place_height_tolerance_m: 0.15  # |place target z - surface top| [m]
   robot_state_period_s: 0.1     # coco_sim: COCO_ROBOT_STATE period [s]
   world_period_s: 1.0           # coco_sim: COCO_WORLD period [s]
+  realtime_factor: 0.0          # coco_sim: wall s per simulated s before a result (0 = instant)
 
 generator:
   housekeep_csv: ../shared/housekeep/housekeep_rankings.csv  # relative to the working dir

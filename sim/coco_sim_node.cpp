@@ -38,6 +38,7 @@ int Run(const std::string& config_path, const std::string& layout_path, const st
   transport::Loop loop(&bus);
   transport::Heartbeat heartbeat(&bus, &loop, "coco_sim");
   sim::SimNode node(&simulator, &bus, camera);
+  node.set_realtime_factor(cfg.realtime_factor);
   loop.AddTimer(cfg.world_period_s, [&] { node.PublishWorld(); });
   loop.AddTimer(cfg.robot_state_period_s, [&] { node.PublishRobotState(); });
   node.PublishWorld();

@@ -15,3 +15,5 @@ coco_script_test(NAME e2e_log_replay
   COMMAND ${CMAKE_SOURCE_DIR}/tests/e2e/log_replay_test.sh mcqa_comodel LABELS e2e TIMEOUT 900)
 coco_script_test(NAME malformed_messages
   COMMAND ${CMAKE_SOURCE_DIR}/tests/integration/malformed_messages_test.sh LABELS integration TIMEOUT 180)
+coco_script_test(NAME e2e_fault_injection
+  COMMAND ${CMAKE_SOURCE_DIR}/tests/e2e/fault_injection_test.sh 6 LABELS e2e TIMEOUT 1500)

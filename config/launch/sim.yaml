@@ -23,19 +23,19 @@ processes:
     command: ${ROOT}/modules/llm/server/run_model_servers.sh --wait-ready
     ready: {log: "run_model_servers: ready", timeout_s: 180}
   - name: gateway
-    command: ${BUILD}/bin/coco_llm_gateway --config ${ROOT}/config/coco.yaml
+    command: ${BUILD}/bin/coco_llm_gateway --config ${env:COCO_CONFIG:-config/coco.yaml}
     ready: {heartbeat: true, timeout_s: 30}
   - name: sim
-    command: ${BUILD}/bin/coco_sim --config ${ROOT}/config/coco.yaml --layout ${env:COCO_SCENARIO:-config/scenarios/hsr_apartment.yaml}
+    command: ${BUILD}/bin/coco_sim --config ${env:COCO_CONFIG:-config/coco.yaml} --layout ${env:COCO_SCENARIO:-config/scenarios/hsr_apartment.yaml}
     ready: {heartbeat: true, timeout_s: 30}
   - name: estimator
-    command: ${BUILD}/bin/coco_estimator --config ${ROOT}/config/coco.yaml --method ${env:COCO_METHOD:-mcqa_comodel} --snapshot ${env:COCO_STATE:-build/state/sim}/estimator.snapshot
+    command: ${BUILD}/bin/coco_estimator --config ${env:COCO_CONFIG:-config/coco.yaml} --method ${env:COCO_METHOD:-mcqa_comodel} --snapshot ${env:COCO_STATE:-build/state/sim}/estimator.snapshot
     ready: {heartbeat: true, timeout_s: 30}
   - name: planner
-    command: ${BUILD}/bin/coco_planner --config ${ROOT}/config/coco.yaml
+    command: ${BUILD}/bin/coco_planner --config ${env:COCO_CONFIG:-config/coco.yaml}
     ready: {heartbeat: true, timeout_s: 30}
   - name: executor
-    command: ${BUILD}/bin/coco_executor --config ${ROOT}/config/coco.yaml --state ${env:COCO_STATE:-build/state/sim}/executor.json
+    command: ${BUILD}/bin/coco_executor --config ${env:COCO_CONFIG:-config/coco.yaml} --state ${env:COCO_STATE:-build/state/sim}/executor.json
     ready: {heartbeat: true, timeout_s: 30}
   - name: task
     command: ${BUILD}/bin/coco_run_task --layout ${env:COCO_SCENARIO:-config/scenarios/hsr_apartment.yaml} --artifacts ${env:COCO_ARTIFACTS:-build/artifacts/demo} --timeout-s 900

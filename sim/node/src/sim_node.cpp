@@ -1,5 +1,9 @@
 #include "coco/sim_node/sim_node.h"
 
+#include <algorithm>
+#include <chrono>
+#include <thread>
+
 #include <spdlog/spdlog.h>
 
 #include "coco/core/util.h"
@@ -43,6 +47,11 @@ void SimNode::OnCommand(const coco_lcm::action_command_t& msg) {
     status(running);
   }
   const ExecutedAction done = sim_->ExecuteOnce(msg.command_id, action, nullptr);
+  if (realtime_factor_ > 0.0 && !repeated) {
+    // Paced execution blocks this node's loop, like a robot busy with the action.
+    std::this_thread::sleep_for(std::chrono::duration<double>(
+        std::min(30.0, done.result.duration_s * realtime_factor_)));
+  }
   if (done.observation)
     bus_->Publish(transport::kObservation,
                   transport::EncodeObservation(*done.observation, camera_, core::NowUtime()));

@@ -25,6 +25,7 @@ void SimConfig::Read(core::ConfigReader& r) {
   r.Get("place_height_tolerance_m", &place_height_tolerance_m, core::Range::NonNegative());
   r.Get("robot_state_period_s", &robot_state_period_s, core::Range::Positive());
   r.Get("world_period_s", &world_period_s, core::Range::Positive());
+  r.Get("realtime_factor", &realtime_factor, core::Range::Between(0.0, 10.0));
 }
 
 }  // namespace coco::sim

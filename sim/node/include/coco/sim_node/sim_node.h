@@ -23,6 +23,8 @@ class SimNode {
   void OnCommand(const coco_lcm::action_command_t& msg);
 
   int64_t commands_handled() const { return handled_; }
+  /// Wall seconds per simulated second before publishing a result (SimConfig::realtime_factor).
+  void set_realtime_factor(double f) { realtime_factor_ = f; }
 
  private:
   Simulator* sim_;
@@ -30,6 +32,7 @@ class SimNode {
   core::CameraConfig camera_;
   core::Household known_;
   int64_t handled_ = 0;
+  double realtime_factor_ = 0.0;
 };
 
 }  // namespace coco::sim

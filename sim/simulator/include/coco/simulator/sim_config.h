@@ -32,6 +32,10 @@ struct SimConfig {
   double place_height_tolerance_m = 0.15;  ///< |place target z - surface top| limit [m]
   double robot_state_period_s = 0.1;    ///< node: COCO_ROBOT_STATE period [s]
   double world_period_s = 1.0;          ///< node: COCO_WORLD period [s]
+  /// node: wall seconds per simulated second before an action's result is published
+  /// (0 = as fast as possible; 1 = real time; the fault-injection test slows episodes down).
+  /// Reported durations are always simulated, so results do not depend on this.
+  double realtime_factor = 0.0;
   void Read(core::ConfigReader& r);
 };
 
