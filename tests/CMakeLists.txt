@@ -17,3 +17,6 @@ coco_script_test(NAME malformed_messages
   COMMAND ${CMAKE_SOURCE_DIR}/tests/integration/malformed_messages_test.sh LABELS integration TIMEOUT 180)
 coco_script_test(NAME e2e_fault_injection
   COMMAND ${CMAKE_SOURCE_DIR}/tests/e2e/fault_injection_test.sh 6 LABELS e2e TIMEOUT 1500)
+
+# libFuzzer targets (only with -DCOCO_FUZZ=ON and clang; scripts/fuzz.sh)
+add_subdirectory(fuzz)
