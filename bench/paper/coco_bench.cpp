@@ -1,0 +1,425 @@
+// coco_bench: the paper's large-scale simulation benchmark (Sec. IV-A). Generates households
+// from the Housekeep annotations, runs every method on each in-process (the same libraries
+// the nodes run), appends one row per episode to <out>/episodes.csv (resumable), and writes
+// summary.md (Tables II and III) and the figures.
+//
+//   coco_bench --housekeep ../shared/housekeep/housekeep_rankings.csv --out results/ --jobs 2
+//   coco_bench merge results/shard0 results/shard1 --out results/all
+//   coco_bench --scenario config/scenarios/hsr_apartment.yaml --methods baseline,mcqa_comodel
+//
+// See docs/benchmark.md.
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "coco/bench/bench.h"
+#include "coco/core/config.h"
+#include "coco/core/util.h"
+#include "coco/estimator/config.h"
+#include "coco/executor/in_process.h"
+#include "coco/generator/generator.h"
+#include "coco/llm/gateway.h"
+
+namespace fs = std::filesystem;
+using coco::bench::EpisodeRow;
+
+namespace {
+
+const std::vector<std::string> kAllLayouts = {"4r8s", "4r16s", "6r12s", "6r24s", "8r16s", "8r32s"};
+// The paper's table order, then the references. The estimator's own oracle / human_prior
+// (PriorSource::kGiven) are not usable in-process (Session refuses given priors), so both are
+// run here as the MCQA path with the prior queries answered by this tool.
+const std::vector<std::string> kAllMethods = {"baseline", "comodel",   "mcqa",   "mcqa_comodel",
+                                              "lgbu",     "mcqa_lgbu", "oracle", "human_prior"};
+
+std::vector<std::string> SplitList(const std::string& s) {
+  std::vector<std::string> out;
+  std::string cur;
+  std::istringstream in(s);
+  while (std::getline(in, cur, ','))
+    if (!cur.empty()) out.push_back(cur);
+  return out;
+}
+
+std::vector<std::string> ParseMethods(const std::string& s) {
+  if (s == "all") return kAllMethods;
+  std::vector<std::string> out = SplitList(s);
+  if (out.empty()) throw std::invalid_argument("--methods is empty");
+  for (const auto& m : out) coco::estimator::ParseMethod(m);  // throws listing the valid names
+  return out;
+}
+
+// The oracle reference: the MCQA path whose prior queries are answered with the true room and
+// surface of the task object (one-hot; the estimator then applies prior_floor). Every other
+// query (similarity, toggle, LGBU) goes to the gateway as for the other methods.
+coco::executor::AnswerFn OracleAnswers(const coco::core::Household& truth,
+                                       coco::executor::AnswerFn inner) {
+  return [truth, inner](const coco::estimator::LlmQuery& q, std::string* fallback) {
+    using coco::estimator::QueryKind;
+    if (q.kind != QueryKind::kPriorRoom && q.kind != QueryKind::kPriorSurface)
+      return inner(q, fallback);
+    const coco::core::ObjectPlacement* obj = nullptr;
+    for (const auto& o : truth.objects)
+      if (o.cls == q.object || o.name == q.object) {
+        obj = &o;
+        break;
+      }
+    if (!obj) throw std::runtime_error("oracle: no object '" + q.object + "' in the ground truth");
+    const int s = truth.SurfaceIndex(obj->surface);
+    const int idx = q.kind == QueryKind::kPriorRoom ? truth.RoomOfSurface(s) : s;
+    const size_t expect = q.kind == QueryKind::kPriorRoom ? truth.rooms.size() : truth.surfaces.size();
+    if (s < 0 || idx < 0 || q.options.size() != expect)
+      throw std::logic_error("oracle: options of the prior query do not follow the household order");
+    coco::estimator::LlmAnswer a;
+    a.distribution.assign(q.options.size(), 0.0);
+    a.distribution[idx] = 1.0;
+    return a;
+  };
+}
+
+// The human_prior reference: the MCQA path whose prior queries are answered with the
+// placement distribution the generator samples from (Housekeep scores, normalised as in the
+// appendix): surfaces = that distribution, rooms = its sum per room. Not co-location (the
+// design table's "optional" is off, as estimator.human_prior_colocation defaults).
+coco::executor::AnswerFn HumanPriorAnswers(const coco::generator::PlacementModel* model,
+                                           const coco::core::Household& truth,
+                                           coco::executor::AnswerFn inner) {
+  if (!model) throw std::invalid_argument("human_prior needs the Housekeep model: give --housekeep");
+  return [model, truth, inner](const coco::estimator::LlmQuery& q, std::string* fallback) {
+    using coco::estimator::QueryKind;
+    if (q.kind != QueryKind::kPriorRoom && q.kind != QueryKind::kPriorSurface)
+      return inner(q, fallback);
+    std::vector<double> p =
+        coco::generator::ObjectSurfaceDistribution(*model, truth, q.object, false);
+    double total = 0.0;
+    for (double x : p) total += x;
+    if (!(total > 0.0)) {  // implausible everywhere (not placeable): uniform
+      p.assign(truth.surfaces.size(), 1.0);
+      total = static_cast<double>(p.size());
+    }
+    for (double& x : p) x /= total;
+    coco::estimator::LlmAnswer a;
+    if (q.kind == QueryKind::kPriorSurface) {
+      a.distribution = p;
+    } else {
+      a.distribution.assign(truth.rooms.size(), 0.0);
+      for (size_t s = 0; s < p.size(); ++s)
+        a.distribution[truth.RoomOfSurface(static_cast<int>(s))] += p[s];
+    }
+    if (a.distribution.size() != q.options.size())
+      throw std::logic_error(
+          "human_prior: options of the prior query do not follow the household order");
+    return a;
+  };
+}
+
+struct Job {
+  std::string layout;
+  int index = 0;
+  uint64_t seed = 0;
+  std::string method;
+};
+
+EpisodeRow RunOne(const coco::core::Household& truth, const coco::executor::StackConfig& base,
+                  const Job& job, int replan_limit, coco::llm::Gateway* gateway,
+                  const coco::generator::PlacementModel* model,
+                  std::vector<coco::core::DetectRecord>* detects = nullptr) {
+  coco::executor::StackConfig cfg = base;
+  cfg.seed = job.seed;  // estimator and simulator seeds differ per household, not per method
+  coco::executor::InProcessOptions opt;
+  const bool reference = job.method == "oracle" || job.method == "human_prior";
+  opt.method = reference ? "mcqa" : job.method;
+  opt.episode_id = job.layout + ":" + std::to_string(job.index) + ":" + job.method;
+  opt.replan_limit = replan_limit;
+  coco::executor::AnswerFn answers = coco::executor::GatewayAnswers(gateway);
+  if (job.method == "oracle") answers = OracleAnswers(truth, answers);
+  if (job.method == "human_prior") answers = HumanPriorAnswers(model, truth, answers);
+  // Contract mismatch (reported to the lead): the estimator writes the LGBU context's belief
+  // as "belief_text", the gateway's ParseLgbuContext wants "belief". Rename it on the way.
+  auto fallbacks = std::make_shared<int>(0);  // replies the gateway marked as fallbacks
+  answers = [inner = answers, fallbacks](const coco::estimator::LlmQuery& q, std::string* fallback) {
+    std::string reason;
+    auto counted = [&](const coco::estimator::LlmQuery& query) {
+      coco::estimator::LlmAnswer a = inner(query, &reason);
+      if (!reason.empty()) ++*fallbacks;
+      if (fallback) *fallback = reason;
+      return a;
+    };
+    if (q.kind != coco::estimator::QueryKind::kLgbu) return counted(q);
+    coco::estimator::LlmQuery fixed = q;
+    try {
+      auto ctx = nlohmann::json::parse(q.context);
+      if (ctx.is_object() && !ctx.contains("belief") && ctx.contains("belief_text")) {
+        ctx["belief"] = ctx["belief_text"];
+        ctx.erase("belief_text");
+        fixed.context = ctx.dump();
+      }
+    } catch (const std::exception&) {
+      // leave it: the gateway names the bad field
+    }
+    coco::estimator::LlmAnswer a = counted(fixed);
+    if (a.distribution.size() != q.options.size()) {
+      // The gateway refused the query (kError, e.g. more than 26 options for the lettered
+      // LGBU prompt: 8r32s surface level). Answer as its fallback would: uniform, counted.
+      if (reason.empty()) ++*fallbacks;
+      if (fallback && fallback->empty()) *fallback = "LGBU " + q.object + ": gateway error";
+      a.options.clear();
+      a.distribution.assign(q.options.size(), 1.0 / static_cast<double>(q.options.size()));
+    }
+    return a;
+  };
+  const auto res = coco::executor::RunInProcess(truth, cfg, opt, answers);
+  EpisodeRow r;
+  r.layout = job.layout;
+  r.household_seed = job.seed;
+  r.method = job.method;
+  r.success = res.report.success;
+  r.replans = res.report.replans;
+  r.planning_s = res.report.planning_s;
+  r.execution_s = res.report.execution_s;
+  r.detects = static_cast<int>(res.report.detects.size());
+  r.base_distance = res.report.base_distance;
+  r.fallbacks = *fallbacks;
+  if (detects) *detects = res.report.detects;
+  return r;
+}
+
+// Progress on stderr: \r updates on a terminal, otherwise a line per 10%.
+class Progress {
+ public:
+  explicit Progress(int total) : total_(total), tty_(isatty(2) != 0), start_(Clock::now()) {}
+  void Done() {
+    std::lock_guard<std::mutex> lock(mu_);
+    ++done_;
+    const double el = std::chrono::duration<double>(Clock::now() - start_).count();
+    const double rate = el > 0 ? done_ / el : 0.0;
+    const double eta = rate > 0 ? (total_ - done_) / rate : 0.0;
+    char buf[160];
+    std::snprintf(buf, sizeof(buf), "coco_bench: %d/%d episodes (%.0f%%), %.3f episodes/s, ETA %.0f s",
+                  done_, total_, total_ ? 100.0 * done_ / total_ : 100.0, rate, eta);
+    if (tty_) {
+      std::fprintf(stderr, "\r%s   %s", buf, done_ == total_ ? "\n" : "");
+    } else {
+      const int decile = total_ ? (10 * done_) / total_ : 10;
+      if (decile > last_decile_ || done_ == total_) {
+        last_decile_ = decile;
+        std::fprintf(stderr, "%s\n", buf);
+      }
+    }
+    std::fflush(stderr);
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  std::mutex mu_;
+  int total_, done_ = 0, last_decile_ = 0;
+  bool tty_;
+  Clock::time_point start_;
+};
+
+std::vector<std::string> Ordered(const std::vector<std::string>& canon,
+                                 const std::set<std::string>& present) {
+  std::vector<std::string> out;
+  for (const auto& c : canon)
+    if (present.count(c)) out.push_back(c);
+  for (const auto& p : present)
+    if (std::find(out.begin(), out.end(), p) == out.end()) out.push_back(p);
+  return out;
+}
+
+void WriteSummary(const std::string& out, const std::vector<EpisodeRow>& rows,
+                  std::vector<std::string> layouts, std::vector<std::string> methods,
+                  bool adversarial) {
+  std::set<std::string> pl, pm;
+  for (const auto& r : rows) {
+    pl.insert(r.layout);
+    pm.insert(r.method);
+  }
+  if (layouts.empty()) layouts = Ordered(kAllLayouts, pl);
+  if (methods.empty()) methods = Ordered(kAllMethods, pm);
+  coco::core::WriteFileAtomic(out + "/summary.md",
+                              coco::bench::SummaryMarkdown(rows, layouts, methods, adversarial));
+  coco::bench::WriteFigures(out, rows, layouts, methods, adversarial);
+}
+
+int Scenario(const std::string& path, const coco::executor::StackConfig& cfg,
+             const std::vector<std::string>& methods, int replan_limit,
+             const coco::generator::PlacementModel* model) {
+  const coco::core::Household truth = coco::core::LoadLayout(path);
+  coco::llm::Gateway gateway(cfg.llm);
+  for (const auto& m : methods) {
+    Job job{fs::path(path).stem().string(), 0, cfg.seed, m};
+    std::vector<coco::core::DetectRecord> detects;
+    const EpisodeRow r = RunOne(truth, cfg, job, replan_limit, &gateway, model, &detects);
+    std::cout << coco::bench::DisplayName(m) << ":\n";
+    for (size_t i = 0; i < detects.size(); ++i) {
+      const auto& d = detects[i];
+      std::cout << "detect ?" << d.object << " ?" << d.surface << " ?" << d.room << " (" << i + 1
+                << ")" << (d.found ? "" : "  -- not found") << "\n";
+    }
+    std::cout << "Num of Replan: " << r.replans << (r.success ? "" : "  (FAILED)") << "\n\n";
+    if (r.fallbacks > 0)
+      std::cerr << "coco_bench: " << m << ": " << r.fallbacks << " LLM fallback replies\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"coco_bench: the paper's benchmark (Sec. IV-A, Tables II-III)"};
+  app.fallthrough();
+  std::string housekeep, config = "config/coco.yaml", layouts_s, methods_s = "all", out, shard_s,
+                         scenario, log_level = "error";
+  int problems = 50, jobs = 1, replan_limit = 0;
+  uint64_t seed = 1;
+  bool adversarial = false;
+  app.add_option("--housekeep", housekeep, "housekeep_rankings.csv (required to run a sweep)");
+  app.add_option("--config", config, "stack config")->check(CLI::ExistingFile);
+  app.add_option("--layouts", layouts_s, "comma list (default: all six)");
+  app.add_option("--methods", methods_s, "comma list or 'all'");
+  app.add_option("--problems", problems, "households per layout")->check(CLI::PositiveNumber);
+  app.add_option("--seed", seed, "base seed; household i of layout L: DeriveSeed(seed, \"L:i\")");
+  app.add_option("--out", out, "output directory");
+  app.add_option("--jobs", jobs, "worker threads")->check(CLI::PositiveNumber);
+  app.add_option("--shard", shard_s, "i/N: run only episodes with index % N == i");
+  app.add_flag("--adversarial", adversarial, "uniform object placements (Fig. 6)");
+  app.add_option("--replan-limit", replan_limit, "override executor.replan_limit (<= 0: config)");
+  app.add_option("--scenario", scenario, "run one layout with ground truth and print detects")
+      ->check(CLI::ExistingFile);
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error");
+  auto* merge = app.add_subcommand("merge", "join shard outputs (DIR/episodes.csv) into --out");
+  std::vector<std::string> merge_dirs;
+  merge->add_option("dirs", merge_dirs, "shard output directories")->required();
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    coco::core::InitLogging("coco_bench", log_level);
+    const std::vector<std::string> methods = ParseMethods(methods_s);
+    std::vector<std::string> layouts = layouts_s.empty() ? kAllLayouts : SplitList(layouts_s);
+    for (const auto& l : layouts) coco::generator::LayoutSpec::Parse(l);  // validate early
+
+    if (*merge) {
+      if (out.empty()) throw std::invalid_argument("merge needs --out DIR");
+      fs::create_directories(out);
+      const std::string path = out + "/episodes.csv";
+      std::set<coco::bench::EpisodeKey> have;
+      for (const auto& r : coco::bench::ReadEpisodes(path)) have.insert(coco::bench::KeyOf(r));
+      coco::bench::EpisodeWriter writer(path);
+      int added = 0;
+      for (const auto& d : merge_dirs) {
+        const std::string p = d + "/episodes.csv";
+        if (!fs::exists(p)) throw std::invalid_argument("merge: " + p + " does not exist");
+        for (const auto& r : coco::bench::ReadEpisodes(p))
+          if (have.insert(coco::bench::KeyOf(r)).second) {
+            writer.Append(r);
+            ++added;
+          }
+      }
+      const auto rows = coco::bench::ReadEpisodes(path);
+      WriteSummary(out, rows, layouts_s.empty() ? std::vector<std::string>{} : layouts,
+                   methods_s == "all" ? std::vector<std::string>{} : methods, adversarial);
+      std::cerr << "coco_bench merge: " << added << " rows added, " << rows.size() << " in " << path
+                << "\n";
+      return 0;
+    }
+
+    const auto cfg = coco::executor::StackConfig::Load(config);
+    if (scenario.empty()) {
+      if (housekeep.empty()) throw std::invalid_argument("--housekeep PATH is required");
+      if (out.empty()) throw std::invalid_argument("--out DIR is required");
+    }
+    int shard_i = 0, shard_n = 1;
+    if (!shard_s.empty()) {
+      if (std::sscanf(shard_s.c_str(), "%d/%d", &shard_i, &shard_n) != 2 || shard_n < 1 ||
+          shard_i < 0 || shard_i >= shard_n)
+        throw std::invalid_argument("--shard '" + shard_s + "': expected i/N with 0 <= i < N");
+    }
+    coco::generator::GeneratorConfig gcfg;
+    {
+      auto root = coco::core::ConfigReader::FromFile(config);
+      coco::core::ReadSection(root, "generator", &gcfg);
+    }
+    if (!housekeep.empty()) gcfg.housekeep_csv = housekeep;
+    auto load_model = [&] {
+      return coco::generator::PlacementModel::Load(
+          gcfg.housekeep_csv, coco::generator::ParseNormalisation(gcfg.normalisation),
+          coco::generator::ParseIncorrectOrder(gcfg.incorrect_rank1));
+    };
+    if (!scenario.empty()) {
+      // The Housekeep model only for human_prior (generator.housekeep_csv unless --housekeep).
+      if (std::find(methods.begin(), methods.end(), "human_prior") == methods.end())
+        return Scenario(scenario, cfg, methods, replan_limit, nullptr);
+      const auto scenario_model = load_model();
+      return Scenario(scenario, cfg, methods, replan_limit, &scenario_model);
+    }
+    const auto model = load_model();
+
+    fs::create_directories(out);
+    const std::string csv = out + "/episodes.csv";
+    std::set<coco::bench::EpisodeKey> done;
+    for (const auto& r : coco::bench::ReadEpisodes(csv)) done.insert(coco::bench::KeyOf(r));
+
+    // Episode index: layouts x households x methods, in that order (shards interleave).
+    std::vector<Job> todo;
+    int64_t index = 0;
+    for (const auto& l : layouts)
+      for (int i = 0; i < problems; ++i) {
+        const uint64_t hs = coco::core::DeriveSeed(seed, l + ":" + std::to_string(i));
+        for (const auto& m : methods) {
+          const bool mine = index++ % shard_n == shard_i;
+          if (mine && !done.count({l, hs, m})) todo.push_back({l, i, hs, m});
+        }
+      }
+    std::cerr << "coco_bench: " << todo.size() << " episodes to run (" << done.size()
+              << " already in " << csv << ")\n";
+
+    coco::llm::Gateway gateway(cfg.llm);  // thread-safe; one cache for all workers
+    coco::bench::EpisodeWriter writer(csv);
+    Progress progress(static_cast<int>(todo.size()));
+    std::atomic<size_t> next{0};
+    std::atomic<int> errors{0};
+    auto worker = [&] {
+      for (size_t k = next++; k < todo.size(); k = next++) {
+        const Job& job = todo[k];
+        try {
+          const auto truth = coco::generator::Generate(
+              model, gcfg, coco::generator::LayoutSpec::Parse(job.layout), job.seed, adversarial);
+          writer.Append(RunOne(truth, cfg, job, replan_limit, &gateway, &model));
+        } catch (const std::exception& e) {
+          ++errors;
+          spdlog::error("episode {} household {} ({}) {}: {}", job.layout, job.index, job.seed,
+                        job.method, e.what());
+        }
+        progress.Done();
+      }
+    };
+    std::vector<std::thread> threads;
+    for (int t = 0; t < jobs; ++t) threads.emplace_back(worker);
+    for (auto& t : threads) t.join();
+
+    WriteSummary(out, coco::bench::ReadEpisodes(csv), layouts, methods, adversarial);
+    if (errors > 0) {
+      std::cerr << "coco_bench: " << errors << " episodes failed with an error (not recorded; a "
+                << "rerun retries them)\n";
+      return 1;
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "coco_bench: " << e.what() << std::endl;
+    return 2;
+  }
+}

@@ -1,0 +1,108 @@
+// The paper's benchmark bookkeeping (Sec. IV-A): one CSV row per episode, resumable, and the
+// summary statistics of Tables II and III (paired differences to the best method with 95%
+// confidence intervals over households) plus the bar charts of Figs. 3, 4 and 6.
+#pragma once
+
+#include <cstdint>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <set>
+#include <string>
+#include <tuple>
+#include <vector>
+
+namespace coco::bench {
+
+/// One finished episode (a row of episodes.csv).
+struct EpisodeRow {
+  std::string layout;          ///< e.g. "6r12s"
+  uint64_t household_seed = 0; ///< DeriveSeed(base seed, layout + ":" + index)
+  std::string method;          ///< estimator method name (or "oracle")
+  bool success = false;
+  int replans = 0;
+  double planning_s = 0.0;     ///< cumulative planner wall time [s]
+  double execution_s = 0.0;    ///< cumulative simulated action time [s]
+  int detects = 0;             ///< detect actions executed
+  double base_distance = 0.0;  ///< cumulative base path length [m]
+  int fallbacks = 0;           ///< LLM replies that were fallbacks (server down, no cache)
+  double time_s() const { return planning_s + execution_s; }
+};
+
+/// The header line of episodes.csv (no newline).
+const std::string& CsvHeader();
+std::string ToCsvLine(const EpisodeRow& r);
+/// Throws std::runtime_error naming path:line for a malformed row or a wrong header.
+std::vector<EpisodeRow> ReadEpisodes(const std::string& path);
+
+using EpisodeKey = std::tuple<std::string, uint64_t, std::string>;  // layout, seed, method
+inline EpisodeKey KeyOf(const EpisodeRow& r) { return {r.layout, r.household_seed, r.method}; }
+
+/// Appends rows to episodes.csv (creating it with the header), one flushed line per row,
+/// from any thread.
+class EpisodeWriter {
+ public:
+  explicit EpisodeWriter(const std::string& path);
+  void Append(const EpisodeRow& r);
+
+ private:
+  std::mutex mu_;
+  std::ofstream out_;
+};
+
+/// Two-sided 95% quantile of Student's t with `df` degrees of freedom (table up to 30,
+/// 1.96 beyond). df < 1 gives NaN.
+double TQuantile975(int df);
+
+struct MeanCi {
+  double mean = 0.0;
+  double half_width = 0.0;  ///< 95% CI half width (NaN for n < 2)
+  int n = 0;
+};
+/// Mean and 95% t-interval of the mean of `x`.
+MeanCi MeanWithCi(const std::vector<double>& x);
+
+/// Reference methods (oracle, human_prior): never the "best method" of Tables II-III.
+bool IsReference(const std::string& method);
+
+/// Display names of the paper ("MCQA with Co-Model", ...).
+std::string DisplayName(const std::string& method);
+
+enum class Metric { kTime, kReplans };
+double Value(const EpisodeRow& r, Metric m);
+
+/// Per layout and method: the values of the metric per household seed.
+using Samples = std::map<std::string, std::map<std::string, std::map<uint64_t, double>>>;
+Samples Collect(const std::vector<EpisodeRow>& rows, Metric m);
+
+/// The paired difference of `method` to `reference` over households both ran.
+MeanCi PairedDifference(const std::map<uint64_t, double>& method,
+                        const std::map<uint64_t, double>& reference);
+
+/// The method with the lowest mean in one layout ("" if none).
+std::string BestMethod(const std::map<std::string, std::map<uint64_t, double>>& by_method,
+                       const std::vector<std::string>& methods);
+
+/// summary.md: Tables II and III (paired differences to the best method per layout), raw
+/// means, success rates, fallbacks, and the mean reduction in time against Baseline.
+std::string SummaryMarkdown(const std::vector<EpisodeRow>& rows,
+                            const std::vector<std::string>& layouts,
+                            const std::vector<std::string>& methods, bool adversarial);
+
+/// One bar per label with a symmetric error bar; written as PNG. Throws on write failure.
+struct Bar {
+  std::string label;
+  double value = 0.0;
+  double error = 0.0;  ///< half width (NaN/0: none)
+  int colour = -1;     ///< palette index (< 0: the bar's position), so a method keeps its colour
+};
+void WriteBarChart(const std::string& path, const std::string& title, const std::string& y_label,
+                   const std::vector<Bar>& bars);
+
+/// The figures: fig3_time_<layout>.png, fig4_replans_<layout>.png and (adversarial)
+/// fig6_adversarial.png in `dir`. Returns the files written.
+std::vector<std::string> WriteFigures(const std::string& dir, const std::vector<EpisodeRow>& rows,
+                                      const std::vector<std::string>& layouts,
+                                      const std::vector<std::string>& methods, bool adversarial);
+
+}  // namespace coco::bench

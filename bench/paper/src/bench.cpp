@@ -1,0 +1,340 @@
+#include "coco/bench/bench.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace coco::bench {
+
+const std::string& CsvHeader() {
+  static const std::string h =
+      "layout,household_seed,method,success,replans,planning_s,execution_s,detects,"
+      "base_distance,fallbacks";
+  return h;
+}
+
+std::string ToCsvLine(const EpisodeRow& r) {
+  char buf[512];
+  std::snprintf(buf, sizeof(buf), "%s,%llu,%s,%d,%d,%.6f,%.6f,%d,%.4f,%d", r.layout.c_str(),
+                static_cast<unsigned long long>(r.household_seed), r.method.c_str(),
+                r.success ? 1 : 0, r.replans, r.planning_s, r.execution_s, r.detects,
+                r.base_distance, r.fallbacks);
+  return buf;
+}
+
+namespace {
+
+std::vector<std::string> SplitComma(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cur;
+  std::istringstream in(line);
+  while (std::getline(in, cur, ',')) out.push_back(cur);
+  if (!line.empty() && line.back() == ',') out.push_back("");
+  return out;
+}
+
+}  // namespace
+
+std::vector<EpisodeRow> ReadEpisodes(const std::string& path) {
+  std::vector<EpisodeRow> rows;
+  std::ifstream in(path);
+  if (!in) return rows;  // absent: nothing done yet
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    if (n == 1) {
+      if (line != CsvHeader())
+        throw std::runtime_error(path + ":1: header is '" + line + "', expected '" + CsvHeader() +
+                                 "'");
+      continue;
+    }
+    const auto f = SplitComma(line);
+    // A row cut short by a killed run (no newline yet) is dropped: it is re-run on resume.
+    if (f.size() != 10) {
+      if (in.peek() == EOF) break;
+      throw std::runtime_error(path + ":" + std::to_string(n) + ": " + std::to_string(f.size()) +
+                               " fields, expected 10 (" + CsvHeader() + ")");
+    }
+    try {
+      EpisodeRow r;
+      r.layout = f[0];
+      r.household_seed = std::stoull(f[1]);
+      r.method = f[2];
+      r.success = std::stoi(f[3]) != 0;
+      r.replans = std::stoi(f[4]);
+      r.planning_s = std::stod(f[5]);
+      r.execution_s = std::stod(f[6]);
+      r.detects = std::stoi(f[7]);
+      r.base_distance = std::stod(f[8]);
+      r.fallbacks = std::stoi(f[9]);
+      rows.push_back(r);
+    } catch (const std::exception& e) {
+      throw std::runtime_error(path + ":" + std::to_string(n) + ": bad number (" + e.what() + ")");
+    }
+  }
+  return rows;
+}
+
+EpisodeWriter::EpisodeWriter(const std::string& path) {
+  bool need_header = true;
+  {
+    std::ifstream in(path, std::ios::binary);
+    if (in) {
+      std::string content((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      in.close();
+      if (!content.empty() && content.back() != '\n') {
+        // A row cut short by a killed run: drop it (ReadEpisodes skipped it, so it is re-run).
+        const size_t keep = content.rfind('\n') == std::string::npos ? 0 : content.rfind('\n') + 1;
+        std::filesystem::resize_file(path, keep);
+        content.resize(keep);
+      }
+      need_header = content.empty();
+    }
+  }
+  out_.open(path, std::ios::app);
+  if (!out_) throw std::runtime_error("cannot open " + path + " for appending");
+  if (need_header) out_ << CsvHeader() << '\n';
+  out_.flush();
+}
+
+void EpisodeWriter::Append(const EpisodeRow& r) {
+  std::lock_guard<std::mutex> lock(mu_);
+  out_ << ToCsvLine(r) << '\n';
+  out_.flush();
+}
+
+double TQuantile975(int df) {
+  static const double kTable[] = {12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306,
+                                  2.262,  2.228, 2.201, 2.179, 2.160, 2.145, 2.131, 2.120,
+                                  2.110,  2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064,
+                                  2.060,  2.056, 2.052, 2.048, 2.045, 2.042};
+  if (df < 1) return std::numeric_limits<double>::quiet_NaN();
+  if (df <= 30) return kTable[df - 1];
+  // Beyond the table: the value at the next tabulated df below (conservative), then normal.
+  if (df < 40) return 2.042;
+  if (df < 60) return 2.021;
+  if (df < 120) return 2.000;
+  return 1.96;
+}
+
+MeanCi MeanWithCi(const std::vector<double>& x) {
+  MeanCi m;
+  m.n = static_cast<int>(x.size());
+  if (x.empty()) return m;
+  double sum = 0.0;
+  for (double v : x) sum += v;
+  m.mean = sum / m.n;
+  if (m.n < 2) {
+    m.half_width = std::numeric_limits<double>::quiet_NaN();
+    return m;
+  }
+  double ss = 0.0;
+  for (double v : x) ss += (v - m.mean) * (v - m.mean);
+  const double sd = std::sqrt(ss / (m.n - 1));  // sample standard deviation
+  m.half_width = TQuantile975(m.n - 1) * sd / std::sqrt(static_cast<double>(m.n));
+  return m;
+}
+
+std::string DisplayName(const std::string& method) {
+  static const std::map<std::string, std::string> kNames = {
+      {"baseline", "Baseline"},
+      {"comodel", "Co-Model"},
+      {"lgbu", "LGBU"},
+      {"mcqa", "MCQA"},
+      {"mcqa_comodel", "MCQA with Co-Model"},
+      {"mcqa_lgbu", "MCQA with LGBU"},
+      {"oracle", "Oracle"},
+      {"human_prior", "Human prior"}};
+  const auto it = kNames.find(method);
+  return it == kNames.end() ? method : it->second;
+}
+
+bool IsReference(const std::string& method) {
+  return method == "oracle" || method == "human_prior";
+}
+
+double Value(const EpisodeRow& r, Metric m) {
+  return m == Metric::kTime ? r.time_s() : static_cast<double>(r.replans);
+}
+
+Samples Collect(const std::vector<EpisodeRow>& rows, Metric m) {
+  Samples s;
+  for (const auto& r : rows) s[r.layout][r.method][r.household_seed] = Value(r, m);
+  return s;
+}
+
+MeanCi PairedDifference(const std::map<uint64_t, double>& method,
+                        const std::map<uint64_t, double>& reference) {
+  std::vector<double> d;
+  for (const auto& [seed, v] : method) {
+    const auto it = reference.find(seed);
+    if (it != reference.end()) d.push_back(v - it->second);
+  }
+  return MeanWithCi(d);
+}
+
+std::string BestMethod(const std::map<std::string, std::map<uint64_t, double>>& by_method,
+                       const std::vector<std::string>& methods) {
+  std::string best;
+  double best_mean = std::numeric_limits<double>::infinity();
+  for (const auto& m : methods) {  // ties: the first in method order
+    const auto it = by_method.find(m);
+    if (it == by_method.end() || it->second.empty()) continue;
+    std::vector<double> v;
+    for (const auto& kv : it->second) v.push_back(kv.second);
+    const double mean = MeanWithCi(v).mean;
+    if (mean < best_mean) {
+      best_mean = mean;
+      best = m;
+    }
+  }
+  return best;
+}
+
+namespace {
+
+std::string Fmt(double v, int digits) {
+  if (!std::isfinite(v)) return "n/a";
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
+  return buf;
+}
+
+std::string PairedTable(const Samples& s, const std::vector<std::string>& layouts,
+                        const std::vector<std::string>& methods, int digits) {
+  std::ostringstream o;
+  o << "| |";
+  for (const auto& l : layouts) o << " " << l << " |";
+  o << "\n|---|";
+  for (size_t i = 0; i < layouts.size(); ++i) o << "---|";
+  o << "\n";
+  // The best method is chosen among the paper's methods; references (Oracle) get a row with
+  // their (negative) difference to it, unless only references ran.
+  std::vector<std::string> candidates;
+  for (const auto& m : methods)
+    if (!IsReference(m)) candidates.push_back(m);
+  if (candidates.empty()) candidates = methods;
+  std::map<std::string, std::string> best;
+  for (const auto& l : layouts) {
+    const auto it = s.find(l);
+    best[l] = it == s.end() ? "" : BestMethod(it->second, candidates);
+  }
+  for (const auto& m : methods) {
+    o << "| **" << DisplayName(m) << "** |";
+    for (const auto& l : layouts) {
+      const auto lit = s.find(l);
+      if (lit == s.end() || !lit->second.count(m) || best[l].empty()) {
+        o << " - |";
+        continue;
+      }
+      if (m == best[l]) {
+        o << " 0 |";
+        continue;
+      }
+      const MeanCi d = PairedDifference(lit->second.at(m), lit->second.at(best[l]));
+      // "*": the best method is statistically superior (mean - CI > 0, Sec. IV-A).
+      const bool superior = std::isfinite(d.half_width) && d.mean - d.half_width > 0.0;
+      o << " " << Fmt(d.mean, digits) << " ± " << Fmt(d.half_width, digits)
+        << (superior ? " *" : "") << " |";
+    }
+    o << "\n";
+  }
+  return o.str();
+}
+
+std::string MeansTable(const Samples& s, const std::vector<std::string>& layouts,
+                       const std::vector<std::string>& methods, int digits) {
+  std::ostringstream o;
+  o << "| |";
+  for (const auto& l : layouts) o << " " << l << " |";
+  o << "\n|---|";
+  for (size_t i = 0; i < layouts.size(); ++i) o << "---|";
+  o << "\n";
+  for (const auto& m : methods) {
+    o << "| " << DisplayName(m) << " |";
+    for (const auto& l : layouts) {
+      const auto lit = s.find(l);
+      if (lit == s.end() || !lit->second.count(m)) {
+        o << " - |";
+        continue;
+      }
+      std::vector<double> v;
+      for (const auto& kv : lit->second.at(m)) v.push_back(kv.second);
+      const MeanCi c = MeanWithCi(v);
+      o << " " << Fmt(c.mean, digits) << " ± " << Fmt(c.half_width, digits) << " (n=" << c.n
+        << ") |";
+    }
+    o << "\n";
+  }
+  return o.str();
+}
+
+}  // namespace
+
+std::string SummaryMarkdown(const std::vector<EpisodeRow>& rows,
+                            const std::vector<std::string>& layouts,
+                            const std::vector<std::string>& methods, bool adversarial) {
+  const Samples time = Collect(rows, Metric::kTime);
+  const Samples replans = Collect(rows, Metric::kReplans);
+  std::ostringstream o;
+  o << "# CoCo-TAMP benchmark summary\n\n";
+  o << rows.size() << " episodes" << (adversarial ? " (adversarial placements)" : "")
+    << ". Each cell: mean ± 95% confidence interval (Student t) of the paired difference to "
+       "the best method (lowest mean among the paper's six; Oracle is a reference) of that layout, over the households both ran; 0 marks "
+       "the best method; * marks mean - CI > 0 (the best method is statistically superior). Time = planning_s (wall) + execution_s (simulated).\n\n";
+  o << "## Table II: cumulative planning and execution time [s] relative to the best method\n\n"
+    << PairedTable(time, layouts, methods, 1) << "\n";
+  o << "## Table III: number of replans relative to the best method\n\n"
+    << PairedTable(replans, layouts, methods, 1) << "\n";
+
+  o << "## Reduction in cumulative time against Baseline\n\n";
+  o << "Per layout 1 - mean(method) / mean(Baseline), averaged over the layouts that ran both.\n\n";
+  o << "| method | reduction [%] | layouts |\n|---|---|---|\n";
+  for (const auto& m : methods) {
+    if (m == "baseline") continue;
+    double sum = 0.0;
+    int n = 0;
+    for (const auto& l : layouts) {
+      const auto lit = time.find(l);
+      if (lit == time.end() || !lit->second.count(m) || !lit->second.count("baseline")) continue;
+      std::vector<double> a, b;
+      for (const auto& kv : lit->second.at(m)) a.push_back(kv.second);
+      for (const auto& kv : lit->second.at("baseline")) b.push_back(kv.second);
+      const double mb = MeanWithCi(b).mean;
+      if (mb <= 0.0) continue;
+      sum += 1.0 - MeanWithCi(a).mean / mb;
+      ++n;
+    }
+    o << "| " << DisplayName(m) << " | " << (n ? Fmt(100.0 * sum / n, 1) : "n/a") << " | " << n
+      << " |\n";
+  }
+  o << "\n## Mean cumulative time [s] (mean ± 95% CI of the mean)\n\n"
+    << MeansTable(time, layouts, methods, 1) << "\n";
+  o << "## Mean replans (mean ± 95% CI of the mean)\n\n"
+    << MeansTable(replans, layouts, methods, 2) << "\n";
+
+  o << "## Success and LLM fallbacks\n\n| layout | method | episodes | success | fallback replies |\n"
+       "|---|---|---|---|---|\n";
+  for (const auto& l : layouts)
+    for (const auto& m : methods) {
+      int n = 0, ok = 0, fb = 0;
+      for (const auto& r : rows)
+        if (r.layout == l && r.method == m) {
+          ++n;
+          ok += r.success ? 1 : 0;
+          fb += r.fallbacks;
+        }
+      if (n) o << "| " << l << " | " << DisplayName(m) << " | " << n << " | " << ok << " | " << fb
+               << " |\n";
+    }
+  return o.str();
+}
+
+}  // namespace coco::bench

@@ -1,0 +1,135 @@
+// Statistics and CSV bookkeeping of coco_bench, against values worked out by hand.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "coco/bench/bench.h"
+
+namespace coco::bench {
+namespace {
+
+TEST(BenchStats, TQuantileTable) {
+  EXPECT_DOUBLE_EQ(TQuantile975(1), 12.706);
+  EXPECT_DOUBLE_EQ(TQuantile975(2), 4.303);
+  EXPECT_DOUBLE_EQ(TQuantile975(30), 2.042);
+  EXPECT_DOUBLE_EQ(TQuantile975(49), 2.021);  // 50 households: df 49, conservative
+  EXPECT_DOUBLE_EQ(TQuantile975(500), 1.96);
+  EXPECT_TRUE(std::isnan(TQuantile975(0)));
+}
+
+TEST(BenchStats, MeanWithCiByHand) {
+  // x = 1,2,3,4: mean 2.5, sample sd sqrt(5/3) = 1.290994, t(3) = 3.182,
+  // half width = 3.182 * 1.290994 / 2 = 2.054.
+  const MeanCi c = MeanWithCi({1, 2, 3, 4});
+  EXPECT_EQ(c.n, 4);
+  EXPECT_DOUBLE_EQ(c.mean, 2.5);
+  EXPECT_NEAR(c.half_width, 3.182 * std::sqrt(5.0 / 3.0) / 2.0, 1e-12);
+  EXPECT_NEAR(c.half_width, 2.054, 1e-3);
+  EXPECT_TRUE(std::isnan(MeanWithCi({7}).half_width));
+}
+
+TEST(BenchStats, PairedDifferenceUsesCommonHouseholdsOnly) {
+  // Households 1,2,3 in both: d = 2, 4, 6 -> mean 4, sd 2, t(2) = 4.303, hw = 4.303*2/sqrt(3).
+  const std::map<uint64_t, double> m = {{1, 12}, {2, 14}, {3, 16}, {9, 1000}};
+  const std::map<uint64_t, double> ref = {{1, 10}, {2, 10}, {3, 10}};
+  const MeanCi d = PairedDifference(m, ref);
+  EXPECT_EQ(d.n, 3);
+  EXPECT_DOUBLE_EQ(d.mean, 4.0);
+  EXPECT_NEAR(d.half_width, 4.303 * 2.0 / std::sqrt(3.0), 1e-12);
+}
+
+TEST(BenchStats, BestMethodIsLowestMeanFirstOnTies) {
+  const std::map<std::string, std::map<uint64_t, double>> by = {
+      {"baseline", {{1, 5}, {2, 7}}}, {"mcqa", {{1, 6}, {2, 6}}}, {"oracle", {{1, 1}, {2, 2}}}};
+  EXPECT_EQ(BestMethod(by, {"baseline", "mcqa"}), "baseline");  // both mean 6: first wins
+  EXPECT_EQ(BestMethod(by, {"baseline", "mcqa", "oracle"}), "oracle");
+}
+
+TEST(BenchCsv, RoundTripAndCutRowIsDropped) {
+  const std::string dir = ::testing::TempDir() + "/bench_csv_test";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string path = dir + "/episodes.csv";
+  EpisodeRow a{"6r12s", 18089641301062367183ull, "mcqa", true, 3, 0.25, 100.5, 4, 12.5, 1};
+  EpisodeRow b = a;
+  b.method = "baseline";
+  {
+    EpisodeWriter w(path);
+    w.Append(a);
+    w.Append(b);
+  }
+  auto rows = ReadEpisodes(path);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].household_seed, 18089641301062367183ull);
+  EXPECT_EQ(rows[0].replans, 3);
+  EXPECT_DOUBLE_EQ(rows[0].time_s(), 100.75);
+  EXPECT_EQ(rows[1].method, "baseline");
+  // A kill mid-row: the partial line is ignored by the reader and removed by the writer.
+  { std::ofstream(path, std::ios::app) << "6r12s,123,lg"; }
+  EXPECT_EQ(ReadEpisodes(path).size(), 2u);
+  {
+    EpisodeWriter w(path);
+    b.method = "lgbu";
+    w.Append(b);
+  }
+  rows = ReadEpisodes(path);
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[2].method, "lgbu");
+}
+
+TEST(BenchCsv, WrongHeaderNamesTheFile) {
+  const std::string path = ::testing::TempDir() + "/bench_bad_header.csv";
+  { std::ofstream(path) << "a,b,c\n"; }
+  try {
+    ReadEpisodes(path);
+    FAIL() << "no throw";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ":1"), std::string::npos) << e.what();
+  }
+}
+
+TEST(BenchSummary, TablesHaveEveryMethodAndZeroForTheBest) {
+  std::vector<EpisodeRow> rows;
+  for (uint64_t s = 1; s <= 3; ++s) {
+    rows.push_back({"4r8s", s, "baseline", true, static_cast<int>(2 * s), 0, 10.0 * s, 1, 0, 0});
+    rows.push_back({"4r8s", s, "mcqa", true, static_cast<int>(s), 0, 5.0 * s, 1, 0, 0});
+  }
+  const std::string md = SummaryMarkdown(rows, {"4r8s"}, {"baseline", "mcqa"}, false);
+  // Replans: baseline - mcqa = 1,2,3 -> 2.0 ± 4.303 * 1 / sqrt(3) = 2.484.
+  EXPECT_NE(md.find("| **Baseline** | 2.0 ± 2.5 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| **MCQA** | 0 |"), std::string::npos) << md;
+  // Time: baseline - mcqa = 5,10,15 -> 10.0 ± 4.303 * 5 / sqrt(3) = 12.42.
+  EXPECT_NE(md.find("| **Baseline** | 10.0 ± 12.4 |"), std::string::npos) << md;
+  // Reduction against Baseline: 1 - 10/20 = 50%.
+  EXPECT_NE(md.find("| MCQA | 50.0 | 1 |"), std::string::npos) << md;
+}
+
+TEST(BenchSummary, StarMarksStatisticallySuperiorBest) {
+  // Replans baseline 3,5,7 vs mcqa 1,2,3: d = 2,3,4 -> mean 3, sd 1, hw 4.303/sqrt(3) = 2.484;
+  // 3 - 2.484 > 0: the best (MCQA) is statistically superior to Baseline.
+  std::vector<EpisodeRow> rows;
+  for (uint64_t s = 1; s <= 3; ++s) {
+    rows.push_back({"4r8s", s, "baseline", true, static_cast<int>(1 + 2 * s), 0, 1, 1, 0, 0});
+    rows.push_back({"4r8s", s, "mcqa", true, static_cast<int>(s), 0, 1, 1, 0, 0});
+  }
+  const std::string md = SummaryMarkdown(rows, {"4r8s"}, {"baseline", "mcqa"}, false);
+  EXPECT_NE(md.find("| **Baseline** | 3.0 ± 2.5 * |"), std::string::npos) << md;
+}
+
+TEST(BenchSummary, OracleIsAReferenceNotTheBest) {
+  // Oracle replans 0 everywhere, MCQA 1,2,3: MCQA is the best (0), Oracle's row is
+  // 0 - (1,2,3) -> -2.0 ± 2.5.
+  std::vector<EpisodeRow> rows;
+  for (uint64_t s = 1; s <= 3; ++s) {
+    rows.push_back({"4r8s", s, "mcqa", true, static_cast<int>(s), 0, 1, 1, 0, 0});
+    rows.push_back({"4r8s", s, "oracle", true, 0, 0, 1, 1, 0, 0});
+  }
+  const std::string md = SummaryMarkdown(rows, {"4r8s"}, {"mcqa", "oracle"}, false);
+  EXPECT_NE(md.find("| **MCQA** | 0 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| **Oracle** | -2.0 ± 2.5 |"), std::string::npos) << md;
+}
+
+}  // namespace
+}  // namespace coco::bench
