@@ -147,8 +147,6 @@ EpisodeRow RunOne(const coco::core::Household& truth, const coco::executor::Stac
   coco::executor::AnswerFn answers = coco::executor::GatewayAnswers(gateway);
   if (job.method == "oracle") answers = OracleAnswers(truth, answers);
   if (job.method == "human_prior") answers = HumanPriorAnswers(model, truth, answers);
-  // Contract mismatch (reported to the lead): the estimator writes the LGBU context's belief
-  // as "belief_text", the gateway's ParseLgbuContext wants "belief". Rename it on the way.
   auto fallbacks = std::make_shared<int>(0);  // replies the gateway marked as fallbacks
   answers = [inner = answers, fallbacks](const coco::estimator::LlmQuery& q, std::string* fallback) {
     std::string reason;
@@ -159,18 +157,7 @@ EpisodeRow RunOne(const coco::core::Household& truth, const coco::executor::Stac
       return a;
     };
     if (q.kind != coco::estimator::QueryKind::kLgbu) return counted(q);
-    coco::estimator::LlmQuery fixed = q;
-    try {
-      auto ctx = nlohmann::json::parse(q.context);
-      if (ctx.is_object() && !ctx.contains("belief") && ctx.contains("belief_text")) {
-        ctx["belief"] = ctx["belief_text"];
-        ctx.erase("belief_text");
-        fixed.context = ctx.dump();
-      }
-    } catch (const std::exception&) {
-      // leave it: the gateway names the bad field
-    }
-    coco::estimator::LlmAnswer a = counted(fixed);
+    coco::estimator::LlmAnswer a = counted(q);
     if (a.distribution.size() != q.options.size()) {
       // The gateway refused the query (kError, e.g. more than 26 options for the lettered
       // LGBU prompt: 8r32s surface level). Answer as its fallback would: uniform, counted.

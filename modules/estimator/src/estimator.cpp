@@ -469,7 +469,7 @@ std::vector<LlmQuery> Estimator::LgbuQueries(const ObjectState& o, const core::O
         text += (s ? ", " : "") + options.back() + ": " + fmt(joint);
       }
     }
-    ctx["belief_text"] = text;
+    ctx["belief"] = text;  // the gateway's LGBU context (llm/prompts.cpp ParseLgbuContext)
     if (loc < 0) {
       ctx["observation_location"] = "nowhere";
       ctx["visibility"] = 0.0;
