@@ -9,7 +9,9 @@
 #include <spdlog/spdlog.h>
 
 #include <iostream>
+#include <chrono>
 #include <map>
+#include <thread>
 #include <random>
 #include <sstream>
 
@@ -101,6 +103,9 @@ int main(int argc, char** argv) {
             bus.PublishRaw(ch, valid.data(), static_cast<int>(rng() % valid.size()));  // truncated
             if (ch != t::kLlmRequest) bus.PublishRaw(ch, valid.data(), static_cast<int>(valid.size()));
             sent += 3;
+            // Paced: every process's socket receives every packet of the group, and a burst
+            // of hundreds overflows the kernel's receive buffers (dropped, never seen).
+            std::this_thread::sleep_for(std::chrono::milliseconds(3));
           }
         }
         bus.Publish(t::kTask, bad_task);
