@@ -10,6 +10,8 @@ ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${COCO_BUILD_DIR:-$ROOT/build}"
 JOBS="${COCO_JOBS:-2}"
 cd "$ROOT"
+# ccache keys relative to the checkout, so every clone of the repository shares one cache.
+export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$ROOT}" CCACHE_NOHASHDIR="${CCACHE_NOHASHDIR:-true}"
 
 step() { printf '\n==> [setup] %s\n' "$*"; }
 fail() { printf '\n!!! [setup] step failed: %s\n' "$*" >&2; exit 1; }
