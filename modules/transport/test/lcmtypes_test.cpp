@@ -273,7 +273,6 @@ TEST(LcmTypes, NegativeCountAndZeroStringLengthFailCleanly) {
   buf[16] = buf[17] = buf[18] = buf[19] = 0;
   coco_lcm::task_t back;
   EXPECT_LT(back.decode(buf.data(), 0, static_cast<int>(buf.size())), 0);
-  coco_lcm::heartbeat_t hb;
   coco_lcm::llm_request_t rq;
   rq.num_options = 1;
   rq.options = {"kitchen"};
