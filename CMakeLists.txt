@@ -32,6 +32,11 @@ endif()
 if(COCO_SANITIZE)
   add_compile_options(-fsanitize=${COCO_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${COCO_SANITIZE})
+  if(COCO_SANITIZE MATCHES "undefined")
+    # LCM 1.3.1's lcm-cpp-impl.hpp:108 downcasts its subscription objects in a way UBSan's
+    # vptr check rejects (third-party header code, included wherever LCM is used).
+    add_compile_options(-fno-sanitize=vptr)
+  endif()
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
