@@ -61,15 +61,18 @@ walls: [{from: [0, 0], to: [4, 0]}]
   ob.particles = {{{{2, 2, 0.7}, 1.0}}};
   b.objects = {ob};
   Write(dir, "belief", transport::EncodeBelief(b, h, 1));
-  coco_lcm::llm_request_t q;
+  coco_lcm::llm_request_t q{};
   q.num_options = 1;
   q.options = {"kitchen"};
   Write(dir, "llm_request", q);
-  coco_lcm::llm_reply_t y;
+  coco_lcm::llm_reply_t y{};  // value-initialised: LCM leaves counts uninitialised otherwise
+  y.num_options = 1;
+  y.options = {"kitchen"};
+  y.distribution = {1.0};
   Write(dir, "llm_reply", y);
-  coco_lcm::task_t t;
+  coco_lcm::task_t t{};
   Write(dir, "task", t);
-  coco_lcm::heartbeat_t hb;
+  coco_lcm::heartbeat_t hb{};
   Write(dir, "heartbeat", hb);
   return 0;
 }
