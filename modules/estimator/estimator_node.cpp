@@ -30,30 +30,14 @@ namespace transport = coco::transport;
 
 namespace {
 
-#ifndef COCO_HAVE_BULLET_VISIBILITY
-// Built without sim/visibility: frustum only (no occlusion). Logged loudly at start.
-class FrustumVisibility : public core::VisibilityModel {
- public:
-  explicit FrustumVisibility(core::CameraConfig cam) : cam_(cam) {}
-  void Visible(const core::CameraPose& pose, const std::vector<Eigen::Vector3d>& pts,
-               std::vector<uint8_t>* mask) const override {
-    mask->resize(pts.size());
-    for (size_t i = 0; i < pts.size(); ++i) (*mask)[i] = core::InFrustum(cam_, pose, pts[i]);
-  }
-  void SetDynamicOccluders(const std::vector<core::Box>&) override {}
-
- private:
-  core::CameraConfig cam_;
-};
-#endif
-
+// Built without sim/visibility: core::FrustumVisibility (no occlusion), logged loudly.
 est::Session::VisibilityFactory MakeVisibility(const core::CameraConfig& cam) {
   return [cam](const core::Household& known) -> std::unique_ptr<core::VisibilityModel> {
 #ifdef COCO_HAVE_BULLET_VISIBILITY
     return std::make_unique<coco::visibility::BulletVisibility>(known, cam);
 #else
     spdlog::warn("coco_estimator built without sim/visibility: no occlusion in visibility");
-    return std::make_unique<FrustumVisibility>(cam);
+    return std::make_unique<core::FrustumVisibility>(cam);
 #endif
   };
 }

@@ -63,4 +63,10 @@ bool InFrustum(const CameraConfig& cam, const CameraPose& pose, const Eigen::Vec
   return std::abs(yl) <= th * x && std::abs(z) <= tv * x;
 }
 
+void FrustumVisibility::Visible(const CameraPose& pose, const std::vector<Eigen::Vector3d>& points,
+                                std::vector<uint8_t>* mask) const {
+  mask->resize(points.size());
+  for (size_t i = 0; i < points.size(); ++i) (*mask)[i] = InFrustum(cam_, pose, points[i]) ? 1 : 0;
+}
+
 }  // namespace coco::core

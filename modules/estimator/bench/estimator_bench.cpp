@@ -41,20 +41,6 @@ core::Household BenchHouse() {
   return h;
 }
 
-// Frustum test only (no ray casts): isolates the estimator's own cost.
-class FrustumVisibility : public core::VisibilityModel {
- public:
-  explicit FrustumVisibility(core::CameraConfig cam) : cam_(cam) {}
-  void Visible(const core::CameraPose& pose, const std::vector<Eigen::Vector3d>& pts,
-               std::vector<uint8_t>* mask) const override {
-    mask->resize(pts.size());
-    for (size_t i = 0; i < pts.size(); ++i) (*mask)[i] = core::InFrustum(cam_, pose, pts[i]);
-  }
-  void SetDynamicOccluders(const std::vector<core::Box>&) override {}
-
- private:
-  core::CameraConfig cam_;
-};
 
 void RunUpdate(benchmark::State& state, const core::Household& h, const core::CameraConfig& cam,
                core::VisibilityModel& vis);
@@ -71,7 +57,7 @@ void BM_EstimatorUpdate(benchmark::State& state) {
 void BM_EstimatorUpdateFrustumOnly(benchmark::State& state) {
   const core::Household h = BenchHouse();
   core::CameraConfig cam;
-  FrustumVisibility vis(cam);
+  core::FrustumVisibility vis(cam);
   state.SetLabel("frustum only");
   RunUpdate(state, h, cam, vis);
 }

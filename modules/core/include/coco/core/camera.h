@@ -70,4 +70,17 @@ class VisibilityModel {
   virtual void SetDynamicOccluders(const std::vector<Box>& boxes) = 0;
 };
 
+/// Frustum and range only, no occlusion: for benchmarks that isolate a caller's own cost and
+/// for builds without the Bullet visibility library.
+class FrustumVisibility : public VisibilityModel {
+ public:
+  explicit FrustumVisibility(CameraConfig cam) : cam_(cam) {}
+  void Visible(const CameraPose& pose, const std::vector<Eigen::Vector3d>& points,
+               std::vector<uint8_t>* mask) const override;
+  void SetDynamicOccluders(const std::vector<Box>&) override {}
+
+ private:
+  CameraConfig cam_;
+};
+
 }  // namespace coco::core
