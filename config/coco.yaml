@@ -56,7 +56,9 @@ llm:
     light_bulb, lamp, trash_can, wastebasket, tissue_box, clock, picture_frame, cushion, candle,
     plant, houseplant, rug, curtain, towel, battery, remote_control, charger, phone, book, cup,
     mug, water_bottle, shoe, coat_hanger, mirror]
-  lgbu_orders: 1
+  # LGBU (Appendix C): the context prompt, answered like the priors (cloze here, mcqa: GPT-4o).
+  lgbu_mode: cloze             # cloze | mcqa
+  lgbu_orders: 1               # cyclic option orders averaged (lgbu_mode mcqa)
   cache_path: "build/llm_cache.sqlite"   # SQLite response cache ("" = off)
   node_workers: 1
   heartbeat_period_s: 1.0

@@ -444,14 +444,21 @@ std::vector<LlmQuery> Estimator::LgbuQueries(const ObjectState& o, const core::O
     v_room /= room_surfaces_[loc_room].size();
   }
   const bool found_here = det_s >= 0 && (loc < 0 || det_s == loc);
+  // Two decimals, as ParseLgbuContext prints a belief given as numbers: the precision a
+  // language model can use, and an LGBU loop that revisits a belief asks the same prompt (a
+  // cache hit) instead of one that differs in the third decimal.
   auto fmt = [](double p) {
     char buf[32];
-    std::snprintf(buf, sizeof(buf), "%.3f", p);
+    std::snprintf(buf, sizeof(buf), "%.2f", p);
     return std::string(buf);
   };
   std::vector<LlmQuery> out;
   for (LgbuLevel level : {LgbuLevel::kRoom, LgbuLevel::kSurface}) {
     const bool room = level == LgbuLevel::kRoom;
+    // The surface question is bel(x_s | x_r) of the inspected room, the factor of the
+    // hierarchical belief a look at one room informs; with no inspected location there is
+    // nothing to ask about surfaces.
+    if (!room && loc_room < 0) continue;
     nlohmann::json ctx;
     ctx["object"] = o.name;
     ctx["level"] = room ? "room" : "surface";
@@ -463,10 +470,10 @@ std::vector<LlmQuery> Estimator::LgbuQueries(const ObjectState& o, const core::O
         text += (r ? ", " : "") + options.back() + ": " + fmt(o.room_prob[r]);
       }
     } else {
-      for (int s = 0; s < S; ++s) {
+      ctx["room"] = known_.rooms[loc_room].name;
+      for (int s : room_surfaces_[loc_room]) {
         options.push_back(SurfaceOption(known_, s));
-        const double joint = o.room_prob[known_.RoomOfSurface(s)] * o.surface_given_room[s];
-        text += (s ? ", " : "") + options.back() + ": " + fmt(joint);
+        text += (text.empty() ? "" : ", ") + options.back() + ": " + fmt(o.surface_given_room[s]);
       }
     }
     ctx["belief"] = text;  // the gateway's LGBU context (llm/prompts.cpp ParseLgbuContext)
@@ -536,7 +543,34 @@ void Estimator::ApplyLgbu(const LlmQuery& query, const LlmAnswer& answer) {
   LlmQuery as_prior = query;
   as_prior.kind = QueryKind::kPriorRoom;
   StoreAnswer(as_prior, answer, &scratch);
-  ApplyLgbu(query.object, level, scratch.room_prior.at(query.object));
+  const std::vector<double>& dist = scratch.room_prior.at(query.object);
+  if (spdlog::should_log(spdlog::level::debug)) {
+    std::string text;
+    for (size_t i = 0; i < dist.size(); ++i)
+      text += (i ? ", " : "") + query.options[i] + " " + std::to_string(dist[i]);
+    spdlog::debug("estimator: LGBU {} answer for '{}': {}", level == LgbuLevel::kRoom ? "room" : "surface",
+                  query.object, text);
+  }
+  if (level == LgbuLevel::kRoom) return ApplyLgbu(query.object, level, dist);
+  // Surface level: the inspected room's surfaces only (LgbuQueries).
+  int room = -1;
+  try {
+    room = known_.RoomIndex(nlohmann::json::parse(query.context).at("room").get<std::string>());
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(std::string("ApplyLgbu: bad query context 'room': ") + e.what());
+  }
+  if (room < 0) throw std::invalid_argument("ApplyLgbu: query context names an unknown room");
+  const auto& ss = room_surfaces_[room];
+  if (dist.size() != ss.size())
+    throw std::invalid_argument("ApplyLgbu: " + std::to_string(dist.size()) + " values for the " +
+                                std::to_string(ss.size()) + " surfaces of room '" +
+                                known_.rooms[room].name + "'");
+  std::vector<double> p = dist;
+  for (double& x : p) x = std::max(x, cfg_.lgbu_floor);
+  NormalizeInPlace(&p, "LGBU surface answer");
+  auto& o = Obj(query.object);
+  for (size_t i = 0; i < ss.size(); ++i) o.surface_given_room[ss[i]] = p[i];
+  ++seq_;
 }
 
 void Estimator::ApplyLgbu(const std::string& object, LgbuLevel level,

@@ -287,7 +287,13 @@ TEST(HandWorked, LgbuReplacesTheBelief) {
   EXPECT_NE(qr.context.find("\"co_detected\":[\"banana\"]"), std::string::npos);
   EXPECT_NE(qr.context.find("\"visibility\":0.5"), std::string::npos) << qr.context;
   const auto& qs = rep.lgbu_queries[1];
-  EXPECT_EQ(qs.options[0], "coffee table in living room");
+  // The surface question covers the inspected room only: bel(x_s | living room).
+  EXPECT_EQ(qs.options,
+            (std::vector<std::string>{"coffee table in living room", "bench in living room"}));
+  EXPECT_NE(qs.context.find("\"belief\":\"coffee table in living room: 0.50, bench in living "
+                            "room: 0.50\""),
+            std::string::npos)
+      << qs.context;
   EXPECT_NE(qs.context.find("\"visibility\":1.0"), std::string::npos) << qs.context;
   LlmAnswer ans;
   ans.distribution = {1.0, 0.0};
@@ -295,13 +301,20 @@ TEST(HandWorked, LgbuReplacesTheBelief) {
   f.est->ApplyLgbu(qr, ans);
   EXPECT_EQ(f.est->seq(), seq + 1);
   EXPECT_NEAR(f.Apple().room_prob[kLiving], 1.0 / 1.01, kTol);
-  // Surface answer in shuffled option order, matched by text.
+  // Surface answer in shuffled option order, matched by text: (0.0, 0.8) floored -> (0.01,
+  // 0.8) / 0.81; the kitchen's conditional is untouched.
   LlmAnswer as;
-  as.options = {"table in kitchen", "bench in living room", "coffee table in living room"};
-  as.distribution = {0.2, 0.0, 0.8};
+  as.options = {"bench in living room", "coffee table in living room"};
+  as.distribution = {0.0, 0.8};
   f.est->ApplyLgbu(qs, as);
   EXPECT_NEAR(f.Apple().surface_given_room[kCoffee], 0.8 / 0.81, kTol);
+  EXPECT_NEAR(f.Apple().surface_given_room[kBench], 0.01 / 0.81, kTol);
   EXPECT_NEAR(f.Apple().surface_given_room[kTable], 1.0, kTol);
+  // An answer over another room's surfaces is refused, naming the option.
+  LlmAnswer wrong;
+  wrong.options = {"table in kitchen"};
+  wrong.distribution = {1.0};
+  EXPECT_THROW(f.est->ApplyLgbu(qs, wrong), std::invalid_argument);
 }
 
 TEST(HandWorked, DuplicateCommandIsNotAppliedTwice) {

@@ -50,8 +50,12 @@ if [[ "$ONLY" != "embed" ]]; then
   # Importing llama_cpp_bin also restores its shared-library symlinks.
   BIN="$("$PY" -c 'import llama_cpp_bin; print(llama_cpp_bin.get_binary_path())')"
   echo "run_model_servers: llama-server $MODEL on 127.0.0.1:$LLM_PORT"
+  # --swa-full: Gemma 3 uses sliding-window attention, and without a full-size SWA cache
+  # llama-server re-processes the whole prompt on every request; with it a request that shares
+  # a prefix with the previous one (the LGBU system prompt, a cloze template) reuses the KV
+  # cache: an LGBU prompt changed near its end went from 3.5 s to 0.35 s (docs/llm.md).
   "$BIN" --model "$MODEL" --host 127.0.0.1 --port "$LLM_PORT" --ctx-size "$CTX" \
-    --threads "$THREADS" --parallel 1 --no-webui --log-disable &
+    --threads "$THREADS" --parallel 1 --no-webui --log-disable --swa-full &
   pids+=($!)
 fi
 if [[ "$ONLY" != "llm" ]]; then

@@ -39,6 +39,7 @@ void LlmConfig::Read(core::ConfigReader& r) {
   r.GetChoice("toggle_mode", &toggle_mode, {"llm", "list"});
   r.Get("toggle_top_logprobs", &toggle_top_logprobs, Range::Between(1, 5000));
   r.Get("toggle_spread_classes", &toggle_spread_classes);
+  r.GetChoice("lgbu_mode", &lgbu_mode, {"cloze", "mcqa"});
   r.Get("lgbu_orders", &lgbu_orders, Range::Between(1, 26));
   r.Get("cache_path", &cache_path);
   r.Get("node_workers", &node_workers, Range::Between(1, 16));

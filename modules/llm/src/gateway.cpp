@@ -275,6 +275,16 @@ double Gateway::ClozeOptionLogprob(const std::string& prefix, const std::string&
 
 Reply Gateway::PriorCloze(PriorKind kind, const std::string& object,
                           const std::vector<std::string>& options) {
+  const std::string tmpl =
+      kind == PriorKind::kSurface ? cfg_.cloze_surface_template : cfg_.cloze_room_template;
+  return ClozeOverOptions(kind, options, [&](const std::string& room) {
+    return FillTemplate(tmpl, object, room);
+  });
+}
+
+Reply Gateway::ClozeOverOptions(
+    PriorKind kind, const std::vector<std::string>& options,
+    const std::function<std::string(const std::string& room)>& object_prefix) {
   Reply r;
   r.model = cfg_.model;
   r.options = options;
@@ -292,7 +302,7 @@ Reply Gateway::PriorCloze(PriorKind kind, const std::string& object,
     const std::string cont = " " + Humanize(surface);
     std::string fail;
     bool found = false;
-    lp_obj[i] = ClozeOptionLogprob(FillTemplate(tmpl, object, room), cont, &memo, &t, &fail, &found);
+    lp_obj[i] = ClozeOptionLogprob(object_prefix(room), cont, &memo, &t, &fail, &found);
     if (!fail.empty()) {
       t.Apply(&r);
       r.distribution = Uniform(n);
@@ -406,16 +416,26 @@ Reply Gateway::Lgbu(const std::string& object, const std::vector<std::string>& o
     ++errors_;
     return Error(r, "field 'object' is empty");
   }
-  if (std::string bad = CheckOptions(options, 26); !bad.empty()) {
+  const bool mcqa = cfg_.lgbu_mode == "mcqa";
+  if (std::string bad = CheckOptions(options, mcqa ? 26 : 100000); !bad.empty()) {
     ++errors_;
     return Error(r, bad);
   }
   LgbuContext ctx;
+  bool surfaces = false;
   try {
     ctx = ParseLgbuContext(context_json);
+    // Surface options are written "surface in room" (estimator SurfaceOption).
+    std::string surface, room;
+    surfaces = !options.empty() && SplitSurfaceOption(options[0], &surface, &room);
   } catch (const std::invalid_argument& e) {
     ++errors_;
     return Error(r, e.what());
+  }
+  if (!mcqa) {
+    const std::string prefix = LgbuClozePrefix(object, ctx, surfaces);
+    return ClozeOverOptions(surfaces ? PriorKind::kSurface : PriorKind::kRoom, options,
+                            [&](const std::string&) { return prefix; });
   }
   return McqaOverOrders(LgbuSystemPrompt(), options, cfg_.lgbu_orders,
                         [&](const std::vector<std::string>& shown) {

@@ -147,6 +147,16 @@ std::string LgbuUserPrompt(const std::string& object, const LgbuContext& ctx,
          "Return the letter that represents the location:";
 }
 
+std::string LgbuClozePrefix(const std::string& object, const LgbuContext& ctx, bool surfaces) {
+  const std::string name = Humanize(object);
+  return LgbuSystemPrompt() + "\n\n- Current belief about " + name + ": " + ctx.belief_text +
+         "\n" + "- observation_location: " + ctx.observation_location + "\n" +
+         "- visibility: " + ctx.visibility + "\n" + "- result: " + ctx.result + "\n" +
+         "- co_detected: " + ctx.co_detected_text + "\n" +
+         "Given this information, the " + name + " is most likely " +
+         (surfaces ? "on the" : "in the");
+}
+
 std::string FillTemplate(std::string tmpl, const std::string& object, const std::string& room) {
   auto replace = [&](const std::string& key, const std::string& value) {
     for (size_t p = tmpl.find(key); p != std::string::npos; p = tmpl.find(key, p + value.size()))

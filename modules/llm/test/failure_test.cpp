@@ -229,6 +229,37 @@ TEST(Gateway, McqaAveragesCyclicOrdersByHand) {
       << srv.received()[0].body;
 }
 
+TEST(Gateway, LgbuClozeByHand) {
+  // lgbu_mode cloze: the Appendix C context ends "... the toaster is most likely in the" and
+  // each room's first token is scored there (GoodCloze: kitchen -1, bath -3, garage -5),
+  // minus the content-free prior template (kitchen -2, bath -2.5, garage -4): scores
+  // (1, -0.5, -1), softmax at T = 1: e^1, e^-0.5, e^-1 over 3.692692 = .736125, .164252, .099624.
+  FakeServer srv(GoodCloze);
+  Gateway gw(TestConfig(srv.base_url()));
+  const std::string ctx =
+      R"({"belief": "kitchen: 0.500, bathroom: 0.250, garage: 0.250",
+          "observation_location": "kitchen", "visibility": 0.9, "result": "not found",
+          "co_detected": []})";
+  Reply r = gw.Lgbu("toaster", kRooms, ctx);
+  ASSERT_TRUE(r.ok()) << r.reason;
+  EXPECT_NEAR(r.distribution[0], 0.736125, 1e-6);
+  EXPECT_NEAR(r.distribution[1], 0.164252, 1e-6);
+  EXPECT_NEAR(r.distribution[2], 0.099624, 1e-6);
+  EXPECT_EQ(srv.requests(), 2);  // one context prompt, one content-free prompt
+  const std::string& body = srv.received()[0].body;
+  EXPECT_NE(body.find("- result: not found\\n- co_detected: none\\nGiven this information, "
+                      "the toaster is most likely in the\""),
+            std::string::npos)
+      << body;
+  // More than 26 options is fine for cloze (the lettered mcqa form refuses them).
+  std::vector<std::string> many;
+  for (int i = 0; i < 30; ++i) many.push_back("kitchen");
+  LlmConfig c = TestConfig(srv.base_url());
+  c.lgbu_mode = "mcqa";
+  Gateway letters(c);
+  EXPECT_EQ(letters.Lgbu("toaster", many, ctx).status, ReplyStatus::kError);
+}
+
 TEST(Gateway, BadInputIsAnErrorNamingTheField) {
   Gateway gw(TestConfig("http://127.0.0.1:9/v1"));
   Reply r = gw.Prior(PriorKind::kRoom, "", kRooms);

@@ -72,7 +72,10 @@ struct LlmConfig {
       "water_bottle", "shoe", "coat_hanger", "mirror"};
 
   // --- LGBU (Appendix C) ---
-  int lgbu_orders = 1;  ///< cyclic option orders averaged for LGBU
+  /// cloze | mcqa: how the LGBU answer is read (as prior_mode: cloze scores each option's
+  /// first token continuing the Appendix C context; mcqa asks for a letter, GPT-4o).
+  std::string lgbu_mode = "cloze";
+  int lgbu_orders = 1;  ///< cyclic option orders averaged for LGBU (lgbu_mode mcqa)
 
   // --- cache ---
   std::string cache_path = "build/llm_cache.sqlite";  ///< SQLite file ("" = no cache)

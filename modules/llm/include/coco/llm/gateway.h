@@ -96,6 +96,11 @@ class Gateway {
   struct Tally;
   Reply PriorCloze(PriorKind kind, const std::string& object,
                    const std::vector<std::string>& options);
+  /// Cloze scores of `options` (rooms, or "surface in room" when kind is kSurface): each
+  /// option's first token after object_prefix(room), minus the same after the content-free
+  /// prior template, softmax at cloze_temperature, floored. Priors and LGBU share it.
+  Reply ClozeOverOptions(PriorKind kind, const std::vector<std::string>& options,
+                         const std::function<std::string(const std::string& room)>& object_prefix);
   Reply PriorMcqa(const std::string& object, const std::vector<std::string>& options);
   Reply PriorEmbedding(const std::string& object, const std::vector<std::string>& options);
   Reply McqaOverOrders(const std::string& system_prompt,

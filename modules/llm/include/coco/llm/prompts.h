@@ -42,6 +42,10 @@ struct LgbuContext {
 LgbuContext ParseLgbuContext(const std::string& json_text);
 std::string LgbuUserPrompt(const std::string& object, const LgbuContext& ctx,
                            const std::vector<std::string>& options);
+/// The cloze form of Appendix C: system prompt, the context lines, then "Given this
+/// information, the apple is most likely in the" (rooms) / "... on the" (surfaces), which
+/// each option's name continues.
+std::string LgbuClozePrefix(const std::string& object, const LgbuContext& ctx, bool surfaces);
 
 /// Fills a cloze template: {object}, {a_object}, {room}, {a_room} are replaced.
 std::string FillTemplate(std::string tmpl, const std::string& object, const std::string& room);
