@@ -90,6 +90,15 @@ estimator:
   node_resend_period_s: 2.0     # coco_estimator: re-ask unanswered LLM queries [s]
   node_publish_period_s: 1.0    # coco_estimator: re-publish the belief [s]
 
+executor:
+  replan_limit: 100             # the episode fails after this many replans (the paper: 100)
+  no_plan_limit: 5              # ... or after this many planner failures in a row ("stuck")
+  plan_budget_s: 5.0            # planner wall-time budget per call [s]
+  plan_timeout_s: 60.0          # re-send a plan request after this wall time [s]
+  action_timeout_s: 120.0       # re-send an unanswered command after this wall time [s]
+  belief_timeout_s: 20.0        # after a detect, wait at most this for the belief [s]
+  seed: 1                       # base seed of plan requests (seed + plan index)
+
 sim:
   time:                         # HSR-like time model (docs/simulator.md)
     base_speed_mps: 0.3         # base translation [m/s]

@@ -15,6 +15,7 @@ void ExecutorConfig::Read(core::ConfigReader& r) {
   r.Get("plan_timeout_s", &plan_timeout_s, core::Range::Positive());
   r.Get("action_timeout_s", &action_timeout_s, core::Range::Positive());
   r.Get("belief_timeout_s", &belief_timeout_s, core::Range::Positive());
+  r.Get("no_plan_limit", &no_plan_limit, core::Range::NonNegative());
   int64_t s = static_cast<int64_t>(seed);
   r.Get("seed", &s, core::Range::NonNegative());
   seed = static_cast<uint64_t>(s);
@@ -73,9 +74,18 @@ void Episode::OnPlan(const core::Plan& plan, double now_s) {
   ++report_.plans;
   report_.planning_s += plan.planning_time_s;
   if (plan.status != core::PlanStatus::kSolved) {
-    Replan(std::string("planner: ") + core::ToString(plan.status) + ": " + plan.reason, now_s);
+    const std::string why =
+        std::string("planner: ") + core::ToString(plan.status) + ": " + plan.reason;
+    if (cfg_.no_plan_limit > 0 && ++no_plan_streak_ >= cfg_.no_plan_limit) {
+      ++report_.replans;
+      Finish(false, "stuck: no plan " + std::to_string(no_plan_streak_) +
+                        " times in a row; last: " + why);
+      return;
+    }
+    Replan(why, now_s);
     return;
   }
+  no_plan_streak_ = 0;
   queue_.clear();
   for (const auto& a : plan.actions) {
     queue_.push_back(a);
@@ -277,6 +287,7 @@ std::string Episode::Snapshot() const {
       {"wait_for_command", wait_for_command_},
       {"last_belief_command", last_belief_command_},
       {"next_command_id", next_command_id_},
+      {"no_plan_streak", no_plan_streak_},
   };
   return j.dump();
 }
@@ -325,6 +336,7 @@ void Episode::Restore(const std::string& snapshot) {
   wait_for_command_ = j.at("wait_for_command");
   last_belief_command_ = j.at("last_belief_command");
   next_command_id_ = j.at("next_command_id");
+  no_plan_streak_ = j.value("no_plan_streak", 0);  // absent in snapshots before it existed
 }
 
 void Episode::Resume(const core::RobotState& robot, int64_t belief_seq, double now_s) {

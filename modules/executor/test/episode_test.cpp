@@ -190,6 +190,43 @@ TEST(Episode, NoPlanCountsAsReplanAndTimeoutsResend) {
   EXPECT_EQ(port.actions[0].first, port.actions[1].first);  // same id re-sent
 }
 
+TEST(Episode, RepeatedNoPlanStopsAsStuck) {
+  // no_plan_limit 3: two failures replan, the third in a row ends the episode with its own
+  // reason; a solved plan in between resets the streak.
+  RecordingPort port;
+  ExecutorConfig cfg;
+  cfg.no_plan_limit = 3;
+  Episode ep(cfg, &port);
+  ep.Start(AppleTask(), {}, 0, 0.0);
+  auto none = [&](int64_t id) {
+    core::Plan p;
+    p.request_id = id;
+    p.status = core::PlanStatus::kNoPlan;
+    p.reason = "no base pose sees the shelf";
+    return p;
+  };
+  ep.OnPlan(none(port.requests.back().request_id), 1);
+  ep.OnPlan(none(port.requests.back().request_id), 2);
+  EXPECT_FALSE(ep.report().finished);
+  ep.OnPlan(Solved(port.requests.back().request_id, {Move(1)}), 3);
+  ep.OnActionStatus(port.actions.back().first, {core::ActionOutcome::kFailed, "blocked", 1}, 4);
+  ASSERT_EQ(ep.report().replans, 3);
+  ep.OnPlan(none(port.requests.back().request_id), 5);
+  ep.OnPlan(none(port.requests.back().request_id), 6);
+  EXPECT_FALSE(ep.report().finished);
+  // The streak (2) survives a restart: one more failure after Restore stops the episode.
+  RecordingPort port2;
+  Episode again(cfg, &port2);
+  again.Restore(ep.Snapshot());
+  again.OnPlan(none(port.requests.back().request_id), 7);
+  EXPECT_TRUE(again.report().finished);
+  EXPECT_FALSE(again.report().success);
+  EXPECT_EQ(again.report().replans, 6);
+  EXPECT_NE(again.report().reason.find("stuck: no plan 3 times in a row"), std::string::npos)
+      << again.report().reason;
+  EXPECT_NE(again.report().reason.find("no base pose sees the shelf"), std::string::npos);
+}
+
 TEST(Episode, SnapshotRestoreResumesInFlightCommand) {
   RecordingPort port;
   Episode ep(ExecutorConfig{}, &port);

@@ -24,6 +24,10 @@ struct ExecutorConfig {
   double plan_timeout_s = 60.0;    ///< re-send a plan request after this wall time [s]
   double action_timeout_s = 120.0; ///< re-send an unanswered command after this wall time [s]
   double belief_timeout_s = 20.0;  ///< after a detect, wait at most this for the belief [s]
+  /// Give up ("stuck") after this many planner failures in a row with no new evidence in
+  /// between: replanning on an unchanged belief rarely finds what the last calls did not,
+  /// and spinning to replan_limit hides why the episode failed. 0 = never.
+  int no_plan_limit = 5;
   uint64_t seed = 1;               ///< base seed for plan requests (seed + plan index)
   void Read(core::ConfigReader& r);
 };
@@ -109,6 +113,7 @@ class Episode {
   int64_t last_belief_command_ = 0;  ///< newest detect folded into a belief we saw
   double wait_since_s_ = 0.0;
   int64_t next_command_id_ = 1;
+  int no_plan_streak_ = 0;  ///< planner failures since the last solved plan
   std::map<int64_t, ObservedClasses> observed_;  ///< recent observations by command id
 };
 
