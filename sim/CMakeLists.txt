@@ -1,7 +1,7 @@
 # Simulator, visibility library, household generator, renderer (issue: simulator).
 #
 #   coco_visibility  Bullet ray-cast visibility (core::VisibilityModel) for estimator and sim
-#   coco_generator   Housekeep placement model + household generator; tool coco_generate
+#   coco_generator   household generator (on coco_housekeep's placement model); tool coco_generate
 #   coco_simulator   ground-truth world, robot, time model, detection; node coco_sim
 #   coco_render      top-down OpenCV renderer; tool coco_render
 add_subdirectory(visibility)

@@ -1,5 +1,6 @@
 # coco_llm: OpenAI-compatible HTTP client (libcurl), the paper's prompts and scoring, an SQLite
-# response cache, and the Housekeep prior evaluation. No LCM here; the node adds the transport.
+# response cache. No LCM here; the node adds the transport. The Housekeep prior evaluation
+# (coco_prior_eval) reads the annotations through coco_housekeep (modules/housekeep).
 coco_library(NAME coco_llm
   SOURCES
     src/config.cpp
@@ -9,7 +10,6 @@ coco_library(NAME coco_llm
     src/prompts.cpp
     src/scoring.cpp
     src/gateway.cpp
-    src/housekeep.cpp
   DEPS coco_core CURL::libcurl nlohmann_json::nlohmann_json SQLite::SQLite3 Threads::Threads
   PRIVATE_DEPS spdlog::spdlog)
 
@@ -23,9 +23,12 @@ coco_executable(NAME coco_llm_gateway
   SOURCES llm_gateway_node.cpp
   DEPS coco_llm_node CLI11::CLI11 spdlog::spdlog)
 
-coco_executable(NAME coco_prior_eval
-  SOURCES tools/prior_eval.cpp
-  DEPS coco_llm CLI11::CLI11 spdlog::spdlog)
+# Needs modules/housekeep; left out when housekeep is in COCO_SKIP.
+if(TARGET coco_housekeep)
+  coco_executable(NAME coco_prior_eval
+    SOURCES tools/prior_eval.cpp
+    DEPS coco_llm coco_housekeep CLI11::CLI11 spdlog::spdlog)
+endif()
 
 coco_executable(NAME coco_llm_cache
   SOURCES tools/llm_cache.cpp
@@ -34,7 +37,7 @@ coco_executable(NAME coco_llm_cache
 # Unit: pure functions, the cache, and the client against a scripted HTTP server in-process.
 coco_gtest(NAME llm_unit_test
   SOURCES test/prompts_test.cpp test/parse_test.cpp test/scoring_test.cpp test/cache_test.cpp
-          test/housekeep_test.cpp test/config_test.cpp
+          test/config_test.cpp
   DEPS coco_llm
   LABELS unit)
 

@@ -1,10 +1,16 @@
+# The household generator samples from the Housekeep placement model of modules/housekeep.
+if(NOT TARGET coco_housekeep)
+  message(FATAL_ERROR "sim/generator needs coco_housekeep (modules/housekeep): take housekeep "
+                      "out of COCO_SKIP, or add sim to it")
+endif()
+
 coco_library(NAME coco_generator
-  SOURCES src/placement_model.cpp src/generator.cpp
-  DEPS coco_core)
+  SOURCES src/generator.cpp
+  DEPS coco_core coco_housekeep)
 
 coco_executable(NAME coco_generate SOURCES coco_generate.cpp
   DEPS coco_generator CLI11::CLI11 spdlog::spdlog)
 
 coco_gtest(NAME generator_test
-  SOURCES test/placement_model_test.cpp test/generator_test.cpp
+  SOURCES test/generator_test.cpp
   DEPS coco_generator coco_simulator)

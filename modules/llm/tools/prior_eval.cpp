@@ -1,6 +1,7 @@
 // coco_prior_eval: measures the gateway's room and surface priors against the Housekeep human
-// placement distribution (see housekeep.h for the scoring), next to the uniform prior, and
-// optionally the toggler against a labelled list. Writes a Markdown report (docs/priors.md).
+// placement distribution (coco_housekeep: coco/housekeep/placement_model.h has the scoring),
+// next to the uniform prior, and optionally the toggler against a labelled list. Writes a
+// Markdown report (docs/priors.md).
 //
 //   coco_prior_eval --housekeep /work/shared/housekeep/housekeep_rankings.csv
 //                   --config config/coco.yaml [--objects 0] [--out docs/priors.md]
@@ -16,15 +17,30 @@
 
 #include "coco/core/config.h"
 #include "coco/core/util.h"
+#include "coco/housekeep/metrics.h"
+#include "coco/housekeep/placement_model.h"
 #include "coco/llm/cache.h"
 #include "coco/llm/config.h"
 #include "coco/llm/gateway.h"
-#include "coco/llm/housekeep.h"
 #include "coco/llm/prompts.h"
 
 namespace {
 
 using namespace coco::llm;
+using coco::housekeep::ExpectedLogLikelihood;
+using coco::housekeep::KlDivergence;
+using coco::housekeep::Normalisation;
+using coco::housekeep::PlacementModel;
+using coco::housekeep::Top1Agreement;
+
+// The two human weightings reported, under the names the report has always used: "range" is
+// the library's absolute normalisation, (S + 10N) / (20N).
+struct HumanWeights {
+  Normalisation norm;
+  const char* label;
+};
+const HumanWeights kHumanWeights[2] = {{Normalisation::kAbsolute, "range"},
+                                       {Normalisation::kPositive, "positive"}};
 
 struct Acc {
   double top1 = 0, ell = 0, kl = 0;
@@ -90,9 +106,12 @@ int main(int argc, char** argv) {
     coco::core::InitLogging("coco_prior_eval", "warn");
     LlmConfig cfg = LoadLlmConfig(config_path);
     if (!cache_override.empty()) cfg.cache_path = cache_override;
-    const HousekeepData hk = HousekeepData::Load(housekeep);
+    // One model per weighting (the weights are fixed at load time); same rows, same order.
+    const PlacementModel hks[2] = {PlacementModel::Load(housekeep, kHumanWeights[0].norm),
+                                   PlacementModel::Load(housekeep, kHumanWeights[1].norm)};
+    const PlacementModel& hk = hks[0];
     Gateway gw(cfg);
-    std::vector<std::string> objects = hk.objects();
+    std::vector<std::string> objects = hk.Objects();
     if (!split.empty()) {
       if (splits.empty()) throw std::runtime_error("--split needs --splits FILE");
       auto sr = coco::core::ConfigReader::FromFile(splits);
@@ -106,8 +125,7 @@ int main(int argc, char** argv) {
     }
     if (max_objects > 0 && static_cast<size_t>(max_objects) < objects.size())
       objects.resize(static_cast<size_t>(max_objects));
-    const std::vector<std::string>& rooms = hk.rooms();
-    const HumanNorm norms[2] = {HumanNorm::kRange, HumanNorm::kPositive};
+    const std::vector<std::string> rooms = hk.RoomTypes();
     Acc room_acc[2], surf_acc[2];
     int fallbacks = 0, surf_pairs = 0;
     std::string first_fallback;
@@ -120,18 +138,19 @@ int main(int argc, char** argv) {
         ++fallbacks;
         if (first_fallback.empty()) first_fallback = obj + ": " + r.reason;
       }
-      for (int k = 0; k < 2; ++k) room_acc[k].Add(hk.RoomDistribution(obj, rooms, norms[k]), r.distribution);
+      for (int k = 0; k < 2; ++k)
+        room_acc[k].Add(hks[k].RoomTypeDistribution(obj, rooms), r.distribution);
       if (!skip_surfaces) {
         // A fixed subset of the rooms with >= 2 receptacles, seeded per object (llm.seed).
         std::vector<std::string> srooms;
         for (const std::string& room : rooms)
-          if (hk.receptacles(room).size() >= 2) srooms.push_back(room);
+          if (hk.ReceptaclesInFileOrder(room).size() >= 2) srooms.push_back(room);
         coco::core::Rng rng(coco::core::DeriveSeed(static_cast<uint64_t>(cfg.seed), obj));
         std::shuffle(srooms.begin(), srooms.end(), rng);
         if (surface_rooms > 0 && static_cast<size_t>(surface_rooms) < srooms.size())
           srooms.resize(static_cast<size_t>(surface_rooms));
         for (const std::string& room : srooms) {
-          const auto& recs = hk.receptacles(room);
+          const auto& recs = hk.ReceptaclesInFileOrder(room);
           std::vector<std::string> opts;
           for (const auto& rec : recs) opts.push_back(Humanize(rec) + " in " + Humanize(room));
           Reply s = gw.Prior(PriorKind::kSurface, obj, opts);
@@ -140,7 +159,8 @@ int main(int argc, char** argv) {
             if (first_fallback.empty()) first_fallback = obj + "/" + room + ": " + s.reason;
           }
           ++surf_pairs;
-          for (int k = 0; k < 2; ++k) surf_acc[k].Add(hk.SurfaceDistribution(obj, room, norms[k]), s.distribution);
+          for (int k = 0; k < 2; ++k)
+            surf_acc[k].Add(hks[k].ReceptacleDistribution(obj, room), s.distribution);
         }
       }
       if ((oi + 1) % 25 == 0)
@@ -194,7 +214,7 @@ int main(int argc, char** argv) {
         << cfg.cloze_logprobs << ", cloze_temperature " << cfg.cloze_temperature << ", prob_floor "
         << cfg.prob_floor << "\n";
     for (int k = 0; k < 2; ++k) {
-      rep << "\n[human weights: " << ToString(norms[k]) << "]\n";
+      rep << "\n[human weights: " << kHumanWeights[k].label << "]\n";
       rep << Lines("room", room_acc[k]);
       if (!skip_surfaces) rep << Lines("surface", surf_acc[k]);
     }
@@ -221,13 +241,15 @@ int main(int argc, char** argv) {
          << " rooms drawn once from the rooms with >= 2 receptacles\n"
          << "  (std::shuffle with mt19937_64 seeded by DeriveSeed(llm.seed, object)), one `Prior(surface)`\n"
          << "  over that room's receptacles written \"receptacle in room\".\n"
-         << "- Human distribution (the reference): per (object, room) of N receptacles and per\n"
-         << "  annotator, correct rank k scores N-(k-1), incorrect rank k (1 = least likely) scores\n"
-         << "  -(N-(k-1)), implausible 0; summed over the 10 annotators; a receptacle called implausible\n"
-         << "  by more than 5 annotators is dropped (weight 0). Summed scores S in [-10N, 10N] become\n"
-         << "  weights w: `range` w = (S+10N)/(20N) (the appendix's \"normalised to [0,1]\", literal);\n"
-         << "  `positive` w = max(S,0)/(10N) (only net-correct placements). P(surface | room) is\n"
-         << "  proportional to w; P(room) to the mean w of the room's kept receptacles.\n"
+         << "- Human distribution (the reference; coco_housekeep, the generator's reader): per\n"
+         << "  (object, room) of N receptacles and per annotator, correct rank k scores N-(k-1),\n"
+         << "  incorrect rank k (1 = least likely) scores -(N-(k-1)), implausible 0 (a rank beyond N,\n"
+         << "  one label of the data, counts as N); summed over the 10 annotators; a receptacle called\n"
+         << "  implausible by more than 5 annotators is dropped (weight 0). Summed scores S in\n"
+         << "  [-10N, 10N] become weights w: `range` w = (S+10N)/(20N) (the appendix's \"normalised\n"
+         << "  to [0,1]\", literal); `positive` w = max(S,0)/(10N) (only net-correct placements).\n"
+         << "  P(surface | room) is proportional to w; P(room) to the mean w of the room's kept\n"
+         << "  receptacles.\n"
          << "- Metrics, averaged over objects (rooms) or (object, room) pairs (surfaces):\n"
          << "  top-1 = the prior's argmax is a human argmax; mean_loglik = sum_i h_i log p_i [nats]\n"
          << "  (the expected log-likelihood of a human placement); kl = KL(h || p) [nats]. Next to\n"

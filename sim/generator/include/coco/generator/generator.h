@@ -12,9 +12,18 @@
 #include "coco/core/config.h"
 #include "coco/core/household.h"
 #include "coco/core/util.h"
-#include "coco/generator/placement_model.h"
+#include "coco/housekeep/placement_model.h"
 
 namespace coco::generator {
+
+// The Housekeep placement model lives in modules/housekeep (coco_housekeep), shared with
+// coco_prior_eval; the generator's callers keep naming it coco::generator::PlacementModel.
+using housekeep::IncorrectOrder;
+using housekeep::Normalisation;
+using housekeep::ParseIncorrectOrder;
+using housekeep::ParseNormalisation;
+using housekeep::PlacementEntry;
+using housekeep::PlacementModel;
 
 /// Plausible box size of a receptacle type [m] (length along the wall, depth, height).
 struct SurfaceSize {
@@ -24,7 +33,7 @@ SurfaceSize SizeOfSurfaceType(const std::string& type);
 
 struct GeneratorConfig {
   std::string housekeep_csv = "../shared/housekeep/housekeep_rankings.csv";  ///< path
-  std::string normalisation = "absolute";       ///< absolute | room_minmax (placement_model.h)
+  std::string normalisation = "absolute";       ///< absolute | room_minmax (coco_housekeep)
   std::string incorrect_rank1 = "least_likely"; ///< CSV incorrect rank 1: least_likely (paper)
   /// Object classes placed in every household (Housekeep object names), one instance each.
   std::vector<std::string> object_classes = {"apple",   "banana", "orange",     "lemon",

@@ -1,10 +1,11 @@
-#include "coco/generator/placement_model.h"
+#include "coco/housekeep/placement_model.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
-namespace coco::generator {
+namespace coco::housekeep {
 namespace {
 
 const std::string kCsv =
@@ -100,11 +101,100 @@ TEST(PlacementModel, BadCsvNamesFileAndLine) {
   EXPECT_THROW(PlacementModel::Load("/nonexistent.csv"), std::runtime_error);
 }
 
+TEST(PlacementModel, PositiveNormalisationByHand) {
+  // positive: max(S, 0) / (10 N) with N = 3; the dropped toilet stays 0.
+  const PlacementModel m = PlacementModel::Parse(kSmall, "small.csv", Normalisation::kPositive);
+  EXPECT_EQ(m.normalisation(), Normalisation::kPositive);
+  EXPECT_DOUBLE_EQ(m.Find("bathroom", "table", "apple")->weight, 18.0 / 30.0);
+  EXPECT_DOUBLE_EQ(m.Find("bathroom", "sink", "apple")->weight, 14.0 / 30.0);
+  EXPECT_DOUBLE_EQ(m.Find("bathroom", "toilet", "apple")->weight, 0.0);
+  // A net-incorrect receptacle gets 0: S = -3 (one annotator, incorrect rank 1 of N = 3).
+  const PlacementModel neg = PlacementModel::Parse(
+      "object,room,receptacle,a0\nx,r,s1,-1\nx,r,s2,1\nx,r,s3,2\n", "neg.csv",
+      Normalisation::kPositive);
+  EXPECT_DOUBLE_EQ(neg.Find("r", "s1", "x")->score, -3);
+  EXPECT_DOUBLE_EQ(neg.Find("r", "s1", "x")->weight, 0.0);
+  EXPECT_DOUBLE_EQ(neg.Find("r", "s2", "x")->weight, 1.0);
+  EXPECT_DOUBLE_EQ(neg.Find("r", "s3", "x")->weight, 2.0 / 3.0);
+}
+
+TEST(PlacementModel, NormalisationNames) {
+  for (const auto n : {Normalisation::kAbsolute, Normalisation::kRoomMinMax,
+                       Normalisation::kPositive})
+    EXPECT_EQ(ParseNormalisation(ToString(n)), n);
+  EXPECT_THROW(ParseNormalisation("range"), std::invalid_argument);
+  EXPECT_EQ(ParseIncorrectOrder("least_likely"), IncorrectOrder::kRank1LeastLikely);
+  EXPECT_EQ(ParseIncorrectOrder("most_likely"), IncorrectOrder::kRank1MostLikely);
+  EXPECT_THROW(ParseIncorrectOrder("first"), std::invalid_argument);
+}
+
+TEST(PlacementModel, AnnotatorCountFromHeader) {
+  // Two annotators: the drop rule is "more than half" of them, the range 2N.
+  const PlacementModel m = PlacementModel::Parse(
+      "object,room,receptacle,a0,a1\nx,r,s1,1,0\nx,r,s2,0,0\n", "two.csv");
+  EXPECT_EQ(m.annotators(), 2);
+  EXPECT_FALSE(m.Find("r", "s1", "x")->dropped);  // 1 of 2 is not more than half
+  EXPECT_TRUE(m.Find("r", "s2", "x")->dropped);
+  EXPECT_DOUBLE_EQ(m.Find("r", "s1", "x")->weight, (2.0 + 4.0) / 8.0);  // (S + 2N) / (4N)
+  EXPECT_EQ(PlacementModel::Parse(kSmall, "small.csv").annotators(), 10);
+}
+
+TEST(PlacementModel, OutOfRangeRanksAreClamped) {
+  // N = 2: rank 5 is clamped to 2 (score 1), rank -3 to -2 (score -2 + 1 = -1).
+  const PlacementModel m = PlacementModel::Parse(
+      "object,room,receptacle,a0,a1\nx,r,s1,5,-3\nx,r,s2,1,1\n", "clamp.csv");
+  EXPECT_EQ(m.clamped_labels(), 2);
+  EXPECT_DOUBLE_EQ(m.Find("r", "s1", "x")->score, 1 + -1);
+  EXPECT_DOUBLE_EQ(m.Find("r", "s2", "x")->score, 4);
+}
+
+TEST(PlacementModel, MalformedFilesNameSourceAndLine) {
+  const auto message = [](const std::string& text) {
+    try {
+      PlacementModel::Parse(text, "m.csv");
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string header = "object,room,receptacle,a0,a1,a2,a3,a4,a5,a6,a7,a8,a9\n";
+  EXPECT_NE(message("").find("m.csv: empty file"), std::string::npos) << message("");
+  EXPECT_NE(message("obj,room,receptacle,a0\n").find("m.csv:1: expected header"),
+            std::string::npos);
+  EXPECT_NE(message("object,room,receptacle\n").find("m.csv:1: expected header"),
+            std::string::npos);
+  EXPECT_NE(message(header).find("m.csv: no data rows"), std::string::npos);
+  const std::string short_row = header + "\napple,bathroom,sink,2,2,2,2,2,1,1,1,-2\n";
+  EXPECT_NE(message(short_row).find("m.csv:3: expected 13 fields, got 12"), std::string::npos)
+      << message(short_row);
+  const std::string trailing = header + "apple,bathroom,sink,2,2,2,2,2,1,1,1,-2,1x\n";
+  EXPECT_NE(message(trailing).find("m.csv:2: annotator a9: expected an integer rank, got '1x'"),
+            std::string::npos)
+      << message(trailing);
+  const std::string dup = header + "apple,bathroom,sink,2,2,2,2,2,1,1,1,-2,-1\n" +
+                          "apple,bathroom,sink,2,2,2,2,2,1,1,1,-2,-1\n";
+  EXPECT_NE(message(dup).find("m.csv:3: duplicate row for (apple, bathroom, sink), first at "
+                              "line 2"),
+            std::string::npos)
+      << message(dup);
+  // CRLF line endings and blank lines are accepted.
+  const PlacementModel crlf = PlacementModel::Parse(
+      "object,room,receptacle,a0\r\n\r\nx,r,s1,1\r\nx,r,s2,-1\r\n", "crlf.csv");
+  EXPECT_DOUBLE_EQ(crlf.Find("r", "s1", "x")->score, 2);
+  EXPECT_DOUBLE_EQ(crlf.Find("r", "s2", "x")->score, -2);
+}
+
 TEST(PlacementModel, RealHousekeepData) {
   const PlacementModel m = PlacementModel::Load(kCsv);
   EXPECT_EQ(m.Objects().size(), 269u);
   EXPECT_EQ(m.RoomTypes().size(), 17u);
   EXPECT_EQ(m.Receptacles("kitchen").size(), 16u);
+  EXPECT_EQ(m.annotators(), 10);
+  for (const auto& room : m.RoomTypes()) {
+    auto in_file_order = m.ReceptaclesInFileOrder(room);
+    std::sort(in_file_order.begin(), in_file_order.end());
+    EXPECT_EQ(in_file_order, m.Receptacles(room)) << room;
+  }
   EXPECT_EQ(m.clamped_labels(), 1);  // clock / dining_room / carpet / a5 = -8 with N = 7
   // The appendix example's annotator (a2) is in the data: multiport_hub in the kitchen,
   // N = 16 here (coffee_machine is ranked first by a2). Check one summed score by hand:
@@ -139,4 +229,4 @@ TEST(PlacementModel, RealHousekeepData) {
 }
 
 }  // namespace
-}  // namespace coco::generator
+}  // namespace coco::housekeep

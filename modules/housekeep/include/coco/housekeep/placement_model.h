@@ -1,19 +1,23 @@
 // The Housekeep placement distribution of the paper's appendix "Simulation Environment
-// Generation", built from housekeep_rankings.csv (docs/simulator.md gives every choice).
+// Generation", built from housekeep_rankings.csv (columns object,room,receptacle,a0..a9; see
+// docs/simulator.md for every choice). The one reader of that file: the household generator
+// (sim/generator, coco::generator::PlacementModel is this class) samples from it and
+// coco_prior_eval (modules/llm/tools) measures LLM priors against it.
 //
-// Per (object, room type) the N receptacle types of that room are scored by each of the ten
-// annotators:
+// Per (object, room type) the N receptacle types of that room are scored by each of the A
+// annotators (A = the CSV's annotator columns, 10 in the public data):
 //   correct rank k   (CSV value  k > 0): score  N - (k - 1)   (rank 1 = most likely = N)
 //   incorrect rank k (CSV value -k < 0): score -N + (k - 1)   (rank 1 = least likely = -N)
 //   implausible      (CSV value 0)     : score 0
 // The incorrect list is ranked "from least to most likely" (paper), so its rank 1 is the
-// least likely placement. A receptacle that more than half of the annotators (> 5 of 10) call
-// implausible is dropped. Scores are summed over annotators (S in [-10N, 10N]) and
-// normalised to a weight in [0, 1]:
-//   absolute (default):  w = (S + 10 N) / (20 N)
+// least likely placement. A label with |rank| > N is clamped to +-N (clamped_labels()). A
+// receptacle that more than half of the annotators (> 5 of 10) call implausible is dropped.
+// Scores are summed over annotators (S in [-A N, A N]) and normalised to a weight in [0, 1]:
+//   absolute (default):  w = (S + A N) / (2 A N)     (prior_eval calls this "range")
 //   room_minmax:         w = (S - min_room S) / (max_room S - min_room S) over the room's
-//                        remaining receptacles for that object (1 if they are all equal).
-// Data are organised room type -> receptacle type -> object.
+//                        remaining receptacles for that object (1 if they are all equal)
+//   positive:            w = max(S, 0) / (A N)       (only net-"correct" placements)
+// Dropped receptacles get w = 0. Data are organised room type -> receptacle type -> object.
 #pragma once
 
 #include <map>
@@ -22,18 +26,20 @@
 
 #include "coco/core/household.h"
 
-namespace coco::generator {
+namespace coco::housekeep {
 
-enum class Normalisation { kAbsolute, kRoomMinMax };
-Normalisation ParseNormalisation(const std::string& s);  ///< "absolute" | "room_minmax"
+enum class Normalisation { kAbsolute, kRoomMinMax, kPositive };
+/// "absolute" | "room_minmax" | "positive"; throws std::invalid_argument otherwise.
+Normalisation ParseNormalisation(const std::string& s);
+const char* ToString(Normalisation n);  ///< the ParseNormalisation spelling
 
 /// How the CSV's incorrect rank maps to likelihood (the paper: rank 1 = least likely).
 enum class IncorrectOrder { kRank1LeastLikely, kRank1MostLikely };
 IncorrectOrder ParseIncorrectOrder(const std::string& s);  ///< "least_likely" | "most_likely"
 
 struct PlacementEntry {
-  double score = 0.0;    ///< summed over annotators, in [-10N, 10N]
-  int n = 0;             ///< receptacles in that room type (N)
+  double score = 0.0;    ///< summed over annotators, in [-A N, A N]
+  int n = 0;             ///< receptacles in that room type for this object (N)
   int implausible = 0;   ///< annotators who gave 0
   bool dropped = false;  ///< implausible > half the annotators
   double weight = 0.0;   ///< normalised to [0,1]; 0 if dropped
@@ -45,7 +51,7 @@ class PlacementModel {
   static PlacementModel Load(const std::string& csv_path,
                              Normalisation norm = Normalisation::kAbsolute,
                              IncorrectOrder order = IncorrectOrder::kRank1LeastLikely);
-  /// Same, from CSV text (tests).
+  /// Same, from CSV text (tests). `source` names the text in error messages.
   static PlacementModel Parse(const std::string& csv_text, const std::string& source,
                               Normalisation norm = Normalisation::kAbsolute,
                               IncorrectOrder order = IncorrectOrder::kRank1LeastLikely);
@@ -58,9 +64,13 @@ class PlacementModel {
   double Weight(const std::string& room_type, const std::string& receptacle,
                 const std::string& object) const;
   /// P(surface_type | room_type, object): weight normalised over the room type's receptacles
-  /// (0 for an unknown room or dropped receptacle; uniform if every weight is 0).
+  /// (0 for an unknown room or dropped receptacle; uniform over the kept ones if every
+  /// weight is 0).
   double PSurfaceGivenRoom(const std::string& room_type, const std::string& receptacle,
                            const std::string& object) const;
+
+  // --- Over a household (the generator, the Human-prior baseline) ---
+
   /// P(room, surface | object) over the surfaces of `h` (one entry per h.surfaces, sums to
   /// 1): weight of (room type, surface type) normalised over the household. Surfaces whose
   /// (room type, type) pair the data do not contain get kUnknownWeight. All zero (object
@@ -75,27 +85,51 @@ class PlacementModel {
   /// P(room | object) over h.rooms: sums of PlacementDistribution per room.
   std::vector<double> RoomDistribution(const core::Household& h, const std::string& object) const;
 
+  // --- Over the data's room and receptacle types (the reference of coco_prior_eval) ---
+
+  /// P(room type | object) over `room_types`: proportional to the mean weight of the room
+  /// type's kept (not dropped) receptacles, 0 for a room type with none. Uniform if every
+  /// room type has weight 0. Throws std::out_of_range for an unknown object or room type.
+  std::vector<double> RoomTypeDistribution(const std::string& object,
+                                           const std::vector<std::string>& room_types) const;
+  /// P(receptacle | object, room type) over ReceptaclesInFileOrder(room_type): proportional
+  /// to the weight (dropped or absent receptacles 0). Uniform over *all* of the room's
+  /// receptacles if every weight is 0 (unlike PSurfaceGivenRoom, which is uniform over the
+  /// kept ones). Throws std::out_of_range for an unknown object or room type.
+  std::vector<double> ReceptacleDistribution(const std::string& object,
+                                             const std::string& room_type) const;
+
+  /// Room types, sorted.
   std::vector<std::string> RoomTypes() const;
+  /// The receptacle types of a room type, sorted (empty for an unknown room type).
   std::vector<std::string> Receptacles(const std::string& room_type) const;
+  /// The same receptacle types in the order of their first row in the CSV (the option order
+  /// coco_prior_eval asks the LLM in); empty for an unknown room type.
+  const std::vector<std::string>& ReceptaclesInFileOrder(const std::string& room_type) const;
+  /// Object categories, sorted.
   std::vector<std::string> Objects() const;
   Normalisation normalisation() const { return norm_; }
+  /// Annotator columns of the CSV (A; 10 in the public data).
+  int annotators() const { return annotators_; }
   /// Labels whose |rank| exceeded the room's receptacle count and were clamped to N.
   int clamped_labels() const { return clamped_; }
 
   /// Weight of a (room, surface) pair absent from the data: the weight of a summed score of
   /// 0 (neutral) under the absolute normalisation.
   static constexpr double kUnknownWeight = 0.5;
-  static constexpr int kAnnotators = 10;
 
  private:
   // room type -> receptacle type -> object -> entry
   std::map<std::string, std::map<std::string, std::map<std::string, PlacementEntry>>> data_;
+  // room type -> receptacle types in CSV order
+  std::map<std::string, std::vector<std::string>> file_order_;
   std::map<std::string, int> objects_;
   Normalisation norm_ = Normalisation::kAbsolute;
+  int annotators_ = 0;
   int clamped_ = 0;
 };
 
 /// One annotator's score for a CSV label in a room of n receptacles (see the header comment).
 double AnnotatorScore(int label, int n, IncorrectOrder order, int incorrect_list_length);
 
-}  // namespace coco::generator
+}  // namespace coco::housekeep

@@ -1,19 +1,29 @@
-#include "coco/generator/placement_model.h"
+#include "coco/housekeep/placement_model.h"
 
 #include <algorithm>
-#include <array>
-#include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
 #include "coco/core/util.h"
 
-namespace coco::generator {
+namespace coco::housekeep {
 
 Normalisation ParseNormalisation(const std::string& s) {
   if (s == "absolute") return Normalisation::kAbsolute;
   if (s == "room_minmax") return Normalisation::kRoomMinMax;
-  throw std::invalid_argument("normalisation '" + s + "': expected absolute or room_minmax");
+  if (s == "positive") return Normalisation::kPositive;
+  throw std::invalid_argument("normalisation '" + s +
+                              "': expected absolute, room_minmax or positive");
+}
+
+const char* ToString(Normalisation n) {
+  switch (n) {
+    case Normalisation::kAbsolute: return "absolute";
+    case Normalisation::kRoomMinMax: return "room_minmax";
+    case Normalisation::kPositive: return "positive";
+  }
+  return "?";
 }
 
 IncorrectOrder ParseIncorrectOrder(const std::string& s) {
@@ -34,7 +44,7 @@ namespace {
 
 struct Row {
   std::string object, room, receptacle;
-  std::array<int, PlacementModel::kAnnotators> labels{};
+  std::vector<int> labels;
   int line = 0;
 };
 
@@ -68,57 +78,79 @@ PlacementModel PlacementModel::Parse(const std::string& text, const std::string&
                                      Normalisation norm, IncorrectOrder order) {
   std::istringstream in(text);
   std::string line;
-  int line_no = 0;
+  // Line 1: object,room,receptacle,<one column per annotator> (a0..a9 in the public data).
+  if (!std::getline(in, line))
+    throw std::runtime_error(source + ": empty file (expected header "
+                             "object,room,receptacle,a0,...)");
+  const std::vector<std::string> header = SplitCsv(line);
+  if (header.size() < 4 || header[0] != "object" || header[1] != "room" ||
+      header[2] != "receptacle")
+    throw std::runtime_error(source + ":1: expected header object,room,receptacle,a0,... "
+                             "(one column per annotator), got '" + line + "'");
+  const int annotators = static_cast<int>(header.size()) - 3;
+
+  int line_no = 1;
   std::vector<Row> rows;
+  std::map<std::tuple<std::string, std::string, std::string>, int> first_line;
   while (std::getline(in, line)) {
     ++line_no;
     if (line.empty() || line == "\r") continue;
     const auto f = SplitCsv(line);
-    if (line_no == 1) {
-      if (f.size() != 3 + kAnnotators || f[0] != "object")
-        throw std::runtime_error(source + ":1: expected header object,room,receptacle,a0..a9");
-      continue;
-    }
-    if (f.size() != 3 + kAnnotators)
+    if (f.size() != header.size())
       throw std::runtime_error(source + ":" + std::to_string(line_no) + ": expected " +
-                               std::to_string(3 + kAnnotators) + " fields, got " +
+                               std::to_string(header.size()) + " fields, got " +
                                std::to_string(f.size()));
     Row r;
     r.object = f[0];
     r.room = f[1];
     r.receptacle = f[2];
     r.line = line_no;
-    for (int a = 0; a < kAnnotators; ++a) {
+    r.labels.resize(static_cast<size_t>(annotators));
+    for (int a = 0; a < annotators; ++a) {
+      const std::string& v = f[3 + a];
       try {
         size_t used = 0;
-        r.labels[a] = std::stoi(f[3 + a], &used);
-        if (used != f[3 + a].size()) throw std::invalid_argument("trailing");
+        r.labels[a] = std::stoi(v, &used);
+        if (used != v.size()) throw std::invalid_argument("trailing");
       } catch (const std::exception&) {
-        throw std::runtime_error(source + ":" + std::to_string(line_no) + ": annotator a" +
-                                 std::to_string(a) + ": expected an integer rank, got '" +
-                                 f[3 + a] + "'");
+        throw std::runtime_error(source + ":" + std::to_string(line_no) + ": annotator " +
+                                 header[3 + a] + ": expected an integer rank, got '" + v + "'");
       }
     }
+    const auto [it, inserted] = first_line.emplace(
+        std::make_tuple(r.object, r.room, r.receptacle), line_no);
+    if (!inserted)
+      throw std::runtime_error(source + ":" + std::to_string(line_no) + ": duplicate row for (" +
+                               r.object + ", " + r.room + ", " + r.receptacle +
+                               "), first at line " + std::to_string(it->second));
     rows.push_back(std::move(r));
   }
   if (rows.empty()) throw std::runtime_error(source + ": no data rows");
+
+  PlacementModel m;
+  m.norm_ = norm;
+  m.annotators_ = annotators;
+  for (const auto& r : rows) {
+    auto& order_of_room = m.file_order_[r.room];
+    if (std::find(order_of_room.begin(), order_of_room.end(), r.receptacle) ==
+        order_of_room.end())
+      order_of_room.push_back(r.receptacle);
+  }
 
   // Group the rows of one (object, room): N and each annotator's incorrect-list length.
   std::map<std::pair<std::string, std::string>, std::vector<const Row*>> groups;
   for (const auto& r : rows) groups[{r.object, r.room}].push_back(&r);
 
-  PlacementModel m;
-  m.norm_ = norm;
   for (const auto& [key, group] : groups) {
     const int n = static_cast<int>(group.size());
-    std::array<int, kAnnotators> incorrect_len{};
+    std::vector<int> incorrect_len(static_cast<size_t>(annotators), 0);
     for (const Row* r : group)
-      for (int a = 0; a < kAnnotators; ++a)
+      for (int a = 0; a < annotators; ++a)
         if (r->labels[a] < 0) ++incorrect_len[a];
     for (const Row* r : group) {
       PlacementEntry e;
       e.n = n;
-      for (int a = 0; a < kAnnotators; ++a) {
+      for (int a = 0; a < annotators; ++a) {
         int label = r->labels[a];
         // One cell of the public data (clock, dining_room, carpet, a5 = -8 with N = 7) ranks
         // beyond the room's receptacle count; clamp so every score stays in [-N, N].
@@ -129,7 +161,7 @@ PlacementModel PlacementModel::Parse(const std::string& text, const std::string&
         if (label == 0) ++e.implausible;
         e.score += AnnotatorScore(label, n, order, incorrect_len[a]);
       }
-      e.dropped = 2 * e.implausible > kAnnotators;
+      e.dropped = 2 * e.implausible > annotators;
       m.data_[r->room][r->receptacle][r->object] = e;
     }
     m.objects_[key.first] = 1;
@@ -152,11 +184,13 @@ PlacementModel PlacementModel::Parse(const std::string& text, const std::string&
     }
     for (auto& [rec, objs] : recs)
       for (auto& [obj, e] : objs) {
+        const double an = annotators * static_cast<double>(e.n);  // A N
         if (e.dropped) {
           e.weight = 0.0;
         } else if (norm == Normalisation::kAbsolute) {
-          const double tenn = kAnnotators * static_cast<double>(e.n);
-          e.weight = (e.score + tenn) / (2.0 * tenn);
+          e.weight = (e.score + an) / (2.0 * an);
+        } else if (norm == Normalisation::kPositive) {
+          e.weight = std::max(e.score, 0.0) / an;
         } else {
           const auto [lo, hi] = range.at(obj);
           e.weight = hi > lo ? (e.score - lo) / (hi - lo) : 1.0;
@@ -190,12 +224,10 @@ double PlacementModel::PSurfaceGivenRoom(const std::string& room, const std::str
   auto r = data_.find(room);
   if (r == data_.end()) return 0.0;
   double total = 0.0;
-  int count = 0;
   for (const auto& [name, objs] : r->second) {
     auto o = objs.find(object);
     if (o == objs.end()) continue;
     total += o->second.weight;
-    ++count;
   }
   const PlacementEntry* e = Find(room, rec, object);
   if (e == nullptr || e->dropped) return 0.0;
@@ -207,7 +239,6 @@ double PlacementModel::PSurfaceGivenRoom(const std::string& room, const std::str
     }
     return kept > 0 ? 1.0 / kept : 0.0;
   }
-  (void)count;
   return e->weight / total;
 }
 
@@ -245,6 +276,53 @@ std::vector<double> PlacementModel::SurfaceGivenRoomDistribution(const core::Hou
   return out;
 }
 
+namespace {
+
+const std::vector<std::string>& RequireRoom(
+    const std::map<std::string, std::vector<std::string>>& file_order, const std::string& room) {
+  auto it = file_order.find(room);
+  if (it == file_order.end())
+    throw std::out_of_range("Housekeep: unknown room type '" + room + "'");
+  return it->second;
+}
+
+}  // namespace
+
+std::vector<double> PlacementModel::RoomTypeDistribution(
+    const std::string& object, const std::vector<std::string>& room_types) const {
+  if (!Known(object)) throw std::out_of_range("Housekeep: unknown object '" + object + "'");
+  std::vector<double> p(room_types.size(), 0.0);
+  double sum = 0.0;
+  for (size_t i = 0; i < room_types.size(); ++i) {
+    double w = 0.0;
+    int kept = 0;
+    for (const std::string& rec : RequireRoom(file_order_, room_types[i])) {
+      const PlacementEntry* e = Find(room_types[i], rec, object);
+      if (e == nullptr || e->dropped) continue;
+      w += e->weight;
+      ++kept;
+    }
+    p[i] = kept ? w / kept : 0.0;
+    sum += p[i];
+  }
+  for (double& v : p) v = sum > 0 ? v / sum : 1.0 / p.size();
+  return p;
+}
+
+std::vector<double> PlacementModel::ReceptacleDistribution(const std::string& object,
+                                                           const std::string& room_type) const {
+  if (!Known(object)) throw std::out_of_range("Housekeep: unknown object '" + object + "'");
+  const auto& recs = RequireRoom(file_order_, room_type);
+  std::vector<double> p(recs.size(), 0.0);
+  double sum = 0.0;
+  for (size_t i = 0; i < recs.size(); ++i) {
+    const PlacementEntry* e = Find(room_type, recs[i], object);
+    sum += p[i] = e == nullptr ? 0.0 : e->weight;  // a dropped entry's weight is 0
+  }
+  for (double& v : p) v = sum > 0 ? v / sum : 1.0 / p.size();
+  return p;
+}
+
 std::vector<std::string> PlacementModel::RoomTypes() const {
   std::vector<std::string> out;
   for (const auto& [room, recs] : data_) out.push_back(room);
@@ -259,10 +337,17 @@ std::vector<std::string> PlacementModel::Receptacles(const std::string& room) co
   return out;
 }
 
+const std::vector<std::string>& PlacementModel::ReceptaclesInFileOrder(
+    const std::string& room) const {
+  static const std::vector<std::string> kNone;
+  auto it = file_order_.find(room);
+  return it == file_order_.end() ? kNone : it->second;
+}
+
 std::vector<std::string> PlacementModel::Objects() const {
   std::vector<std::string> out;
   for (const auto& [o, one] : objects_) out.push_back(o);
   return out;
 }
 
-}  // namespace coco::generator
+}  // namespace coco::housekeep

@@ -1,0 +1,16 @@
+# Housekeep placement annotations (housekeep_rankings.csv, docs/simulator.md): the one reader
+# and the paper's scoring (coco/housekeep/placement_model.h), plus the prior-vs-human metrics
+# (coco/housekeep/metrics.h). No LCM, no node.
+#
+#   coco_housekeep  used by sim/generator (coco_generator, coco_generate, coco_bench) and by
+#                   modules/llm's coco_prior_eval
+coco_library(NAME coco_housekeep
+  SOURCES
+    src/placement_model.cpp
+    src/metrics.cpp
+  DEPS coco_core)
+
+coco_gtest(NAME housekeep_test
+  SOURCES test/placement_model_test.cpp test/reference_test.cpp
+  DEPS coco_housekeep
+  LABELS unit)
