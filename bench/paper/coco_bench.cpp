@@ -184,7 +184,8 @@ EpisodeRow RunOne(const coco::core::Household& truth, const coco::executor::Stac
   return r;
 }
 
-// Progress on stderr: \r updates on a terminal, otherwise a line per 10%.
+// Progress on stderr: \r updates on a terminal, otherwise a line per 10% and at least one a
+// minute (LGBU episodes with a cold cache can take minutes each).
 class Progress {
  public:
   explicit Progress(int total) : total_(total), tty_(isatty(2) != 0), start_(Clock::now()) {}
@@ -201,8 +202,11 @@ class Progress {
       std::fprintf(stderr, "\r%s   %s", buf, done_ == total_ ? "\n" : "");
     } else {
       const int decile = total_ ? (10 * done_) / total_ : 10;
-      if (decile > last_decile_ || done_ == total_) {
+      const auto now = Clock::now();
+      if (decile > last_decile_ || done_ == total_ ||
+          std::chrono::duration<double>(now - last_line_).count() >= 60.0) {
         last_decile_ = decile;
+        last_line_ = now;
         std::fprintf(stderr, "%s\n", buf);
       }
     }
@@ -213,6 +217,7 @@ class Progress {
   using Clock = std::chrono::steady_clock;
   std::mutex mu_;
   int total_, done_ = 0, last_decile_ = 0;
+  Clock::time_point last_line_ = Clock::now();
   bool tty_;
   Clock::time_point start_;
 };
