@@ -404,6 +404,10 @@ int main(int argc, char** argv) {
     for (auto& t : threads) t.join();
 
     WriteSummary(out, coco::bench::ReadEpisodes(csv), layouts, methods, adversarial);
+    const coco::llm::GatewayStats st = gateway.stats();
+    std::cerr << "coco_bench: LLM " << st.http_calls << " HTTP calls, " << st.cache_hits
+              << " cache hits, " << st.fallbacks << " fallbacks (cache "
+              << (cfg.llm.cache_path.empty() ? std::string("off") : cfg.llm.cache_path) << ")\n";
     if (errors > 0) {
       std::cerr << "coco_bench: " << errors << " episodes failed with an error (not recorded; a "
                 << "rerun retries them)\n";
