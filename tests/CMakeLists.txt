@@ -17,6 +17,9 @@ coco_script_test(NAME malformed_messages
   COMMAND ${CMAKE_SOURCE_DIR}/tests/integration/malformed_messages_test.sh LABELS integration TIMEOUT 180)
 coco_script_test(NAME e2e_fault_injection
   COMMAND ${CMAKE_SOURCE_DIR}/tests/e2e/fault_injection_test.sh 6 LABELS e2e TIMEOUT 1500)
+# Model-server faults (slow, down, garbage): a misbehaving server of its own, no real models.
+coco_script_test(NAME e2e_model_fault
+  COMMAND ${CMAKE_SOURCE_DIR}/tests/e2e/model_fault_test.sh LABELS e2e TIMEOUT 300)
 
 # libFuzzer targets (only with -DCOCO_FUZZ=ON and clang; scripts/fuzz.sh)
 add_subdirectory(fuzz)

@@ -5,10 +5,13 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <memory>
 #include <optional>
 #include <set>
+#include <string>
+#include <vector>
 
 #include "coco/core/util.h"
 #include "coco/executor/episode.h"
@@ -74,8 +77,15 @@ class ExecutorNode {
       MaybeStart();
     });
     bus_->Subscribe<coco_lcm::llm_reply_t>(kLlmReply, [this](const coco_lcm::llm_reply_t& m) {
-      if (episode_ && m.status != coco_lcm::llm_reply_t::OK) {
-        episode_->NoteFallback("llm " + m.object + ": " + m.reason);
+      if (m.status == coco_lcm::llm_reply_t::OK) return;
+      const std::string what = "llm " + m.object + ": " + m.reason;
+      // The estimator asks for its priors when the task arrives, before it publishes the
+      // first belief that lets the episode start: keep those answers for the report.
+      if (pending_) {
+        if (std::find(early_fallbacks_.begin(), early_fallbacks_.end(), what) == early_fallbacks_.end())
+          early_fallbacks_.push_back(what);
+      } else if (episode_) {
+        episode_->NoteFallback(what);
       }
     });
     Load();
@@ -98,6 +108,7 @@ class ExecutorNode {
       port_.Report(episode_->report());  // a repeated task: acknowledge with our progress
       return;
     }
+    if (m.episode_id != task_.episode_id) early_fallbacks_.clear();
     task_ = {m.episode_id, m.target_object, m.goal_surface, "", m.replan_limit};
     episode_.reset();
     pending_ = true;
@@ -120,6 +131,8 @@ class ExecutorNode {
     episode_ = std::make_unique<Episode>(cfg_, &port_);
     episode_->set_next_command_id(next_command_id_);
     episode_->Start(task_, *robot_, belief_seq_, core::MonotonicSeconds());
+    for (const auto& f : early_fallbacks_) episode_->NoteFallback(f);
+    early_fallbacks_.clear();
     Save();
   }
 
@@ -165,6 +178,7 @@ class ExecutorNode {
   int64_t belief_seq_ = 0;
   int64_t next_command_id_ = 1;
   std::set<std::string> tracked_;
+  std::vector<std::string> early_fallbacks_;  ///< LLM fallbacks of the pending task
   int ticks_ = 0;
 };
 

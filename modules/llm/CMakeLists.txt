@@ -16,7 +16,8 @@ coco_library(NAME coco_llm
 # The LCM side of the node, a library so the node test can drive it over memq://.
 coco_library(NAME coco_llm_node
   SOURCES node/request_server.cpp
-  DEPS coco_llm coco_transport coco_lcmtypes)
+  DEPS coco_llm coco_transport coco_lcmtypes
+  PRIVATE_DEPS spdlog::spdlog)
 target_include_directories(coco_llm_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 coco_executable(NAME coco_llm_gateway

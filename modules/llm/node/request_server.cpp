@@ -1,5 +1,7 @@
 #include "request_server.h"
 
+#include <spdlog/spdlog.h>
+
 #include "coco/core/util.h"
 
 namespace coco::llm {
@@ -21,6 +23,18 @@ llm_reply_t Skeleton(const llm_request_t& req) {
   r.value = 0;
   r.num_values = 0;
   return r;
+}
+
+const char* KindName(int8_t k) {
+  switch (k) {
+    case llm_request_t::PRIOR_ROOM: return "prior_room";
+    case llm_request_t::PRIOR_SURFACE: return "prior_surface";
+    case llm_request_t::SIMILARITY: return "similarity";
+    case llm_request_t::TOGGLE: return "toggle";
+    case llm_request_t::LGBU: return "lgbu";
+    case llm_request_t::EMBEDDING: return "embedding";
+  }
+  return "unknown";
 }
 
 int8_t ToLcmStatus(ReplyStatus s) {
@@ -115,6 +129,7 @@ void RequestServer::OnRequest(const llm_request_t& req) {
   const std::string bad = ValidateRequest(req);
   if (!bad.empty()) {
     ++stats_.malformed;
+    spdlog::warn("llm: request {} refused: {}", req.request_id, bad);
     llm_reply_t r = Skeleton(req);
     r.status = llm_reply_t::ERROR;
     r.reason = bad;
@@ -140,6 +155,14 @@ void RequestServer::Work() {
       in_.pop_front();
     }
     llm_reply_t rep = Answer(gw_, req);
+    // The reason of every fallback and error is in the gateway's log as well as in the reply
+    // (the executor lists the replies' reasons in the episode report).
+    if (rep.status == llm_reply_t::FALLBACK)
+      spdlog::warn("llm: request {} ({} '{}'): fallback: {}", req.request_id,
+                   KindName(req.kind), req.object, rep.reason);
+    else if (rep.status == llm_reply_t::ERROR)
+      spdlog::warn("llm: request {} ({} '{}'): error: {}", req.request_id,
+                   KindName(req.kind), req.object, rep.reason);
     std::lock_guard<std::mutex> lock(mu_);
     if (rep.status == llm_reply_t::FALLBACK) ++stats_.fallbacks;
     if (rep.status == llm_reply_t::ERROR) ++stats_.errors;

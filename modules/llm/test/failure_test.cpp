@@ -246,7 +246,7 @@ TEST(Gateway, LgbuClozeByHand) {
   EXPECT_NEAR(r.distribution[1], 0.164252, 1e-6);
   EXPECT_NEAR(r.distribution[2], 0.099624, 1e-6);
   EXPECT_EQ(srv.requests(), 2);  // one context prompt, one content-free prompt
-  const std::string& body = srv.received()[0].body;
+  const std::string body = srv.received()[0].body;  // a copy: received() returns by value
   EXPECT_NE(body.find("- result: not found\\n- co_detected: none\\nGiven this information, "
                       "the toaster is most likely in the\""),
             std::string::npos)
