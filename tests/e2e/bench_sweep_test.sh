@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# e2e: a small coco_bench sweep (2 layouts x 3 households x all 8 methods) writes one CSV row per
+# e2e: a small coco_bench sweep (2 layouts x 5 households x all 8 methods, as the issue asks) writes one CSV row per
 # episode, summary.md with Tables II and III for every method (cells recomputed here from the
 # CSV: paired difference to the best method, t-interval with df = n - 1), the figures; a rerun
 # appends nothing (resume), a row cut short by a kill is re-run, shards + merge give the same
@@ -18,9 +18,9 @@ cd "$ROOT"
 rm -rf "$OUT"; mkdir -p "$OUT"
 fail() { echo "FAIL: $*"; exit 1; }
 
-ARGS=(--housekeep "$HK" --layouts 4r8s,6r12s --problems 3 --methods all --jobs 2)
+ARGS=(--housekeep "$HK" --layouts 4r8s,6r12s --problems 5 --methods all --jobs 2)
 N_METHODS=8  # baseline comodel mcqa mcqa_comodel lgbu mcqa_lgbu oracle human_prior
-EXPECT=$((2 * 3 * N_METHODS))
+EXPECT=$((2 * 5 * N_METHODS))
 
 echo "== sweep"
 t0=$(date +%s.%N)
@@ -38,7 +38,7 @@ dups=$(tail -n +2 "$CSV" | cut -d, -f1-3 | sort | uniq -d | wc -l)
 for l in 4r8s 6r12s; do
   for m in baseline comodel mcqa mcqa_comodel lgbu mcqa_lgbu oracle human_prior; do
     n=$(awk -F, -v l=$l -v m=$m '$1 == l && $3 == m' "$CSV" | wc -l)
-    (( n == 3 )) || fail "$l/$m has $n rows, expected 3"
+    (( n == 5 )) || fail "$l/$m has $n rows, expected 5"
   done
 done
 grep -q "episodes/s" "$OUT/run.log" || fail "no progress lines on stderr"
