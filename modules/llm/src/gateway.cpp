@@ -108,17 +108,46 @@ Gateway::CallResult Gateway::Call(const std::string& base_url, const std::string
   while (!base.empty() && base.back() == '/') base.pop_back();
   const std::string url = base + "/" + endpoint;
   const std::string key = ResponseCache::MakeKey(url, body_json);
-  if (cache_) {
+  auto from_cache = [&]() {
     try {
       if (auto hit = cache_->Get(key)) {
         ++cache_hits_;
         out.ok = out.cached = true;
         out.body = std::move(*hit);
-        return out;
+        return true;
       }
     } catch (const std::exception&) {
       // An unreadable cache row is a miss: the answer is fetched again.
     }
+    return false;
+  };
+  // Erases the key from inflight_ on every return path below.
+  struct Flight {
+    Gateway* gw = nullptr;
+    const std::string* key = nullptr;
+    ~Flight() {
+      if (!gw) return;
+      {
+        std::lock_guard<std::mutex> lock(gw->inflight_mu_);
+        gw->inflight_.erase(*key);
+      }
+      gw->inflight_cv_.notify_all();
+    }
+  } flight;
+  if (cache_) {
+    if (from_cache()) return out;
+    std::unique_lock<std::mutex> lock(inflight_mu_);
+    while (inflight_.count(key)) {
+      inflight_cv_.wait(lock);
+      if (!inflight_.count(key)) {
+        lock.unlock();
+        if (from_cache()) return out;  // the other caller's answer
+        lock.lock();                   // it failed: ask ourselves
+      }
+    }
+    inflight_.insert(key);
+    flight.gw = this;
+    flight.key = &key;
   }
   ++http_calls_;
   HttpResponse r = http_->PostJson(url, body_json);

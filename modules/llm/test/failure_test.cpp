@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include "coco/llm/cache.h"
 #include "coco/llm/gateway.h"
@@ -204,6 +205,35 @@ TEST(Gateway, SecondIdenticalRunIsServedFromTheCache) {
   EXPECT_EQ(second.http_calls, 0);
   EXPECT_EQ(srv.requests(), before);
   EXPECT_EQ(second.distribution, first.distribution);
+}
+
+TEST(Gateway, IdenticalConcurrentRequestsAreAskedOnce) {
+  // A model that answers differently every time it is asked (as llama.cpp's logprobs differ in
+  // the last digits): two threads asking the same prior at once must get one answer, from one
+  // HTTP request per distinct prompt (2: the object's and the content-free one).
+  std::atomic<int> calls{0};
+  FakeServer srv([&](const FakeRequest& r) {
+    const double shift = 0.5 * calls++;
+    FakeResponse f = GoodCloze(r);
+    if (r.body.find("toaster") != std::string::npos)
+      f.body = ContentFormReply({{" kitchen", -1.0 - shift}, {" bath", -3.0}, {" garage", -5.0}});
+    f.delay_s = 0.2;
+    return f;
+  });
+  LlmConfig c = TestConfig(srv.base_url());
+  c.cache_path = testing::TempDir() + "/llm_flight_" + std::to_string(getpid()) + ".sqlite";
+  std::remove(c.cache_path.c_str());
+  Gateway gw(c);
+  Reply a, b;
+  std::thread t1([&] { a = gw.Prior(PriorKind::kRoom, "toaster", kRooms); });
+  std::thread t2([&] { b = gw.Prior(PriorKind::kRoom, "toaster", kRooms); });
+  t1.join();
+  t2.join();
+  ASSERT_TRUE(a.ok()) << a.reason;
+  ASSERT_TRUE(b.ok()) << b.reason;
+  EXPECT_EQ(a.distribution, b.distribution);
+  EXPECT_EQ(srv.requests(), 2);
+  std::remove(c.cache_path.c_str());
 }
 
 TEST(Gateway, McqaAveragesCyclicOrdersByHand) {

@@ -9,10 +9,13 @@
 #pragma once
 
 #include <atomic>
+#include <condition_variable>
 #include <cstdint>
 #include <functional>
 #include <map>
 #include <memory>
+#include <mutex>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -115,6 +118,12 @@ class Gateway {
   std::unique_ptr<HttpClient> http_;
   std::unique_ptr<ResponseCache> cache_;
   std::atomic<int64_t> http_calls_{0}, cache_hits_{0}, fallbacks_{0}, errors_{0};
+  // Single flight: a request identical to one in flight waits for it and reads its answer from
+  // the cache, so within one run the same prompt always gets the same answer (llama.cpp's
+  // logprobs differ slightly between two evaluations) and a warm rerun replays a cold run.
+  std::mutex inflight_mu_;
+  std::condition_variable inflight_cv_;
+  std::set<std::string> inflight_;
 };
 
 }  // namespace coco::llm
