@@ -207,14 +207,19 @@ std::string Fmt(double v, int digits) {
   return buf;
 }
 
+// "| | 4r8s | ... |" and its separator row: the head of every per-layout table.
+void LayoutHeader(const std::vector<std::string>& layouts, std::ostringstream* o) {
+  *o << "| |";
+  for (const auto& l : layouts) *o << " " << l << " |";
+  *o << "\n|---|";
+  for (size_t i = 0; i < layouts.size(); ++i) *o << "---|";
+  *o << "\n";
+}
+
 std::string PairedTable(const Samples& s, const std::vector<std::string>& layouts,
                         const std::vector<std::string>& methods, int digits) {
   std::ostringstream o;
-  o << "| |";
-  for (const auto& l : layouts) o << " " << l << " |";
-  o << "\n|---|";
-  for (size_t i = 0; i < layouts.size(); ++i) o << "---|";
-  o << "\n";
+  LayoutHeader(layouts, &o);
   // The best method is chosen among the paper's methods; references (Oracle) get a row with
   // their (negative) difference to it, unless only references ran.
   std::vector<std::string> candidates;
@@ -252,11 +257,7 @@ std::string PairedTable(const Samples& s, const std::vector<std::string>& layout
 std::string MeansTable(const Samples& s, const std::vector<std::string>& layouts,
                        const std::vector<std::string>& methods, int digits) {
   std::ostringstream o;
-  o << "| |";
-  for (const auto& l : layouts) o << " " << l << " |";
-  o << "\n|---|";
-  for (size_t i = 0; i < layouts.size(); ++i) o << "---|";
-  o << "\n";
+  LayoutHeader(layouts, &o);
   for (const auto& m : methods) {
     o << "| " << DisplayName(m) << " |";
     for (const auto& l : layouts) {

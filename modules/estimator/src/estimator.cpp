@@ -529,12 +529,18 @@ std::vector<LlmQuery> Estimator::BuildLgbuQueries(const core::Observation& obs) 
 void Estimator::ApplyLgbu(const LlmQuery& query, const LlmAnswer& answer) {
   if (query.kind != QueryKind::kLgbu) throw std::invalid_argument("ApplyLgbu: not an LGBU query");
   LgbuLevel level;
+  int room = -1;  // surface level: the inspected room (LgbuQueries)
   try {
     const auto ctx = nlohmann::json::parse(query.context);
     const std::string l = ctx.at("level").get<std::string>();
     if (l == "room") level = LgbuLevel::kRoom;
     else if (l == "surface") level = LgbuLevel::kSurface;
     else throw std::invalid_argument("level '" + l + "'");
+    if (level == LgbuLevel::kSurface) {
+      const std::string name = ctx.at("room").get<std::string>();
+      room = known_.RoomIndex(name);
+      if (room < 0) throw std::invalid_argument("unknown room '" + name + "'");
+    }
   } catch (const std::exception& e) {
     throw std::invalid_argument(std::string("ApplyLgbu: bad query context: ") + e.what());
   }
@@ -552,14 +558,7 @@ void Estimator::ApplyLgbu(const LlmQuery& query, const LlmAnswer& answer) {
                   query.object, text);
   }
   if (level == LgbuLevel::kRoom) return ApplyLgbu(query.object, level, dist);
-  // Surface level: the inspected room's surfaces only (LgbuQueries).
-  int room = -1;
-  try {
-    room = known_.RoomIndex(nlohmann::json::parse(query.context).at("room").get<std::string>());
-  } catch (const std::exception& e) {
-    throw std::invalid_argument(std::string("ApplyLgbu: bad query context 'room': ") + e.what());
-  }
-  if (room < 0) throw std::invalid_argument("ApplyLgbu: query context names an unknown room");
+  // Surface level: the inspected room's surfaces only; other rooms' conditionals stay.
   const auto& ss = room_surfaces_[room];
   if (dist.size() != ss.size())
     throw std::invalid_argument("ApplyLgbu: " + std::to_string(dist.size()) + " values for the " +

@@ -451,17 +451,16 @@ Reply Gateway::Lgbu(const std::string& object, const std::vector<std::string>& o
     return Error(r, bad);
   }
   LgbuContext ctx;
-  bool surfaces = false;
   try {
     ctx = ParseLgbuContext(context_json);
-    // Surface options are written "surface in room" (estimator SurfaceOption).
-    std::string surface, room;
-    surfaces = !options.empty() && SplitSurfaceOption(options[0], &surface, &room);
   } catch (const std::invalid_argument& e) {
     ++errors_;
     return Error(r, e.what());
   }
   if (!mcqa) {
+    // Surface options are written "surface in room" (estimator SurfaceOption).
+    std::string surface, room;
+    const bool surfaces = SplitSurfaceOption(options[0], &surface, &room);
     const std::string prefix = LgbuClozePrefix(object, ctx, surfaces);
     return ClozeOverOptions(surfaces ? PriorKind::kSurface : PriorKind::kRoom, options,
                             [&](const std::string&) { return prefix; });
