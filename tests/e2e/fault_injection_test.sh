@@ -6,6 +6,8 @@
 # episode must still end in success.
 #
 #   tests/e2e/fault_injection_test.sh [N]      (default 20; CI runs 6: one per process)
+#   COCO_FAULT_VICTIMS="executor" COCO_FAULT_STEP=3 tests/e2e/fault_injection_test.sh 10
+#     (only these processes; kill after the STEP-th command, default 2)
 # Prints: fault_episodes: N succeeded: S belief_restored: R
 set -uo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
@@ -21,7 +23,8 @@ sed -e 's/^  realtime_factor: .*/  realtime_factor: 0.05/' \
     -e 's/^  action_timeout_s: .*/  action_timeout_s: 6.0/' \
     -e 's/^  belief_timeout_s: .*/  belief_timeout_s: 6.0/' config/coco.yaml >"$OUT/fault.yaml"
 grep -q "realtime_factor: 0.05" "$OUT/fault.yaml" || { echo "FAIL: could not write the test config"; exit 1; }
-victims=(estimator planner executor gateway sim models)
+read -r -a victims <<<"${COCO_FAULT_VICTIMS:-estimator planner executor gateway sim models}"
+step="${COCO_FAULT_STEP:-2}"
 methods=(baseline comodel mcqa_comodel)
 ok=0; restored=0
 for ((i = 0; i < N; i++)); do
@@ -33,10 +36,10 @@ for ((i = 0; i < N; i++)); do
     "$ROOT/scripts/coco-launch" config/launch/sim.yaml --isolated --build-dir "$BUILD" \
     --status-file "$d/status.json" >"$d/launch.log" 2>&1 &
   launch=$!
-  # Mid-episode: after the second command went out.
+  # Mid-episode: after the step-th command went out.
   for _ in $(seq 1 600); do
     grep -qE '^ *task +[|] \[step [0-9]+\] -> ' "$d/launch.log" 2>/dev/null &&
-      [ "$(grep -cE '^ *task +[|] \[step [0-9]+\] -> ' "$d/launch.log")" -ge 2 ] && break
+      [ "$(grep -cE '^ *task +[|] \[step [0-9]+\] -> ' "$d/launch.log")" -ge "$step" ] && break
     kill -0 $launch 2>/dev/null || break
     sleep 0.2
   done

@@ -70,7 +70,7 @@ void Episode::RequestPlan(double now_s) {
 }
 
 void Episode::OnPlan(const core::Plan& plan, double now_s) {
-  if (state_ != State::kPlanning || plan.request_id != request_id_) return;  // stale
+  if (paused_ || state_ != State::kPlanning || plan.request_id != request_id_) return;  // stale
   ++report_.plans;
   report_.planning_s += plan.planning_time_s;
   if (plan.status != core::PlanStatus::kSolved) {
@@ -109,7 +109,7 @@ void Episode::SendNext(double now_s) {
 }
 
 void Episode::OnActionStatus(int64_t command_id, const core::ActionResult& result, double now_s) {
-  if (state_ != State::kExecuting || command_id != in_flight_id_) return;  // stale or repeat
+  if (paused_ || state_ != State::kExecuting || command_id != in_flight_id_) return;  // stale
   if (result.outcome == core::ActionOutcome::kRunning) return;
   report_.execution_s += result.duration_s;
   const core::ActionKind kind = in_flight_.kind;
@@ -164,7 +164,7 @@ void Episode::FillDetect(const ObservedClasses& seen) {
 void Episode::OnBelief(int64_t seq, int64_t last_command_id, double now_s) {
   belief_seq_ = std::max(belief_seq_, seq);
   last_belief_command_ = std::max(last_belief_command_, last_command_id);
-  if (state_ != State::kWaitingBelief || last_command_id < wait_for_command_) return;
+  if (paused_ || state_ != State::kWaitingBelief || last_command_id < wait_for_command_) return;
   const bool found = !report_.detects.empty() && report_.detects.back().found;
   port_->Report(report_);
   if (found) {
@@ -183,6 +183,7 @@ void Episode::NoteFallback(const std::string& what) {
 }
 
 void Episode::Tick(double now_s) {
+  if (paused_) return;  // restored: its timers and robot state are the dead process's
   switch (state_) {
     case State::kPlanning:
       if (now_s - requested_at_s_ > cfg_.plan_timeout_s) {
@@ -337,11 +338,13 @@ void Episode::Restore(const std::string& snapshot) {
   last_belief_command_ = j.at("last_belief_command");
   next_command_id_ = j.at("next_command_id");
   no_plan_streak_ = j.value("no_plan_streak", 0);  // absent in snapshots before it existed
+  paused_ = state_ != State::kDone && state_ != State::kIdle;
 }
 
 void Episode::Resume(const core::RobotState& robot, int64_t belief_seq, double now_s) {
   robot_ = robot;
   belief_seq_ = std::max(belief_seq_, belief_seq);
+  paused_ = false;
   switch (state_) {
     case State::kExecuting:
       // The robot answers a repeated command id with its recorded status (idempotent).
@@ -350,6 +353,8 @@ void Episode::Resume(const core::RobotState& robot, int64_t belief_seq, double n
       break;
     case State::kWaitingBelief:
       wait_since_s_ = now_s;
+      // The belief that folds in the look may have come while we were paused.
+      if (last_belief_command_ >= wait_for_command_) OnBelief(belief_seq_, last_belief_command_, now_s);
       break;
     case State::kPlanning:
       RequestPlan(now_s);

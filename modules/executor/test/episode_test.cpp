@@ -218,7 +218,9 @@ TEST(Episode, RepeatedNoPlanStopsAsStuck) {
   RecordingPort port2;
   Episode again(cfg, &port2);
   again.Restore(ep.Snapshot());
-  again.OnPlan(none(port.requests.back().request_id), 7);
+  again.Resume({}, 0, 7);  // re-asks the planner (request id + 1)
+  ASSERT_EQ(port2.requests.size(), 1u);
+  again.OnPlan(none(port2.requests.back().request_id), 7);
   EXPECT_TRUE(again.report().finished);
   EXPECT_FALSE(again.report().success);
   EXPECT_EQ(again.report().replans, 6);
@@ -246,6 +248,41 @@ TEST(Episode, SnapshotRestoreResumesInFlightCommand) {
   back.OnActionStatus(port2.actions[0].first, Ok(2), 3);
   EXPECT_DOUBLE_EQ(back.report().execution_s, 6.0);
   EXPECT_EQ(back.state(), Episode::State::kWaitingBelief);
+}
+
+TEST(Episode, RestoredEpisodeWaitsForResume) {
+  // A restarted executor restores its episode before the first robot state arrives. Until
+  // Resume() it must not act on the dead process's timers (they would re-request a plan from
+  // a default robot pose at the origin) nor on plans or beliefs; after Resume() it plans from
+  // the robot's real pose and acts on a belief that arrived meanwhile.
+  RecordingPort port;
+  Episode ep(ExecutorConfig{}, &port);
+  ep.Start(AppleTask(), {}, 0, 0.0);
+  ep.OnPlan(Solved(1, {Detect("table", 0.5)}), 0);
+  ep.OnActionStatus(port.actions[0].first, Ok(2), 1);
+  ASSERT_EQ(ep.state(), Episode::State::kWaitingBelief);
+  const int64_t look = port.actions[0].first;
+
+  RecordingPort port2;
+  Episode back(ExecutorConfig{}, &port2);
+  back.Restore(ep.Snapshot());
+  EXPECT_TRUE(back.paused());
+  back.Tick(1e6);                          // far past every timeout
+  back.OnPlan(Solved(1, {Move(1)}), 1e6);  // stale plan of the old request
+  back.OnBelief(1, look, 1e6);             // the belief that folds in the look
+  EXPECT_TRUE(port2.requests.empty());
+  EXPECT_TRUE(port2.actions.empty());
+  EXPECT_EQ(back.report().replans, 0);
+
+  core::RobotState robot;
+  robot.base = {3.0, 1.5, 0.25};
+  back.Resume(robot, 1, 1e6);
+  EXPECT_FALSE(back.paused());
+  EXPECT_EQ(back.report().replans, 1);  // the look missed: one replan
+  ASSERT_EQ(port2.requests.size(), 1u);
+  EXPECT_DOUBLE_EQ(port2.requests[0].robot.base.x, 3.0);
+  EXPECT_DOUBLE_EQ(port2.requests[0].robot.base.y, 1.5);
+  EXPECT_EQ(port2.requests[0].belief_seq, 1);
 }
 
 }  // namespace

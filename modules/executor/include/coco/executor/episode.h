@@ -82,7 +82,10 @@ class Episode {
   /// Serialises the whole episode (task, counters, report, pending step) as JSON.
   std::string Snapshot() const;
   /// Restores from Snapshot(); the caller then calls Resume() to replan from the robot state.
+  /// Until then the episode is paused: Tick, plans and action statuses are ignored (its
+  /// timers and robot state belong to the process that died) and beliefs are only noted.
   void Restore(const std::string& snapshot);
+  bool paused() const { return paused_; }
   /// After a restore: replan from the current robot state (counted as a replan only if an
   /// action was in flight).
   void Resume(const core::RobotState& robot, int64_t belief_seq, double now_s);
@@ -114,6 +117,7 @@ class Episode {
   double wait_since_s_ = 0.0;
   int64_t next_command_id_ = 1;
   int no_plan_streak_ = 0;  ///< planner failures since the last solved plan
+  bool paused_ = false;     ///< restored, waiting for Resume()
   std::map<int64_t, ObservedClasses> observed_;  ///< recent observations by command id
 };
 
