@@ -108,6 +108,7 @@ class ExecutorNode {
       port_.Report(episode_->report());  // a repeated task: acknowledge with our progress
       return;
     }
+    if (pending_ && task_.episode_id == m.episode_id) return;  // repeated while waiting to start
     if (m.episode_id != task_.episode_id) early_fallbacks_.clear();
     task_ = {m.episode_id, m.target_object, m.goal_surface, "", m.replan_limit};
     episode_.reset();
