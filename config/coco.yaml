@@ -14,6 +14,7 @@ camera:
 robot:
   base_radius_m: 0.22
   reach_m: 0.9
+  drive_over_height_m: 0.03     # boxes this low (carpets) are driven over, not around [m]
 
 llm:
   # Servers (OpenAI HTTP API). Defaults: modules/llm/server/run_model_servers.sh on loopback.

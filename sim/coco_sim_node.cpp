@@ -21,8 +21,8 @@ using namespace coco;
 
 int Run(const std::string& config_path, const std::string& layout_path, const std::string& url) {
   auto root = core::ConfigReader::FromFile(config_path);
-  int64_t seed = 1;
-  root.Get("seed", &seed, core::Range::NonNegative());
+  uint64_t seed = 1;
+  root.Get("seed", &seed);
   sim::SimConfig cfg;
   core::CameraConfig camera;
   core::RobotConfig robot;
@@ -33,7 +33,7 @@ int Run(const std::string& config_path, const std::string& layout_path, const st
 
   const core::Household truth = core::LoadLayout(layout_path);
   sim::Simulator simulator(truth, cfg, camera, robot,
-                           core::DeriveSeed(static_cast<uint64_t>(seed), "sim"));
+                           core::DeriveSeed(seed, "sim"));
   transport::Bus bus(url);
   transport::Loop loop(&bus);
   transport::Heartbeat heartbeat(&bus, &loop, "coco_sim");

@@ -279,6 +279,7 @@ int main(int argc, char** argv) {
   int problems = 50, jobs = 1, replan_limit = 0;
   uint64_t seed = 1;
   bool adversarial = false;
+  std::vector<uint64_t> only_households;
   app.add_option("--housekeep", housekeep, "housekeep_rankings.csv (required to run a sweep)");
   app.add_option("--config", config, "stack config")->check(CLI::ExistingFile);
   app.add_option("--layouts", layouts_s, "comma list (default: all six)");
@@ -288,6 +289,9 @@ int main(int argc, char** argv) {
   app.add_option("--out", out, "output directory");
   app.add_option("--jobs", jobs, "worker threads")->check(CLI::PositiveNumber);
   app.add_option("--shard", shard_s, "i/N: run only episodes with index % N == i");
+  app.add_option("--household", only_households,
+                 "only these household seeds (column household_seed of episodes.csv; repeatable): "
+                 "rerun one row, e.g. with --log-level info");
   app.add_flag("--adversarial", adversarial, "uniform object placements (Fig. 6)");
   app.add_option("--replan-limit", replan_limit, "override executor.replan_limit (<= 0: config)");
   app.add_option("--scenario", scenario, "run one layout with ground truth and print detects")
@@ -373,9 +377,16 @@ int main(int argc, char** argv) {
         const uint64_t hs = coco::core::DeriveSeed(seed, l + ":" + std::to_string(i));
         for (const auto& m : methods) {
           const bool mine = index++ % shard_n == shard_i;
-          if (mine && !done.count({l, hs, m})) todo.push_back({l, i, hs, m});
+          const bool wanted = only_households.empty() ||
+                              std::find(only_households.begin(), only_households.end(), hs) !=
+                                  only_households.end();
+          if (mine && wanted && !done.count({l, hs, m})) todo.push_back({l, i, hs, m});
         }
       }
+    if (!only_households.empty() && todo.empty() && done.empty())
+      throw std::invalid_argument(
+          "--household: no household of --layouts with --problems " + std::to_string(problems) +
+          " and --seed " + std::to_string(seed) + " has that seed");
     std::cerr << "coco_bench: " << todo.size() << " episodes to run (" << done.size()
               << " already in " << csv << ")\n";
 

@@ -79,7 +79,7 @@ int main(int argc, char** argv) {
     core::ReadSection(root, "estimator", &cfg);
     core::CameraConfig cam;
     core::ReadSection(root, "camera", &cam);
-    int64_t base_seed = 1;
+    uint64_t base_seed = 1;
     root.Get("seed", &base_seed);
     root.FinishSections(core::KnownConfigSections());
     if (!method.empty()) {
@@ -87,7 +87,7 @@ int main(int argc, char** argv) {
       cfg.method = method;
     }
     const uint64_t seed = cfg.seed > 0 ? static_cast<uint64_t>(cfg.seed)
-                                       : core::DeriveSeed(static_cast<uint64_t>(base_seed),
+                                       : core::DeriveSeed(base_seed,
                                                           "estimator");
 
     est::Session session(cfg, cam, seed, MakeVisibility(cam), core::NowUtime());

@@ -14,12 +14,12 @@
 int main(int argc, char** argv) {
   CLI::App app{"Generate a household layout from the Housekeep annotations"};
   std::string config_path, housekeep, layout = "6r12s", out;
-  int64_t seed = 1;
+  uint64_t seed = 1;
   bool adversarial = false;
   app.add_option("--config", config_path, "config file with a generator: section");
   app.add_option("--housekeep", housekeep, "housekeep_rankings.csv (overrides the config)");
   app.add_option("--layout", layout, "4r8s, 4r16s, 6r12s, 6r24s, 8r16s or 8r32s");
-  app.add_option("--seed", seed, "household seed")->check(CLI::NonNegativeNumber);
+  app.add_option("--seed", seed, "household seed (household_seed of episodes.csv, up to 2^64-1)");
   app.add_option("--out", out, "output layout YAML")->required();
   app.add_flag("--adversarial", adversarial, "place objects uniformly over surfaces");
   CLI11_PARSE(app, argc, argv);
@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
     const auto model = coco::generator::PlacementModel::Load(
         cfg.housekeep_csv, coco::generator::ParseNormalisation(cfg.normalisation),
         coco::generator::ParseIncorrectOrder(cfg.incorrect_rank1));
-    const auto h = coco::generator::Generate(model, cfg, spec, static_cast<uint64_t>(seed),
+    const auto h = coco::generator::Generate(model, cfg, spec, seed,
                                              adversarial);
     coco::core::SaveLayout(h, out);
     spdlog::info("wrote {} ({} rooms, {} surfaces, {} obstacles, {} objects; task {} -> {})", out,

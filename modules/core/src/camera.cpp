@@ -23,6 +23,7 @@ void RobotConfig::Read(ConfigReader& r) {
   r.Get("tilt_min_rad", &tilt_min_rad);
   r.Get("tilt_max_rad", &tilt_max_rad);
   r.Get("arm_max_height_m", &arm_max_height_m, Range::Positive());
+  r.Get("drive_over_height_m", &drive_over_height_m, Range::Between(0.0, 0.2));
 }
 
 Eigen::Vector3d CameraPose::Forward() const {

@@ -1,6 +1,7 @@
 #include "coco/core/config.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -170,9 +171,37 @@ void ConfigReader::Get(const std::string& key, int* value, Range range, Presence
   }
 }
 
+// 64-bit integers are parsed exactly (a double holds only 53 bits: seeds copied from
+// episodes.csv would be silently rounded); "1e3" style integers go through ReadNumber.
 void ConfigReader::Get(const std::string& key, int64_t* value, Range range, Presence presence) {
   if (auto n = Lookup(key, presence)) {
-    *value = static_cast<int64_t>(ReadNumber(key, *n, range, true));
+    const std::string s = n->IsScalar() ? n->Scalar() : "";
+    int64_t v = 0;
+    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (ec == std::errc::result_out_of_range)
+      Fail(key, "integer out of the 64-bit range, got " + ShowValue(*n));
+    if (ec != std::errc() || end != s.data() + s.size()) {
+      const double d = ReadNumber(key, *n, range, true);
+      if (std::fabs(d) >= 9007199254740992.0)  // 2^53: not exact as a double
+        Fail(key, "write large integers without exponent or fraction, got " + ShowValue(*n));
+      v = static_cast<int64_t>(d);
+    }
+    if (!range.Contains(static_cast<double>(v)))
+      Fail(key, "expected an integer" + range.Describe() + ", got " + ShowValue(*n));
+    *value = v;
+  }
+}
+
+void ConfigReader::Get(const std::string& key, uint64_t* value, Presence presence) {
+  if (auto n = Lookup(key, presence)) {
+    const std::string s = n->IsScalar() ? n->Scalar() : "";
+    uint64_t v = 0;
+    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (ec == std::errc::result_out_of_range)
+      Fail(key, "integer above 18446744073709551615, got " + ShowValue(*n));
+    if (ec != std::errc() || end != s.data() + s.size())
+      Fail(key, "expected an integer >= 0 (decimal digits), got " + ShowValue(*n));
+    *value = v;
   }
 }
 

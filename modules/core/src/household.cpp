@@ -101,9 +101,7 @@ Eigen::Vector3d Vec3(const std::vector<double>& v) { return {v[0], v[1], v[2]}; 
 Household ParseLayout(ConfigReader& r) {
   Household h;
   r.Get("name", &h.name, Presence::kRequired);
-  int64_t seed = 0;
-  r.Get("seed", &seed, Range::NonNegative());
-  h.seed = static_cast<uint64_t>(seed);
+  r.Get("seed", &h.seed);
   std::vector<double> start = {0, 0, 0};
   r.Get("robot_start", &start, 3);
   h.robot_start = {start[0], start[1], start[2]};

@@ -76,6 +76,45 @@ TEST(Config, ChoiceAndInteger) {
             "config/x.yaml:3:3: key 'estimator.particles': expected an integer > 0, got 2.5");
 }
 
+TEST(Config, SixtyFourBitIntegersAreExact) {
+  // 2^53 + 1 and a seed above 2^63 do not survive a trip through double.
+  ConfigReader root = ConfigReader::FromString(
+      "a: 9007199254740993\nb: 13993675533462999173\nc: -5\nd: 1e3\ne: 2.5\n"
+      "f: 18446744073709551616\ng: 9223372036854775808\nh: 1e17\n",
+      "s.yaml");
+  int64_t a = 0, d = 0;
+  uint64_t b = 0;
+  root.Get("a", &a);
+  EXPECT_EQ(a, 9007199254740993);
+  root.Get("b", &b);
+  EXPECT_EQ(b, 13993675533462999173ull);
+  root.Get("d", &d);  // exponent form of a small integer still reads
+  EXPECT_EQ(d, 1000);
+  auto error = [&](auto fn) {
+    try {
+      fn();
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  uint64_t u = 7;
+  int64_t i = 7;
+  EXPECT_EQ(error([&] { root.Get("c", &u); }),
+            "s.yaml:3:1: key 'c': expected an integer >= 0 (decimal digits), got -5");
+  EXPECT_EQ(error([&] { root.Get("f", &u); }),
+            "s.yaml:6:1: key 'f': integer above 18446744073709551615, got 18446744073709551616");
+  EXPECT_EQ(error([&] { root.Get("g", &i); }),
+            "s.yaml:7:1: key 'g': integer out of the 64-bit range, got 9223372036854775808");
+  EXPECT_EQ(error([&] { root.Get("e", &i); }), "s.yaml:5:1: key 'e': expected an integer, got 2.5");
+  EXPECT_EQ(error([&] { root.Get("h", &i); }),
+            "s.yaml:8:1: key 'h': write large integers without exponent or fraction, got 1e17");
+  EXPECT_EQ(error([&] { root.Get("c", &i, Range::NonNegative()); }),
+            "s.yaml:3:1: key 'c': expected an integer >= 0, got -5");
+  EXPECT_EQ(u, 7u);
+  EXPECT_EQ(i, 7);
+}
+
 TEST(Config, YamlSyntaxErrorNamesFile) {
   const std::string e = ErrorOf("estimator:\n  p_fn: [1, 2\n");
   EXPECT_EQ(e.rfind("config/x.yaml:", 0), 0u) << e;

@@ -47,6 +47,16 @@ TEST(Household, RoundTripsThroughYaml) {
   EXPECT_NEAR(h2.surfaces[1].box.yaw, 0.5, 1e-12);
 }
 
+TEST(Household, SeedAbove2To63RoundTripsExactly) {
+  // Generator seeds are DeriveSeed outputs (any uint64); episodes.csv row 6r12s
+  // 13993675533462999173 used to come back as 9223372036854775807.
+  ConfigReader r = ConfigReader::FromString(kLayout, "tiny.yaml");
+  Household h = ParseLayout(r);
+  h.seed = 13993675533462999173ull;
+  ConfigReader r2 = ConfigReader::FromString(LayoutToYaml(h), "round.yaml");
+  EXPECT_EQ(ParseLayout(r2).seed, 13993675533462999173ull);
+}
+
 TEST(Household, BadReferenceNamesTheFile) {
   std::string bad = kLayout;
   bad.replace(bad.find("room: kitchen"), 13, "room: kitchn");

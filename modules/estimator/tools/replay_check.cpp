@@ -79,7 +79,7 @@ int main(int argc, char** argv) {
     core::ReadSection(root, "estimator", &cfg);
     core::CameraConfig cam;
     core::ReadSection(root, "camera", &cam);
-    int64_t base_seed = 1;
+    uint64_t base_seed = 1;
     root.Get("seed", &base_seed);
 
     // Pass 1: what the run knew and answered.
@@ -120,7 +120,7 @@ int main(int argc, char** argv) {
     }
     cfg.method = beliefs.front().method;
     const uint64_t seed = cfg.seed > 0 ? static_cast<uint64_t>(cfg.seed)
-                                       : core::DeriveSeed(static_cast<uint64_t>(base_seed), "estimator");
+                                       : core::DeriveSeed(base_seed, "estimator");
 
     // Pass 2: a fresh estimator, the same inputs in the same order.
     est::Session session(cfg, cam, seed, [&cam](const core::Household& h) -> std::unique_ptr<core::VisibilityModel> {

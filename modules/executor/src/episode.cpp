@@ -16,9 +16,7 @@ void ExecutorConfig::Read(core::ConfigReader& r) {
   r.Get("action_timeout_s", &action_timeout_s, core::Range::Positive());
   r.Get("belief_timeout_s", &belief_timeout_s, core::Range::Positive());
   r.Get("no_plan_limit", &no_plan_limit, core::Range::NonNegative());
-  int64_t s = static_cast<int64_t>(seed);
-  r.Get("seed", &s, core::Range::NonNegative());
-  seed = static_cast<uint64_t>(s);
+  r.Get("seed", &seed);
 }
 
 const char* Episode::ToString(State s) {

@@ -18,9 +18,7 @@ namespace coco::executor {
 StackConfig StackConfig::Load(const std::string& path) {
   StackConfig c;
   core::ConfigReader root = core::ConfigReader::FromFile(path);
-  int64_t seed = static_cast<int64_t>(c.seed);
-  root.Get("seed", &seed, core::Range::NonNegative());
-  c.seed = static_cast<uint64_t>(seed);
+  root.Get("seed", &c.seed);
   core::ReadSection(root, "camera", &c.camera);
   core::ReadSection(root, "robot", &c.robot);
   core::ReadSection(root, "estimator", &c.estimator);

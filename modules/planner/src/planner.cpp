@@ -464,7 +464,7 @@ Planner::Planner(const core::Household& known, const PlannerConfig& config,
   }
   for (const auto& s : streams_.streams) KindOf(s.name);
   heuristic_ = ParseHeuristic(cfg_.heuristic);
-  world_ = std::make_unique<CollisionWorld>(known_, cfg_.robot_height_m);
+  world_ = std::make_unique<CollisionWorld>(known_, cfg_.robot_height_m, robot_.drive_over_height_m);
   MotionOptions mo;
   mo.radius_m = robot_.base_radius_m + cfg_.clearance_m;
   mo.footprint_radius_m = robot_.base_radius_m;

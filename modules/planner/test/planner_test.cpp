@@ -79,6 +79,7 @@ void ExpectPathsCollisionFree(const core::Household& h, const core::RobotConfig&
                               const PlanResult& plan) {
   std::vector<std::unique_ptr<fcl::CollisionObject<double>>> boxes;
   auto add = [&](const core::Box& b) {
+    if (b.TopZ() <= robot.drive_over_height_m) return;  // carpets are driven over
     auto shape = std::make_shared<fcl::Box<double>>(2 * b.half.x(), 2 * b.half.y(), 2 * b.half.z());
     fcl::Transform3<double> tf = fcl::Transform3<double>::Identity();
     tf.translation() = b.center;
@@ -307,6 +308,49 @@ TEST_F(ApartmentTest, FoundObjectIsPickedWithoutDetect) {
   EXPECT_EQ(p.actions[3].surface, "coffee_table");
   ExpectConsistent(h, cam, robot, req, p);
   ExpectPathsCollisionFree(h, robot, p);
+}
+
+TEST(Carpet, AnAppleOnACornerCarpetIsPicked) {
+  // The generator's 1.6 x 0.9 m, 2 cm carpet in a room corner (benchmark household 6r12s
+  // 13993675533462999173): every base pose within reach of an apple near the corner is on the
+  // carpet. With the carpet an obstacle the pick has no plan (the episode ended "stuck");
+  // driven over (robot.drive_over_height_m) it is picked from on the carpet.
+  auto r = core::ConfigReader::FromString(R"(name: corner_carpet
+robot_start: [2.5, 2.5, 0.0]
+rooms:
+  - {name: playroom, min: [0, 0], max: [5, 5]}
+surfaces:
+  - {name: carpet, room: playroom, center: [4.55, 4.2], yaw: 1.5707963267948966, size: [1.6, 0.9, 0.02]}
+  - {name: table, room: playroom, center: [1.5, 1.5], size: [1.0, 0.6, 0.75]}
+walls:
+  - {from: [0, 0], to: [5, 0]}
+  - {from: [5, 0], to: [5, 5]}
+  - {from: [5, 5], to: [0, 5]}
+  - {from: [0, 5], to: [0, 0]}
+)",
+                                          "corner_carpet.yaml");
+  const core::Household h = core::ParseLayout(r);
+  core::CameraConfig cam;
+  auto b = Belief(h, {1.0}, {0.5, 0.5});
+  b.found = true;
+  b.found_surface = 0;
+  b.found_position = {4.78, 4.75, 0.06};  // 0.17 m from each wall
+  PlanRequest req = Request(h, b);
+  req.goal_surface = "table";
+  core::RobotConfig robot;
+  Planner planner(h, Config(), cam, robot, nullptr);
+  const PlanResult p = planner.Solve(req);
+  ASSERT_EQ(p.status, PlanStatus::kSolved) << p.reason;
+  EXPECT_EQ(Kinds(p), (std::vector<ActionKind>{ActionKind::kMoveBase, ActionKind::kPick,
+                                               ActionKind::kMoveBase, ActionKind::kPlace}));
+  ExpectPathsCollisionFree(h, robot, p);
+  core::RobotConfig strict = robot;
+  strict.drive_over_height_m = 0.0;
+  Planner blocked(h, Config(), cam, strict, nullptr);
+  EXPECT_NE(blocked.Solve(req).status, PlanStatus::kSolved);
+  CollisionWorld on(h, 1.0, robot.drive_over_height_m), off(h, 1.0, 0.0);
+  EXPECT_TRUE(on.Free({4.55, 4.2}, 0.22));
+  EXPECT_FALSE(off.Free({4.55, 4.2}, 0.22));
 }
 
 TEST_F(ApartmentTest, HeldObjectIsPlaced) {

@@ -91,6 +91,7 @@ core::CameraPose Simulator::CameraPose() const {
 bool Simulator::BaseCollides(const core::Pose2& p, std::string* what) const {
   const Eigen::Vector2d c = p.xy();
   auto hit = [&](const core::Box& b, const std::string& name) {
+    if (b.TopZ() <= robot_.drive_over_height_m) return false;  // a carpet: driven over
     if (FootprintDistance(b, c) < robot_.base_radius_m) {
       if (what) *what = name;
       return true;

@@ -128,6 +128,29 @@ TEST(Simulator, MoveBaseRejectsCollisionsAndFarStarts) {
   EXPECT_NE(r.result.reason.find("starts"), std::string::npos);
 }
 
+TEST(Simulator, TheBaseDrivesOverACarpet) {
+  // A 2 cm carpet across the robot's way (x 1.5..2.1) is driven over; with
+  // robot.drive_over_height_m 0 it is an obstacle like any surface.
+  auto r = core::ConfigReader::FromString(R"(name: carpet
+robot_start: [1.0, 1.0, 0.0]
+rooms:
+  - {name: kitchen, min: [0, 0], max: [6, 4]}
+surfaces:
+  - {name: carpet, room: kitchen, center: [1.8, 1.0], size: [0.6, 1.6, 0.02]}
+)",
+                                          "carpet.yaml");
+  const core::Household h = core::ParseLayout(r);
+  Simulator sim(h, Exact(), core::CameraConfig{}, core::RobotConfig{}, 7);
+  auto res = sim.Execute(Move({{1, 1, 0}, {3, 1, 0}}));
+  EXPECT_EQ(res.result.outcome, ActionOutcome::kSucceeded) << res.result.reason;
+  core::RobotConfig strict;
+  strict.drive_over_height_m = 0.0;
+  Simulator sim0(h, Exact(), core::CameraConfig{}, strict, 7);
+  res = sim0.Execute(Move({{1, 1, 0}, {3, 1, 0}}));
+  EXPECT_EQ(res.result.outcome, ActionOutcome::kFailed);
+  EXPECT_NE(res.result.reason.find("surface 'carpet'"), std::string::npos) << res.result.reason;
+}
+
 TEST(Simulator, MoveHeadRespectsJointLimits) {
   Simulator sim(Layout(), Exact(), core::CameraConfig{}, core::RobotConfig{}, 7);
   EXPECT_EQ(sim.Execute(Head(2.0, 0.0)).result.outcome, ActionOutcome::kFailed);   // pan > 1.75

@@ -35,6 +35,9 @@ struct RobotConfig {
   double tilt_min_rad = -1.57;      ///< head_tilt_joint limits [rad]
   double tilt_max_rad = 0.52;
   double arm_max_height_m = 1.35;   ///< highest surface top the gripper reaches [m]
+  /// The base drives over boxes whose top is at most this high (carpets, rugs: Housekeep's
+  /// carpet is 2 cm) instead of around them [m]; 0 = every box is an obstacle.
+  double drive_over_height_m = 0.03;
   void Read(ConfigReader& r);
 };
 

@@ -70,6 +70,8 @@ class ConfigReader {
            Presence presence = Presence::kOptional);
   void Get(const std::string& key, int64_t* value, Range range = {},
            Presence presence = Presence::kOptional);
+  /// Exact unsigned 64-bit integer (seeds: every value of DeriveSeed, up to 2^64 - 1).
+  void Get(const std::string& key, uint64_t* value, Presence presence = Presence::kOptional);
   void Get(const std::string& key, bool* value, Presence presence = Presence::kOptional);
   void Get(const std::string& key, std::string* value, Presence presence = Presence::kOptional);
   /// A string that must be one of `allowed`.

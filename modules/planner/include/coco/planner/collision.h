@@ -22,8 +22,9 @@ namespace coco::planner {
 
 class CollisionWorld {
  public:
-  /// `robot_height_m`: height of the base cylinder [m]; boxes entirely above it are ignored.
-  CollisionWorld(const core::Household& known, double robot_height_m);
+  /// `robot_height_m`: height of the base cylinder [m]; boxes entirely above it are ignored,
+  /// and so are boxes whose top is at most `drive_over_m` (carpets: the base drives over).
+  CollisionWorld(const core::Household& known, double robot_height_m, double drive_over_m = 0.0);
   ~CollisionWorld();
   CollisionWorld(const CollisionWorld&) = delete;
   CollisionWorld& operator=(const CollisionWorld&) = delete;
