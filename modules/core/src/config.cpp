@@ -171,16 +171,27 @@ void ConfigReader::Get(const std::string& key, int* value, Range range, Presence
   }
 }
 
+namespace {
+// The whole of `s` as a decimal integer: std::errc() on success, result_out_of_range, or
+// invalid_argument (not digits, or trailing characters).
+template <class T>
+std::errc ParseWhole(const std::string& s, T* v) {
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), *v);
+  if (ec == std::errc() && end != s.data() + s.size()) return std::errc::invalid_argument;
+  return ec;
+}
+}  // namespace
+
 // 64-bit integers are parsed exactly (a double holds only 53 bits: seeds copied from
 // episodes.csv would be silently rounded); "1e3" style integers go through ReadNumber.
 void ConfigReader::Get(const std::string& key, int64_t* value, Range range, Presence presence) {
   if (auto n = Lookup(key, presence)) {
     const std::string s = n->IsScalar() ? n->Scalar() : "";
     int64_t v = 0;
-    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+    const std::errc ec = ParseWhole(s, &v);
     if (ec == std::errc::result_out_of_range)
       Fail(key, "integer out of the 64-bit range, got " + ShowValue(*n));
-    if (ec != std::errc() || end != s.data() + s.size()) {
+    if (ec != std::errc()) {
       const double d = ReadNumber(key, *n, range, true);
       if (std::fabs(d) >= 9007199254740992.0)  // 2^53: not exact as a double
         Fail(key, "write large integers without exponent or fraction, got " + ShowValue(*n));
@@ -196,10 +207,10 @@ void ConfigReader::Get(const std::string& key, uint64_t* value, Presence presenc
   if (auto n = Lookup(key, presence)) {
     const std::string s = n->IsScalar() ? n->Scalar() : "";
     uint64_t v = 0;
-    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+    const std::errc ec = ParseWhole(s, &v);
     if (ec == std::errc::result_out_of_range)
       Fail(key, "integer above 18446744073709551615, got " + ShowValue(*n));
-    if (ec != std::errc() || end != s.data() + s.size())
+    if (ec != std::errc())
       Fail(key, "expected an integer >= 0 (decimal digits), got " + ShowValue(*n));
     *value = v;
   }
