@@ -372,6 +372,7 @@ int main(int argc, char** argv) {
     // Episode index: layouts x households x methods, in that order (shards interleave).
     std::vector<Job> todo;
     int64_t index = 0;
+    bool household_found = false;  // some household of the sweep has a --household seed
     for (const auto& l : layouts)
       for (int i = 0; i < problems; ++i) {
         const uint64_t hs = coco::core::DeriveSeed(seed, l + ":" + std::to_string(i));
@@ -380,10 +381,11 @@ int main(int argc, char** argv) {
           const bool wanted = only_households.empty() ||
                               std::find(only_households.begin(), only_households.end(), hs) !=
                                   only_households.end();
+          household_found = household_found || (wanted && !only_households.empty());
           if (mine && wanted && !done.count({l, hs, m})) todo.push_back({l, i, hs, m});
         }
       }
-    if (!only_households.empty() && todo.empty() && done.empty())
+    if (!only_households.empty() && !household_found)
       throw std::invalid_argument(
           "--household: no household of --layouts with --problems " + std::to_string(problems) +
           " and --seed " + std::to_string(seed) + " has that seed");
