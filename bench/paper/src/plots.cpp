@@ -37,7 +37,7 @@ int ColourOf(const std::vector<std::string>& methods, const std::string& m) {
 
 void WriteBarChart(const std::string& path, const std::string& title, const std::string& y_label,
                    const std::vector<Bar>& bars) {
-  const int W = 900, H = 560, left = 90, right = 30, top = 60, bottom = 130;
+  const int W = 900, H = 560, left = 90, right = 30, top = 60, bottom = 90;
   cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
   const int font = cv::FONT_HERSHEY_SIMPLEX;
   double lo = 0.0, hi = 0.0;
@@ -80,9 +80,11 @@ void WriteBarChart(const std::string& path, const std::string& title, const std:
       cv::line(img, {cx - 8, ya}, {cx + 8, ya}, cv::Scalar(0, 0, 0), 2);
       cv::line(img, {cx - 8, yb}, {cx + 8, yb}, cv::Scalar(0, 0, 0), 2);
     }
+    // The value just past the bar's end, right of the error bar (whose caps reach cx + 8), so
+    // the two never overlap.
     const int ty = b.value >= 0 ? std::min(y0, y1) - 6 : std::max(y0, y1) + 16;
-    cv::putText(img, Fmt(b.value), {cx - half, ty}, font, 0.45,
-                cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    cv::putText(img, Fmt(b.value), {cx + 11, ty}, font, 0.45, cv::Scalar(0, 0, 0), 1,
+                cv::LINE_AA);
     // Labels under the axis, split at spaces onto up to three lines.
     std::vector<std::string> words;
     std::string w;
