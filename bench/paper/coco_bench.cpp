@@ -195,9 +195,15 @@ class Progress {
     const double el = std::chrono::duration<double>(Clock::now() - start_).count();
     const double rate = el > 0 ? done_ / el : 0.0;
     const double eta = rate > 0 ? (total_ - done_) / rate : 0.0;
-    char buf[160];
-    std::snprintf(buf, sizeof(buf), "coco_bench: %d/%d episodes (%.0f%%), %.3f episodes/s, ETA %.0f s",
-                  done_, total_, total_ ? 100.0 * done_ / total_ : 100.0, rate, eta);
+    char tail[48];
+    if (done_ == total_)  // the last line says how long the whole run took
+      std::snprintf(tail, sizeof(tail), "done in %d min %02d s", static_cast<int>(el) / 60,
+                    static_cast<int>(el) % 60);
+    else
+      std::snprintf(tail, sizeof(tail), "ETA %.0f s", eta);
+    char buf[200];
+    std::snprintf(buf, sizeof(buf), "coco_bench: %d/%d episodes (%.0f%%), %.3f episodes/s, %s",
+                  done_, total_, total_ ? 100.0 * done_ / total_ : 100.0, rate, tail);
     if (tty_) {
       std::fprintf(stderr, "\r%s   %s", buf, done_ == total_ ? "\n" : "");
     } else {
