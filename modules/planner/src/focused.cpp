@@ -275,6 +275,7 @@ FocusedResult FocusedSolver::Solve(const std::vector<Fact>& init, const std::vec
     std::map<int, int> binding;
     std::map<int, std::vector<int>> done;  // real instance -> outputs this iteration
     bool ok = true;
+    std::vector<int> failed_inputs;  // the real inputs of the call that failed
     for (int i : needed) {
       std::vector<int> inputs = instances_[i].inputs;
       for (int& o : inputs)
@@ -300,6 +301,7 @@ FocusedResult FocusedSolver::Solve(const std::vector<Fact>& init, const std::vec
           spdlog::debug("  stream {} call {} failed", streams_.streams[in2.stream].name, call);
           ++res.stream_failures;
           if (++in2.failures >= options.max_failures) in2.exhausted = true;
+          failed_inputs = inputs;
           ok = false;
           break;
         }
@@ -311,8 +313,18 @@ FocusedResult FocusedSolver::Solve(const std::vector<Fact>& init, const std::vec
     if (!ok) {
       // Upstream samples may be what made the failing instance infeasible (e.g. a belief pose
       // out of reach): let the instances that succeeded offer their next sample.
-      for (const auto& [j, outs] : done)
-        if (!instances_[j].exhausted) MakeOptimistic(j);
+      // An instance whose sample was an input of the failed call is charged with a fruitless
+      // sample; after max_fruitless of them it is retired, so one cheap skeleton cannot be
+      // re-bound to fresh samples until the iteration budget is gone.
+      for (const auto& [j, outs] : done) {
+        Instance& d = instances_[j];
+        const bool fed_failure = std::any_of(outs.begin(), outs.end(), [&](int o) {
+          return std::find(failed_inputs.begin(), failed_inputs.end(), o) != failed_inputs.end();
+        });
+        if (fed_failure && options.max_fruitless > 0 && ++d.fruitless >= options.max_fruitless)
+          d.exhausted = true;
+        if (!d.exhausted) MakeOptimistic(j);
+      }
       continue;
     }
     // The skeleton with real objects: a candidate plan with its true cost.

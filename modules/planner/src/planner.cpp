@@ -36,6 +36,7 @@ void PlannerConfig::Read(core::ConfigReader& r) {
   r.Get("ompl_seed", &ompl_seed, core::Range::NonNegative());
   r.Get("max_optimistic_level", &max_optimistic_level, core::Range::Between(1, 10));
   r.Get("stream_max_failures", &stream_max_failures, core::Range::Between(1, 1000));
+  r.Get("stream_max_fruitless", &stream_max_fruitless, core::Range::Between(0, 1000));
   r.Get("max_iterations", &max_iterations, core::Range::Between(1, 100000));
   r.Get("cost_slack", &cost_slack, core::Range::NonNegative());
   r.Get("geodesic_cell_m", &geodesic_cell_m, core::Range::Between(0.02, 5.0));
@@ -582,6 +583,7 @@ PlanResult Planner::Solve(const PlanRequest& req) {
   fo.search.weight = cfg_.search_weight;
   fo.max_level = cfg_.max_optimistic_level;
   fo.max_failures = cfg_.stream_max_failures;
+  fo.max_fruitless = cfg_.stream_max_fruitless;
   fo.max_iterations = cfg_.max_iterations;
   fo.cost_slack = cfg_.cost_slack;
   fo.deadline_s = deadline;

@@ -115,5 +115,57 @@ TEST(Focused, OnlyFailingStreamsGiveNoPlan) {
   EXPECT_EQ(ev.calls["sample-point/near"], 3);  // exhausted after max_failures, not retried
 }
 
+// Every point of "near" (x = 1) is sampled fine but cannot be driven to (a wall): each
+// binding of the cheap skeleton fails downstream of the sampler, which keeps offering new
+// points. "far" (x = 5) works.
+class WallEvaluator : public LineEvaluator {
+ public:
+  bool Evaluate(const StreamDecl& s, const std::vector<int>& in, int call, ObjectTable* objects,
+                std::vector<int>* out) override {
+    ++calls[s.name];
+    if (s.name == "motion" && x.at(in[1]) == 1.0) return false;
+    const int id = objects->Add(s.name + std::to_string(objects->size()));
+    if (s.name == "sample-point") x[id] = x.at(in[0]);
+    else traj[id] = {in[0], in[1]};
+    out->push_back(id);
+    return true;
+  }
+};
+
+FocusedResult SolveWall(int max_fruitless, WallEvaluator* ev) {
+  static const Domain d = ParseDomain(kDomain, "line.pddl");
+  static const StreamSet s = ParseStreams(kStreams, "line-streams.pddl", &d);
+  ObjectTable objects;
+  const int q0 = objects.Add("q0");
+  const int near = objects.Add("near"), far = objects.Add("far");
+  ev->x[q0] = 0.0;
+  ev->x[near] = 1.0;
+  ev->x[far] = 5.0;
+  FocusedSolver solver(d, s, &objects, ev);
+  FocusedOptions o;
+  o.max_failures = 2;
+  o.max_iterations = 40;
+  o.max_fruitless = max_fruitless;
+  return solver.Solve({{"conf", {q0}}, {"at", {q0}}, {"region", {near}}, {"region", {far}}},
+                      {{"reached", {}}}, o);
+}
+
+TEST(Focused, ASamplerWhoseSamplesAllFailDownstreamIsRetired) {
+  // Without a bound the solver re-binds the cost-1 skeleton to a new near point every
+  // iteration and runs out of iterations (the stuck benchmark episodes of docs/results.md).
+  WallEvaluator unbounded;
+  const FocusedResult r0 = SolveWall(0, &unbounded);
+  EXPECT_EQ(r0.status, SearchStatus::kNoPlan);
+  EXPECT_NE(r0.reason.find("iteration limit"), std::string::npos) << r0.reason;
+  EXPECT_GE(unbounded.calls["sample-point"], 30);
+  // With max_fruitless = 3 the near sampler is given up after its third point whose motion
+  // failed; the far skeleton (cost |0 - 5| = 5) is then found.
+  WallEvaluator bounded;
+  const FocusedResult r3 = SolveWall(3, &bounded);
+  ASSERT_EQ(r3.status, SearchStatus::kSolved) << r3.reason;
+  EXPECT_DOUBLE_EQ(r3.cost, 5.0);
+  EXPECT_EQ(bounded.calls["sample-point"], 3 + 1);  // three near points, one far point
+}
+
 }  // namespace
 }  // namespace coco::planner

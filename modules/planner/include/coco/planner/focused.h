@@ -41,6 +41,9 @@ struct FocusedOptions {
   SearchOptions search;
   int max_level = 3;          ///< max optimistic depth of a stream instance
   int max_failures = 2;       ///< empty calls before an instance is exhausted
+  /// Retire (exhaust) an instance after this many of its samples were bound into a skeleton
+  /// that then failed downstream (0: never). Bounds the re-binding of one cheap skeleton.
+  int max_fruitless = 0;
   int max_iterations = 50;
   double cost_slack = 0.0;    ///< accept a real plan within (1 + slack) x the optimistic bound
   double deadline_s = kInfCost;  ///< core::MonotonicSeconds() deadline
@@ -76,7 +79,7 @@ class FocusedSolver {
     int level = 0;
     std::vector<int> opt_outputs;
     bool opt_enabled = false;
-    int calls = 0, failures = 0;
+    int calls = 0, failures = 0, fruitless = 0;
     bool exhausted = false;
   };
 
