@@ -167,7 +167,7 @@ planner:
   ompl_seed: 1                  # OMPL global seed (per-query samplers are seeded from the request)
   max_optimistic_level: 3       # stream instance depth bound
   stream_max_failures: 2        # empty calls before a stream instance is given up
-  stream_max_fruitless: 0       # samples whose skeleton failed downstream before a sampler is
+  stream_max_fruitless: 0       # samples that fed a failed stream call before a sampler is
                                 # retired; 0 = never (8 measured better, docs/planner.md)
   max_iterations: 60            # focused-solver iterations per solve
   cost_slack: 0.0               # accept a plan within (1 + slack) x the optimistic bound
