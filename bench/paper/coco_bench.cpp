@@ -382,12 +382,12 @@ int main(int argc, char** argv) {
     for (const auto& l : layouts)
       for (int i = 0; i < problems; ++i) {
         const uint64_t hs = coco::core::DeriveSeed(seed, l + ":" + std::to_string(i));
+        const bool listed = std::find(only_households.begin(), only_households.end(), hs) !=
+                            only_households.end();
+        household_found = household_found || listed;
+        const bool wanted = only_households.empty() || listed;
         for (const auto& m : methods) {
           const bool mine = index++ % shard_n == shard_i;
-          const bool wanted = only_households.empty() ||
-                              std::find(only_households.begin(), only_households.end(), hs) !=
-                                  only_households.end();
-          household_found = household_found || (wanted && !only_households.empty());
           if (mine && wanted && !done.count({l, hs, m})) todo.push_back({l, i, hs, m});
         }
       }

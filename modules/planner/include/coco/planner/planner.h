@@ -55,7 +55,7 @@ struct PlannerConfig {
   int64_t ompl_seed = 1;            ///< OMPL global seed (first planner in a process wins)
   int max_optimistic_level = 3;     ///< stream instance depth bound
   int stream_max_failures = 2;      ///< empty calls before a stream instance is given up
-  int stream_max_fruitless = 0;     ///< samples feeding failed calls before a sampler is retired (0: never)
+  int stream_max_fruitless = 0;     ///< failed calls a sampler may feed before retiring (0: never)
   int max_iterations = 60;          ///< focused-solver iterations per solve
   double cost_slack = 0.0;          ///< accept a plan within (1 + slack) x the lower bound
   double geodesic_cell_m = 0.25;    ///< grid cell of the MoveCost estimate map [m]
