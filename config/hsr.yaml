@@ -24,6 +24,9 @@ head:
   done_when: joint_states        # joint_states (within tolerance) | time (move_time_s + settle_s)
   settle_s: 0.2
   timeout_s: 5.0
+  lift_joint: arm_lift_joint     # raises the head (through the arm controller, arm.topic)
+  height_per_lift: 0.5           # camera height per metre of lift joint (HSR torso: 0.5)
+  lift_tolerance_m: 0.01         # camera height counted as reached [m]
 
 arm:
   topic: /hsrb/arm_trajectory_controller/command    # trajectory_msgs/JointTrajectory
@@ -59,6 +62,53 @@ bridge:
   master_retry_s: 2.0            # ROS master check period while it is unreachable
   pick_place_settle_s: 0.5       # wait after each arm/gripper motion beyond its move time
   subscriber_wait_s: 5.0         # a head/arm/gripper command waits this long for a subscriber
+
+# coco_boxes_to_detections: a 2-D detector (darknet_ros) + the registered depth image ->
+# coco_ros_msgs/DetectionArray in frames.map on perception.topic (docs/hsr.md, "The perception
+# adapter"). Boxes are paired with the depth frame nearest their image_header stamp.
+boxes:
+  boxes_topic: /darknet_ros/bounding_boxes      # darknet_ros_msgs/BoundingBoxes
+  object_count_topic: /darknet_ros/found_object # ObjectCount: 0 -> an empty array ("" = off)
+  depth_topic: /hsrb/head_rgbd_sensor/depth_registered/image_rect_raw  # 16UC1 [mm] or 32FC1 [m]
+  camera_info_topic: /hsrb/head_rgbd_sensor/depth_registered/camera_info   # K of the depth image
+  sync_slop_s: 0.05              # largest stamp difference paired (boxes-depth, depth-camera_info)
+  frame_buffer_s: 1.0            # depth frames kept for boxes that arrive late
+  box_wait_s: 0.5                # boxes newer than every depth frame wait this long for one
+  center_fraction: 0.5           # depth = median of the valid pixels of this central part, per axis
+  min_valid_fraction: 0.1        # fewer valid central pixels than this fraction: box dropped
+  min_depth_m: 0.2               # valid depth readings lie in [min_depth_m, max_depth_m]
+  max_depth_m: 6.0
+  tf_wait_s: 0.2                 # wait for map <- camera at the image stamp, else frame dropped
+  stats_period_s: 30.0           # counts line: arrays, drops by reason, unknown classes
+  log_throttle_s: 5.0            # the same warning at most once per this
+  classes:                       # detector class -> Housekeep class; other classes are dropped
+    apple: apple
+    backpack: backpack
+    banana: banana
+    book: book
+    bottle: water_bottle
+    bowl: bowl
+    cereal_box: cereal_box
+    clock: clock
+    cracker_box: cracker_box
+    cup: cup
+    fork: fork
+    hair drier: hair_dryer
+    handbag: handbag
+    keyboard: keyboard
+    knife: knife
+    laptop: laptop
+    mouse: mouse
+    orange: orange
+    potted plant: plant
+    remote: remote_control
+    scissors: scissors
+    screwdriver: screwdriver
+    spoon: spoon
+    teddy bear: stuffed_toy
+    toaster: toaster
+    umbrella: umbrella
+    vase: vase
 
 # Only coco_fake_hsr reads this (the stand-in robot of tests/ros/).
 fake_hsr:

@@ -122,3 +122,6 @@ if(TARGET coco_fake_hsr)
     COMMAND ${CMAKE_SOURCE_DIR}/tests/ros/hsr_stack_test.sh
     LABELS ros TIMEOUT 900)
 endif()
+
+# darknet_ros boxes + registered depth -> coco_ros_msgs/DetectionArray (boxes/CMakeLists.txt).
+add_subdirectory(boxes)

@@ -26,6 +26,16 @@ processes:
   - name: gateway
     command: ${BUILD}/bin/coco_llm_gateway --config ${ROOT}/config/coco.yaml
     ready: {heartbeat: true, timeout_s: 30}
+  # Optional rosbag of the bridge's ROS topics (docs/hsr.md, "Recording and replaying a run"):
+  # off unless COCO_ROSBAG=FILE.bag is set (the script then exits 0 at once);
+  # COCO_ROSBAG_IMAGES=1 adds the depth image and camera_info. Before the bridge, so it is
+  # stopped after it (the bridge's last commands are in the bag). SIGINT: the recorder closes
+  # the bag only on SIGINT.
+  - name: rosbag
+    command: ${ROOT}/ros1_bridge/scripts/coco_rosbag_record.sh --build-dir ${BUILD} --hsr-config ${ROOT}/config/hsr.yaml
+    required: false
+    stop_signal: SIGINT
+    grace_s: 10.0
   - name: bridge
     command: ${BUILD}/bin/coco_ros1_bridge --hsr-config ${ROOT}/config/hsr.yaml --config ${ROOT}/config/coco.yaml --layout ${env:COCO_SCENARIO:-config/scenarios/hsr_apartment.yaml}
     ready: {heartbeat: true, timeout_s: 60}

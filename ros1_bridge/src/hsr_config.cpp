@@ -1,5 +1,7 @@
 #include "coco/ros1_bridge/hsr_config.h"
 
+#include <algorithm>
+
 namespace coco::ros1_bridge {
 namespace {
 
@@ -45,6 +47,9 @@ void HeadConfig::Read(core::ConfigReader& r) {
   r.Get("settle_s", &settle_s, Range::NonNegative());
   r.Get("timeout_s", &timeout_s, Range::Positive());
   if (timeout_s < move_time_s) r.Fail("timeout_s", "must be at least head.move_time_s");
+  GetName(r, "lift_joint", &lift_joint);
+  r.Get("height_per_lift", &height_per_lift, Range::Positive());
+  r.Get("lift_tolerance_m", &lift_tolerance_m, Range::Positive());
 }
 
 void ArmConfig::Read(core::ConfigReader& r) {
@@ -97,15 +102,52 @@ void BridgeConfig::Read(core::ConfigReader& r) {
   r.Get("subscriber_wait_s", &subscriber_wait_s, Range::NonNegative());
 }
 
+void BoxesConfig::Read(core::ConfigReader& r) {
+  GetName(r, "boxes_topic", &boxes_topic);
+  r.Get("object_count_topic", &object_count_topic);  // "" = off
+  if (object_count_topic.find_first_of(" \t\n") != std::string::npos) {
+    r.Fail("object_count_topic", "must not contain spaces");
+  }
+  GetName(r, "depth_topic", &depth_topic);
+  GetName(r, "camera_info_topic", &camera_info_topic);
+  r.Get("sync_slop_s", &sync_slop_s, Range::NonNegative());
+  r.Get("frame_buffer_s", &frame_buffer_s, Range::Positive());
+  r.Get("box_wait_s", &box_wait_s, Range::NonNegative());
+  r.Get("center_fraction", &center_fraction, Range{0.0, 1.0, true});
+  r.Get("min_valid_fraction", &min_valid_fraction, Range::Unit());
+  r.Get("min_depth_m", &min_depth_m, Range::NonNegative());
+  r.Get("max_depth_m", &max_depth_m, Range::Positive());
+  if (max_depth_m <= min_depth_m) r.Fail("max_depth_m", "must be greater than boxes.min_depth_m");
+  r.Get("tf_wait_s", &tf_wait_s, Range::NonNegative());
+  r.Get("stats_period_s", &stats_period_s, Range::Positive());
+  r.Get("log_throttle_s", &log_throttle_s, Range::NonNegative());
+  if (auto table = r.OptionalSection("classes")) {
+    classes.clear();
+    for (const std::string& detector_class : table->Keys()) {
+      std::string cls;
+      table->Get(detector_class, &cls, Presence::kRequired);
+      if (cls.empty()) table->Fail(detector_class, "must name a Housekeep class");
+      classes[detector_class] = cls;
+    }
+    table->Finish();
+    if (classes.empty()) r.Fail("classes", "must map at least one detector class");
+  }
+}
+
 void HsrConfig::Read(core::ConfigReader& r) {
   source = r.source();
   core::ReadSection(r, "frames", &frames);
   core::ReadSection(r, "navigation", &navigation);
   core::ReadSection(r, "head", &head);
   core::ReadSection(r, "arm", &arm);
+  if (std::find(arm.joints.begin(), arm.joints.end(), head.lift_joint) == arm.joints.end())
+    throw core::ConfigError(r.source() + ": key 'head.lift_joint': '" + head.lift_joint +
+                            "' must be one of arm.joints (it is commanded through the arm "
+                            "controller)");
   core::ReadSection(r, "gripper", &gripper);
   core::ReadSection(r, "perception", &perception);
   core::ReadSection(r, "bridge", &bridge);
+  core::ReadSection(r, "boxes", &boxes);
   r.Ignore("fake_hsr");  // read by coco_fake_hsr (fake_hsr/fake_hsr.h)
 }
 

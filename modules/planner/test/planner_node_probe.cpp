@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
+    core::InitLogging("planner_node_probe", "warn");  // logs on stderr; stdout is the report
     const core::Household known = core::LoadLayout(argv[1]).KnownLayout();
     transport::Bus bus(argc > 2 ? argv[2] : "");
     std::map<int64_t, core::Plan> plans;

@@ -2,6 +2,7 @@
 // config/hsr.yaml. Defaults are the Toyota HSR's stock ROS 1 interfaces. No ROS here.
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,12 @@ struct HeadConfig {
   std::string done_when = "joint_states";
   double settle_s = 0.2;         ///< extra wait after reaching the target [s]
   double timeout_s = 5.0;        ///< default head timeout [s]
+  /// The torso lift that raises the head: a joint of arm.joints, commanded through the arm
+  /// trajectory controller. Camera height = camera.min_height_m + height_per_lift * lift
+  /// (the HSR's torso_lift_joint mimics arm_lift_joint with factor 0.5).
+  std::string lift_joint = "arm_lift_joint";
+  double height_per_lift = 0.5;    ///< camera height change per metre of lift joint [m/m]
+  double lift_tolerance_m = 0.01;  ///< |camera height - target| counted as reached [m]
   void Read(core::ConfigReader& r);
 };
 
@@ -103,6 +110,42 @@ struct BridgeConfig {
   void Read(core::ConfigReader& r);
 };
 
+/// coco_boxes_to_detections: 2-D detector boxes (darknet_ros) + the registered depth image ->
+/// coco_ros_msgs/DetectionArray in frames.map on perception.topic (docs/hsr.md).
+struct BoxesConfig {
+  std::string boxes_topic = "/darknet_ros/bounding_boxes";  ///< darknet_ros_msgs/BoundingBoxes
+  /// darknet_ros_msgs/ObjectCount. darknet_ros sends no BoundingBoxes for a frame without
+  /// detections, only a count of 0: that publishes an empty array. "" = not subscribed.
+  std::string object_count_topic = "/darknet_ros/found_object";
+  /// Depth registered to the RGB camera the detector sees (same pixel grid as the boxes).
+  std::string depth_topic = "/hsrb/head_rgbd_sensor/depth_registered/image_rect_raw";
+  std::string camera_info_topic = "/hsrb/head_rgbd_sensor/depth_registered/camera_info";
+  /// Largest stamp difference paired: boxes' image_header <-> depth, depth <-> camera_info [s].
+  double sync_slop_s = 0.05;
+  double frame_buffer_s = 1.0;   ///< depth frames kept for boxes that arrive late [s]
+  double box_wait_s = 0.5;       ///< boxes newer than every depth frame wait this long [s]
+  double center_fraction = 0.5;  ///< depth = median over this central part, per axis (0,1]
+  /// A box whose central part has fewer valid depth pixels than this fraction is dropped [0,1].
+  double min_valid_fraction = 0.1;
+  double min_depth_m = 0.2;      ///< valid depth readings lie in [min_depth_m, max_depth_m] [m]
+  double max_depth_m = 6.0;
+  double tf_wait_s = 0.2;        ///< wait this long for map <- camera at the image stamp [s]
+  double stats_period_s = 30.0;  ///< period of the counts line (drops, unknown classes) [s]
+  double log_throttle_s = 5.0;   ///< the same warning at most once per this [s]
+  /// Detector class -> Housekeep class (the layout's object_classes). Other classes are counted
+  /// and dropped. A `classes` map in the file replaces this whole table.
+  std::map<std::string, std::string> classes = {
+      {"apple", "apple"}, {"backpack", "backpack"}, {"banana", "banana"}, {"book", "book"},
+      {"bottle", "water_bottle"}, {"bowl", "bowl"}, {"cereal_box", "cereal_box"},
+      {"clock", "clock"}, {"cracker_box", "cracker_box"}, {"cup", "cup"}, {"fork", "fork"},
+      {"hair drier", "hair_dryer"}, {"handbag", "handbag"}, {"keyboard", "keyboard"},
+      {"knife", "knife"}, {"laptop", "laptop"}, {"mouse", "mouse"}, {"orange", "orange"},
+      {"potted plant", "plant"}, {"remote", "remote_control"}, {"scissors", "scissors"},
+      {"screwdriver", "screwdriver"}, {"spoon", "spoon"}, {"teddy bear", "stuffed_toy"},
+      {"toaster", "toaster"}, {"umbrella", "umbrella"}, {"vase", "vase"}};
+  void Read(core::ConfigReader& r);
+};
+
 struct HsrConfig {
   std::string source;  ///< file it was read from ("" for defaults)
   FramesConfig frames;
@@ -112,6 +155,7 @@ struct HsrConfig {
   GripperConfig gripper;
   PerceptionConfig perception;
   BridgeConfig bridge;
+  BoxesConfig boxes;
   void Read(core::ConfigReader& r);
 };
 

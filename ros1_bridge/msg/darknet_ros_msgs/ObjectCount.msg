@@ -1,0 +1,2 @@
+Header header
+int8 count
