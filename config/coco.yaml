@@ -8,7 +8,8 @@ camera:
   vfov_deg: 45.0
   min_range_m: 0.8
   max_range_m: 3.5
-  height_m: 1.1
+  min_height_m: 1.0    # optical centre, torso down [m]
+  max_height_m: 1.35   # torso fully lifted (HSR arm_lift_joint raises the head by half) [m]
   forward_m: 0.05
 
 robot:
@@ -105,6 +106,7 @@ sim:
     base_speed_mps: 0.3         # base translation [m/s]
     turn_rate_radps: 0.5        # base rotation [rad/s]
     head_speed_radps: 1.0       # head pan/tilt joints [rad/s]
+    lift_speed_mps: 0.1         # camera height change by the torso lift [m/s]
     detect_dwell_s: 2.0         # capture + detector per detect [s]
     pick_s: 8.0                 # one grasp [s]
     place_s: 8.0                # one placement [s]
@@ -121,10 +123,15 @@ sim:
 
 generator:
   housekeep_csv: ../shared/housekeep/housekeep_rankings.csv  # relative to the working dir
-  normalisation: absolute       # absolute: (S + 10N) / (20N); room_minmax
+  splits_yaml: ../shared/housekeep/splits.yaml               # Housekeep object splits
+  normalisation: positive       # max(S, 0) / (10N); absolute (S + 10N) / (20N); room_minmax; share
   incorrect_rank1: least_likely # CSV incorrect rank 1 = least likely (the paper's reading)
+  mode: paper                   # paper: objects per surface from P(object | room, surface);
+                                # per_object: one of each object_classes from P(surface | object)
+  objects_per_surface: 3        # paper: distinct classes drawn per surface
+  target_split: test            # paper: task object from this split (train | val | test | all)
   object_classes: [apple, banana, orange, lemon, peach, mug, bowl, book, cracker_box, flat_screwdriver, hammer, toothbrush_holder]
-  target: apple                 # task object ("" = drawn from object_classes)
+  target: ""                    # task object ("" = drawn; paper: a target-split class placed once)
   obstacles_per_surface: 1      # thin occluders on each surface top
   obstacle_height_m: 0.25
   obstacle_thickness_m: 0.04
@@ -136,6 +143,7 @@ generator:
   wall_height_m: 2.0
   wall_gap_m: 0.1               # surface back to wall [m]
   object_size_m: 0.08           # object cube side [m]
+  object_reach_depth_m: 0.5     # objects within this of the surface front edge (arm reach) [m]
 
 render:
   pixels_per_m: 100.0
@@ -156,6 +164,8 @@ planner:
   vis_min_dist_m: 0.5           # inverse-visibility ring around the belief pose
   vis_max_dist_m: 1.5
   vis_attempts: 500             # base samples per inverse-visibility call
+  view_heights: 3               # camera heights tried per view, min..max (1 = always min)
+  view_height_min_gain: 0.1     # raise the head only if it sees this much more belief [0-1]
   ik_attempts: 300              # base samples per inverse-kinematics call
   place_inset_m: 0.08           # place points stay this far inside the top face
   place_max_samples: 10         # place points per (object, surface)
@@ -167,8 +177,8 @@ planner:
   ompl_seed: 1                  # OMPL global seed (per-query samplers are seeded from the request)
   max_optimistic_level: 3       # stream instance depth bound
   stream_max_failures: 2        # empty calls before a stream instance is given up
-  stream_max_fruitless: 0       # samples that fed a failed stream call before a sampler is
-                                # retired; 0 = never (8 measured better, docs/planner.md)
+  stream_max_fruitless: 8       # samples that fed a failed stream call before a sampler is
+                                # retired; 0 = never (docs/planner.md)
   max_iterations: 60            # focused-solver iterations per solve
   cost_slack: 0.0               # accept a plan within (1 + slack) x the optimistic bound
   geodesic_cell_m: 0.25         # grid of the MoveCost estimate / grid-path map

@@ -40,10 +40,19 @@ namespace {
 
 const std::vector<std::string> kAllLayouts = {"4r8s", "4r16s", "6r12s", "6r24s", "8r16s", "8r32s"};
 // The paper's table order, then the references. The estimator's own oracle / human_prior
-// (PriorSource::kGiven) are not usable in-process (Session refuses given priors), so both are
-// run here as the MCQA path with the prior queries answered by this tool.
-const std::vector<std::string> kAllMethods = {"baseline", "comodel",   "mcqa",   "mcqa_comodel",
-                                              "lgbu",     "mcqa_lgbu", "oracle", "human_prior"};
+// (PriorSource::kGiven) are not usable in-process (Session refuses given priors), so the
+// references run as the MCQA path (human_comodel: MCQA with Co-Model) with the prior queries
+// (human_comodel: also the similarity queries) answered by this tool.
+const std::vector<std::string> kAllMethods = {
+    "baseline", "comodel",   "mcqa",   "mcqa_comodel", "lgbu",
+    "mcqa_lgbu", "oracle", "human_prior", "human_comodel"};
+
+// The estimator method a benchmark method runs as (references: the LLM path they answer).
+std::string RunsAs(const std::string& method) {
+  if (method == "oracle" || method == "human_prior") return "mcqa";
+  if (method == "human_comodel") return "mcqa_comodel";
+  return method;
+}
 
 std::vector<std::string> SplitList(const std::string& s) {
   std::vector<std::string> out;
@@ -58,7 +67,9 @@ std::vector<std::string> ParseMethods(const std::string& s) {
   if (s == "all") return kAllMethods;
   std::vector<std::string> out = SplitList(s);
   if (out.empty()) throw std::invalid_argument("--methods is empty");
-  for (const auto& m : out) coco::estimator::ParseMethod(m);  // throws listing the valid names
+  for (const auto& m : out)
+    if (std::find(kAllMethods.begin(), kAllMethods.end(), m) == kAllMethods.end())
+      coco::estimator::ParseMethod(m);  // throws listing the valid names
   return out;
 }
 
@@ -90,20 +101,30 @@ coco::executor::AnswerFn OracleAnswers(const coco::core::Household& truth,
   };
 }
 
-// The human_prior reference: the MCQA path whose prior queries are answered with the
-// placement distribution the generator samples from (Housekeep scores, normalised as in the
-// appendix): surfaces = that distribution, rooms = its sum per room. Not co-location (the
-// design table's "optional" is off, as estimator.human_prior_colocation defaults).
+// The human_prior reference: the MCQA path whose prior queries are answered with the exact
+// posterior of the generating process (generator::TargetPosterior: in paper mode the chance
+// that the task object was drawn onto each surface, given the layout and that it occurs once;
+// per_object mode the placement distribution): surfaces = that posterior, rooms = its sum per
+// room. With `annotation_similarity` (human_comodel) the similarity queries are answered from
+// the annotations alone (PlacementModel::AnnotationSimilarity), so the co-location mechanism is
+// measured apart from the embedding model's quality.
 coco::executor::AnswerFn HumanPriorAnswers(const coco::generator::PlacementModel* model,
+                                           const coco::generator::GeneratorConfig& gcfg,
                                            const coco::core::Household& truth,
+                                           bool annotation_similarity,
                                            coco::executor::AnswerFn inner) {
   if (!model) throw std::invalid_argument("human_prior needs the Housekeep model: give --housekeep");
-  return [model, truth, inner](const coco::estimator::LlmQuery& q, std::string* fallback) {
+  return [model, gcfg, truth, annotation_similarity, inner](const coco::estimator::LlmQuery& q,
+                                                            std::string* fallback) {
     using coco::estimator::QueryKind;
+    if (q.kind == QueryKind::kSimilarity && annotation_similarity) {
+      coco::estimator::LlmAnswer a;
+      a.value = model->AnnotationSimilarity(q.object, q.other_object);
+      return a;
+    }
     if (q.kind != QueryKind::kPriorRoom && q.kind != QueryKind::kPriorSurface)
       return inner(q, fallback);
-    std::vector<double> p =
-        coco::generator::ObjectSurfaceDistribution(*model, truth, q.object, false);
+    std::vector<double> p = coco::generator::TargetPosterior(*model, gcfg, truth, q.object, false);
     double total = 0.0;
     for (double x : p) total += x;
     if (!(total > 0.0)) {  // implausible everywhere (not placeable): uniform
@@ -136,17 +157,21 @@ struct Job {
 EpisodeRow RunOne(const coco::core::Household& truth, const coco::executor::StackConfig& base,
                   const Job& job, int replan_limit, coco::llm::Gateway* gateway,
                   const coco::generator::PlacementModel* model,
+                  const coco::generator::GeneratorConfig& gcfg,
                   std::vector<coco::core::DetectRecord>* detects = nullptr) {
   coco::executor::StackConfig cfg = base;
   cfg.seed = job.seed;  // estimator and simulator seeds differ per household, not per method
   coco::executor::InProcessOptions opt;
-  const bool reference = job.method == "oracle" || job.method == "human_prior";
-  opt.method = reference ? "mcqa" : job.method;
+  opt.method = RunsAs(job.method);
+  // The annotation similarity is centred on "no co-location" already (a Pearson correlation,
+  // mean 0.005 over the Housekeep pairs); the embedding transform's offset is MiniLM's.
+  if (job.method == "human_comodel") cfg.estimator.similarity_transform = "identity";
   opt.episode_id = job.layout + ":" + std::to_string(job.index) + ":" + job.method;
   opt.replan_limit = replan_limit;
   coco::executor::AnswerFn answers = coco::executor::GatewayAnswers(gateway);
   if (job.method == "oracle") answers = OracleAnswers(truth, answers);
-  if (job.method == "human_prior") answers = HumanPriorAnswers(model, truth, answers);
+  if (job.method == "human_prior" || job.method == "human_comodel")
+    answers = HumanPriorAnswers(model, gcfg, truth, job.method == "human_comodel", answers);
   auto fallbacks = std::make_shared<int>(0);  // replies the gateway marked as fallbacks
   answers = [inner = answers, fallbacks](const coco::estimator::LlmQuery& q, std::string* fallback) {
     std::string reason;
@@ -255,13 +280,14 @@ void WriteSummary(const std::string& out, const std::vector<EpisodeRow>& rows,
 
 int Scenario(const std::string& path, const coco::executor::StackConfig& cfg,
              const std::vector<std::string>& methods, int replan_limit,
-             const coco::generator::PlacementModel* model) {
+             const coco::generator::PlacementModel* model,
+             const coco::generator::GeneratorConfig& gcfg) {
   const coco::core::Household truth = coco::core::LoadLayout(path);
   coco::llm::Gateway gateway(cfg.llm);
   for (const auto& m : methods) {
     Job job{fs::path(path).stem().string(), 0, cfg.seed, m};
     std::vector<coco::core::DetectRecord> detects;
-    const EpisodeRow r = RunOne(truth, cfg, job, replan_limit, &gateway, model, &detects);
+    const EpisodeRow r = RunOne(truth, cfg, job, replan_limit, &gateway, model, gcfg, &detects);
     std::cout << coco::bench::DisplayName(m) << ":\n";
     for (size_t i = 0; i < detects.size(); ++i) {
       const auto& d = detects[i];
@@ -280,13 +306,14 @@ int Scenario(const std::string& path, const coco::executor::StackConfig& cfg,
 int main(int argc, char** argv) {
   CLI::App app{"coco_bench: the paper's benchmark (Sec. IV-A, Tables II-III)"};
   app.fallthrough();
-  std::string housekeep, config = "config/coco.yaml", layouts_s, methods_s = "all", out, shard_s,
-                         scenario, log_level = "error";
+  std::string housekeep, splits, config = "config/coco.yaml", layouts_s, methods_s = "all", out,
+      shard_s, scenario, log_level = "error";
   int problems = 50, jobs = 1, replan_limit = 0;
   uint64_t seed = 1;
   bool adversarial = false;
   std::vector<uint64_t> only_households;
   app.add_option("--housekeep", housekeep, "housekeep_rankings.csv (required to run a sweep)");
+  app.add_option("--splits", splits, "Housekeep splits.yaml (overrides generator.splits_yaml)");
   app.add_option("--config", config, "stack config")->check(CLI::ExistingFile);
   app.add_option("--layouts", layouts_s, "comma list (default: all six)");
   app.add_option("--methods", methods_s, "comma list or 'all'");
@@ -356,19 +383,21 @@ int main(int argc, char** argv) {
       coco::core::ReadSection(root, "generator", &gcfg);
     }
     if (!housekeep.empty()) gcfg.housekeep_csv = housekeep;
-    auto load_model = [&] {
-      return coco::generator::PlacementModel::Load(
+    if (!splits.empty()) gcfg.splits_yaml = splits;
+    const bool human = std::any_of(methods.begin(), methods.end(), [](const std::string& m) {
+      return m == "human_prior" || m == "human_comodel";
+    });
+    if (!scenario.empty()) {
+      // A scenario has its own ground truth: the Housekeep model only for the human
+      // references (generator.housekeep_csv unless --housekeep); no splits needed.
+      if (!human) return Scenario(scenario, cfg, methods, replan_limit, nullptr, gcfg);
+      const auto scenario_model = coco::generator::PlacementModel::Load(
           gcfg.housekeep_csv, coco::generator::ParseNormalisation(gcfg.normalisation),
           coco::generator::ParseIncorrectOrder(gcfg.incorrect_rank1));
-    };
-    if (!scenario.empty()) {
-      // The Housekeep model only for human_prior (generator.housekeep_csv unless --housekeep).
-      if (std::find(methods.begin(), methods.end(), "human_prior") == methods.end())
-        return Scenario(scenario, cfg, methods, replan_limit, nullptr);
-      const auto scenario_model = load_model();
-      return Scenario(scenario, cfg, methods, replan_limit, &scenario_model);
+      return Scenario(scenario, cfg, methods, replan_limit, &scenario_model, gcfg);
     }
-    const auto model = load_model();
+    const auto data = coco::generator::LoadGeneratorData(gcfg);
+    const auto& model = data.model;
 
     fs::create_directories(out);
     const std::string csv = out + "/episodes.csv";
@@ -408,8 +437,9 @@ int main(int argc, char** argv) {
         const Job& job = todo[k];
         try {
           const auto truth = coco::generator::Generate(
-              model, gcfg, coco::generator::LayoutSpec::Parse(job.layout), job.seed, adversarial);
-          writer.Append(RunOne(truth, cfg, job, replan_limit, &gateway, &model));
+              model, data.Splits(), gcfg, coco::generator::LayoutSpec::Parse(job.layout), job.seed,
+              adversarial);
+          writer.Append(RunOne(truth, cfg, job, replan_limit, &gateway, &model, gcfg));
         } catch (const std::exception& e) {
           ++errors;
           spdlog::error("episode {} household {} ({}) {}: {}", job.layout, job.index, job.seed,

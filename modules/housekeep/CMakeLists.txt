@@ -8,6 +8,7 @@ coco_library(NAME coco_housekeep
   SOURCES
     src/placement_model.cpp
     src/metrics.cpp
+    src/splits.cpp
   DEPS coco_core)
 
 coco_gtest(NAME housekeep_test

@@ -106,7 +106,7 @@ int Run(const std::string& config_path, const std::string& url) {
     known = std::move(h);
     known_yaml = std::move(yaml);
     plan.reset();  // it points at the old visibility model
-    const core::VisibilityModel* vm = nullptr;
+    core::VisibilityModel* vm = nullptr;
 #if COCO_HAVE_VISIBILITY
     vis = std::make_unique<visibility::BulletVisibility>(*known, camera);
     vm = vis.get();

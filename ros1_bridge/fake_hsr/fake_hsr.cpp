@@ -196,6 +196,12 @@ struct FakeHsr::Impl {
     Publish(now);
   }
 
+  // The camera rises with the torso: height from the lift joint (jumps to its command).
+  double HeadHeight() const {
+    const auto it = joints.find(o.hsr.head.lift_joint);
+    return o.camera.min_height_m + o.hsr.head.height_per_lift * (it == joints.end() ? 0.0 : it->second);
+  }
+
   void Publish(double now) {
     const HsrConfig& c = o.hsr;
     const ros::Time stamp = ros::Time::now();
@@ -211,7 +217,7 @@ struct FakeHsr::Impl {
     pose_pub.publish(PoseStampedFromPose2(base, c.frames.map, stamp));
     // tf: map -> base_footprint -> camera optical frame (the HSR's chain is longer; the
     // composition is what matters to the bridge).
-    const core::CameraPose cam = core::CameraFromRobot(o.camera, base, pan, tilt);
+    const core::CameraPose cam = core::CameraFromRobot(o.camera, base, pan, tilt, HeadHeight());
     Eigen::Isometry3d map_base = Eigen::Isometry3d::Identity();
     map_base.translation() = Eigen::Vector3d(base.x, base.y, 0.0);
     map_base.linear() = Eigen::AngleAxisd(base.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
@@ -232,6 +238,7 @@ struct FakeHsr::Impl {
     s.base = base;
     s.head_pan = pan;
     s.head_tilt = tilt;
+    s.head_height_m = HeadHeight();
     sim.set_state(s);
     coco_ros_msgs::DetectionArray arr;
     arr.header.stamp = stamp;

@@ -59,8 +59,8 @@ struct Bridge::Active {
   size_t goal_index = 0;
   bool goal_sent = false;
   std::optional<actionlib::SimpleClientGoalState> goal_done;
-  // move_head / detect
-  double target_pan = 0.0, target_tilt = 0.0;
+  // move_head / detect (target_height_m < 0: the lift is not commanded)
+  double target_pan = 0.0, target_tilt = 0.0, target_height_m = -1.0;
   double reached_s = -1.0;
   // detect: the dwell window in ROS time and what it collected
   ros::Time window_start, window_end;
@@ -83,6 +83,7 @@ struct Bridge::Active {
     double since_s;
   };
   std::optional<Send> send;
+  std::optional<Send> then_send;  // head + lift: the arm command goes right after the head's
   double budget_s = 0.0;  // head/detect: deadline = send time + budget
 };
 
@@ -107,6 +108,8 @@ Bridge::Bridge(BridgeOptions opts, transport::Bus* bus, transport::Loop* loop,
                transport::Heartbeat* heartbeat)
     : opts_(std::move(opts)), bus_(bus), heartbeat_(heartbeat), master_uri_(ros::master::getURI()) {
   opts_.known = opts_.known.KnownLayout();
+  state_.head_height_m = opts_.camera.min_height_m;  // until joint_states says otherwise
+  arm_joints_ = opts_.hsr.arm.carry_pose;
   // Never block forever inside a master call (roscpp retries indefinitely by default).
   ros::master::setRetryTimeout(ros::WallDuration(opts_.hsr.bridge.master_retry_s));
   bus_->Subscribe<coco_lcm::action_command_t>(
@@ -255,6 +258,12 @@ void Bridge::Connect() {
             if (HeadFromJointState(*m, opts_.hsr.head, &state_.head_pan, &state_.head_tilt)) {
               head_valid_ = true;
             }
+            if (HeadHeightFromJointState(*m, opts_.hsr.head, opts_.camera.min_height_m,
+                                         &state_.head_height_m)) {
+              lift_valid_ = true;
+            }
+            for (size_t j = 0; j < opts_.hsr.arm.joints.size(); ++j)
+              JointPosition(*m, opts_.hsr.arm.joints[j], &arm_joints_[j]);
           }));
   r.detections_sub = r.nh.subscribe<coco_ros_msgs::DetectionArray>(
       c.perception.topic, 20,
@@ -394,21 +403,42 @@ void Bridge::Start(int64_t id, const core::Action& a) {
       double pan = a.head_pan, tilt = a.head_tilt;
       if (a.kind == core::ActionKind::kDetect && c.perception.aim == "target") {
         if (!pose_valid_) return reject("no robot pose yet on " + c.frames.pose_topic);
-        core::AimHead(opts_.camera, state_.base, a.target, &pan, &tilt);
+        core::AimHead(opts_.camera, state_.base,
+                      a.head_height_m > 0.0 ? a.head_height_m : state_.head_height_m, a.target,
+                      &pan, &tilt);
       }
       std::string why;
       if (!HeadInLimits(pan, tilt, &why)) return reject(why);
       act->target_pan = pan;
       act->target_tilt = tilt;
+      // The camera height (torso lift): commanded through the arm controller, the other arm
+      // joints held where joint_states last put them.
+      std::optional<Active::Send> lift;
+      if (a.head_height_m > 0.0) {
+        const double h = a.head_height_m;
+        if (h < opts_.camera.min_height_m - 1e-9 || h > opts_.camera.max_height_m + 1e-9)
+          return reject("head_height " + Fmt(h) + " m outside [" + Fmt(opts_.camera.min_height_m) +
+                        ", " + Fmt(opts_.camera.max_height_m) + "] (camera.*_height_m)");
+        if (!lift_valid_ || std::abs(h - state_.head_height_m) > c.head.lift_tolerance_m) {
+          std::vector<double> pose = arm_joints_;
+          for (size_t j = 0; j < pose.size(); ++j)
+            if (c.arm.joints[j] == c.head.lift_joint)
+              pose[j] = LiftForHeadHeight(c.head, opts_.camera.min_height_m, h);
+          act->target_height_m = h;
+          lift = Active::Send{&ros_->arm_pub, ArmTrajectory(c.arm, pose), now};
+        }
+      }
       act->phase = Active::Phase::kHead;
       // detect: the head, the dwell, the tf wait and 1 s of slack.
       const double head_budget =
           a.kind == core::ActionKind::kDetect
               ? c.head.timeout_s + c.perception.dwell_s + c.perception.tf_wait_s + 1.0
               : c.head.timeout_s;
-      act->budget_s = a.timeout_s > 0 ? a.timeout_s : head_budget;
-      act->deadline_s = now + c.bridge.subscriber_wait_s + act->budget_s;
+      act->budget_s =
+          a.timeout_s > 0 ? a.timeout_s : head_budget + (lift ? c.arm.move_time_s : 0.0);
+      act->deadline_s = now + 2.0 * c.bridge.subscriber_wait_s + act->budget_s;
       act->send = Active::Send{&ros_->head_pub, HeadTrajectory(c.head, pan, tilt), now};
+      act->then_send = std::move(lift);
       break;
     }
     case core::ActionKind::kPick:
@@ -504,6 +534,12 @@ void Bridge::Advance() {
     }
     a.send->pub->publish(a.send->traj);
     a.send.reset();
+    if (a.then_send) {  // the lift after the head: both move at once
+      a.send = std::move(a.then_send);
+      a.send->since_s = now;
+      a.then_send.reset();
+      return;
+    }
     a.phase_start_s = now;
     if (a.phase == Active::Phase::kHead) a.deadline_s = now + a.budget_s;
     if (a.phase == Active::Phase::kSteps) a.step_end_s = now + a.steps[a.step_index].wait_s;
@@ -593,10 +629,15 @@ void Bridge::AdvanceHead(double now) {
   Active& a = *active_;
   const HsrConfig& c = opts_.hsr;
   bool done = false;
+  const bool lifting = a.target_height_m > 0.0;
   if (c.head.done_when == "time") {
-    done = now - a.phase_start_s >= c.head.move_time_s + c.head.settle_s;
-  } else if (head_valid_ && HeadReached(state_.head_pan, state_.head_tilt, a.target_pan,
-                                        a.target_tilt, c.head.tolerance_rad)) {
+    const double move = lifting ? std::max(c.head.move_time_s, c.arm.move_time_s) : c.head.move_time_s;
+    done = now - a.phase_start_s >= move + c.head.settle_s;
+  } else if (head_valid_ &&
+             HeadReached(state_.head_pan, state_.head_tilt, a.target_pan, a.target_tilt,
+                         c.head.tolerance_rad) &&
+             (!lifting || (lift_valid_ && std::abs(state_.head_height_m - a.target_height_m) <=
+                                              c.head.lift_tolerance_m))) {
     if (a.reached_s < 0) a.reached_s = now;
     done = now - a.reached_s >= c.head.settle_s;
   } else {

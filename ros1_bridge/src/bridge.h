@@ -94,6 +94,8 @@ class Bridge {
   core::RobotState state_;
   bool pose_valid_ = false;
   bool head_valid_ = false;
+  bool lift_valid_ = false;          ///< head_height_m came from the lift joint
+  std::vector<double> arm_joints_;   ///< last arm joint positions (order of hsr.arm.joints)
   bool shut_down_ = false;
 };
 

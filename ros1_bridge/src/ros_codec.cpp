@@ -145,6 +145,18 @@ bool HeadFromJointState(const sensor_msgs::JointState& js, const HeadConfig& cfg
   return true;
 }
 
+bool HeadHeightFromJointState(const sensor_msgs::JointState& js, const HeadConfig& cfg,
+                              double min_height_m, double* height_m) {
+  double lift = 0.0;
+  if (!JointPosition(js, cfg.lift_joint, &lift)) return false;
+  *height_m = min_height_m + cfg.height_per_lift * lift;
+  return true;
+}
+
+double LiftForHeadHeight(const HeadConfig& cfg, double min_height_m, double height_m) {
+  return (height_m - min_height_m) / cfg.height_per_lift;
+}
+
 bool HeadReached(double pan, double tilt, double target_pan, double target_tilt,
                  double tolerance_rad) {
   return std::abs(pan - target_pan) <= tolerance_rad &&
@@ -278,7 +290,7 @@ core::Observation MakeObservation(int64_t command_id, const core::RobotState& ro
   core::Observation o;
   o.command_id = command_id;
   o.robot = robot;
-  o.camera = core::CameraFromRobot(cam, robot.base, robot.head_pan, robot.head_tilt);
+  o.camera = core::CameraOf(cam, robot);
   o.looked_at_surface = surface;
   std::vector<core::Detection> kept;
   for (const auto& d : detections) {

@@ -35,6 +35,9 @@ TEST(HsrConfig, RepositoryFileMatchesTheDefaults) {
   EXPECT_EQ(c.navigation.timeout_s, d.navigation.timeout_s);
   EXPECT_EQ(c.head.topic, d.head.topic);
   EXPECT_EQ(c.head.tolerance_rad, d.head.tolerance_rad);
+  EXPECT_EQ(c.head.lift_joint, d.head.lift_joint);
+  EXPECT_EQ(c.head.height_per_lift, d.head.height_per_lift);
+  EXPECT_EQ(c.head.lift_tolerance_m, d.head.lift_tolerance_m);
   EXPECT_EQ(c.arm.joints, d.arm.joints);
   EXPECT_EQ(c.arm.pick_pose, d.arm.pick_pose);
   EXPECT_EQ(c.arm.carry_pose, d.arm.carry_pose);
@@ -62,6 +65,11 @@ TEST(HsrConfig, BadValuesNameTheKey) {
   EXPECT_NE(ErrorOf("head:\n  topic: \"\"\n").find("key 'head.topic': must not be empty"),
             std::string::npos);
   EXPECT_NE(ErrorOf("perception:\n  min_confidence: 1.5\n").find("perception.min_confidence"),
+            std::string::npos);
+  EXPECT_EQ(ErrorOf("head:\n  lift_joint: torso_lift_joint\n"),
+            "hsr.yaml: key 'head.lift_joint': 'torso_lift_joint' must be one of arm.joints (it "
+            "is commanded through the arm controller)");
+  EXPECT_NE(ErrorOf("head:\n  height_per_lift: 0\n").find("key 'head.height_per_lift'"),
             std::string::npos);
 }
 

@@ -12,7 +12,7 @@
 //
 //   coco_hsr_lcm_client wait-world | wait-state
 //   coco_hsr_lcm_client move-base --id 1 --to 6,2,0 [--via 5,2,0]...
-//   coco_hsr_lcm_client move-head --id 2 --pan 0.3 --tilt -0.4
+//   coco_hsr_lcm_client move-head --id 2 --pan 0.3 --tilt -0.4 [--height 1.35]
 //   coco_hsr_lcm_client detect --id 3 --aim 7.2,2,0.75 --surface table
 //   coco_hsr_lcm_client pick --id 4 --object banana --surface table
 #include <CLI/CLI.hpp>
@@ -56,8 +56,9 @@ const char* OutcomeName(int8_t o) {
 }
 
 void PrintState(const coco_lcm::robot_state_t& s, const char* what = "state") {
-  std::printf("%s x=%.3f y=%.3f yaw=%.3f pan=%.3f tilt=%.3f held=%s\n", what, s.base[0], s.base[1],
-              s.base[2], s.head_pan, s.head_tilt, s.held_object.c_str());
+  std::printf("%s x=%.3f y=%.3f yaw=%.3f pan=%.3f tilt=%.3f height=%.3f held=%s\n", what,
+              s.base[0], s.base[1], s.base[2], s.head_pan, s.head_tilt, s.head_height,
+              s.held_object.c_str());
 }
 
 }  // namespace
@@ -67,7 +68,7 @@ int main(int argc, char** argv) {
   std::string mode, url, to, aim, object, surface, room, expect = "succeeded";
   std::vector<std::string> via;
   int64_t id = 1;
-  double pan = 0, tilt = 0, timeout = 30, cmd_timeout = 0;
+  double pan = 0, tilt = 0, height = 0, timeout = 30, cmd_timeout = 0;
   bool no_wait = false;
   app.add_option("mode", mode, "wait-world, wait-state, move-base, move-head, detect, pick, place")
       ->required()
@@ -78,6 +79,7 @@ int main(int argc, char** argv) {
   app.add_option("--to", to, "move-base goal x,y,yaw (path starts at the current pose)");
   app.add_option("--via", via, "move-base intermediate waypoint x,y,yaw (repeatable)");
   app.add_option("--pan", pan, "head pan [rad]");
+  app.add_option("--height", height, "move-head/detect: camera height [m] (0 = keep)");
   app.add_option("--tilt", tilt, "head tilt [rad]");
   app.add_option("--aim", aim, "detect/move-head: aim the camera at x,y,z (default camera config)");
   app.add_option("--object", object, "object of the action");
@@ -90,6 +92,7 @@ int main(int argc, char** argv) {
   app.add_flag("--no-wait", no_wait, "send, wait for RUNNING (or any status) and exit 0");
   CLI11_PARSE(app, argc, argv);
   try {
+    core::InitLogging("coco_hsr_lcm_client", "warn");  // logs on stderr; stdout is the report
     transport::Bus bus(url);
     std::optional<coco_lcm::robot_state_t> state;
     std::optional<coco_lcm::action_status_t> final_status;
@@ -164,6 +167,7 @@ int main(int argc, char** argv) {
     a.timeout_s = cmd_timeout;
     a.head_pan = pan;
     a.head_tilt = tilt;
+    a.head_height_m = height;
     if (mode == "move-base") {
       a.kind = core::ActionKind::kMoveBase;
       a.path.push_back({state->base[0], state->base[1], state->base[2]});
@@ -186,7 +190,7 @@ int main(int argc, char** argv) {
       auto p = ParseNumbers(aim, 3, "--aim");
       a.target = {p[0], p[1], p[2]};
       core::AimHead(core::CameraConfig{}, {state->base[0], state->base[1], state->base[2]},
-                    a.target, &a.head_pan, &a.head_tilt);
+                    height > 0 ? height : state->head_height, a.target, &a.head_pan, &a.head_tilt);
     }
     bus.Publish(transport::kActionCommand, transport::EncodeAction(a, id, core::NowUtime()));
     if (no_wait) {

@@ -121,6 +121,22 @@ TEST(RosCodec, JointStatesGiveHeadPanTilt) {
   EXPECT_FALSE(HeadReached(1.2, -0.4, 1.26, -0.4, 0.05));
 }
 
+TEST(RosCodec, TheLiftJointGivesTheCameraHeight) {
+  sensor_msgs::JointState js;
+  js.name = {"head_pan_joint", "arm_lift_joint"};
+  js.position = {0.0, 0.5};
+  HeadConfig cfg;  // height_per_lift 0.5: the HSR torso rises by half the arm lift
+  double h = 0;
+  ASSERT_TRUE(HeadHeightFromJointState(js, cfg, 1.0, &h));
+  EXPECT_NEAR(h, 1.25, 1e-12);
+  EXPECT_NEAR(LiftForHeadHeight(cfg, 1.0, 1.35), 0.7, 1e-12);  // full lift for a 1.35 m camera
+  sensor_msgs::JointState head_only;
+  head_only.name = {"head_pan_joint"};
+  head_only.position = {0.0};
+  EXPECT_FALSE(HeadHeightFromJointState(head_only, cfg, 1.0, &h));
+  EXPECT_NEAR(h, 1.25, 1e-12);  // unchanged
+}
+
 TEST(RosCodec, MoveBaseGoalIsTheFinalWaypointInMap) {
   const std::vector<core::Pose2> path = {{0, 0, 0}, {1, 0, 0}, {2, 1, core::kPi / 2}};
   const auto goals = MoveBaseGoals(path, false, "map");
@@ -253,7 +269,8 @@ TEST(RosCodec, ObservationUsesTheMeasuredHeadAndFiltersWeakDetections) {
   robot.base = {1.0, 2.0, core::kPi / 2};
   robot.head_pan = 0.3;
   robot.head_tilt = -0.4;
-  core::CameraConfig cam;  // forward 0.05 m, height 1.1 m
+  robot.head_height_m = 1.25;  // torso half lifted (from arm_lift_joint)
+  core::CameraConfig cam;  // forward 0.05 m
   PerceptionConfig cfg;    // min_confidence 0.3
   const core::Observation o =
       MakeObservation(42, robot, cam, "coffee_table",
@@ -261,10 +278,11 @@ TEST(RosCodec, ObservationUsesTheMeasuredHeadAndFiltersWeakDetections) {
                       Tiny(), cfg);
   EXPECT_EQ(o.command_id, 42);
   EXPECT_EQ(o.looked_at_surface, "coffee_table");
-  // Camera: base + 0.05 m along yaw 90 deg, at 1.1 m; yaw = base yaw + pan; pitch = tilt.
+  // Camera: base + 0.05 m along yaw 90 deg, at the measured 1.25 m; yaw = base yaw + pan;
+  // pitch = tilt.
   EXPECT_NEAR(o.camera.position.x(), 1.0, kEps);
   EXPECT_NEAR(o.camera.position.y(), 2.05, kEps);
-  EXPECT_NEAR(o.camera.position.z(), 1.1, kEps);
+  EXPECT_NEAR(o.camera.position.z(), 1.25, kEps);
   EXPECT_NEAR(o.camera.yaw, core::kPi / 2 + 0.3, kEps);
   EXPECT_NEAR(o.camera.pitch, -0.4, kEps);
   ASSERT_EQ(o.detections.size(), 1u);

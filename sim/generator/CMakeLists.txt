@@ -14,3 +14,6 @@ coco_executable(NAME coco_generate SOURCES coco_generate.cpp
 coco_gtest(NAME generator_test
   SOURCES test/generator_test.cpp
   DEPS coco_generator coco_simulator)
+
+coco_executable(NAME coco_world_stats SOURCES tools/world_stats.cpp
+  DEPS coco_generator CLI11::CLI11 spdlog::spdlog)

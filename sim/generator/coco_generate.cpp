@@ -2,6 +2,7 @@
 //
 //   coco_generate --housekeep ../shared/housekeep/housekeep_rankings.csv --layout 6r12s
 //                 --seed 3 --out build/layouts/6r12s_3.yaml [--adversarial] [--config FILE]
+//                 [--splits ../shared/housekeep/splits.yaml]
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
@@ -13,11 +14,12 @@
 
 int main(int argc, char** argv) {
   CLI::App app{"Generate a household layout from the Housekeep annotations"};
-  std::string config_path, housekeep, layout = "6r12s", out;
+  std::string config_path, housekeep, splits, layout = "6r12s", out;
   uint64_t seed = 1;
   bool adversarial = false;
   app.add_option("--config", config_path, "config file with a generator: section");
   app.add_option("--housekeep", housekeep, "housekeep_rankings.csv (overrides the config)");
+  app.add_option("--splits", splits, "Housekeep splits.yaml (overrides generator.splits_yaml)");
   app.add_option("--layout", layout, "4r8s, 4r16s, 6r12s, 6r24s, 8r16s or 8r32s");
   app.add_option("--seed", seed, "household seed (household_seed of episodes.csv, up to 2^64-1)");
   app.add_option("--out", out, "output layout YAML")->required();
@@ -31,11 +33,10 @@ int main(int argc, char** argv) {
       coco::core::ReadSection(root, "generator", &cfg);
     }
     if (!housekeep.empty()) cfg.housekeep_csv = housekeep;
+    if (!splits.empty()) cfg.splits_yaml = splits;
     const auto spec = coco::generator::LayoutSpec::Parse(layout);
-    const auto model = coco::generator::PlacementModel::Load(
-        cfg.housekeep_csv, coco::generator::ParseNormalisation(cfg.normalisation),
-        coco::generator::ParseIncorrectOrder(cfg.incorrect_rank1));
-    const auto h = coco::generator::Generate(model, cfg, spec, seed,
+    const auto data = coco::generator::LoadGeneratorData(cfg);
+    const auto h = coco::generator::Generate(data.model, data.Splits(), cfg, spec, seed,
                                              adversarial);
     coco::core::SaveLayout(h, out);
     spdlog::info("wrote {} ({} rooms, {} surfaces, {} obstacles, {} objects; task {} -> {})", out,

@@ -15,13 +15,14 @@
 int main(int argc, char** argv) {
   CLI::App app{"Render a household layout top-down to PNG"};
   std::string config_path, layout, out;
-  double pan = 0.0, tilt = 0.0;
+  double pan = 0.0, tilt = 0.0, head_height = 0.0;
   bool no_robot = false;
   app.add_option("--config", config_path, "config file (render: and camera: sections)");
   app.add_option("--layout", layout, "layout YAML")->required();
   app.add_option("--out", out, "output PNG")->required();
   app.add_option("--pan", pan, "head pan for the drawn frustum [rad]");
   app.add_option("--tilt", tilt, "head tilt for the drawn frustum [rad]");
+  app.add_option("--head-height", head_height, "camera height [m] (default camera.min_height_m)");
   app.add_flag("--no-robot", no_robot, "do not draw the robot at robot_start");
   CLI11_PARSE(app, argc, argv);
   try {
@@ -37,6 +38,7 @@ int main(int argc, char** argv) {
     robot.base = h.robot_start;
     robot.head_pan = pan;
     robot.head_tilt = tilt;
+    robot.head_height_m = head_height > 0.0 ? head_height : opt.camera.min_height_m;
     const cv::Mat img = coco::render::Render(h, opt, no_robot ? nullptr : &robot);
     const auto parent = std::filesystem::path(out).parent_path();
     if (!parent.empty()) std::filesystem::create_directories(parent);

@@ -19,7 +19,7 @@ core::Action LookAt(const core::CameraConfig& cam, const core::Pose2& base,
   a.object = "apple";
   a.surface = "table";
   a.room = "kitchen";
-  core::AimHead(cam, base, target, &a.head_pan, &a.head_tilt);
+  core::AimHead(cam, base, cam.min_height_m, target, &a.head_pan, &a.head_tilt);
   return a;
 }
 

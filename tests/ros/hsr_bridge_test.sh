@@ -17,6 +17,8 @@
 #   6. detect from the far side -> the apple at its true position (detections arrive in the
 #      camera optical frame and go through tf: map -> base_footprint -> camera); the same
 #      command resent -> its stored result replayed;
+#  6b. move_head with a camera height -> arm_lift_joint through the arm controller, the height
+#      back in the state from joint_states; a height beyond camera.max_height_m -> REJECTED;
 #   7. a goal outside the map -> FAILED "move_base aborted: goal outside the map";
 #   8. pick then place -> SUCCEEDED, held_object set/cleared, arm + gripper commands sent;
 #   9. SIGTERM to the bridge during a move_base -> goal cancelled, the fake sees it preempted;
@@ -157,10 +159,10 @@ check "detect (near side) succeeded" client det1 detect --id 3 --aim 7.2,2.0,0.7
 check "observation of command 3" has det1 "^observation id=3 surface=table"
 check "banana seen on the table" has det1 "detection class=banana id=banana .* surface=table"
 check "apple hidden behind the boxes" bash -c "! grep -q 'class=apple' '$LOG/det1.out'"
-check "camera = base + 0.05 m ahead at 1.1 m" has det1 "camera=6\.050,2\.000,1\.100 "
-# Aim at (7.2, 2.0, 0.75) from the camera (6.05, 2.0, 1.1): pan 0, tilt = -atan(0.35 / 1.15)
-# = -0.296; the observation has the measured head at capture (within head.tolerance_rad).
-check "camera looks at the table (measured head)" obs_near det1 yaw=0.0 pitch=-0.296
+check "camera = base + 0.05 m ahead at 1.0 m (torso down)" has det1 "camera=6\.050,2\.000,1\.000 "
+# Aim at (7.2, 2.0, 0.75) from the camera (6.05, 2.0, 1.0): pan 0, tilt = -atan(0.25 / 1.15)
+# = -0.214; the observation has the measured head at capture (within head.tolerance_rad).
+check "camera looks at the table (measured head)" obs_near det1 yaw=0.0 pitch=-0.214
 
 check "perception topic readable with rostopic (genpy messages)" bash -c \
   "PYTHONPATH='$COCO_BUILD_DIR/ros1_bridge/msg_gen/python':\${PYTHONPATH:-} timeout 15 rostopic echo -n 1 /coco/detections >'$LOG/det_echo.out' 2>&1 && grep -q 'class_label: \"banana\"' '$LOG/det_echo.out'"
@@ -173,6 +175,16 @@ check "apple at its true position" has det2 "detection class=apple id=apple conf
 check "resent detect replays its result" client det2_again detect --id 5 --aim 7.2,2.0,0.75 --timeout 10
 check "replayed observation" has det2_again "detection class=apple id=apple"
 check "bridge did not act again" grep -q "command 5 was already executed: replaying" "$LOG/bridge.log"
+
+# 6b. The head rises with the torso: a 1.35 m camera is arm_lift_joint = (1.35 - 1.0) / 0.5 =
+# 0.7 through the arm controller; the state's height comes back from joint_states.
+check "raise the head" client lift move-head --id 60 --pan 0 --tilt -0.3 --height 1.35 --timeout 20
+check "lift commanded through the arm controller" grep -q "arm command arm_lift_joint=0.70" "$LOG/fake_hsr.log"
+check "state has the raised head" near lift height=1.35
+check "lower the head again" client lower move-head --id 61 --pan 0 --tilt -0.3 --height 1.0 --timeout 20
+check "state has the head down" near lower height=1.0
+check "a head above the lift's range is rejected" client lift_bad move-head --id 62 --height 1.6 --expect rejected --timeout 10
+check "rejection names the range" has lift_bad "reason=head_height 1.6 m outside \[1, 1.35\]"
 
 # 7. A goal outside every room: move_base aborts -> FAILED with the server's text.
 check "move_base outside the map fails" client move3 move-base --id 6 --to 20,20,0 --expect failed --timeout 20

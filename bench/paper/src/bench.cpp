@@ -151,13 +151,14 @@ std::string DisplayName(const std::string& method) {
       {"mcqa_comodel", "MCQA with Co-Model"},
       {"mcqa_lgbu", "MCQA with LGBU"},
       {"oracle", "Oracle"},
-      {"human_prior", "Human prior"}};
+      {"human_prior", "Human prior"},
+      {"human_comodel", "Human prior with annotation Co-Model"}};
   const auto it = kNames.find(method);
   return it == kNames.end() ? method : it->second;
 }
 
 bool IsReference(const std::string& method) {
-  return method == "oracle" || method == "human_prior";
+  return method == "oracle" || method == "human_prior" || method == "human_comodel";
 }
 
 double Value(const EpisodeRow& r, Metric m) {

@@ -1,5 +1,6 @@
 #include "coco/core/camera.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace coco::core {
@@ -9,9 +10,14 @@ void CameraConfig::Read(ConfigReader& r) {
   r.Get("vfov_deg", &vfov_deg, Range::Between(1, 179));
   r.Get("min_range_m", &min_range_m, Range::NonNegative());
   r.Get("max_range_m", &max_range_m, Range::Positive());
-  r.Get("height_m", &height_m, Range::Positive());
+  if (r.Has("height_m"))
+    r.Fail("height_m", "replaced by min_height_m and max_height_m (the head rises with the "
+                       "torso; docs/simulator.md)");
+  r.Get("min_height_m", &min_height_m, Range::Positive());
+  r.Get("max_height_m", &max_height_m, Range::Positive());
   r.Get("forward_m", &forward_m);
   if (max_range_m <= min_range_m) r.Fail("max_range_m", "must exceed min_range_m");
+  if (max_height_m < min_height_m) r.Fail("max_height_m", "must be at least min_height_m");
 }
 
 void RobotConfig::Read(ConfigReader& r) {
@@ -30,18 +36,23 @@ Eigen::Vector3d CameraPose::Forward() const {
   return {std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw), std::sin(pitch)};
 }
 
-CameraPose CameraFromRobot(const CameraConfig& cam, const Pose2& base, double pan, double tilt) {
+CameraPose CameraFromRobot(const CameraConfig& cam, const Pose2& base, double pan, double tilt,
+                           double height_m) {
   CameraPose p;
   p.position = {base.x + cam.forward_m * std::cos(base.yaw),
-                base.y + cam.forward_m * std::sin(base.yaw), cam.height_m};
+                base.y + cam.forward_m * std::sin(base.yaw), height_m};
   p.yaw = WrapAngle(base.yaw + pan);
   p.pitch = tilt;
   return p;
 }
 
-void AimHead(const CameraConfig& cam, const Pose2& base, const Eigen::Vector3d& target,
-             double* pan, double* tilt) {
-  const CameraPose c = CameraFromRobot(cam, base, 0.0, 0.0);
+double ClampHeight(const CameraConfig& cam, double height_m) {
+  return std::min(cam.max_height_m, std::max(cam.min_height_m, height_m));
+}
+
+void AimHead(const CameraConfig& cam, const Pose2& base, double height_m,
+             const Eigen::Vector3d& target, double* pan, double* tilt) {
+  const CameraPose c = CameraFromRobot(cam, base, 0.0, 0.0, height_m);
   const Eigen::Vector3d d = target - c.position;
   *pan = WrapAngle(std::atan2(d.y(), d.x()) - base.yaw);
   *tilt = std::atan2(d.z(), d.head<2>().norm());

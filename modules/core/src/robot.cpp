@@ -26,6 +26,10 @@ const char* ToString(ActionOutcome o) {
   return "unknown";
 }
 
+CameraPose CameraOf(const CameraConfig& cam, const RobotState& s) {
+  return CameraFromRobot(cam, s.base, s.head_pan, s.head_tilt, s.head_height_m);
+}
+
 const char* ToString(PlanStatus s) {
   switch (s) {
     case PlanStatus::kSolved: return "solved";

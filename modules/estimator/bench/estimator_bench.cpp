@@ -76,10 +76,10 @@ void RunUpdate(benchmark::State& state, const core::Household& h, const core::Ca
   const auto& box = h.surfaces[5].box;  // a table in room 1
   const core::Pose2 base{box.center.x() - 1.2, box.center.y() - 0.2, 0.15};
   double pan, tilt;
-  core::AimHead(cam, base, box.center + Eigen::Vector3d(0, 0, box.half.z()), &pan, &tilt);
+  core::AimHead(cam, base, 1.1, box.center + Eigen::Vector3d(0, 0, box.half.z()), &pan, &tilt);
   core::Observation obs;
   obs.command_id = 1;
-  obs.camera = core::CameraFromRobot(cam, base, pan, tilt);
+  obs.camera = core::CameraFromRobot(cam, base, pan, tilt, 1.1);
   obs.looked_at_surface = h.surfaces[5].name;
   core::Detection banana;
   banana.object_class = "banana";

@@ -261,8 +261,10 @@ UpdateReport Estimator::Update(const core::Observation& obs) {
       core::Box b;
       b.name = "detected:" + id;
       b.center = r.d->position;
-      b.half = Eigen::Vector3d::Constant(cfg_.detected_object_half_m);
-      detected_[id] = {b};
+      // The detector's extent when it gives one (a 2-D box and depth), else a small cube.
+      for (int k = 0; k < 3; ++k)
+        b.half[k] = r.d->size[k] > 0.0 ? 0.5 * r.d->size[k] : cfg_.detected_object_half_m;
+      detected_[id] = {b, r.d->object_class};
     }
     RefreshOccluders();
   }
@@ -637,6 +639,9 @@ core::BeliefState Estimator::Export(int max_particles) const {
     }
     b.objects.push_back(std::move(ob));
   }
+  for (const auto& [id, d] : detected_)
+    if (std::find(task_names_.begin(), task_names_.end(), d.cls) == task_names_.end())
+      b.occluders.push_back(d.box);
   return b;
 }
 

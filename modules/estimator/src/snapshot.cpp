@@ -69,7 +69,7 @@ std::string Estimator::Snapshot() const {
   nlohmann::json det = nlohmann::json::array();
   for (const auto& [id, d] : detected_)
     det.push_back({{"id", id}, {"name", d.box.name}, {"center", Vec3(d.box.center)},
-                   {"half", Vec3(d.box.half)}, {"yaw", d.box.yaw}});
+                   {"half", Vec3(d.box.half)}, {"yaw", d.box.yaw}, {"class", d.cls}});
   j["detected"] = det;
   nlohmann::json objs = nlohmann::json::array();
   for (const auto& o : objects_) {
@@ -170,7 +170,8 @@ void Estimator::Restore(const std::string& snapshot) {
       b.center = Vec3(d.at("center"));
       b.half = Vec3(d.at("half"));
       b.yaw = d.at("yaw").get<double>();
-      det[d.at("id").get<std::string>()] = {b};
+      const std::string id = d.at("id").get<std::string>();
+      det[id] = {b, d.value("class", id)};  // "class" since the occluder export
     }
     core::Rng rng;
     std::istringstream rs(j.at("rng").get<std::string>());

@@ -113,11 +113,11 @@ struct Harness {
     o.command_id = id;
     const core::Pose2 base{6.3, 2.5, 0.0};
     double pan, tilt;
-    core::AimHead(cam, base, {7.5, 2.5, 0.7}, &pan, &tilt);
+    core::AimHead(cam, base, 1.1, {7.5, 2.5, 0.7}, &pan, &tilt);
     o.robot.base = base;
     o.robot.head_pan = pan;
     o.robot.head_tilt = tilt;
-    o.camera = core::CameraFromRobot(cam, base, pan, tilt);
+    o.camera = core::CameraFromRobot(cam, base, pan, tilt, 1.1);
     o.looked_at_surface = "table";
     core::Detection d;
     d.object_class = "banana";

@@ -42,11 +42,11 @@ core::Observation LookAtCoffeeTable(const core::CameraConfig& cam, int64_t id) {
   obs.command_id = id;
   const core::Pose2 base{0.8, 2.0, 0.0};
   double pan, tilt;
-  core::AimHead(cam, base, {2.0, 1.75, 0.7}, &pan, &tilt);
+  core::AimHead(cam, base, 1.1, {2.0, 1.75, 0.7}, &pan, &tilt);
   obs.robot.base = base;
   obs.robot.head_pan = pan;
   obs.robot.head_tilt = tilt;
-  obs.camera = core::CameraFromRobot(cam, base, pan, tilt);
+  obs.camera = core::CameraFromRobot(cam, base, pan, tilt, 1.1);
   obs.looked_at_surface = "coffee_table";
   return obs;
 }

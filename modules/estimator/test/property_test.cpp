@@ -155,8 +155,8 @@ TEST(RandomSequences, AnalyticVisibilityKeepsBeliefsValid) {
     core::Observation obs;
     obs.command_id = step + 1;
     double pan, tilt;
-    core::AimHead(cam, base, box.center + Eigen::Vector3d(0, 0, box.half.z()), &pan, &tilt);
-    obs.camera = core::CameraFromRobot(cam, base, pan, tilt);
+    core::AimHead(cam, base, 1.1, box.center + Eigen::Vector3d(0, 0, box.half.z()), &pan, &tilt);
+    obs.camera = core::CameraFromRobot(cam, base, pan, tilt, 1.1);
     obs.looked_at_surface = h.surfaces[s].name;
     if (u(rng) < 0.4) {
       core::Detection d;

@@ -33,8 +33,8 @@ core::Observation LookAtTable(const core::CameraConfig& cam) {
   obs.command_id = 1;
   const core::Pose2 base{6.2, 2.5, 0.0};
   double pan, tilt;
-  core::AimHead(cam, base, {7.5, 2.5, 0.7}, &pan, &tilt);
-  obs.camera = core::CameraFromRobot(cam, base, pan, tilt);
+  core::AimHead(cam, base, 1.1, {7.5, 2.5, 0.7}, &pan, &tilt);
+  obs.camera = core::CameraFromRobot(cam, base, pan, tilt, 1.1);
   obs.looked_at_surface = "table";
   core::Detection banana;
   banana.object_class = "banana";
@@ -116,6 +116,65 @@ TEST(Scene, BulletAndAnalyticVisibilityAgree) {
   EXPECT_LE(differ, 10) << "of " << pts.size();
 }
 #endif
+
+}  // namespace
+}  // namespace coco::estimator
+
+namespace coco::estimator {
+namespace {
+
+// A detected object occludes what is behind it with the extent the detector measured (a 2-D
+// box and depth); without one, a small cube (detected_object_half_m). The belief exports the
+// boxes for the planner's views, except task objects.
+TEST(Occluders, ADetectionsSizeIsItsOccluderAndTheBeliefCarriesIt) {
+  const core::Household h = test::TwoRoomHouse();
+  core::CameraConfig cam;
+  auto look = [&](bool sized) {
+    core::Observation obs = LookAtTable(cam);
+    obs.detections.clear();
+    core::Detection wall;  // a 0.6 m wide, 0.3 m tall box across the table's near half
+    wall.object_class = "cereal_box";
+    wall.surface = "table";
+    wall.position = {7.2, 2.5, 0.85};
+    if (sized) wall.size = {0.08, 0.6, 0.3};
+    obs.detections.push_back(wall);
+    test::AnalyticVisibility vis(h, cam);
+    EstimatorConfig cfg;
+    cfg.method = "baseline";
+    Estimator est(h, cfg, cam, &vis, 21);
+    est.Initialize({"apple"}, {});
+    est.Update(obs);
+    const core::BeliefState b = est.Export();
+    EXPECT_EQ(vis.num_dynamic(), 1u);
+    return b;
+  };
+  const core::BeliefState cube = look(false), sized = look(true);
+  ASSERT_EQ(sized.occluders.size(), 1u);
+  EXPECT_EQ(sized.occluders[0].name, "detected:cereal_box");
+  EXPECT_EQ(sized.occluders[0].half, Eigen::Vector3d(0.04, 0.3, 0.15));
+  EXPECT_EQ(cube.occluders[0].half, Eigen::Vector3d::Constant(EstimatorConfig{}.detected_object_half_m));
+  // The measured box hides more of the table: less of it was seen, more belief stays there.
+  EXPECT_LT(sized.objects[0].surface_visibility[kTable] + 0.1,
+            cube.objects[0].surface_visibility[kTable]);
+  EXPECT_GT(sized.objects[0].room_prob[kKitchen], cube.objects[0].room_prob[kKitchen]);
+
+  // A detection of the task class is tracked as the object, never exported as an occluder.
+  test::AnalyticVisibility vis(h, cam);
+  EstimatorConfig cfg;
+  cfg.method = "baseline";
+  Estimator est(h, cfg, cam, &vis, 21);
+  est.Initialize({"apple"}, {});
+  core::Observation obs = LookAtTable(cam);
+  obs.detections.clear();
+  core::Detection apple;
+  apple.object_class = "apple";
+  apple.surface = "table";
+  apple.position = {7.4, 2.2, 0.74};
+  obs.detections.push_back(apple);
+  est.Update(obs);
+  EXPECT_TRUE(est.Export().occluders.empty());
+  EXPECT_TRUE(est.Export().objects[0].found);
+}
 
 }  // namespace
 }  // namespace coco::estimator

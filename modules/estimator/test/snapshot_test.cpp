@@ -16,10 +16,10 @@ core::Observation Look(const core::Household& h, const core::CameraConfig& cam, 
   const auto& box = h.surfaces[s].box;
   const core::Pose2 base{box.center.x() - 1.2, box.center.y() - 0.2, 0.1};
   double pan, tilt;
-  core::AimHead(cam, base, box.center + Eigen::Vector3d(0, 0, box.half.z()), &pan, &tilt);
+  core::AimHead(cam, base, 1.1, box.center + Eigen::Vector3d(0, 0, box.half.z()), &pan, &tilt);
   core::Observation o;
   o.command_id = id;
-  o.camera = core::CameraFromRobot(cam, base, pan, tilt);
+  o.camera = core::CameraFromRobot(cam, base, pan, tilt, 1.1);
   o.looked_at_surface = h.surfaces[s].name;
   return o;
 }

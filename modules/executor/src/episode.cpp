@@ -235,7 +235,7 @@ json ActionToJson(const core::Action& a) {
   json path = json::array();
   for (const auto& p : a.path) path.push_back({p.x, p.y, p.yaw});
   return {{"kind", static_cast<int>(a.kind)}, {"object", a.object}, {"surface", a.surface},
-          {"room", a.room}, {"path", path}, {"head", {a.head_pan, a.head_tilt}},
+          {"room", a.room}, {"path", path}, {"head", {a.head_pan, a.head_tilt}}, {"head_height", a.head_height_m},
           {"target", {a.target.x(), a.target.y(), a.target.z()}}, {"cost", a.cost},
           {"timeout_s", a.timeout_s}};
 }
@@ -250,6 +250,7 @@ core::Action ActionFromJson(const json& j) {
     a.path.push_back({p[0].get<double>(), p[1].get<double>(), p[2].get<double>()});
   a.head_pan = j.at("head")[0];
   a.head_tilt = j.at("head")[1];
+  a.head_height_m = j.value("head_height", 0.0);  // absent in snapshots before the lift
   a.target = Eigen::Vector3d(j.at("target")[0].get<double>(), j.at("target")[1].get<double>(),
                              j.at("target")[2].get<double>());
   a.cost = j.at("cost");

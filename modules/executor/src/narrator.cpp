@@ -27,10 +27,12 @@ std::string Describe(const core::Action& a) {
       break;
     case core::ActionKind::kMoveHead:
       os << " pan " << Fixed(a.head_pan, 2) << " tilt " << Fixed(a.head_tilt, 2);
+      if (a.head_height_m > 0.0) os << " head " << Fixed(a.head_height_m, 2) << " m";
       break;
     case core::ActionKind::kDetect:
       os << " " << a.object << " @ " << a.surface << " (" << a.room << ")";
       if (a.cost > 0) os << " bel=" << Fixed(1.0 / a.cost, 3);
+      if (a.head_height_m > 0.0) os << " head " << Fixed(a.head_height_m, 2) << " m";
       break;
     case core::ActionKind::kPick:
       os << " " << a.object << " from " << a.surface;

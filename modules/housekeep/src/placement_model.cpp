@@ -1,6 +1,7 @@
 #include "coco/housekeep/placement_model.h"
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 #include <stdexcept>
 #include <tuple>
@@ -13,8 +14,9 @@ Normalisation ParseNormalisation(const std::string& s) {
   if (s == "absolute") return Normalisation::kAbsolute;
   if (s == "room_minmax") return Normalisation::kRoomMinMax;
   if (s == "positive") return Normalisation::kPositive;
+  if (s == "share") return Normalisation::kShare;
   throw std::invalid_argument("normalisation '" + s +
-                              "': expected absolute, room_minmax or positive");
+                              "': expected absolute, room_minmax, positive or share");
 }
 
 const char* ToString(Normalisation n) {
@@ -22,6 +24,7 @@ const char* ToString(Normalisation n) {
     case Normalisation::kAbsolute: return "absolute";
     case Normalisation::kRoomMinMax: return "room_minmax";
     case Normalisation::kPositive: return "positive";
+    case Normalisation::kShare: return "share";
   }
   return "?";
 }
@@ -159,6 +162,7 @@ PlacementModel PlacementModel::Parse(const std::string& text, const std::string&
           ++m.clamped_;
         }
         if (label == 0) ++e.implausible;
+        if (label > 0) ++e.correct;
         e.score += AnnotatorScore(label, n, order, incorrect_len[a]);
       }
       e.dropped = 2 * e.implausible > annotators;
@@ -191,12 +195,20 @@ PlacementModel PlacementModel::Parse(const std::string& text, const std::string&
           e.weight = (e.score + an) / (2.0 * an);
         } else if (norm == Normalisation::kPositive) {
           e.weight = std::max(e.score, 0.0) / an;
+        } else if (norm == Normalisation::kShare) {
+          e.weight = static_cast<double>(e.correct) / annotators;
         } else {
           const auto [lo, hi] = range.at(obj);
           e.weight = hi > lo ? (e.score - lo) / (hi - lo) : 1.0;
         }
       }
   }
+  for (const auto& [room, recs] : m.data_)
+    for (const auto& [rec, objs] : recs) {
+      double t = 0.0;
+      for (const auto& [obj, e] : objs) t += e.weight;
+      m.receptacle_total_[{room, rec}] = t;
+    }
   return m;
 }
 
@@ -321,6 +333,32 @@ std::vector<double> PlacementModel::ReceptacleDistribution(const std::string& ob
   }
   for (double& v : p) v = sum > 0 ? v / sum : 1.0 / p.size();
   return p;
+}
+
+double PlacementModel::AnnotationSimilarity(const std::string& a, const std::string& b) const {
+  if (!Known(a)) throw std::out_of_range("Housekeep: unknown object '" + a + "'");
+  if (!Known(b)) throw std::out_of_range("Housekeep: unknown object '" + b + "'");
+  if (a == b) return 1.0;
+  double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
+  int n = 0;
+  for (const auto& [room, recs] : data_)
+    for (const auto& [rec, objs] : recs) {
+      const auto ia = objs.find(a), ib = objs.find(b);
+      if (ia == objs.end() || ib == objs.end()) continue;
+      const auto tot = receptacle_total_.find({room, rec});
+      const double t = tot == receptacle_total_.end() || tot->second <= 0 ? 1.0 : tot->second;
+      const double x = ia->second.weight / t, y = ib->second.weight / t;
+      sa += x;
+      sb += y;
+      saa += x * x;
+      sbb += y * y;
+      sab += x * y;
+      ++n;
+    }
+  if (n < 2) return 0.0;
+  const double va = saa - sa * sa / n, vb = sbb - sb * sb / n, cov = sab - sa * sb / n;
+  if (va <= 1e-15 || vb <= 1e-15) return 0.0;
+  return std::clamp(cov / std::sqrt(va * vb), -1.0, 1.0);
 }
 
 std::vector<std::string> PlacementModel::RoomTypes() const {

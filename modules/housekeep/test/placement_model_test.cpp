@@ -1,4 +1,6 @@
 #include "coco/housekeep/placement_model.h"
+#include "coco/housekeep/splits.h"
+#include "coco/core/config.h"
 
 #include <gtest/gtest.h>
 
@@ -226,6 +228,72 @@ TEST(PlacementModel, RealHousekeepData) {
         EXPECT_EQ(e->weight, 0.0);
       }
     }
+}
+
+}  // namespace
+}  // namespace coco::housekeep
+
+namespace coco::housekeep {
+namespace {
+
+TEST(Splits, TheHousekeepSplitsAreDisjointAndComplete) {
+  const ObjectSplits s =
+      LoadSplits(std::string(COCO_SOURCE_DIR) + "/../shared/housekeep/splits.yaml");
+  EXPECT_EQ(s.train.size(), 110u);
+  EXPECT_EQ(s.val.size(), 27u);
+  EXPECT_EQ(s.test.size(), 132u);
+  EXPECT_EQ(s.Get("all").size(), 269u);
+  EXPECT_EQ(s.SplitOf("apple"), "test");
+  EXPECT_EQ(s.SplitOf("unicorn"), "");
+  EXPECT_THROW(s.Get("dev"), std::invalid_argument);
+}
+
+TEST(Splits, AnObjectInTwoSplitsIsAnErrorNamingTheFile) {
+  try {
+    ParseSplits("objects:\n  train: [a, b]\n  val: [c]\n  test: [b]\n", "s.yaml");
+    FAIL();
+  } catch (const core::ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("s.yaml:"), std::string::npos) << m;
+    EXPECT_NE(m.find("'b' is also in split 'train'"), std::string::npos) << m;
+  }
+  EXPECT_THROW(ParseSplits("objects:\n  train: [a]\n  val: [c]\n", "s.yaml"), core::ConfigError);
+}
+
+TEST(PlacementModel, ShareIsTheFractionOfAnnotatorsWhoCallItCorrect) {
+  const PlacementModel m = PlacementModel::Load(
+      std::string(COCO_SOURCE_DIR) + "/../shared/housekeep/housekeep_rankings.csv",
+      Normalisation::kShare);
+  // apple,kitchen,fridge,-6,1,-9,7,0,3,2,-6,-2,1: five annotators list it correct.
+  const PlacementEntry* e = m.Find("kitchen", "fridge", "apple");
+  ASSERT_NE(e, nullptr);
+  EXPECT_EQ(e->correct, 5);
+  EXPECT_DOUBLE_EQ(e->weight, 0.5);
+}
+
+TEST(PlacementModel, AnnotationSimilarityCorrelatesReceptacleShares) {
+  const PlacementModel m = PlacementModel::Load(
+      std::string(COCO_SOURCE_DIR) + "/../shared/housekeep/housekeep_rankings.csv",
+      Normalisation::kPositive);
+  EXPECT_DOUBLE_EQ(m.AnnotationSimilarity("apple", "apple"), 1.0);
+  const double ab = m.AnnotationSimilarity("apple", "banana");
+  EXPECT_NEAR(ab, m.AnnotationSimilarity("banana", "apple"), 1e-12);
+  // A hand-made two-receptacle world: x and y share receptacles, z sits elsewhere.
+  const std::string csv =
+      "object,room,receptacle,a0\n"
+      "x,kitchen,counter,1\nx,kitchen,sink,-1\nx,kitchen,table,-1\n"
+      "y,kitchen,counter,1\ny,kitchen,sink,-1\ny,kitchen,table,2\n"
+      "z,kitchen,counter,-1\nz,kitchen,sink,1\nz,kitchen,table,-1\n";
+  const PlacementModel t = PlacementModel::Parse(csv, "t.csv", Normalisation::kPositive);
+  // Weights (N = 3, A = 1): x counter 1; y counter 1, table 2/3; z sink 1. Shares per
+  // receptacle: counter x 1/2 y 1/2; sink z 1; table y 1. Profiles over (counter, sink,
+  // table): x (.5, 0, 0), y (.5, 0, 1), z (0, 1, 0).
+  // corr(x, y): x - mean = (1/3, -1/6, -1/6), y - mean = (0, -1/2, 1/2) -> cov 0 -> 0.
+  EXPECT_NEAR(t.AnnotationSimilarity("x", "y"), 0.0, 1e-12);
+  // corr(x, z): (1/3, -1/6, -1/6) . (-1/3, 2/3, -1/3) = -1/9 - 1/9 + 1/18 = -1/6;
+  // |x| = sqrt(1/6), |z| = sqrt(2/3) -> -1/6 / sqrt(1/9) = -0.5.
+  EXPECT_NEAR(t.AnnotationSimilarity("x", "z"), -0.5, 1e-12);
+  EXPECT_THROW(m.AnnotationSimilarity("apple", "unicorn"), std::out_of_range);
 }
 
 }  // namespace

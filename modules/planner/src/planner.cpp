@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <map>
 #include <numeric>
 #include <random>
 #include <stdexcept>
@@ -25,6 +26,8 @@ void PlannerConfig::Read(core::ConfigReader& r) {
   r.Get("vis_min_dist_m", &vis_min_dist_m, core::Range::NonNegative());
   r.Get("vis_max_dist_m", &vis_max_dist_m, core::Range::Positive());
   r.Get("vis_attempts", &vis_attempts, core::Range::Between(1, 1e6));
+  r.Get("view_heights", &view_heights, core::Range::Between(1, 20));
+  r.Get("view_height_min_gain", &view_height_min_gain, core::Range::Unit());
   r.Get("ik_attempts", &ik_attempts, core::Range::Between(1, 1e6));
   r.Get("place_inset_m", &place_inset_m, core::Range::NonNegative());
   r.Get("place_max_samples", &place_max_samples, core::Range::Between(1, 1e6));
@@ -86,7 +89,7 @@ struct Payload {
   int index = -1;                 // surface / room index; surface of a point
   Eigen::Vector3d point = Eigen::Vector3d::Zero();
   core::Pose2 conf;
-  double pan = 0.0, tilt = 0.0;
+  double pan = 0.0, tilt = 0.0, height = 0.0;  // head: joints [rad], camera height [m]
   std::vector<core::Pose2> path;
   Eigen::Vector2d anchor = Eigen::Vector2d::Zero();  // the value is within `slack` of it [m]
   double slack = 0.0;
@@ -203,13 +206,14 @@ class Evaluator : public StreamEvaluator {
       case StreamKind::kVisibility: {
         const Payload pb = At(in[1]);
         core::Pose2 base;
-        double pan = 0, tilt = 0;
-        if (!InverseVisibility(pb, &rng, &base, &pan, &tilt)) return false;
+        Payload head;
+        if (!InverseVisibility(pb, &rng, &base, &head)) return false;
         for (int k = 0; k < 2; ++k) {
           Payload& hq = At(add(k == 0 ? "hq" : "ht"));
           hq.kind = Payload::kHead;
-          hq.pan = pan;
-          hq.tilt = tilt;
+          hq.pan = head.pan;
+          hq.tilt = head.tilt;
+          hq.height = head.height;
         }
         const int q = add("q");
         SetConf(q, base);
@@ -317,12 +321,55 @@ class Evaluator : public StreamEvaluator {
     return true;
   }
 
-  bool InverseVisibility(const Payload& pb, core::Rng* rng, core::Pose2* base, double* pan,
-                         double* tilt) {
+  // Where the object may be on surface si, as weighted points for judging a view: the
+  // belief's particles there, else a 5 x 5 grid on the top face.
+  const std::vector<core::Particle>& Probes(int si) {
+    auto it = probes_.find(si);
+    if (it != probes_.end()) return it->second;
+    std::vector<core::Particle>& out = probes_[si];
+    if (belief_ && static_cast<int>(belief_->particles.size()) > si)
+      out = belief_->particles[si];
+    if (out.empty()) {
+      const core::Box& b = h_.surfaces[si].box;
+      for (int i = 0; i < 5; ++i)
+        for (int j = 0; j < 5; ++j)
+          out.push_back({b.ToWorld({(i / 2.0 - 1.0) * 0.8 * b.half.x(),
+                                    (j / 2.0 - 1.0) * 0.8 * b.half.y(), b.half.z()}),
+                         1.0});
+    }
+    return out;
+  }
+
+  // Share of the probes' weight visible from `cp` (frustum + ray casts when a model is given).
+  double Coverage(const core::CameraPose& cp, const std::vector<core::Particle>& probes) {
+    std::vector<Eigen::Vector3d> pts;
+    pts.reserve(probes.size());
+    for (const auto& p : probes) pts.push_back(p.position);
+    std::vector<uint8_t> mask(pts.size(), 0);
+    if (vis_) {
+      vis_->Visible(cp, pts, &mask);
+    } else {
+      for (size_t i = 0; i < pts.size(); ++i) mask[i] = core::InFrustum(cam_, cp, pts[i]) ? 1 : 0;
+    }
+    double seen = 0.0, total = 0.0;
+    for (size_t i = 0; i < probes.size(); ++i) {
+      total += probes[i].weight;
+      if (mask[i]) seen += probes[i].weight;
+    }
+    return total > 0.0 ? seen / total : 0.0;
+  }
+
+  // A base pose on the ring around the belief pose, facing it, and a head configuration
+  // (pan, tilt, camera height) that sees it. The height is chosen per base pose: the one whose
+  // view covers the largest share of the surface's belief, the lowest unless a higher one
+  // gains view_height_min_gain (a 1.3 m shelf top is invisible from a 1.0 m head).
+  bool InverseVisibility(const Payload& pb, core::Rng* rng, core::Pose2* base, Payload* head) {
     std::uniform_real_distribution<double> ur(cfg_.vis_min_dist_m, cfg_.vis_max_dist_m);
     std::uniform_real_distribution<double> ua(-core::kPi, core::kPi);
     const int surface_room = h_.RoomOfSurface(pb.index);
     const double radius = robot_.base_radius_m + cfg_.clearance_m;
+    const int nh = std::max(1, cfg_.view_heights);
+    const std::vector<core::Particle>* probes = pb.index >= 0 ? &Probes(pb.index) : nullptr;
     // Of the first sample_candidates valid samples keep the one nearest (by path) to the
     // robot, which shortens the first move.
     int found = 0;
@@ -332,30 +379,44 @@ class Evaluator : public StreamEvaluator {
       const Eigen::Vector2d xy = pb.point.head<2>() + r * Eigen::Vector2d(std::cos(th), std::sin(th));
       const Eigen::Vector2d d = pb.point.head<2>() - xy;
       core::Pose2 q{xy.x(), xy.y(), std::atan2(d.y(), d.x())};
-      double p = 0, t = 0;
-      core::AimHead(cam_, q, pb.point, &p, &t);
-      if (p < robot_.pan_min_rad || p > robot_.pan_max_rad || t < robot_.tilt_min_rad ||
-          t > robot_.tilt_max_rad)
-        continue;
-      const core::CameraPose cp = core::CameraFromRobot(cam_, q, p, t);
-      if (!core::InFrustum(cam_, cp, pb.point)) continue;
       const int room = h_.RoomAt(xy);
       if (room < 0) continue;
       // Without a ray-cast model, walls are the occluders: look from the surface's room.
       if (!vis_ && room != surface_room) continue;
       if (!world_.Free(xy, radius)) continue;
-      if (vis_) {
-        std::vector<uint8_t> mask;
-        vis_->Visible(cp, {pb.point}, &mask);
-        if (mask.empty() || !mask[0]) continue;
+      Payload view;
+      double view_share = -1.0;
+      for (int k = 0; k < nh; ++k) {
+        const double hgt = nh == 1 ? cam_.min_height_m
+                                   : cam_.min_height_m + (cam_.max_height_m - cam_.min_height_m) *
+                                                             k / static_cast<double>(nh - 1);
+        double p = 0, t = 0;
+        core::AimHead(cam_, q, hgt, pb.point, &p, &t);
+        if (p < robot_.pan_min_rad || p > robot_.pan_max_rad || t < robot_.tilt_min_rad ||
+            t > robot_.tilt_max_rad)
+          continue;
+        const core::CameraPose cp = core::CameraFromRobot(cam_, q, p, t, hgt);
+        if (!core::InFrustum(cam_, cp, pb.point)) continue;
+        if (vis_) {
+          std::vector<uint8_t> mask;
+          vis_->Visible(cp, {pb.point}, &mask);
+          if (mask.empty() || !mask[0]) continue;
+        }
+        const double share = probes && nh > 1 ? Coverage(cp, *probes) : 0.0;
+        if (view_share < 0.0 || share >= view_share + cfg_.view_height_min_gain) {
+          view_share = share;
+          view.pan = p;
+          view.tilt = t;
+          view.height = hgt;
+        }
       }
+      if (view_share < 0.0) continue;  // no height sees the belief pose from here
       ++found;
       const double score = geo_->Distance(xy, start_);
       if (score < best) {
         best = score;
         *base = q;
-        *pan = p;
-        *tilt = t;
+        *head = view;
       }
     }
     return found > 0;
@@ -417,6 +478,7 @@ class Evaluator : public StreamEvaluator {
   GeodesicMap* geo_;
   const StreamDecl* motion_decl_ = nullptr;
   const core::ObjectBelief* belief_;
+  std::map<int, std::vector<core::Particle>> probes_;  // Probes() per surface, this solve
   Eigen::Vector2d start_;
   uint64_t seed_;
   double deadline_;
@@ -444,7 +506,7 @@ void CheckSchema(const Domain& d, const std::string& name, size_t params) {
 
 Planner::Planner(const core::Household& known, const PlannerConfig& config,
                  const core::CameraConfig& camera, const core::RobotConfig& robot,
-                 const core::VisibilityModel* visibility)
+                 core::VisibilityModel* visibility)
     : known_(known), cfg_(config), cam_(camera), robot_(robot), vis_(visibility) {
   domain_ = LoadDomain(cfg_.domain_file);
   streams_ = LoadStreams(cfg_.stream_file, &domain_);
@@ -490,6 +552,9 @@ PlanResult Planner::Solve(const PlanRequest& req) {
     return res;
   };
   const core::Household& h = known_;
+  // Views must look past the objects seen so far (the estimator's occluders): a view whose
+  // line of sight a cereal box blocked is not proposed again.
+  if (vis_) vis_->SetDynamicOccluders(req.belief.occluders);
   const int goal_s = h.SurfaceIndex(req.goal_surface);
   if (goal_s < 0) return invalid("goal surface '" + req.goal_surface + "' is not in the layout");
   if (req.target_object.empty()) return invalid("no target object");
@@ -622,6 +687,7 @@ PlanResult Planner::Solve(const PlanRequest& req) {
       set_place(a[3], a[1]);
       act.head_pan = ev.At(a[5]).pan;
       act.head_tilt = ev.At(a[5]).tilt;
+      act.head_height_m = ev.At(a[5]).height;
     } else if (name == "pick") {
       act.kind = core::ActionKind::kPick;
       set_place(a[1], a[2]);

@@ -134,8 +134,11 @@ void ExpectConsistent(const core::Household& h, const core::CameraConfig& cam,
         at = a.path.back();
         break;
       case ActionKind::kDetect: {
-        const core::CameraPose cp = core::CameraFromRobot(cam, at, a.head_pan, a.head_tilt);
+        const core::CameraPose cp =
+            core::CameraFromRobot(cam, at, a.head_pan, a.head_tilt, a.head_height_m);
         EXPECT_TRUE(core::InFrustum(cam, cp, a.target));
+        EXPECT_GE(a.head_height_m, cam.min_height_m);
+        EXPECT_LE(a.head_height_m, cam.max_height_m);
         EXPECT_GE(a.head_pan, robot.pan_min_rad);
         EXPECT_LE(a.head_pan, robot.pan_max_rad);
         EXPECT_GE(a.head_tilt, robot.tilt_min_rad);
@@ -564,10 +567,136 @@ TEST(ApartmentBullet, DetectViewIsUnoccludedPerBullet) {
     if (a.kind == ActionKind::kMoveBase) at = a.path.back();
   }
   std::vector<uint8_t> mask;
-  vis.Visible(core::CameraFromRobot(cam, at, d->head_pan, d->head_tilt), {d->target}, &mask);
+  vis.Visible(core::CameraFromRobot(cam, at, d->head_pan, d->head_tilt, d->head_height_m),
+              {d->target}, &mask);
   ASSERT_EQ(mask.size(), 1u);
   EXPECT_EQ(mask[0], 1);
   ExpectPathsCollisionFree(h, robot, p);
+}
+
+TEST(ApartmentBullet, AfterAnOccludedMissTheViewLooksPastTheSeenBoxes) {
+  // The paper's Sec. IV-B: the first look at the kitchen table from the doorway saw the
+  // cracker and cereal boxes; the apple's belief is left behind them. The belief carries the
+  // boxes as occluders, so the next view of that spot comes from another side of the table.
+  const core::Household h = Apartment();
+  core::CameraConfig cam;
+  core::RobotConfig robot;
+  visibility::BulletVisibility vis(h, cam);
+  Planner planner(h, Config(), cam, robot, &vis);
+  auto b = Belief(h, {0.05, 0.95}, {0.5, 0.5, 1.0});
+  b.particles[2] = {{{7.45, 2.0, 0.79}, 1.0}};  // behind the boxes (x = 7.15), seen from x < 7
+  core::Box cracker, cereal;  // as the estimator exports them (detections with a size)
+  cracker.name = "detected:cracker_box";
+  cracker.center = {7.15, 1.925, 0.855};
+  cracker.half = {0.03, 0.08, 0.105};
+  cereal.name = "detected:cereal_box";
+  cereal.center = {7.15, 2.1, 0.9};
+  cereal.half = {0.035, 0.095, 0.15};
+  core::Household with_boxes = h;  // to check lines of sight with the boxes as geometry
+  with_boxes.obstacles = {cracker, cereal};
+  visibility::BulletVisibility check(with_boxes, cam);
+  // Over several request seeds: every view planned with the occluders sees the belief pose;
+  // planned without them (the old belief), some view is blocked by the boxes.
+  int blocked_blind = 0;
+  for (uint64_t seed = 1; seed <= 8; ++seed)
+    for (const bool with : {true, false}) {
+      PlanRequest req = Request(h, b);
+      req.seed = seed;
+      req.robot.base = {6.0, 2.0, 0.0};  // in the doorway, facing the table
+      if (with) req.belief.occluders = {cracker, cereal};
+      const PlanResult p = planner.Solve(req);
+      ASSERT_EQ(p.status, PlanStatus::kSolved) << p.reason;
+      const core::Action* d = FirstDetect(p);
+      ASSERT_NE(d, nullptr);
+      EXPECT_EQ(d->surface, "table");
+      core::Pose2 at = req.robot.base;
+      for (const auto& a : p.actions) {
+        if (&a == d) break;
+        if (a.kind == ActionKind::kMoveBase) at = a.path.back();
+      }
+      std::vector<uint8_t> mask;
+      check.Visible(core::CameraFromRobot(cam, at, d->head_pan, d->head_tilt, d->head_height_m),
+                    {d->target}, &mask);
+      if (with) {
+        EXPECT_EQ(mask.at(0), 1) << "seed " << seed << ": view from " << at.x << ", " << at.y;
+      } else {
+        blocked_blind += mask.at(0) ? 0 : 1;
+      }
+    }
+  EXPECT_GT(blocked_blind, 0) << "no blind view was blocked: the test has no power";
+  std::cout << "views blocked by the boxes when planned without them: " << blocked_blind
+            << " of 8\n";
+}
+
+TEST(ViewHeight, TheHeadRisesForAHighShelfAndStaysDownForATable) {
+  // A 1.3 m top cabinet and a 0.75 m table against the walls of one room. From the 1.0 m head
+  // the cabinet's top is seen edge-on (the box hides it); from 1.35 m it is seen from above.
+  auto r = core::ConfigReader::FromString(R"(name: shelf_room
+robot_start: [2.5, 2.5, 0.0]
+rooms:
+  - {name: kitchen, min: [0, 0], max: [5, 5]}
+surfaces:
+  - {name: top_cabinet, room: kitchen, center: [2.5, 4.725], size: [1.0, 0.35, 1.3]}
+  - {name: table, room: kitchen, center: [2.5, 0.5], size: [1.2, 0.8, 0.75]}
+walls:
+  - {from: [0, 0], to: [5, 0]}
+  - {from: [5, 0], to: [5, 5]}
+  - {from: [5, 5], to: [0, 5]}
+  - {from: [0, 5], to: [0, 0]}
+)",
+                                          "shelf_room.yaml");
+  const core::Household h = core::ParseLayout(r);
+  core::CameraConfig cam;
+  core::RobotConfig robot;
+  visibility::BulletVisibility vis(h, cam);
+  Planner planner(h, Config(), cam, robot, &vis);
+  for (const bool shelf : {true, false}) {
+    auto b = Belief(h, {1.0}, shelf ? std::vector<double>{1.0, 0.0} : std::vector<double>{0.0, 1.0});
+    PlanRequest req = Request(h, b);
+    req.goal_surface = shelf ? "table" : "top_cabinet";
+    const PlanResult p = planner.Solve(req);
+    ASSERT_EQ(p.status, PlanStatus::kSolved) << p.reason;
+    const core::Action* d = FirstDetect(p);
+    ASSERT_NE(d, nullptr);
+    EXPECT_EQ(d->surface, shelf ? "top_cabinet" : "table");
+    // The view sees more of the belief from a raised head when the surface is high (and the
+    // near edge of the depth range lets a higher camera see a low table from closer).
+    if (shelf) {
+      EXPECT_GT(d->head_height_m, cam.min_height_m + 0.1) << d->surface;
+    }
+    // What the chosen height sees of the shelf's particles, against the lowest head's view
+    // from the same base pose.
+    core::Pose2 at = req.robot.base;
+    for (const auto& a : p.actions) {
+      if (&a == d) break;
+      if (a.kind == ActionKind::kMoveBase) at = a.path.back();
+    }
+    const auto& parts = b.particles[h.SurfaceIndex(d->surface)];
+    auto seen = [&](double height) {
+      double pan = 0, tilt = 0;
+      core::AimHead(cam, at, height, d->target, &pan, &tilt);
+      std::vector<Eigen::Vector3d> pts;
+      for (const auto& q : parts) pts.push_back(q.position);
+      std::vector<uint8_t> mask;
+      vis.Visible(core::CameraFromRobot(cam, at, pan, tilt, height), pts, &mask);
+      int n = 0;
+      for (uint8_t m : mask) n += m;
+      return n;
+    };
+    std::cout << d->surface << ": head " << d->head_height_m << " m sees " << seen(d->head_height_m)
+              << " of " << parts.size() << " particles, " << seen(cam.min_height_m)
+              << " from " << cam.min_height_m << " m\n";
+    if (d->head_height_m > cam.min_height_m) {
+      EXPECT_GT(seen(d->head_height_m), seen(cam.min_height_m)) << d->surface;
+    }
+  }
+  PlannerConfig low = Config();
+  low.view_heights = 1;  // the head never rises: the camera stays at min_height_m
+  Planner fixed(h, low, cam, robot, &vis);
+  const PlanResult p = fixed.Solve(Request(h, Belief(h, {1.0}, {1.0, 0.0})));
+  if (p.status == PlanStatus::kSolved && FirstDetect(p)) {
+    EXPECT_NEAR(FirstDetect(p)->head_height_m, cam.min_height_m, 1e-9);
+  }
 }
 #endif
 

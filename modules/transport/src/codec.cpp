@@ -10,6 +10,11 @@ void CheckFinite(double v, const std::string& field) {
   if (!std::isfinite(v)) throw InvalidMessage("field " + field + " is not a finite number");
 }
 
+void CheckPositive(double v, const std::string& field) {
+  if (!std::isfinite(v) || v <= 0.0)
+    throw InvalidMessage("field " + field + " must be a positive number, got " + std::to_string(v));
+}
+
 void CheckCount(int32_t n, size_t actual, const std::string& field) {
   if (n < 0 || static_cast<size_t>(n) != actual) {
     throw InvalidMessage("field " + field + " count " + std::to_string(n) + " does not match " +
@@ -126,6 +131,7 @@ coco_lcm::robot_state_t EncodeRobotState(const core::RobotState& s, int64_t utim
   m.base[2] = s.base.yaw;
   m.head_pan = s.head_pan;
   m.head_tilt = s.head_tilt;
+  m.head_height = s.head_height_m;
   m.held_object = s.held_object;
   return m;
 }
@@ -134,10 +140,12 @@ core::RobotState DecodeRobotState(const coco_lcm::robot_state_t& m) {
   for (int i = 0; i < 3; ++i) CheckFinite(m.base[i], "base");
   CheckFinite(m.head_pan, "head_pan");
   CheckFinite(m.head_tilt, "head_tilt");
+  CheckPositive(m.head_height, "head_height");
   core::RobotState s;
   s.base = {m.base[0], m.base[1], m.base[2]};
   s.head_pan = m.head_pan;
   s.head_tilt = m.head_tilt;
+  s.head_height_m = m.head_height;
   s.held_object = m.held_object;
   return s;
 }
@@ -155,6 +163,7 @@ coco_lcm::action_command_t EncodeAction(const core::Action& a, int64_t command_i
   for (const auto& p : a.path) m.path.push_back({p.x, p.y, p.yaw});
   m.head[0] = a.head_pan;
   m.head[1] = a.head_tilt;
+  m.head_height = a.head_height_m;
   for (int i = 0; i < 3; ++i) m.target[i] = a.target[i];
   m.cost = a.cost;
   m.timeout_s = a.timeout_s;
@@ -179,6 +188,8 @@ core::Action DecodeAction(const coco_lcm::action_command_t& m) {
   CheckFinite(m.head[1], "head");
   a.head_pan = m.head[0];
   a.head_tilt = m.head[1];
+  CheckFinite(m.head_height, "head_height");
+  a.head_height_m = m.head_height;
   for (int i = 0; i < 3; ++i) {
     CheckFinite(m.target[i], "target");
     a.target[i] = m.target[i];
@@ -226,6 +237,7 @@ coco_lcm::observation_t EncodeObservation(const core::Observation& o,
   m.base[2] = o.robot.base.yaw;
   m.head_pan = o.robot.head_pan;
   m.head_tilt = o.robot.head_tilt;
+  m.head_height = o.robot.head_height_m;
   m.camera.hfov = cam.hfov_deg * core::kPi / 180.0;
   m.camera.vfov = cam.vfov_deg * core::kPi / 180.0;
   m.camera.min_range = cam.min_range_m;
@@ -239,7 +251,10 @@ coco_lcm::observation_t EncodeObservation(const core::Observation& o,
     dm.object_class = d.object_class;
     dm.object_id = d.object_id;
     dm.confidence = static_cast<float>(d.confidence);
-    for (int i = 0; i < 3; ++i) dm.position[i] = d.position[i];
+    for (int i = 0; i < 3; ++i) {
+      dm.position[i] = d.position[i];
+      dm.size[i] = d.size[i];
+    }
     dm.surface = d.surface;
     m.detections.push_back(dm);
   }
@@ -255,6 +270,8 @@ core::Observation DecodeObservation(const coco_lcm::observation_t& m) {
   o.robot.base = {m.base[0], m.base[1], m.base[2]};
   o.robot.head_pan = m.head_pan;
   o.robot.head_tilt = m.head_tilt;
+  CheckPositive(m.head_height, "head_height");
+  o.robot.head_height_m = m.head_height;
   for (int i = 0; i < 3; ++i) {
     CheckFinite(m.camera.position[i], "camera.position");
     o.camera.position[i] = m.camera.position[i];
@@ -275,6 +292,9 @@ core::Observation DecodeObservation(const coco_lcm::observation_t& m) {
     for (int j = 0; j < 3; ++j) {
       CheckFinite(dm.position[j], field + ".position");
       d.position[j] = dm.position[j];
+      CheckFinite(dm.size[j], field + ".size");
+      if (dm.size[j] < 0) throw InvalidMessage("field " + field + ".size is negative");
+      d.size[j] = dm.size[j];
     }
     d.surface = dm.surface;
     o.detections.push_back(d);
@@ -321,11 +341,14 @@ coco_lcm::belief_t EncodeBelief(const core::BeliefState& b, const core::Househol
     m.objects.push_back(om);
   }
   m.num_objects = static_cast<int32_t>(m.objects.size());
+  for (const auto& o : b.occluders) m.occluders.push_back(EncodeBox(o));
+  m.num_occluders = static_cast<int32_t>(m.occluders.size());
   return m;
 }
 
 core::BeliefState DecodeBelief(const coco_lcm::belief_t& m, const core::Household& h) {
   CheckCount(m.num_objects, m.objects.size(), "objects");
+  CheckCount(m.num_occluders, m.occluders.size(), "occluders");
   core::BeliefState b;
   b.seq = m.seq;
   b.method = m.method;
@@ -380,6 +403,8 @@ core::BeliefState DecodeBelief(const coco_lcm::belief_t& m, const core::Househol
     ob.found_surface = om.found_surface.empty() ? -1 : h.SurfaceIndex(om.found_surface);
     b.objects.push_back(ob);
   }
+  for (size_t i = 0; i < m.occluders.size(); ++i)
+    b.occluders.push_back(DecodeBox(m.occluders[i], "occluders[" + std::to_string(i) + "]"));
   return b;
 }
 

@@ -76,14 +76,29 @@ TEST(Codec, ObservationRoundTrip) {
   core::Detection d;
   d.object_class = "banana";
   d.position = {6, 2, 0.8};
+  d.size = {0.18, 0.06, 0.04};
   d.surface = "table";
   o.detections.push_back(d);
+  o.robot.head_height_m = 1.35;
   const core::Observation back = DecodeObservation(EncodeObservation(o, core::CameraConfig{}, 1));
   ASSERT_EQ(back.detections.size(), 1u);
   EXPECT_EQ(back.detections[0].object_id, "banana");
+  EXPECT_EQ(back.detections[0].size, d.size);
   EXPECT_EQ(back.looked_at_surface, "table");
+  EXPECT_DOUBLE_EQ(back.robot.head_height_m, 1.35);
   auto m = EncodeObservation(o, core::CameraConfig{}, 1);
   m.num_detections = 3;
+  EXPECT_THROW(DecodeObservation(m), InvalidMessage);
+  m = EncodeObservation(o, core::CameraConfig{}, 1);
+  m.detections[0].size[1] = -0.1;
+  try {
+    DecodeObservation(m);
+    FAIL();
+  } catch (const InvalidMessage& e) {
+    EXPECT_STREQ(e.what(), "field detections[0].size is negative");
+  }
+  m = EncodeObservation(o, core::CameraConfig{}, 1);
+  m.head_height = 0.0;
   EXPECT_THROW(DecodeObservation(m), InvalidMessage);
 }
 
@@ -101,7 +116,15 @@ TEST(Codec, BeliefRoundTrip) {
   ob.particles[2] = {{{6, 2, 0.76}, 0.6}, {{6.1, 2, 0.76}, 0.4}};
   ob.found_surface = 2;
   b.objects.push_back(ob);
+  core::Box seen;
+  seen.name = "detected:cereal_box";
+  seen.center = {7.15, 2.1, 0.9};
+  seen.half = {0.035, 0.095, 0.15};
+  b.occluders.push_back(seen);
   const core::BeliefState back = DecodeBelief(EncodeBelief(b, h, 1), h);
+  ASSERT_EQ(back.occluders.size(), 1u);
+  EXPECT_EQ(back.occluders[0].name, "detected:cereal_box");
+  EXPECT_EQ(back.occluders[0].half, seen.half);
   ASSERT_EQ(back.objects.size(), 1u);
   EXPECT_EQ(back.seq, 5);
   EXPECT_DOUBLE_EQ(back.objects[0].SurfaceJoint(h, 2), 0.75);
@@ -110,6 +133,14 @@ TEST(Codec, BeliefRoundTrip) {
   auto m = EncodeBelief(b, h, 1);
   m.objects[0].rooms[1] = "attic";
   EXPECT_THROW(DecodeBelief(m, h), InvalidMessage);
+  m = EncodeBelief(b, h, 1);
+  m.occluders[0].half_extents[2] = -1;
+  try {
+    DecodeBelief(m, h);
+    FAIL();
+  } catch (const InvalidMessage& e) {
+    EXPECT_STREQ(e.what(), "field occluders[0].half_extents is negative");
+  }
 }
 
 }  // namespace

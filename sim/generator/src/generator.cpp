@@ -38,8 +38,12 @@ SurfaceSize SizeOfSurfaceType(const std::string& type) {
 
 void GeneratorConfig::Read(core::ConfigReader& r) {
   r.Get("housekeep_csv", &housekeep_csv);
-  r.GetChoice("normalisation", &normalisation, {"absolute", "room_minmax"});
+  r.Get("splits_yaml", &splits_yaml);
+  r.GetChoice("normalisation", &normalisation, {"absolute", "room_minmax", "positive", "share"});
   r.GetChoice("incorrect_rank1", &incorrect_rank1, {"least_likely", "most_likely"});
+  r.GetChoice("mode", &mode, {"paper", "per_object"});
+  r.Get("objects_per_surface", &objects_per_surface, core::Range::Between(1, 8));
+  r.GetChoice("target_split", &target_split, housekeep::SplitNames());
   r.Get("object_classes", &object_classes);
   r.Get("target", &target);
   r.Get("obstacles_per_surface", &obstacles_per_surface, core::Range::Between(0, 8));
@@ -53,10 +57,33 @@ void GeneratorConfig::Read(core::ConfigReader& r) {
   r.Get("wall_height_m", &wall_height_m, core::Range::Positive());
   r.Get("wall_gap_m", &wall_gap_m, core::Range::NonNegative());
   r.Get("object_size_m", &object_size_m, core::Range::Between(0.01, 0.5));
-  if (object_classes.empty()) r.Fail("object_classes", "needs at least one class");
-  if (!target.empty() &&
-      std::find(object_classes.begin(), object_classes.end(), target) == object_classes.end())
-    r.Fail("target", "'" + target + "' must be one of object_classes");
+  r.Get("object_reach_depth_m", &object_reach_depth_m, core::Range::NonNegative());
+  if (Mode() == PlacementMode::kPerObject) {
+    if (object_classes.empty()) r.Fail("object_classes", "needs at least one class");
+    if (!target.empty() &&
+        std::find(object_classes.begin(), object_classes.end(), target) == object_classes.end())
+      r.Fail("target", "'" + target + "' must be one of object_classes (mode: per_object)");
+  }
+}
+
+PlacementMode GeneratorConfig::Mode() const {
+  if (mode == "paper") return PlacementMode::kPaper;
+  if (mode == "per_object") return PlacementMode::kPerObject;
+  throw std::invalid_argument("generator.mode '" + mode + "': expected paper or per_object");
+}
+
+GeneratorData LoadGeneratorData(const GeneratorConfig& cfg) {
+  GeneratorData d{PlacementModel::Load(cfg.housekeep_csv, ParseNormalisation(cfg.normalisation),
+                                       ParseIncorrectOrder(cfg.incorrect_rank1)),
+                  std::nullopt};
+  if (cfg.Mode() == PlacementMode::kPaper) {
+    if (std::string text; !core::ReadFile(cfg.splits_yaml, &text))
+      throw std::runtime_error(cfg.splits_yaml + ": cannot read the Housekeep splits (mode paper "
+                               "draws the task object from generator.target_split; set "
+                               "generator.splits_yaml or pass --splits)");
+    d.splits = housekeep::LoadSplits(cfg.splits_yaml);
+  }
+  return d;
 }
 
 LayoutSpec LayoutSpec::Parse(const std::string& s) {
@@ -101,6 +128,119 @@ std::vector<double> ObjectSurfaceDistribution(const PlacementModel& model,
   return model.PlacementDistribution(h, object);
 }
 
+std::vector<double> SurfaceObjectDistribution(const PlacementModel& model,
+                                              const std::string& room_type,
+                                              const std::string& surface_type, bool adversarial) {
+  const std::vector<std::string> classes = model.Objects();
+  std::vector<double> w(classes.size(), 1.0);
+  if (!adversarial)
+    for (size_t i = 0; i < classes.size(); ++i) {
+      const PlacementEntry* e = model.Find(room_type, surface_type, classes[i]);
+      w[i] = e ? e->weight : 0.0;  // a class the data never asked about this surface: never
+    }
+  double total = 0.0;
+  for (double x : w) total += x;
+  if (total > 0.0)
+    for (double& x : w) x /= total;
+  return w;
+}
+
+namespace {
+
+// P(fewer than k of the Bernoulli(p_i) succeed) for independent p_i (Poisson binomial).
+double FewerThan(const std::vector<double>& p, int k, std::vector<double>* dp) {
+  dp->assign(static_cast<size_t>(k), 0.0);
+  (*dp)[0] = 1.0;  // dp[j] = P(exactly j successes so far), j < k
+  for (double pi : p)
+    for (int j = k - 1; j >= 0; --j) (*dp)[j] = (*dp)[j] * (1.0 - pi) + (j ? (*dp)[j - 1] * pi : 0.0);
+  double sum = 0.0;
+  for (double x : *dp) sum += x;
+  return sum;
+}
+
+}  // namespace
+
+double InclusionProbability(const std::vector<double>& weights, int target, int k) {
+  if (target < 0 || target >= static_cast<int>(weights.size()) || k < 1)
+    throw std::invalid_argument("InclusionProbability: bad target index or k");
+  const double wt = weights[target];
+  if (!(wt > 0.0)) return 0.0;
+  std::vector<double> others;  // weights relative to the target's
+  for (size_t i = 0; i < weights.size(); ++i)
+    if (static_cast<int>(i) != target && weights[i] > 0.0) others.push_back(weights[i] / wt);
+  if (static_cast<int>(others.size()) < k) return 1.0;  // every plausible class is drawn
+  // g(u) = P(fewer than k others before the target | T_t = -ln u / w_t); u^(w_i / w_t) is the
+  // chance that other i has not arrived yet. g(1) = 1, g(0+) = 0.
+  std::vector<double> p(others.size()), dp;
+  auto g = [&](double u) {
+    if (u <= 0.0) return 0.0;
+    const double lu = std::log(u);
+    for (size_t i = 0; i < others.size(); ++i) p[i] = 1.0 - std::exp(others[i] * lu);
+    return FewerThan(p, k, &dp);
+  };
+  // Adaptive Simpson on [0, 1]; the integrand is monotone and bounded by 1.
+  struct Seg {
+    double a, b, fa, fm, fb, whole, tol;
+    int depth;
+  };
+  auto simpson = [](double a, double b, double fa, double fm, double fb) {
+    return (b - a) / 6.0 * (fa + 4.0 * fm + fb);
+  };
+  double result = 0.0;
+  std::vector<Seg> stack;
+  {
+    const double fa = g(0.0), fm = g(0.5), fb = g(1.0);
+    stack.push_back({0.0, 1.0, fa, fm, fb, simpson(0.0, 1.0, fa, fm, fb), 1e-10, 0});
+  }
+  while (!stack.empty()) {
+    const Seg s = stack.back();
+    stack.pop_back();
+    const double m = 0.5 * (s.a + s.b);
+    const double flm = g(0.5 * (s.a + m)), frm = g(0.5 * (m + s.b));
+    const double left = simpson(s.a, m, s.fa, flm, s.fm);
+    const double right = simpson(m, s.b, s.fm, frm, s.fb);
+    if (s.depth >= 40 || std::abs(left + right - s.whole) <= 15.0 * s.tol) {
+      result += left + right + (left + right - s.whole) / 15.0;
+      continue;
+    }
+    stack.push_back({s.a, m, s.fa, flm, s.fm, left, 0.5 * s.tol, s.depth + 1});
+    stack.push_back({m, s.b, s.fm, frm, s.fb, right, 0.5 * s.tol, s.depth + 1});
+  }
+  return std::clamp(result, 0.0, 1.0);
+}
+
+std::vector<double> TargetPosterior(const PlacementModel& model, const GeneratorConfig& cfg,
+                                    const core::Household& h, const std::string& target,
+                                    bool adversarial) {
+  if (cfg.Mode() == PlacementMode::kPerObject)
+    return ObjectSurfaceDistribution(model, h, target, adversarial);
+  const std::vector<std::string> classes = model.Objects();
+  const auto it = std::lower_bound(classes.begin(), classes.end(), target);
+  if (it == classes.end() || *it != target)
+    throw std::invalid_argument("TargetPosterior: '" + target + "' is not a Housekeep class");
+  const int t = static_cast<int>(it - classes.begin());
+  std::vector<double> q(h.surfaces.size(), 0.0);
+  std::vector<int> certain;  // surfaces that draw the target whenever they are generated
+  for (size_t s = 0; s < h.surfaces.size(); ++s) {
+    const core::Surface& surf = h.surfaces[s];
+    const int room = h.RoomIndex(surf.room);
+    const std::string& room_type = room >= 0 ? h.rooms[room].type : surf.room;
+    q[s] = InclusionProbability(SurfaceObjectDistribution(model, room_type, surf.type, adversarial),
+                                t, cfg.objects_per_surface);
+    if (q[s] >= 1.0 - 1e-12) certain.push_back(static_cast<int>(s));
+  }
+  std::vector<double> p(q.size(), 0.0);
+  if (!certain.empty()) {  // then the target is unique only if it sits there (ties: uniform)
+    for (int s : certain) p[s] = 1.0 / static_cast<double>(certain.size());
+    return p;
+  }
+  double total = 0.0;
+  for (size_t s = 0; s < q.size(); ++s) total += p[s] = q[s] / (1.0 - q[s]);
+  if (total > 0.0)
+    for (double& x : p) x /= total;
+  return p;
+}
+
 namespace {
 
 // k distinct items of `from`, in draw order.
@@ -140,8 +280,130 @@ void AddWall(core::Household* h, const Eigen::Vector2d& a, const Eigen::Vector2d
 }
 
 // Attempt to build one household; returns false if the target cannot be placed.
-bool TryGenerate(const PlacementModel& model, const GeneratorConfig& cfg,
-                 const LayoutSpec& spec, bool adversarial, core::Rng& rng, core::Household* out) {
+// An object of class `cls` named `name` at a uniform point of surface `si`'s top within
+// object_reach_depth_m of its front edge, clear of its occluders and of the objects already
+// placed (100 tries, then the last point).
+void PlaceOnSurface(const std::string& name, const std::string& cls, int si,
+                    const GeneratorConfig& cfg, core::Rng& rng, core::Household* h) {
+  const core::Surface& s = h->surfaces[si];
+  const double half = 0.5 * cfg.object_size_m;
+  core::ObjectPlacement o;
+  o.name = name;
+  o.cls = cls;
+  o.surface = s.name;
+  o.half = Eigen::Vector3d::Constant(half);
+  const double mx = std::max(0.0, s.box.half.x() - half - 0.03);
+  const double my = std::max(0.0, s.box.half.y() - half - 0.03);
+  // Surfaces stand with a long side against a wall: the front is the local +-y side that
+  // faces the room centre. Local y is drawn in [lo, hi].
+  double lo = -my, hi = my;
+  const int room = h->RoomIndex(s.room);
+  if (cfg.object_reach_depth_m > 0.0 && room >= 0) {
+    const Eigen::Vector2d c = h->rooms[room].bounds.Center();
+    const double front = s.box.ToLocal({c.x(), c.y(), s.box.center.z()}).y() >= 0 ? 1.0 : -1.0;
+    const double edge = front * s.box.half.y();
+    if (front > 0)
+      lo = std::min(hi, std::max(lo, edge - cfg.object_reach_depth_m));
+    else
+      hi = std::max(lo, std::min(hi, edge + cfg.object_reach_depth_m));
+  }
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    const Eigen::Vector3d local((2 * Uniform01(rng) - 1) * mx, lo + Uniform01(rng) * (hi - lo),
+                                0.0);
+    Eigen::Vector3d w = s.box.ToWorld(local);
+    w.z() = s.box.TopZ() + half;
+    bool clear = true;
+    for (const auto& b : h->obstacles) clear &= !b.FootprintContains(w.head<2>(), half + 0.01);
+    for (const auto& other : h->objects)
+      clear &= (other.position.head<2>() - w.head<2>()).cwiseAbs().maxCoeff() > 2 * half + 0.02;
+    o.position = w;
+    if (clear) break;
+  }
+  h->objects.push_back(o);
+}
+
+// per_object mode: one instance of each configured class. Returns the target ("" = this
+// attempt cannot place it).
+std::string PlaceObjectsPerObject(const PlacementModel& model, const GeneratorConfig& cfg,
+                                  bool adversarial, core::Rng& rng, core::Household* h) {
+  h->object_classes = cfg.object_classes;
+  const std::string target =
+      cfg.target.empty()
+          ? cfg.object_classes[static_cast<size_t>(Uniform01(rng) * cfg.object_classes.size())]
+          : cfg.target;
+  for (const auto& cls : cfg.object_classes) {
+    const std::vector<double> p = ObjectSurfaceDistribution(model, *h, cls, adversarial);
+    double total = 0.0;
+    for (double x : p) total += x;
+    if (!(total > 0.0)) {
+      if (cls == target) return "";
+      spdlog::warn("generator: '{}' is implausible on every surface of this household; "
+                   "not placed", cls);
+      continue;
+    }
+    PlaceOnSurface(cls, cls, SampleIndex(p, rng), cfg, rng, h);
+  }
+  return target;
+}
+
+// paper mode: objects_per_surface distinct classes per surface from P(object | room type,
+// surface type); the target is drawn uniformly among the target-split classes placed exactly
+// once. Instances of a repeated class are named <class>, <class>_2, ... in surface order.
+// Returns the target ("" = no valid target in this attempt).
+std::string PlaceObjectsPaper(const PlacementModel& model, const ObjectSplits* splits,
+                              const GeneratorConfig& cfg, bool adversarial, core::Rng& rng,
+                              core::Household* h) {
+  const std::vector<std::string> classes = model.Objects();
+  std::map<std::string, int> count;
+  for (size_t si = 0; si < h->surfaces.size(); ++si) {
+    const core::Surface& s = h->surfaces[si];
+    std::vector<double> w =
+        SurfaceObjectDistribution(model, h->rooms[h->RoomIndex(s.room)].type, s.type, adversarial);
+    for (int k = 0; k < cfg.objects_per_surface; ++k) {
+      double total = 0.0;
+      for (double x : w) total += x;
+      if (!(total > 0.0)) break;  // fewer plausible classes than objects_per_surface
+      const int c = SampleIndex(w, rng);
+      w[c] = 0.0;  // no repeats on one surface
+      const std::string& cls = classes[c];
+      const int n = ++count[cls];
+      if (n == 1) h->object_classes.push_back(cls);
+      PlaceOnSurface(n == 1 ? cls : cls + "_" + std::to_string(n), cls, static_cast<int>(si),
+                     cfg, rng, h);
+    }
+  }
+  if (!cfg.target.empty()) return count[cfg.target] == 1 ? cfg.target : "";
+  std::vector<std::string> candidates;
+  for (const auto& cls : splits->Get(cfg.target_split)) {
+    auto it = count.find(cls);
+    if (it != count.end() && it->second == 1) candidates.push_back(cls);
+  }
+  if (candidates.empty()) return "";
+  std::sort(candidates.begin(), candidates.end());
+  return candidates[static_cast<size_t>(Uniform01(rng) * static_cast<double>(candidates.size()))];
+}
+
+}  // namespace
+
+std::string PlaceObjects(const PlacementModel& model, const ObjectSplits* splits,
+                         const GeneratorConfig& cfg, bool adversarial, core::Rng& rng,
+                         core::Household* h) {
+  h->objects.clear();
+  h->object_classes.clear();
+  if (cfg.Mode() == PlacementMode::kPaper) {
+    if (!splits && cfg.target.empty())
+      throw std::invalid_argument("generator: mode paper needs the Housekeep splits "
+                                  "(generator.splits_yaml) to draw the task object");
+    return PlaceObjectsPaper(model, splits, cfg, adversarial, rng, h);
+  }
+  return PlaceObjectsPerObject(model, cfg, adversarial, rng, h);
+}
+
+namespace {
+
+bool TryGenerate(const PlacementModel& model, const ObjectSplits* splits,
+                 const GeneratorConfig& cfg, const LayoutSpec& spec, bool adversarial,
+                 core::Rng& rng, core::Household* out) {
   core::Household h;
   const int per_room = spec.surfaces / spec.rooms;
   std::vector<std::string> eligible;
@@ -234,46 +496,8 @@ bool TryGenerate(const PlacementModel& model, const GeneratorConfig& cfg,
     }
   }
 
-  // Objects: one per class on a surface drawn from the placement distribution.
-  h.object_classes = cfg.object_classes;
-  const std::string target =
-      cfg.target.empty()
-          ? cfg.object_classes[static_cast<size_t>(Uniform01(rng) * cfg.object_classes.size())]
-          : cfg.target;
-  const double half = 0.5 * cfg.object_size_m;
-  for (const auto& cls : cfg.object_classes) {
-    const std::vector<double> p = ObjectSurfaceDistribution(model, h, cls, adversarial);
-    double total = 0.0;
-    for (double x : p) total += x;
-    if (!(total > 0.0)) {
-      if (cls == target) return false;
-      spdlog::warn("generator: '{}' is implausible on every surface of this household; "
-                   "not placed", cls);
-      continue;
-    }
-    const int si = SampleIndex(p, rng);
-    const core::Surface& s = h.surfaces[si];
-    core::ObjectPlacement o;
-    o.name = cls;
-    o.cls = cls;
-    o.surface = s.name;
-    o.half = Eigen::Vector3d::Constant(half);
-    const double mx = std::max(0.0, s.box.half.x() - half - 0.03);
-    const double my = std::max(0.0, s.box.half.y() - half - 0.03);
-    for (int attempt = 0; attempt < 100; ++attempt) {
-      const Eigen::Vector3d local((2 * Uniform01(rng) - 1) * mx, (2 * Uniform01(rng) - 1) * my,
-                                  0.0);
-      Eigen::Vector3d w = s.box.ToWorld(local);
-      w.z() = s.box.TopZ() + half;
-      bool clear = true;
-      for (const auto& b : h.obstacles) clear &= !b.FootprintContains(w.head<2>(), half + 0.01);
-      for (const auto& other : h.objects)
-        clear &= (other.position.head<2>() - w.head<2>()).cwiseAbs().maxCoeff() > 2 * half + 0.02;
-      o.position = w;
-      if (clear) break;
-    }
-    h.objects.push_back(o);
-  }
+  const std::string target = PlaceObjects(model, splits, cfg, adversarial, rng, &h);
+  if (target.empty()) return false;
   // Task: bring the target to another surface.
   const int ti = h.ObjectIndex(target);
   std::vector<double> goal_w(h.surfaces.size(), 1.0);
@@ -289,11 +513,24 @@ bool TryGenerate(const PlacementModel& model, const GeneratorConfig& cfg,
 
 core::Household Generate(const PlacementModel& model, const GeneratorConfig& cfg,
                          const LayoutSpec& spec, uint64_t seed, bool adversarial) {
+  return Generate(model, nullptr, cfg, spec, seed, adversarial);
+}
+
+core::Household Generate(const PlacementModel& model, const ObjectSplits* splits,
+                         const GeneratorConfig& cfg, const LayoutSpec& spec, uint64_t seed,
+                         bool adversarial) {
+  const bool paper = cfg.Mode() == PlacementMode::kPaper;
+  if (paper && !splits && cfg.target.empty())
+    throw std::invalid_argument("generator: mode paper needs the Housekeep splits "
+                                "(generator.splits_yaml) to draw the task object");
+  if (paper && !cfg.target.empty() && !model.Known(cfg.target))
+    throw std::invalid_argument("generator.target '" + cfg.target +
+                                "' is not a Housekeep object class");
   for (int attempt = 0; attempt < 100; ++attempt) {
     core::Rng rng(core::DeriveSeed(seed, "generator/" + spec.Name() + "/" +
                                              std::to_string(attempt)));
     core::Household h;
-    if (TryGenerate(model, cfg, spec, adversarial, rng, &h)) {
+    if (TryGenerate(model, splits, cfg, spec, adversarial, rng, &h)) {
       h.name = "housekeep_" + spec.Name() + "_" + std::to_string(seed) +
                (adversarial ? "_adversarial" : "");
       h.seed = seed;
@@ -301,8 +538,9 @@ core::Household Generate(const PlacementModel& model, const GeneratorConfig& cfg
       return h;
     }
   }
-  throw std::runtime_error("generator: target '" + cfg.target +
-                           "' could not be placed in 100 households of layout " + spec.Name());
+  throw std::runtime_error(
+      "generator: no valid task (target '" + (cfg.target.empty() ? cfg.target_split + " split" : cfg.target) +
+      "' placed exactly once) in 100 households of layout " + spec.Name());
 }
 
 }  // namespace coco::generator

@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
+#include <iostream>
+#include <map>
 #include <deque>
 #include <set>
 
@@ -14,9 +18,30 @@ namespace {
 const std::string kCsv =
     std::string(COCO_SOURCE_DIR) + "/../shared/housekeep/housekeep_rankings.csv";
 
+const std::string kSplits =
+    std::string(COCO_SOURCE_DIR) + "/../shared/housekeep/splits.yaml";
+
+// The generator's default reading (positive) unless a test says otherwise.
 const PlacementModel& Model() {
-  static const PlacementModel m = PlacementModel::Load(kCsv);
+  static const PlacementModel m = PlacementModel::Load(kCsv, housekeep::Normalisation::kPositive);
   return m;
+}
+
+const ObjectSplits& Splits() {
+  static const ObjectSplits s = housekeep::LoadSplits(kSplits);
+  return s;
+}
+
+// Today's fixed-class placement (scenes and tests that need known classes).
+GeneratorConfig PerObject(const std::string& target = "apple") {
+  GeneratorConfig c;
+  c.mode = "per_object";
+  c.target = target;
+  return c;
+}
+
+core::Household Paper(const std::string& layout, uint64_t seed, GeneratorConfig cfg = {}) {
+  return Generate(Model(), &Splits(), cfg, LayoutSpec::Parse(layout), seed);
 }
 
 // Chi-square critical value at p = 0.001 (Wilson-Hilferty approximation, z = 3.090).
@@ -37,7 +62,7 @@ TEST(LayoutSpec, ParsesThePaperLayouts) {
 }
 
 TEST(Generator, SampledPlacementsFollowTheDistribution) {
-  const core::Household h = Generate(Model(), GeneratorConfig{}, LayoutSpec::Parse("6r12s"), 1);
+  const core::Household h = Generate(Model(), PerObject(), LayoutSpec::Parse("6r12s"), 1);
   const std::vector<double> p = ObjectSurfaceDistribution(Model(), h, "apple", false);
   core::Rng rng(12345);
   const int n = 10000;
@@ -64,7 +89,7 @@ TEST(Generator, SampledPlacementsFollowTheDistribution) {
 }
 
 TEST(Generator, ImplausibleReceptaclesNeverReceiveTheObject) {
-  const GeneratorConfig cfg;
+  const GeneratorConfig cfg = PerObject();
   int placed = 0, dropped_seen = 0;
   for (uint64_t seed = 0; seed < 150; ++seed) {
     const core::Household h = Generate(Model(), cfg, LayoutSpec::Parse("6r24s"), seed);
@@ -87,18 +112,16 @@ TEST(Generator, ImplausibleReceptaclesNeverReceiveTheObject) {
 
 TEST(Generator, AdversarialPlacementIsUniform) {
   const core::Household h =
-      Generate(Model(), GeneratorConfig{}, LayoutSpec::Parse("4r8s"), 3, true);
+      Generate(Model(), PerObject(), LayoutSpec::Parse("4r8s"), 3, true);
   const auto p = ObjectSurfaceDistribution(Model(), h, "apple", true);
   for (double v : p) EXPECT_DOUBLE_EQ(v, 1.0 / 8.0);
   EXPECT_NE(h.name.find("adversarial"), std::string::npos);
 }
 
 TEST(Generator, SameSeedGivesTheSameLayoutFile) {
-  const GeneratorConfig cfg;
-  const auto spec = LayoutSpec::Parse("6r12s");
-  const std::string a = core::LayoutToYaml(Generate(Model(), cfg, spec, 5));
-  const std::string b = core::LayoutToYaml(Generate(Model(), cfg, spec, 5));
-  const std::string c = core::LayoutToYaml(Generate(Model(), cfg, spec, 6));
+  const std::string a = core::LayoutToYaml(Paper("6r12s", 5));
+  const std::string b = core::LayoutToYaml(Paper("6r12s", 5));
+  const std::string c = core::LayoutToYaml(Paper("6r12s", 6));
   EXPECT_EQ(a, b);
   EXPECT_NE(a, c);
   // And the file reads back to the same household.
@@ -150,13 +173,30 @@ void CheckReachable(const core::Household& h) {
     for (const auto& p : reached) ok |= sim::FootprintDistance(s.box, p) <= 1.0;
     EXPECT_TRUE(ok) << "no reachable base pose within 1 m of " << s.name << " in " << h.name;
   }
+  // Every object can be picked: a base pose the planner accepts (base radius + its 0.03 m
+  // clearance off every surface) within the arm's reach (robot.reach_m).
+  const core::RobotConfig robot;
+  const double spare = 0.03 + robot.base_radius_m;
+  for (const auto& o : h.objects) {
+    bool ok = false;
+    for (const auto& p : reached) {
+      const double d = (p - o.position.head<2>()).norm();
+      if (d > robot.reach_m || d < robot.min_reach_m) continue;
+      bool clear = true;
+      for (const auto& s : h.surfaces)
+        if (s.box.TopZ() > robot.drive_over_height_m)
+          clear &= sim::FootprintDistance(s.box, p) >= spare;
+      ok |= clear;
+    }
+    EXPECT_TRUE(ok) << o.name << " on " << o.surface << " out of reach in " << h.name;
+  }
 }
 
 TEST(Generator, EveryRoomReachableAndEverySurfaceApproachable) {
   for (const char* layout : {"4r8s", "4r16s", "6r12s", "6r24s", "8r16s", "8r32s"})
     for (uint64_t seed : {1, 2}) {
       const auto spec = LayoutSpec::Parse(layout);
-      const core::Household h = Generate(Model(), GeneratorConfig{}, spec, seed);
+      const core::Household h = Paper(layout, seed);
       ASSERT_EQ(static_cast<int>(h.rooms.size()), spec.rooms);
       ASSERT_EQ(static_cast<int>(h.surfaces.size()), spec.surfaces);
       std::set<std::string> room_types;
@@ -182,16 +222,281 @@ namespace {
 TEST(GeneratorConfig, ProjectConfigEqualsTheDefaults) {
   auto root = core::ConfigReader::FromFile(std::string(COCO_SOURCE_DIR) + "/config/coco.yaml");
   GeneratorConfig c;
-  c.target = "";
+  c.target = "apple";
   c.doorway_m = 2.0;
+  c.mode = "per_object";
+  c.normalisation = "absolute";
+  c.objects_per_surface = 1;
+  c.target_split = "train";
+  c.splits_yaml = "";
   core::ReadSection(root, "generator", &c);
   const GeneratorConfig d;
   EXPECT_EQ(c.object_classes, d.object_classes);
   EXPECT_EQ(c.target, d.target);
   EXPECT_EQ(c.doorway_m, d.doorway_m);
   EXPECT_EQ(c.housekeep_csv, d.housekeep_csv);
-  auto bad = core::ConfigReader::FromString("generator: {target: unicorn}\n", "g.yaml");
-  EXPECT_THROW(core::ReadSection(bad, "generator", &c), core::ConfigError);
+  EXPECT_EQ(c.splits_yaml, d.splits_yaml);
+  EXPECT_EQ(c.mode, d.mode);
+  EXPECT_EQ(c.normalisation, d.normalisation);
+  EXPECT_EQ(c.objects_per_surface, d.objects_per_surface);
+  EXPECT_EQ(c.target_split, d.target_split);
+  for (const char* text : {"generator: {mode: per_object, target: unicorn}\n",
+                           "generator: {mode: sideways}\n", "generator: {target_split: dev}\n",
+                           "generator: {objects_per_surface: 0}\n"}) {
+    auto bad = core::ConfigReader::FromString(text, "g.yaml");
+    GeneratorConfig g;
+    EXPECT_THROW(core::ReadSection(bad, "generator", &g), core::ConfigError) << text;
+  }
+}
+
+}  // namespace
+}  // namespace coco::generator
+
+namespace coco::generator {
+namespace {
+
+TEST(PaperMode, EverySurfaceHoldsDistinctClassesAndTheTargetIsAUniqueTestObject) {
+  const GeneratorConfig cfg;  // paper mode, 3 per surface, test split
+  ASSERT_EQ(cfg.Mode(), PlacementMode::kPaper);
+  const std::vector<std::string> test = Splits().Get("test");
+  for (const char* layout : {"4r8s", "6r24s", "8r32s"})
+    for (uint64_t seed = 1; seed <= 8; ++seed) {
+      const core::Household h = Paper(layout, seed);
+      std::map<std::string, std::set<std::string>> on_surface;
+      std::map<std::string, int> count;
+      std::set<std::string> names;
+      for (const auto& o : h.objects) {
+        EXPECT_TRUE(on_surface[o.surface].insert(o.cls).second)
+            << o.cls << " twice on " << o.surface << " (" << h.name << ")";
+        ++count[o.cls];
+        EXPECT_TRUE(names.insert(o.name).second) << "instance name " << o.name << " repeated";
+      }
+      for (const auto& s : h.surfaces)
+        EXPECT_EQ(on_surface[s.name].size(), 3u) << s.name << " in " << h.name;
+      EXPECT_EQ(count[h.task.target], 1) << h.name;
+      EXPECT_NE(std::find(test.begin(), test.end(), h.task.target), test.end())
+          << h.task.target << " is not a test-split object";
+      EXPECT_GE(h.ObjectIndex(h.task.target), 0);  // the unique instance carries the class name
+      EXPECT_EQ(h.object_classes.size(), count.size());
+      EXPECT_NE(h.task.goal_surface, h.objects[h.ObjectIndex(h.task.target)].surface);
+    }
+}
+
+TEST(PaperMode, EveryPlacementIsNetCorrectUnderThePositiveReading) {
+  int placed = 0;
+  for (uint64_t seed = 1; seed <= 30; ++seed) {
+    const core::Household h = Paper("6r24s", seed);
+    for (const auto& o : h.objects) {
+      const core::Surface& s = h.surfaces[h.SurfaceIndex(o.surface)];
+      const PlacementEntry* e = Model().Find(h.rooms[h.RoomIndex(s.room)].type, s.type, o.cls);
+      ASSERT_NE(e, nullptr);
+      EXPECT_GT(e->score, 0.0) << o.cls << " on " << s.name << " (seed " << seed << ")";
+      EXPECT_FALSE(e->dropped);
+      ++placed;
+    }
+  }
+  EXPECT_EQ(placed, 30 * 24 * 3);
+}
+
+// Independent of InclusionProbability: enumerate every ordered draw sequence.
+double InclusionByEnumeration(const std::vector<double>& w, int t, int k) {
+  std::function<double(std::vector<bool>&, double, int)> miss = [&](std::vector<bool>& used,
+                                                                  double left, int draws) {
+    if (draws == 0) return 1.0;
+    double p = 0.0;
+    for (size_t i = 0; i < w.size(); ++i) {
+      if (used[i] || static_cast<int>(i) == t || w[i] <= 0) continue;
+      used[i] = true;
+      p += w[i] / left * miss(used, left - w[i], draws - 1);
+      used[i] = false;
+    }
+    // No class left to draw: the sequence stops and t (if positive) was drawn already or not.
+    bool any = false;
+    for (size_t i = 0; i < w.size(); ++i) any |= !used[i] && w[i] > 0;
+    return any ? p : 1.0;
+  };
+  double total = 0.0;
+  for (double x : w) total += x;
+  std::vector<bool> used(w.size(), false);
+  return 1.0 - miss(used, total, k);
+}
+
+TEST(PaperMode, InclusionProbabilityMatchesHandFormulas) {
+  const std::vector<double> w = {1, 2, 3, 4};
+  // k = 1: w_t / W; k = 2: w_t / W + sum_i (w_i / W)(w_t / (W - w_i)).
+  EXPECT_NEAR(InclusionProbability(w, 0, 1), 0.1, 1e-9);
+  EXPECT_NEAR(InclusionProbability(w, 0, 2), 0.1 + 0.2 / 8 + 0.3 / 7 + 0.4 / 6, 1e-9);
+  for (int t = 0; t < 4; ++t)
+    for (int k = 1; k <= 3; ++k)
+      EXPECT_NEAR(InclusionProbability(w, t, k), InclusionByEnumeration(w, t, k), 1e-8)
+          << "t=" << t << " k=" << k;
+  EXPECT_DOUBLE_EQ(InclusionProbability(w, 2, 4), 1.0);  // every class is drawn
+  EXPECT_DOUBLE_EQ(InclusionProbability({0, 1, 1}, 0, 2), 0.0);
+  // Skewed weights (a dominant class, many small ones), as on Housekeep surfaces.
+  std::vector<double> skew = {50, 0.01, 0.02, 3, 0, 0.5, 7, 0.001, 1};
+  for (int t : {0, 1, 3, 7})
+    for (int k = 1; k <= 3; ++k)
+      EXPECT_NEAR(InclusionProbability(skew, t, k), InclusionByEnumeration(skew, t, k), 1e-8)
+          << "t=" << t << " k=" << k;
+}
+
+TEST(PaperMode, PlacementsFollowPObjectGivenSurface) {
+  // One class per surface: each surface's draw is one categorical draw from P(object | room
+  // type, surface type), so the counts over many draws on a fixed layout are multinomial.
+  GeneratorConfig cfg;
+  cfg.objects_per_surface = 1;
+  const core::Household layout = Paper("4r8s", 1);
+  const core::Surface& s = layout.surfaces[0];
+  const std::vector<double> p = SurfaceObjectDistribution(
+      Model(), layout.rooms[layout.RoomIndex(s.room)].type, s.type, false);
+  const std::vector<std::string> classes = Model().Objects();
+  const int n = 20000;
+  std::map<std::string, int> count;
+  for (int i = 0; i < n; ++i) {
+    core::Household h = layout;
+    core::Rng rng(1000 + i);
+    PlaceObjects(Model(), &Splits(), cfg, false, rng, &h);
+    for (const auto& o : h.objects)
+      if (o.surface == s.name) ++count[o.cls];
+  }
+  // Chi-square over classes with an expected count >= 5, the rest lumped into one bin.
+  double chi2 = 0.0, chi2_uniform = 0.0, rest_e = 0.0;
+  int rest_c = 0, bins = 0, support = 0;
+  for (double x : p) support += x > 0 ? 1 : 0;
+  for (size_t c = 0; c < classes.size(); ++c) {
+    const int got = count.count(classes[c]) ? count[classes[c]] : 0;
+    if (p[c] <= 0.0) {
+      EXPECT_EQ(got, 0) << classes[c] << " drawn with weight 0";
+      continue;
+    }
+    const double e = n * p[c], eu = static_cast<double>(n) / support;
+    chi2_uniform += (got - eu) * (got - eu) / eu;
+    if (e < 5.0) {
+      rest_e += e;
+      rest_c += got;
+      continue;
+    }
+    chi2 += (got - e) * (got - e) / e;
+    ++bins;
+  }
+  if (rest_e > 0) {
+    chi2 += (rest_c - rest_e) * (rest_c - rest_e) / rest_e;
+    ++bins;
+  }
+  ASSERT_GE(bins, 3);
+  EXPECT_LT(chi2, ChiSquareCritical(bins - 1)) << s.name;
+  EXPECT_GT(chi2_uniform, ChiSquareCritical(support - 1));  // the test has power
+}
+
+TEST(PaperMode, ThreeDrawsIncludeEachClassAsOftenAsInclusionProbabilitySays) {
+  const GeneratorConfig cfg;
+  const core::Household layout = Paper("4r8s", 2);
+  const core::Surface& s = layout.surfaces[1];
+  const std::vector<double> p = SurfaceObjectDistribution(
+      Model(), layout.rooms[layout.RoomIndex(s.room)].type, s.type, false);
+  const std::vector<std::string> classes = Model().Objects();
+  const int n = 10000;
+  std::map<std::string, int> count;
+  for (int i = 0; i < n; ++i) {
+    core::Household h = layout;
+    core::Rng rng(77 + i);
+    PlaceObjects(Model(), &Splits(), cfg, false, rng, &h);
+    for (const auto& o : h.objects)
+      if (o.surface == s.name) ++count[o.cls];
+  }
+  int checked = 0;
+  for (size_t c = 0; c < classes.size(); ++c) {
+    const double q = InclusionProbability(p, static_cast<int>(c), 3);
+    if (q < 0.02) continue;
+    const double sd = std::sqrt(n * q * (1 - q));
+    EXPECT_NEAR(count[classes[c]], n * q, 4.5 * sd) << classes[c] << " on " << s.name;
+    ++checked;
+  }
+  EXPECT_GE(checked, 5);
+}
+
+TEST(PaperMode, TargetPosteriorIsWhereTheUniqueTargetSits) {
+  // Fixed layout; redraw the objects many times; among draws where class t occurs exactly
+  // once, where it sits must follow TargetPosterior (the Human-prior reference).
+  GeneratorConfig cfg;
+  const core::Household layout = Paper("4r8s", 3);
+  const std::vector<std::string> classes = Model().Objects();
+  // The test-split class most likely to be placed in this layout.
+  std::string t;
+  double best = -1;
+  for (const auto& cls : Splits().Get("test")) {
+    double mass = 0;
+    for (const auto& s : layout.surfaces)
+      mass += InclusionProbability(
+          SurfaceObjectDistribution(Model(), layout.rooms[layout.RoomIndex(s.room)].type, s.type,
+                                    false),
+          static_cast<int>(std::lower_bound(classes.begin(), classes.end(), cls) - classes.begin()),
+          3);
+    if (mass > best) best = mass, t = cls;
+  }
+  cfg.target = t;
+  const std::vector<double> post = TargetPosterior(Model(), cfg, layout, t, false);
+  std::vector<int> at(layout.surfaces.size(), 0);
+  int unique = 0;
+  for (int i = 0; i < 20000; ++i) {
+    core::Household h = layout;
+    core::Rng rng(5000 + i);
+    if (PlaceObjects(Model(), &Splits(), cfg, false, rng, &h) != t) continue;
+    ++unique;
+    ++at[h.SurfaceIndex(h.objects[h.ObjectIndex(t)].surface)];
+  }
+  ASSERT_GT(unique, 2000) << t;
+  double chi2 = 0.0, chi2_naive = 0.0;
+  int bins = 0;
+  // The naive alternative (q_s normalised, ignoring "exactly once") must fit worse.
+  std::vector<double> q(layout.surfaces.size());
+  double qsum = 0;
+  for (size_t s = 0; s < q.size(); ++s) {
+    const auto& surf = layout.surfaces[s];
+    q[s] = InclusionProbability(
+        SurfaceObjectDistribution(Model(), layout.rooms[layout.RoomIndex(surf.room)].type,
+                                  surf.type, false),
+        static_cast<int>(std::lower_bound(classes.begin(), classes.end(), t) - classes.begin()), 3);
+    qsum += q[s];
+  }
+  for (size_t s = 0; s < post.size(); ++s) {
+    const double e = unique * post[s];
+    if (e < 5.0) {
+      EXPECT_LT(at[s], 20) << layout.surfaces[s].name;
+      continue;
+    }
+    chi2 += (at[s] - e) * (at[s] - e) / e;
+    const double en = unique * q[s] / qsum;
+    chi2_naive += (at[s] - en) * (at[s] - en) / en;
+    ++bins;
+  }
+  ASSERT_GE(bins, 2);
+  EXPECT_LT(chi2, ChiSquareCritical(bins - 1)) << t;
+  double total = 0;
+  for (double x : post) total += x;
+  EXPECT_NEAR(total, 1.0, 1e-12);
+  std::cout << "target " << t << ": " << unique << " unique draws, chi2 " << chi2 << " (naive "
+            << chi2_naive << ", critical " << ChiSquareCritical(bins - 1) << ")\n";
+}
+
+TEST(PaperMode, AdversarialClassesAreUniform) {
+  const auto p = SurfaceObjectDistribution(Model(), "kitchen", "counter", true);
+  for (double x : p) EXPECT_DOUBLE_EQ(x, 1.0 / static_cast<double>(p.size()));
+  const auto h = Generate(Model(), &Splits(), GeneratorConfig{}, LayoutSpec::Parse("4r8s"), 4, true);
+  EXPECT_EQ(h.objects.size(), 24u);
+}
+
+TEST(PaperMode, WithoutSplitsItAsksForThem) {
+  try {
+    Generate(Model(), nullptr, GeneratorConfig{}, LayoutSpec::Parse("4r8s"), 1);
+    FAIL() << "expected an error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("splits_yaml"), std::string::npos) << e.what();
+  }
+  GeneratorConfig named;
+  named.target = "apple";  // a named target needs no split
+  const auto h = Generate(Model(), nullptr, named, LayoutSpec::Parse("4r8s"), 1);
+  EXPECT_EQ(h.task.target, "apple");
 }
 
 }  // namespace

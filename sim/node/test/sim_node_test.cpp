@@ -87,7 +87,7 @@ TEST_F(SimNodeTest, MoveThenDetectReportsRunningThenResult) {
   detect.object = "apple";
   detect.surface = "table";
   detect.room = "kitchen";
-  core::AimHead(core::CameraConfig{}, {6.0, 2.0, 0.0}, {7.2, 2.0, 0.75}, &detect.head_pan,
+  core::AimHead(core::CameraConfig{}, {6.0, 2.0, 0.0}, core::CameraConfig{}.min_height_m, {7.2, 2.0, 0.75}, &detect.head_pan,
                 &detect.head_tilt);
   Send(2, detect);
   ASSERT_EQ(observations_.size(), 1u);

@@ -145,7 +145,7 @@ cv::Mat Render(const core::Household& h, const RenderOptions& opt, const core::R
     const Eigen::Vector2d b = robot->base.xy();
     if (opt.draw_frustum) {
       const core::CameraPose cam =
-          core::CameraFromRobot(opt.camera, robot->base, robot->head_pan, robot->head_tilt);
+          core::CameraOf(opt.camera, *robot);
       const double half = 0.5 * opt.camera.hfov_deg * core::kPi / 180.0;
       // Horizontal extent of the depth range along the optical axis.
       const double cp = std::max(0.05, std::cos(cam.pitch));

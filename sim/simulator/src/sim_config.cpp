@@ -6,6 +6,7 @@ void TimeModel::Read(core::ConfigReader& r) {
   r.Get("base_speed_mps", &base_speed_mps, core::Range::Positive());
   r.Get("turn_rate_radps", &turn_rate_radps, core::Range::Positive());
   r.Get("head_speed_radps", &head_speed_radps, core::Range::Positive());
+  r.Get("lift_speed_mps", &lift_speed_mps, core::Range::Positive());
   r.Get("detect_dwell_s", &detect_dwell_s, core::Range::NonNegative());
   r.Get("pick_s", &pick_s, core::Range::NonNegative());
   r.Get("place_s", &place_s, core::Range::NonNegative());

@@ -57,9 +57,12 @@ double MoveBaseDuration(const TimeModel& t, double start_yaw,
   return core::PathLength(path) / t.base_speed_mps + turn / t.turn_rate_radps;
 }
 
-double MoveHeadDuration(const TimeModel& t, double pan0, double tilt0, double pan1,
-                        double tilt1) {
-  return std::max(std::abs(pan1 - pan0), std::abs(tilt1 - tilt0)) / t.head_speed_radps;
+double MoveHeadDuration(const TimeModel& t, const core::RobotState& from, double pan1,
+                        double tilt1, double height1_m) {
+  const double joints =
+      std::max(std::abs(pan1 - from.head_pan), std::abs(tilt1 - from.head_tilt)) /
+      t.head_speed_radps;
+  return std::max(joints, std::abs(height1_m - from.head_height_m) / t.lift_speed_mps);
 }
 
 Simulator::Simulator(core::Household truth, SimConfig cfg, core::CameraConfig camera,
@@ -70,6 +73,7 @@ Simulator::Simulator(core::Household truth, SimConfig cfg, core::CameraConfig ca
       robot_(robot),
       rng_(core::DeriveSeed(seed, "sim/detect")) {
   state_.base = truth_.robot_start;
+  state_.head_height_m = camera_.min_height_m;  // torso down
   RebuildVisibility();
 }
 
@@ -85,7 +89,7 @@ void Simulator::RebuildVisibility() {
 }
 
 core::CameraPose Simulator::CameraPose() const {
-  return core::CameraFromRobot(camera_, state_.base, state_.head_pan, state_.head_tilt);
+  return core::CameraOf(camera_, state_);
 }
 
 bool Simulator::BaseCollides(const core::Pose2& p, std::string* what) const {
@@ -188,10 +192,14 @@ core::ActionResult Simulator::MoveHead(const core::Action& a) {
   if (a.head_tilt < robot_.tilt_min_rad || a.head_tilt > robot_.tilt_max_rad)
     return Fail("move_head: head_tilt " + Fmt(a.head_tilt) + " rad outside [" +
                 Fmt(robot_.tilt_min_rad) + ", " + Fmt(robot_.tilt_max_rad) + "]");
-  const double d = MoveHeadDuration(cfg_.time, state_.head_pan, state_.head_tilt, a.head_pan,
-                                    a.head_tilt);
+  const double height = a.head_height_m > 0.0 ? a.head_height_m : state_.head_height_m;
+  if (height < camera_.min_height_m - 1e-9 || height > camera_.max_height_m + 1e-9)
+    return Fail("move_head: head_height " + Fmt(height) + " m outside [" +
+                Fmt(camera_.min_height_m) + ", " + Fmt(camera_.max_height_m) + "]");
+  const double d = MoveHeadDuration(cfg_.time, state_, a.head_pan, a.head_tilt, height);
   state_.head_pan = a.head_pan;
   state_.head_tilt = a.head_tilt;
+  state_.head_height_m = height;
   return Ok(d);
 }
 
@@ -212,6 +220,7 @@ core::ActionResult Simulator::Detect(const core::Action& a, core::Observation* o
     d.object_id = o.name;
     d.confidence = f;
     d.position = o.position;
+    d.size = 2.0 * o.half;  // what a 2-D box and depth give (axis-aligned extent)
     if (cfg_.detect_pose_sigma_m > 0.0)
       for (int k = 0; k < 3; ++k) d.position[k] += cfg_.detect_pose_sigma_m * Gauss(rng_);
     d.surface = o.surface;

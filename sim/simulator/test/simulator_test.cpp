@@ -61,8 +61,16 @@ TEST(TimeModel, MoveBaseAndHeadFormulas) {
   // Turning the short way round: -170 deg -> 170 deg is 20 deg.
   const double a = 170.0 * core::kPi / 180.0;
   EXPECT_NEAR(MoveBaseDuration(t, -a, {{0, 0, a}}), (2 * core::kPi - 2 * a) / 0.5, 1e-9);
-  EXPECT_NEAR(MoveHeadDuration(t, 0.0, 0.0, 0.5, -0.3), 0.5, 1e-12);
-  EXPECT_NEAR(MoveHeadDuration(t, 0.2, 0.0, 0.2, -0.8), 0.8, 1e-12);
+  core::RobotState at;
+  at.head_height_m = 1.0;
+  EXPECT_NEAR(MoveHeadDuration(t, at, 0.5, -0.3, 1.0), 0.5, 1e-12);
+  at.head_pan = 0.2;
+  EXPECT_NEAR(MoveHeadDuration(t, at, 0.2, -0.8, 1.0), 0.8, 1e-12);
+  // The torso lift moves with the head joints: 0.35 m at 0.1 m/s takes 3.5 s, which
+  // dominates the 0.8 rad tilt (0.8 s); lowering takes as long.
+  EXPECT_NEAR(MoveHeadDuration(t, at, 0.2, -0.8, 1.35), 3.5, 1e-12);
+  at.head_height_m = 1.35;
+  EXPECT_NEAR(MoveHeadDuration(t, at, 0.2, 0.0, 1.0), 3.5, 1e-12);
 }
 
 TEST(Simulator, EachActionTakesItsTimeModelDuration) {
@@ -163,7 +171,7 @@ TEST(Simulator, DetectReportsVisibleObjectsOnly) {
   const core::CameraConfig cam;
   Simulator sim(Layout(), Exact(), cam, core::RobotConfig{}, 7);
   double pan, tilt;
-  core::AimHead(cam, sim.state().base, {3.0, 2.0, 0.75}, &pan, &tilt);
+  core::AimHead(cam, sim.state().base, sim.state().head_height_m, {3.0, 2.0, 0.75}, &pan, &tilt);
   Action d = Head(pan, tilt, ActionKind::kDetect);
   d.object = "apple";
   d.surface = "table";
@@ -185,6 +193,56 @@ TEST(Simulator, DetectReportsVisibleObjectsOnly) {
   EXPECT_TRUE(r.observation->detections.empty());
 }
 
+TEST(Simulator, TheRaisedHeadSeesAHighShelfTopThatTheLowHeadCannot) {
+  // A 1.3 m top cabinet against the north wall with a cup at the back of its top (centre
+  // 0.27 m behind the front edge at y = 4.55); the camera 0.95 m in front of the edge. From
+  // 1.0 m it looks up at the front face: only 2 of the cup's 15 sample points (its front top
+  // corners) clear the edge, under the 30 % needed. From 1.35 m (torso lifted) it looks down
+  // onto the top and sees the whole cup.
+  auto r = core::ConfigReader::FromString(R"(name: shelf
+robot_start: [2.5, 3.55, 1.5707963267948966]
+object_classes: [cup]
+rooms:
+  - {name: kitchen, min: [0, 0], max: [5, 5]}
+surfaces:
+  - {name: top_cabinet, room: kitchen, center: [2.5, 4.725], size: [1.0, 0.35, 1.3]}
+walls:
+  - {from: [5, 5], to: [0, 5]}
+objects:
+  - {name: cup, class: cup, surface: top_cabinet, position: [2.5, 4.82, 1.34], size: [0.08, 0.08, 0.08]}
+)",
+                                          "shelf.yaml");
+  const core::Household h = core::ParseLayout(r);
+  const core::CameraConfig cam;  // 1.0-1.35 m
+  Simulator sim(h, Exact(), cam, core::RobotConfig{}, 7);
+  EXPECT_DOUBLE_EQ(sim.state().head_height_m, cam.min_height_m);  // starts torso down
+  for (const double height : {cam.min_height_m, cam.max_height_m}) {
+    Action d;
+    d.kind = ActionKind::kDetect;
+    d.object = "cup";
+    d.surface = "top_cabinet";
+    d.head_height_m = height;
+    core::AimHead(cam, sim.state().base, height, {2.5, 4.82, 1.34}, &d.head_pan, &d.head_tilt);
+    const double from = sim.state().head_height_m;
+    const auto res = sim.Execute(d);
+    ASSERT_TRUE(res.observation.has_value());
+    EXPECT_NEAR(res.observation->camera.position.z(), height, 1e-12);
+    EXPECT_NEAR(sim.state().head_height_m, height, 1e-12);
+    EXPECT_EQ(res.result.outcome, ActionOutcome::kSucceeded) << res.result.reason;
+    EXPECT_EQ(res.observation->detections.size(), height > 1.2 ? 1u : 0u) << "head " << height;
+    // The lift is charged: |d height| / lift speed when it dominates the head joints.
+    const double lift_s = std::abs(height - from) / SimConfig{}.time.lift_speed_mps;
+    EXPECT_GE(res.result.duration_s, SimConfig{}.time.detect_dwell_s + lift_s - 1e-9);
+  }
+  Action too_high;
+  too_high.kind = ActionKind::kMoveHead;
+  too_high.head_height_m = 1.6;
+  const auto bad = sim.Execute(too_high);
+  EXPECT_EQ(bad.result.outcome, ActionOutcome::kFailed);
+  EXPECT_NE(bad.result.reason.find("head_height 1.6 m outside [1, 1.35]"), std::string::npos)
+      << bad.result.reason;
+}
+
 TEST(Simulator, AnObjectHidesTheOneBehindIt) {
   core::Household h = Layout();
   // A cereal box between the camera and the apple.
@@ -198,7 +256,7 @@ TEST(Simulator, AnObjectHidesTheOneBehindIt) {
   const core::CameraConfig cam;
   Simulator sim(h, Exact(), cam, core::RobotConfig{}, 7);
   double pan, tilt;
-  core::AimHead(cam, sim.state().base, {2.7, 2.0, 0.79}, &pan, &tilt);
+  core::AimHead(cam, sim.state().base, sim.state().head_height_m, {2.7, 2.0, 0.79}, &pan, &tilt);
   auto r = sim.Execute(Head(pan, tilt, ActionKind::kDetect));
   bool apple = false, boxseen = false;
   for (const auto& det : r.observation->detections) {
@@ -213,7 +271,7 @@ TEST(Simulator, NoiseAndFalseDetectionsAreSeeded) {
   SimConfig cfg;  // sigma 0.01 m
   const core::CameraConfig cam;
   double pan, tilt;
-  core::AimHead(cam, {1, 2, 0}, {3.0, 2.0, 0.75}, &pan, &tilt);
+  core::AimHead(cam, {1, 2, 0}, cam.min_height_m, {3.0, 2.0, 0.75}, &pan, &tilt);
   const Action d = Head(pan, tilt, ActionKind::kDetect);
   Simulator a(Layout(), cfg, cam, core::RobotConfig{}, 42);
   Simulator b(Layout(), cfg, cam, core::RobotConfig{}, 42);

@@ -54,8 +54,8 @@ TEST(BulletVisibility, PointOnSurfaceTopIsVisible) {
   BulletVisibility v(TableScene(), cam);
   const Eigen::Vector3d p(2.2, 0.1, 0.75);  // exactly on the table top
   double pan, tilt;
-  AimHead(cam, {0, 0, 0}, p, &pan, &tilt);
-  EXPECT_TRUE(VisibleOne(v, CameraFromRobot(cam, {0, 0, 0}, pan, tilt), p));
+  AimHead(cam, {0, 0, 0}, 1.1, p, &pan, &tilt);
+  EXPECT_TRUE(VisibleOne(v, CameraFromRobot(cam, {0, 0, 0}, pan, tilt, 1.1), p));
 }
 
 TEST(BulletVisibility, PointBehindABoxIsOccluded) {
@@ -67,8 +67,8 @@ TEST(BulletVisibility, PointBehindABoxIsOccluded) {
   const Eigen::Vector3d behind(1.8, 0.0, 0.76);
   const Eigen::Vector3d beside(1.8, 0.35, 0.76);
   double pan, tilt;
-  AimHead(cam, {0, 0, 0}, behind, &pan, &tilt);
-  const core::CameraPose pose = CameraFromRobot(cam, {0, 0, 0}, pan, tilt);
+  AimHead(cam, {0, 0, 0}, 1.1, behind, &pan, &tilt);
+  const core::CameraPose pose = CameraFromRobot(cam, {0, 0, 0}, pan, tilt, 1.1);
   ASSERT_TRUE(core::InFrustum(cam, pose, behind));
   EXPECT_FALSE(VisibleOne(v, pose, behind));
   EXPECT_TRUE(VisibleOne(v, pose, beside));
@@ -83,8 +83,8 @@ TEST(BulletVisibility, DynamicOccludersReplaceEachOther) {
   BulletVisibility v(TableScene(), cam);
   const Eigen::Vector3d p(1.8, 0.0, 0.76);
   double pan, tilt;
-  AimHead(cam, {0, 0, 0}, p, &pan, &tilt);
-  const core::CameraPose pose = CameraFromRobot(cam, {0, 0, 0}, pan, tilt);
+  AimHead(cam, {0, 0, 0}, 1.1, p, &pan, &tilt);
+  const core::CameraPose pose = CameraFromRobot(cam, {0, 0, 0}, pan, tilt, 1.1);
   EXPECT_TRUE(VisibleOne(v, pose, p));
   v.SetDynamicOccluders({MakeBox("cereal", {1.6, 0.0, 0.9}, {0.04, 0.1, 0.15})});
   EXPECT_EQ(v.num_dynamic(), 1);
@@ -99,13 +99,13 @@ TEST(BulletVisibility, DynamicOccludersReplaceEachOther) {
 TEST(BulletVisibility, OutsideFieldOfViewIsNotVisible) {
   const CameraConfig cam;
   BulletVisibility v(TableScene(), cam);
-  const core::CameraPose pose = CameraFromRobot(cam, {0, 0, 0}, 0.0, 0.0);
+  const core::CameraPose pose = CameraFromRobot(cam, {0, 0, 0}, 0.0, 0.0, 1.1);
   // 40 deg to the left at 2 m, camera height: hfov/2 = 29 deg.
   const double a = 40.0 * core::kPi / 180.0;
-  EXPECT_FALSE(VisibleOne(v, pose, {2 * std::cos(a), 2 * std::sin(a), cam.height_m}));
+  EXPECT_FALSE(VisibleOne(v, pose, {2 * std::cos(a), 2 * std::sin(a), 1.1}));
   EXPECT_EQ(v.last_stats().in_frustum, 0);
   // Behind the camera.
-  EXPECT_FALSE(VisibleOne(v, pose, {-2.0, 0.0, cam.height_m}));
+  EXPECT_FALSE(VisibleOne(v, pose, {-2.0, 0.0, 1.1}));
 }
 
 TEST(BulletVisibility, BeyondMaxRangeIsNotVisible) {
@@ -113,7 +113,7 @@ TEST(BulletVisibility, BeyondMaxRangeIsNotVisible) {
   Household h = TableScene();
   h.surfaces.clear();
   BulletVisibility v(h, cam);
-  const core::CameraPose pose = CameraFromRobot(cam, {0, 0, 0}, 0.0, 0.0);
+  const core::CameraPose pose = CameraFromRobot(cam, {0, 0, 0}, 0.0, 0.0, 1.1);
   const Eigen::Vector3d c = pose.position;
   EXPECT_TRUE(VisibleOne(v, pose, c + Eigen::Vector3d(3.4, 0, 0)));
   EXPECT_FALSE(VisibleOne(v, pose, c + Eigen::Vector3d(3.6, 0, 0)));
@@ -127,10 +127,10 @@ TEST(BulletVisibility, HeadPanChangesWhatIsVisible) {
   const Pose2 base{2.0, -2.0, 0.0};  // beside the table, facing +x
   const Eigen::Vector3d on_table(2.0, 0.0, 0.75);
   double pan, tilt;
-  AimHead(cam, base, on_table, &pan, &tilt);
+  AimHead(cam, base, 1.1, on_table, &pan, &tilt);
   EXPECT_NEAR(pan, core::kPi / 2, 0.05);
-  EXPECT_FALSE(VisibleOne(v, CameraFromRobot(cam, base, 0.0, tilt), on_table));
-  EXPECT_TRUE(VisibleOne(v, CameraFromRobot(cam, base, pan, tilt), on_table));
+  EXPECT_FALSE(VisibleOne(v, CameraFromRobot(cam, base, 0.0, tilt, 1.1), on_table));
+  EXPECT_TRUE(VisibleOne(v, CameraFromRobot(cam, base, pan, tilt, 1.1), on_table));
 }
 
 TEST(BulletVisibility, WallHidesTheNextRoom) {
@@ -141,8 +141,8 @@ TEST(BulletVisibility, WallHidesTheNextRoom) {
   BulletVisibility v(h, cam);
   const Eigen::Vector3d p(2.0, 0.0, 0.75);
   double pan, tilt;
-  AimHead(cam, {0, 0, 0}, p, &pan, &tilt);
-  EXPECT_FALSE(VisibleOne(v, CameraFromRobot(cam, {0, 0, 0}, pan, tilt), p));
+  AimHead(cam, {0, 0, 0}, 1.1, p, &pan, &tilt);
+  EXPECT_FALSE(VisibleOne(v, CameraFromRobot(cam, {0, 0, 0}, pan, tilt, 1.1), p));
 }
 
 TEST(BulletVisibility, VisibleFractionIgnoresTheObjectItself) {
@@ -157,8 +157,8 @@ TEST(BulletVisibility, VisibleFractionIgnoresTheObjectItself) {
   h.objects.push_back(apple);
   BulletVisibility v(h, cam, {true, 0.01});
   double pan, tilt;
-  AimHead(cam, {0, 0, 0}, apple.position, &pan, &tilt);
-  const core::CameraPose pose = CameraFromRobot(cam, {0, 0, 0}, pan, tilt);
+  AimHead(cam, {0, 0, 0}, 1.1, apple.position, &pan, &tilt);
+  const core::CameraPose pose = CameraFromRobot(cam, {0, 0, 0}, pan, tilt, 1.1);
   const Box box = ObjectBox(apple);
   const double self_ignored = v.VisibleFraction(pose, box, "apple");
   const double self_hit = v.VisibleFraction(pose, box, "");

@@ -23,8 +23,9 @@ const Scene& GetScene() {
     Scene s;
     const auto model = generator::PlacementModel::Load(
         std::string(COCO_SOURCE_DIR) + "/../shared/housekeep/housekeep_rankings.csv");
-    s.h = generator::Generate(model, generator::GeneratorConfig{},
-                              generator::LayoutSpec::Parse("8r32s"), 1);
+    generator::GeneratorConfig cfg;
+    cfg.mode = "per_object";  // the layout is what matters here; fixed classes need no split
+    s.h = generator::Generate(model, cfg, generator::LayoutSpec::Parse("8r32s"), 1);
     core::Rng rng(7);
     const size_t n = 10000;
     for (size_t i = 0; i < n; ++i) {
@@ -42,8 +43,8 @@ const Scene& GetScene() {
       core::Pose2 facing = base;
       facing.yaw = std::atan2(target.y() - base.y, target.x() - base.x);
       double pan, tilt;
-      core::AimHead(cam, facing, target, &pan, &tilt);
-      s.poses.push_back(core::CameraFromRobot(cam, facing, pan, tilt));
+      core::AimHead(cam, facing, 1.1, target, &pan, &tilt);
+      s.poses.push_back(core::CameraFromRobot(cam, facing, pan, tilt, 1.1));
     }
     return s;
   }();

@@ -62,6 +62,12 @@ bool JointPosition(const sensor_msgs::JointState& js, const std::string& joint, 
 /// Head pan/tilt from a joint state; false if either joint is absent (values left unchanged).
 bool HeadFromJointState(const sensor_msgs::JointState& js, const HeadConfig& cfg, double* pan,
                         double* tilt);
+/// Camera height from the lift joint of a joint state: min_height_m + height_per_lift * lift;
+/// false if the lift joint is absent.
+bool HeadHeightFromJointState(const sensor_msgs::JointState& js, const HeadConfig& cfg,
+                              double min_height_m, double* height_m);
+/// The lift joint position that puts the camera at `height_m` (inverse of the above).
+double LiftForHeadHeight(const HeadConfig& cfg, double min_height_m, double height_m);
 /// Both head joints within `tolerance_rad` of the target.
 bool HeadReached(double pan, double tilt, double target_pan, double target_tilt,
                  double tolerance_rad);

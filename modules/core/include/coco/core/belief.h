@@ -39,6 +39,10 @@ struct BeliefState {
   std::string method;
   int64_t last_command_id = 0;
   std::vector<ObjectBelief> objects;
+  /// Objects seen so far, as the boxes the estimator's visibility treats as occluders; the
+  /// planner's inverse-visibility looks past them too (a view blocked by a cereal box is not
+  /// proposed again).
+  std::vector<Box> occluders;
   const ObjectBelief* Find(const std::string& object) const {
     for (const auto& o : objects)
       if (o.object == object) return &o;

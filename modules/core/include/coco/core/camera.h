@@ -14,13 +14,16 @@
 namespace coco::core {
 
 /// HSR-like head RGB-D camera. Defaults: the HSR's Xtion PRO Live (58 x 45 deg,
-/// 0.8-3.5 m depth) at the head height of an HSR with the torso down.
+/// 0.8-3.5 m depth). The head rises with the torso (HSR: arm_lift_joint lifts the torso by
+/// half its travel), so the camera height is a robot configuration variable in
+/// [min_height_m, max_height_m]: planned with every view, reported in the robot state.
 struct CameraConfig {
   double hfov_deg = 58.0;      ///< horizontal field of view [deg]
   double vfov_deg = 45.0;      ///< vertical field of view [deg]
   double min_range_m = 0.8;    ///< nearest measurable depth [m]
   double max_range_m = 3.5;    ///< farthest measurable depth [m]
-  double height_m = 1.1;       ///< optical centre above the floor [m]
+  double min_height_m = 1.0;   ///< optical centre above the floor, torso down [m]
+  double max_height_m = 1.35;  ///< ... torso fully lifted [m]
   double forward_m = 0.05;     ///< optical centre ahead of the base centre [m]
   void Read(ConfigReader& r);
 };
@@ -49,12 +52,18 @@ struct CameraPose {
   Eigen::Vector3d Forward() const;
 };
 
-/// Camera pose for base pose `base` and head joints pan/tilt (tilt < 0 looks down).
-CameraPose CameraFromRobot(const CameraConfig& cam, const Pose2& base, double pan, double tilt);
+/// Camera pose for base pose `base`, head joints pan/tilt (tilt < 0 looks down) and camera
+/// height `height_m` above the floor (the torso lift; see CameraConfig).
+CameraPose CameraFromRobot(const CameraConfig& cam, const Pose2& base, double pan, double tilt,
+                           double height_m);
 
-/// Head pan/tilt that points the camera at `target` from base pose `base` (unclamped).
-void AimHead(const CameraConfig& cam, const Pose2& base, const Eigen::Vector3d& target,
-             double* pan, double* tilt);
+/// Head pan/tilt that points the camera at `target` from base pose `base` with the camera at
+/// `height_m` (unclamped).
+void AimHead(const CameraConfig& cam, const Pose2& base, double height_m,
+             const Eigen::Vector3d& target, double* pan, double* tilt);
+
+/// `height_m` clamped to [cam.min_height_m, cam.max_height_m].
+double ClampHeight(const CameraConfig& cam, double height_m);
 
 /// Inside the frustum and depth range (no occlusion test).
 bool InFrustum(const CameraConfig& cam, const CameraPose& pose, const Eigen::Vector3d& p);

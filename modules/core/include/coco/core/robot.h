@@ -17,6 +17,9 @@ struct RobotState {
   Pose2 base;             ///< map frame
   double head_pan = 0.0;  ///< [rad]
   double head_tilt = 0.0; ///< [rad]
+  /// Camera optical centre above the floor [m], set by the torso lift (HSR arm_lift_joint);
+  /// the default is CameraConfig's min_height_m (torso down).
+  double head_height_m = 1.0;
   std::string held_object;  ///< "" if the gripper is empty
 };
 
@@ -32,6 +35,9 @@ struct Action {
   std::vector<Pose2> path;  ///< move_base: waypoints including start and goal
   double head_pan = 0.0;    ///< move_head/detect: head joints [rad]
   double head_tilt = 0.0;
+  /// move_head/detect: camera height above the floor [m] (torso lift); <= 0 = keep the
+  /// current height.
+  double head_height_m = 0.0;
   Eigen::Vector3d target = Eigen::Vector3d::Zero();  ///< detect: belief pose; place: point
   double cost = 0.0;        ///< planner cost
   double timeout_s = 0.0;   ///< 0 = robot default
@@ -42,6 +48,9 @@ enum class ActionOutcome : int8_t {
   kRunning = 1, kSucceeded = 2, kFailed = 3, kPreempted = 4, kRejected = 5
 };
 const char* ToString(ActionOutcome o);
+
+/// The camera pose of a robot state.
+CameraPose CameraOf(const CameraConfig& cam, const RobotState& s);
 
 struct ActionResult {
   ActionOutcome outcome = ActionOutcome::kSucceeded;
@@ -54,6 +63,8 @@ struct Detection {
   std::string object_id;     ///< instance label if known, else the class
   double confidence = 1.0;   ///< [0,1]
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< [m], map
+  /// Extent of its axis-aligned box [m] (a 2-D box and depth give it); zero = unknown.
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();
   std::string surface;       ///< surface it rests on ("" if unknown)
 };
 

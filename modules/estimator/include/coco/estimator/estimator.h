@@ -143,6 +143,7 @@ class Estimator {
   };
   struct DetectedObject {
     core::Box box;
+    std::string cls;  ///< its class (task objects are not exported as occluders)
   };
 
   ObjectState& Obj(const std::string& name);

@@ -16,7 +16,9 @@
 //   absolute (default):  w = (S + A N) / (2 A N)     (prior_eval calls this "range")
 //   room_minmax:         w = (S - min_room S) / (max_room S - min_room S) over the room's
 //                        remaining receptacles for that object (1 if they are all equal)
-//   positive:            w = max(S, 0) / (A N)       (only net-"correct" placements)
+//   positive:            w = max(S, 0) / (A N)       (only net-"correct" placements; the
+//                        generator's default, docs/simulator.md)
+//   share:               w = (annotators who list it correct) / A
 // Dropped receptacles get w = 0. Data are organised room type -> receptacle type -> object.
 #pragma once
 
@@ -28,8 +30,8 @@
 
 namespace coco::housekeep {
 
-enum class Normalisation { kAbsolute, kRoomMinMax, kPositive };
-/// "absolute" | "room_minmax" | "positive"; throws std::invalid_argument otherwise.
+enum class Normalisation { kAbsolute, kRoomMinMax, kPositive, kShare };
+/// "absolute" | "room_minmax" | "positive" | "share"; throws std::invalid_argument otherwise.
 Normalisation ParseNormalisation(const std::string& s);
 const char* ToString(Normalisation n);  ///< the ParseNormalisation spelling
 
@@ -41,6 +43,7 @@ struct PlacementEntry {
   double score = 0.0;    ///< summed over annotators, in [-A N, A N]
   int n = 0;             ///< receptacles in that room type for this object (N)
   int implausible = 0;   ///< annotators who gave 0
+  int correct = 0;       ///< annotators who put it in the correct list
   bool dropped = false;  ///< implausible > half the annotators
   double weight = 0.0;   ///< normalised to [0,1]; 0 if dropped
 };
@@ -99,6 +102,15 @@ class PlacementModel {
   std::vector<double> ReceptacleDistribution(const std::string& object,
                                              const std::string& room_type) const;
 
+  /// Annotation-only similarity of two object classes: the Pearson correlation, over every
+  /// (room type, receptacle type) pair of the data, of their shares of that receptacle's
+  /// placements, P(object | room, receptacle) = w / sum over objects of w (in [-1, 1]; 0 if
+  /// either is constant; 1 for a == b). Two classes correlate when the generator tends to draw
+  /// them onto the same receptacles (the raw weights would mostly measure how good a
+  /// receptacle is for anything). The co-location signal the annotations carry, independent of
+  /// any language model (coco_bench's human_comodel reference).
+  double AnnotationSimilarity(const std::string& a, const std::string& b) const;
+
   /// Room types, sorted.
   std::vector<std::string> RoomTypes() const;
   /// The receptacle types of a room type, sorted (empty for an unknown room type).
@@ -124,6 +136,7 @@ class PlacementModel {
   // room type -> receptacle types in CSV order
   std::map<std::string, std::vector<std::string>> file_order_;
   std::map<std::string, int> objects_;
+  std::map<std::pair<std::string, std::string>, double> receptacle_total_;  // sum_o w
   Normalisation norm_ = Normalisation::kAbsolute;
   int annotators_ = 0;
   int clamped_ = 0;

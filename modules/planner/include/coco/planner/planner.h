@@ -44,6 +44,12 @@ struct PlannerConfig {
   double vis_min_dist_m = 0.5;      ///< inverse-visibility ring around the pose [m]
   double vis_max_dist_m = 1.5;
   int vis_attempts = 500;           ///< base samples per inverse-visibility call
+  /// Camera heights tried per view (evenly spaced over [camera.min_height_m, max_height_m];
+  /// 1 = always the lowest). The view takes the height that sees the largest share of the
+  /// belief's particles on the surface, the lowest unless a higher one sees
+  /// view_height_min_gain more of it (the lift costs time).
+  int view_heights = 3;
+  double view_height_min_gain = 0.1;   ///< [share of particle weight, 0-1]
   int ik_attempts = 300;            ///< base samples per inverse-kinematics call
   double place_inset_m = 0.08;      ///< place points keep this far inside the top face [m]
   int place_max_samples = 10;       ///< place points per (object, surface) before giving up
@@ -55,7 +61,7 @@ struct PlannerConfig {
   int64_t ompl_seed = 1;            ///< OMPL global seed (first planner in a process wins)
   int max_optimistic_level = 3;     ///< stream instance depth bound
   int stream_max_failures = 2;      ///< empty calls before a stream instance is given up
-  int stream_max_fruitless = 0;     ///< failed calls a sampler may feed before retiring (0: never)
+  int stream_max_fruitless = 8;     ///< failed calls a sampler may feed before retiring (0: never)
   int max_iterations = 60;          ///< focused-solver iterations per solve
   double cost_slack = 0.0;          ///< accept a plan within (1 + slack) x the lower bound
   double geodesic_cell_m = 0.25;    ///< grid cell of the MoveCost estimate map [m]
@@ -99,10 +105,11 @@ class Planner {
  public:
   /// Loads and checks the PDDL files (throws PddlError / std::runtime_error). `visibility` may
   /// be null: then a view must be taken from the room of the surface (walls stand in for
-  /// occlusion); it must outlive the planner.
+  /// occlusion); it must outlive the planner. Solve() sets its dynamic occluders to the
+  /// request's belief.occluders (the objects seen so far).
   Planner(const core::Household& known, const PlannerConfig& config,
           const core::CameraConfig& camera, const core::RobotConfig& robot,
-          const core::VisibilityModel* visibility);
+          core::VisibilityModel* visibility);
   ~Planner();
 
   PlanResult Solve(const PlanRequest& request);
@@ -117,7 +124,7 @@ class Planner {
   PlannerConfig cfg_;
   core::CameraConfig cam_;
   core::RobotConfig robot_;
-  const core::VisibilityModel* vis_;
+  core::VisibilityModel* vis_;
   Domain domain_;
   StreamSet streams_;
   std::unique_ptr<CollisionWorld> world_;

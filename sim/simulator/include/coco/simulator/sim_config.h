@@ -14,6 +14,9 @@ struct TimeModel {
   double base_speed_mps = 0.3;      ///< base translation speed [m/s]
   double turn_rate_radps = 0.5;     ///< base rotation speed [rad/s]
   double head_speed_radps = 1.0;    ///< pan/tilt joint speed [rad/s]
+  /// Camera height change rate of the torso lift [m/s] (HSR: arm_lift_joint at about
+  /// 0.2 m/s raises the head by half of it).
+  double lift_speed_mps = 0.1;
   double detect_dwell_s = 2.0;      ///< standing still for capture + detector [s]
   double pick_s = 8.0;              ///< one grasp [s]
   double place_s = 8.0;             ///< one placement [s]

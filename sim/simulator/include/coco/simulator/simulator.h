@@ -29,8 +29,10 @@ double FootprintDistance(const core::Box& b, const Eigen::Vector2d& p);
 /// move_base: path length / speed + total |turn| / turn rate, the turn summed over the
 /// start yaw -> path[0] -> path[1] ... (omni base: translation and rotation in sequence).
 double MoveBaseDuration(const TimeModel& t, double start_yaw, const std::vector<core::Pose2>& path);
-/// move_head: max(|d pan|, |d tilt|) / head speed (joints move simultaneously).
-double MoveHeadDuration(const TimeModel& t, double pan0, double tilt0, double pan1, double tilt1);
+/// move_head: max(|d pan| / head speed, |d tilt| / head speed, |d height| / lift speed): the
+/// head joints and the torso lift move simultaneously.
+double MoveHeadDuration(const TimeModel& t, const core::RobotState& from, double pan1,
+                        double tilt1, double height1_m);
 
 /// The result of one action, with its observation for detect.
 struct ExecutedAction {
