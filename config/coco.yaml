@@ -69,7 +69,9 @@ estimator:
   method: mcqa_comodel          # baseline | comodel | lgbu | mcqa | mcqa_comodel | mcqa_lgbu | oracle | human_prior
   p_fn: 0.01                    # detector false-negative rate (Sec. III-B)
   p_fp: 0.01                    # detector false-positive rate
-  similarity_transform: affine_clamp   # identity | affine_clamp: clamp(a (sim - b), -c, c)
+  similarity_transform: affine_clamp   # identity | affine_clamp: clamp(a (sim - b), -c, c) |
+                                # calibrated: the fitted map below (docs/estimator.md)
+  colocation_map: config/colocation/housekeep_name.yaml  # calibrated: raw sim -> sim' (fitted)
   sim_scale: 2.0                # a
   sim_offset: 0.20              # b: mean MiniLM cosine of Housekeep pairs (docs/estimator.md)
   sim_clamp: 0.9                # c
@@ -185,3 +187,8 @@ planner:
   grid_paths: true              # try a shortcut grid path before OMPL
   sample_candidates: 4          # valid base samples per call; the nearest is kept
   belief_wait_s: 0.5            # node: wait this long for a belief newer than the request's
+
+bench:                          # coco_bench on generated households only (docs/benchmark.md)
+  similarity_transform: calibrated   # their co-location is measured: use the fitted map
+  colocation_map: config/colocation/housekeep_name.yaml         # coco_fit_colocation --source name
+  annotation_colocation_map: config/colocation/housekeep_annotation.yaml  # human_comodel's

@@ -109,13 +109,14 @@ coco::executor::AnswerFn OracleAnswers(const coco::core::Household& truth,
 // the annotations alone (PlacementModel::AnnotationSimilarity), so the co-location mechanism is
 // measured apart from the embedding model's quality.
 coco::executor::AnswerFn HumanPriorAnswers(const coco::generator::PlacementModel* model,
+                                           const coco::generator::ObjectSplits* splits,
                                            const coco::generator::GeneratorConfig& gcfg,
                                            const coco::core::Household& truth,
                                            bool annotation_similarity,
                                            coco::executor::AnswerFn inner) {
   if (!model) throw std::invalid_argument("human_prior needs the Housekeep model: give --housekeep");
-  return [model, gcfg, truth, annotation_similarity, inner](const coco::estimator::LlmQuery& q,
-                                                            std::string* fallback) {
+  return [model, splits, gcfg, truth, annotation_similarity, inner](
+             const coco::estimator::LlmQuery& q, std::string* fallback) {
     using coco::estimator::QueryKind;
     if (q.kind == QueryKind::kSimilarity && annotation_similarity) {
       coco::estimator::LlmAnswer a;
@@ -124,7 +125,7 @@ coco::executor::AnswerFn HumanPriorAnswers(const coco::generator::PlacementModel
     }
     if (q.kind != QueryKind::kPriorRoom && q.kind != QueryKind::kPriorSurface)
       return inner(q, fallback);
-    std::vector<double> p = coco::generator::TargetPosterior(*model, gcfg, truth, q.object, false);
+    std::vector<double> p = coco::generator::TargetPosterior(*model, gcfg, truth, q.object, false, splits);
     double total = 0.0;
     for (double x : p) total += x;
     if (!(total > 0.0)) {  // implausible everywhere (not placeable): uniform
@@ -147,6 +148,23 @@ coco::executor::AnswerFn HumanPriorAnswers(const coco::generator::PlacementModel
   };
 }
 
+// The `bench:` section of the config: what coco_bench changes for generated households.
+// Their co-location statistics are measured (coco_fit_colocation on households of train
+// objects), so the benchmark uses the fitted map; the deployment default of the estimator
+// (estimator.similarity_transform) stays the paper's transform (docs/estimator.md).
+struct BenchSettings {
+  std::string similarity_transform = "calibrated";  ///< for generated households
+  std::string colocation_map = "config/colocation/housekeep_name.yaml";  ///< the methods' source
+  /// human_comodel's source is the annotations: its own map.
+  std::string annotation_colocation_map = "config/colocation/housekeep_annotation.yaml";
+  void Read(coco::core::ConfigReader& r) {
+    r.GetChoice("similarity_transform", &similarity_transform,
+                {"identity", "affine_clamp", "calibrated"});
+    r.Get("colocation_map", &colocation_map);
+    r.Get("annotation_colocation_map", &annotation_colocation_map);
+  }
+};
+
 struct Job {
   std::string layout;
   int index = 0;
@@ -157,21 +175,28 @@ struct Job {
 EpisodeRow RunOne(const coco::core::Household& truth, const coco::executor::StackConfig& base,
                   const Job& job, int replan_limit, coco::llm::Gateway* gateway,
                   const coco::generator::PlacementModel* model,
-                  const coco::generator::GeneratorConfig& gcfg,
+                  const coco::generator::ObjectSplits* splits,
+                  const coco::generator::GeneratorConfig& gcfg, const BenchSettings* bench,
                   std::vector<coco::core::DetectRecord>* detects = nullptr) {
   coco::executor::StackConfig cfg = base;
   cfg.seed = job.seed;  // estimator and simulator seeds differ per household, not per method
   coco::executor::InProcessOptions opt;
   opt.method = RunsAs(job.method);
-  // The annotation similarity is centred on "no co-location" already (a Pearson correlation,
-  // mean 0.005 over the Housekeep pairs); the embedding transform's offset is MiniLM's.
-  if (job.method == "human_comodel") cfg.estimator.similarity_transform = "identity";
+  if (bench) {  // a generated household
+    cfg.estimator.similarity_transform = bench->similarity_transform;
+    cfg.estimator.colocation_map = job.method == "human_comodel" ? bench->annotation_colocation_map
+                                                                 : bench->colocation_map;
+  }
+  // Uncalibrated, the annotation similarity (a Pearson correlation, mean 0.005 over the
+  // Housekeep pairs) is taken as it is: the affine transform's offset is MiniLM's.
+  if (job.method == "human_comodel" && cfg.estimator.similarity_transform == "affine_clamp")
+    cfg.estimator.similarity_transform = "identity";
   opt.episode_id = job.layout + ":" + std::to_string(job.index) + ":" + job.method;
   opt.replan_limit = replan_limit;
   coco::executor::AnswerFn answers = coco::executor::GatewayAnswers(gateway);
   if (job.method == "oracle") answers = OracleAnswers(truth, answers);
   if (job.method == "human_prior" || job.method == "human_comodel")
-    answers = HumanPriorAnswers(model, gcfg, truth, job.method == "human_comodel", answers);
+    answers = HumanPriorAnswers(model, splits, gcfg, truth, job.method == "human_comodel", answers);
   auto fallbacks = std::make_shared<int>(0);  // replies the gateway marked as fallbacks
   answers = [inner = answers, fallbacks](const coco::estimator::LlmQuery& q, std::string* fallback) {
     std::string reason;
@@ -287,7 +312,8 @@ int Scenario(const std::string& path, const coco::executor::StackConfig& cfg,
   for (const auto& m : methods) {
     Job job{fs::path(path).stem().string(), 0, cfg.seed, m};
     std::vector<coco::core::DetectRecord> detects;
-    const EpisodeRow r = RunOne(truth, cfg, job, replan_limit, &gateway, model, gcfg, &detects);
+    const EpisodeRow r =
+        RunOne(truth, cfg, job, replan_limit, &gateway, model, nullptr, gcfg, nullptr, &detects);
     std::cout << coco::bench::DisplayName(m) << ":\n";
     for (size_t i = 0; i < detects.size(); ++i) {
       const auto& d = detects[i];
@@ -314,6 +340,10 @@ int main(int argc, char** argv) {
   std::vector<uint64_t> only_households;
   app.add_option("--housekeep", housekeep, "housekeep_rankings.csv (required to run a sweep)");
   app.add_option("--splits", splits, "Housekeep splits.yaml (overrides generator.splits_yaml)");
+  std::string similarity_transform;
+  app.add_option("--similarity-transform", similarity_transform,
+                 "override bench.similarity_transform (e.g. affine_clamp: the paper's transform)")
+      ->check(CLI::IsMember({"identity", "affine_clamp", "calibrated"}));
   app.add_option("--config", config, "stack config")->check(CLI::ExistingFile);
   app.add_option("--layouts", layouts_s, "comma list (default: all six)");
   app.add_option("--methods", methods_s, "comma list or 'all'");
@@ -378,10 +408,13 @@ int main(int argc, char** argv) {
         throw std::invalid_argument("--shard '" + shard_s + "': expected i/N with 0 <= i < N");
     }
     coco::generator::GeneratorConfig gcfg;
+    BenchSettings bench;
     {
       auto root = coco::core::ConfigReader::FromFile(config);
       coco::core::ReadSection(root, "generator", &gcfg);
+      coco::core::ReadSection(root, "bench", &bench);
     }
+    if (!similarity_transform.empty()) bench.similarity_transform = similarity_transform;
     if (!housekeep.empty()) gcfg.housekeep_csv = housekeep;
     if (!splits.empty()) gcfg.splits_yaml = splits;
     const bool human = std::any_of(methods.begin(), methods.end(), [](const std::string& m) {
@@ -439,7 +472,8 @@ int main(int argc, char** argv) {
           const auto truth = coco::generator::Generate(
               model, data.Splits(), gcfg, coco::generator::LayoutSpec::Parse(job.layout), job.seed,
               adversarial);
-          writer.Append(RunOne(truth, cfg, job, replan_limit, &gateway, &model, gcfg));
+          writer.Append(RunOne(truth, cfg, job, replan_limit, &gateway, &model, data.Splits(), gcfg,
+                               &bench));
         } catch (const std::exception& e) {
           ++errors;
           spdlog::error("episode {} household {} ({}) {}: {}", job.layout, job.index, job.seed,

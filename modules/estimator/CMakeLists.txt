@@ -12,6 +12,7 @@ coco_library(NAME coco_estimator
     src/estimator.cpp
     src/snapshot.cpp
     src/session.cpp
+    src/colocation_map.cpp
   DEPS coco_core Eigen3::Eigen spdlog::spdlog nlohmann_json::nlohmann_json)
 
 # The real Bullet visibility (sim/visibility) once its sources exist in this tree.
@@ -36,6 +37,7 @@ coco_gtest(NAME estimator_test
     test/semantic_inputs_test.cpp
     test/session_test.cpp
     test/scenario_test.cpp
+    test/colocation_map_test.cpp
   DEPS ${est_test_deps})
 target_compile_definitions(estimator_test PRIVATE ${est_test_defs})
 

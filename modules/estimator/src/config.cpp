@@ -53,7 +53,9 @@ void EstimatorConfig::Read(core::ConfigReader& r) {
   r.GetChoice("method", &method, MethodNames());
   r.Get("p_fn", &p_fn, core::Range::Between(0.0, 0.5));
   r.Get("p_fp", &p_fp, core::Range::Between(0.0, 0.5));
-  r.GetChoice("similarity_transform", &similarity_transform, {"identity", "affine_clamp"});
+  r.GetChoice("similarity_transform", &similarity_transform,
+              {"identity", "affine_clamp", "calibrated"});
+  r.Get("colocation_map", &colocation_map);
   r.Get("sim_scale", &sim_scale, core::Range::Positive());
   r.Get("sim_offset", &sim_offset, core::Range::Between(-1.0, 1.0));
   r.Get("sim_clamp", &sim_clamp, core::Range::Unit());

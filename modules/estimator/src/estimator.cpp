@@ -84,6 +84,8 @@ Estimator::Estimator(core::Household known, EstimatorConfig cfg, core::CameraCon
     throw std::invalid_argument("household '" + known_.name + "' has no rooms or no surfaces");
   if (cfg_.jitter_sigma_m.size() != 3)
     throw std::invalid_argument("estimator.jitter_sigma_m: needs 3 values");
+  if (cfg_.similarity_transform == "calibrated")
+    colocation_map_ = ColocationMap::Load(cfg_.colocation_map);  // names the file on errors
   room_surfaces_.resize(known_.rooms.size());
   for (int s = 0; s < static_cast<int>(known_.surfaces.size()); ++s) {
     const int r = known_.RoomOfSurface(s);
@@ -298,7 +300,12 @@ UpdateReport Estimator::Update(const core::Observation& obs) {
         c.surface = r.surface;
         c.room = known_.RoomOfSurface(r.surface);
         c.position = r.d->position;
-        c.sim = TransformSimilarity(cfg_, *raw);
+        if (colocation_map_) {
+          c.sim = colocation_map_->Surface(*raw);
+          c.sim_room = colocation_map_->Room(*raw);
+        } else {
+          c.sim = c.sim_room = TransformSimilarity(cfg_, *raw);
+        }
         co.push_back(c);
       }
     }
@@ -377,7 +384,8 @@ void Estimator::UpdateDiscrete(ObjectState& o, int det_s, const std::vector<CoDe
       lr[r] *= VisibilityAwareLikelihood(r == orm, det, vr[orm], pfn, pfp);
   }
   for (const auto& c : co)
-    for (int r = 0; r < R; ++r) lr[r] *= CoDetectionLikelihood(c.sim, r == c.room, R, pfn, pfp);
+    for (int r = 0; r < R; ++r)
+      lr[r] *= CoDetectionLikelihood(c.sim_room, r == c.room, R, pfn, pfp);
   double sum = 0.0;
   for (int r = 0; r < R; ++r) sum += lr[r] * o.room_prob[r];
   if (!(sum > 0.0) || !std::isfinite(sum)) {

@@ -49,7 +49,15 @@ std::string RoomOption(const core::Room& room) { return DisplayName(room.name); 
 
 std::string SurfaceOption(const core::Household& h, int s) {
   const auto& surf = h.surfaces.at(s);
-  return DisplayName(surf.name) + " in " + DisplayName(surf.room);
+  // What the surface is (its type: "coffee table"), not its unique name
+  // ("living_room_coffee_table" in generated households, whose first word would be the room
+  // for every option of that room); the name if another surface of the room shares the type.
+  std::string what = surf.type.empty() ? surf.name : surf.type;
+  for (size_t k = 0; k < h.surfaces.size(); ++k)
+    if (static_cast<int>(k) != s && h.surfaces[k].room == surf.room &&
+        (h.surfaces[k].type.empty() ? h.surfaces[k].name : h.surfaces[k].type) == what)
+      what = surf.name;
+  return DisplayName(what) + " in " + DisplayName(surf.room);
 }
 
 std::vector<LlmQuery> RequiredQueries(const core::Household& known,

@@ -14,6 +14,23 @@ int Count(const std::vector<LlmQuery>& qs, QueryKind k) {
                                         [&](const LlmQuery& q) { return q.kind == k; }));
 }
 
+TEST(SurfaceOption, SaysWhatTheSurfaceIsNotItsName) {
+  // Generated households name surfaces <room>_<type>: the option must be the type, or every
+  // option of a room would start with the room's word (the cloze prior scores first tokens).
+  core::Household h = test::TwoRoomHouse();
+  h.surfaces[0].name = "living_room_coffee_table";
+  h.surfaces[0].type = "coffee_table";
+  EXPECT_EQ(SurfaceOption(h, 0), "coffee table in living room");
+  // Two surfaces of one type in a room: their names tell them apart.
+  h.surfaces[1].name = "living_room_coffee_table_2";
+  h.surfaces[1].type = "coffee_table";
+  EXPECT_EQ(SurfaceOption(h, 0), "living room coffee table in living room");
+  EXPECT_EQ(SurfaceOption(h, 1), "living room coffee table 2 in living room");
+  h.surfaces[1].type = "";  // no type: the name
+  EXPECT_EQ(SurfaceOption(h, 1), "living room coffee table 2 in living room");
+  EXPECT_EQ(SurfaceOption(h, 0), "coffee table in living room");
+}
+
 TEST(RequiredQueries, PerMethod) {
   const auto h = test::TwoRoomHouse();  // 5 classes, one of them the task object "apple"
   EXPECT_TRUE(RequiredQueries(h, {"apple"}, ParseMethod("baseline")).empty());

@@ -44,6 +44,7 @@ void GeneratorConfig::Read(core::ConfigReader& r) {
   r.GetChoice("mode", &mode, {"paper", "per_object"});
   r.Get("objects_per_surface", &objects_per_surface, core::Range::Between(1, 8));
   r.GetChoice("target_split", &target_split, housekeep::SplitNames());
+  r.GetChoice("object_split", &object_split, housekeep::SplitNames());
   r.Get("object_classes", &object_classes);
   r.Get("target", &target);
   r.Get("obstacles_per_surface", &obstacles_per_surface, core::Range::Between(0, 8));
@@ -128,9 +129,24 @@ std::vector<double> ObjectSurfaceDistribution(const PlacementModel& model,
   return model.PlacementDistribution(h, object);
 }
 
+std::vector<bool> ClassPool(const PlacementModel& model, const ObjectSplits* splits,
+                            const GeneratorConfig& cfg) {
+  if (cfg.object_split == "all") return {};
+  if (!splits)
+    throw std::invalid_argument("generator.object_split '" + cfg.object_split +
+                                "' needs the Housekeep splits (generator.splits_yaml)");
+  const std::vector<std::string> keep = splits->Get(cfg.object_split);
+  const std::vector<std::string> classes = model.Objects();
+  std::vector<bool> pool(classes.size(), false);
+  for (size_t i = 0; i < classes.size(); ++i)
+    pool[i] = std::find(keep.begin(), keep.end(), classes[i]) != keep.end();
+  return pool;
+}
+
 std::vector<double> SurfaceObjectDistribution(const PlacementModel& model,
                                               const std::string& room_type,
-                                              const std::string& surface_type, bool adversarial) {
+                                              const std::string& surface_type, bool adversarial,
+                                              const std::vector<bool>* pool) {
   const std::vector<std::string> classes = model.Objects();
   std::vector<double> w(classes.size(), 1.0);
   if (!adversarial)
@@ -138,6 +154,9 @@ std::vector<double> SurfaceObjectDistribution(const PlacementModel& model,
       const PlacementEntry* e = model.Find(room_type, surface_type, classes[i]);
       w[i] = e ? e->weight : 0.0;  // a class the data never asked about this surface: never
     }
+  if (pool && !pool->empty())
+    for (size_t i = 0; i < classes.size(); ++i)
+      if (!(*pool)[i]) w[i] = 0.0;
   double total = 0.0;
   for (double x : w) total += x;
   if (total > 0.0)
@@ -211,9 +230,10 @@ double InclusionProbability(const std::vector<double>& weights, int target, int 
 
 std::vector<double> TargetPosterior(const PlacementModel& model, const GeneratorConfig& cfg,
                                     const core::Household& h, const std::string& target,
-                                    bool adversarial) {
+                                    bool adversarial, const ObjectSplits* splits) {
   if (cfg.Mode() == PlacementMode::kPerObject)
     return ObjectSurfaceDistribution(model, h, target, adversarial);
+  const std::vector<bool> pool = ClassPool(model, splits, cfg);
   const std::vector<std::string> classes = model.Objects();
   const auto it = std::lower_bound(classes.begin(), classes.end(), target);
   if (it == classes.end() || *it != target)
@@ -225,8 +245,9 @@ std::vector<double> TargetPosterior(const PlacementModel& model, const Generator
     const core::Surface& surf = h.surfaces[s];
     const int room = h.RoomIndex(surf.room);
     const std::string& room_type = room >= 0 ? h.rooms[room].type : surf.room;
-    q[s] = InclusionProbability(SurfaceObjectDistribution(model, room_type, surf.type, adversarial),
-                                t, cfg.objects_per_surface);
+    q[s] = InclusionProbability(
+        SurfaceObjectDistribution(model, room_type, surf.type, adversarial, &pool), t,
+        cfg.objects_per_surface);
     if (q[s] >= 1.0 - 1e-12) certain.push_back(static_cast<int>(s));
   }
   std::vector<double> p(q.size(), 0.0);
@@ -354,11 +375,12 @@ std::string PlaceObjectsPaper(const PlacementModel& model, const ObjectSplits* s
                               const GeneratorConfig& cfg, bool adversarial, core::Rng& rng,
                               core::Household* h) {
   const std::vector<std::string> classes = model.Objects();
+  const std::vector<bool> pool = ClassPool(model, splits, cfg);
   std::map<std::string, int> count;
   for (size_t si = 0; si < h->surfaces.size(); ++si) {
     const core::Surface& s = h->surfaces[si];
-    std::vector<double> w =
-        SurfaceObjectDistribution(model, h->rooms[h->RoomIndex(s.room)].type, s.type, adversarial);
+    std::vector<double> w = SurfaceObjectDistribution(
+        model, h->rooms[h->RoomIndex(s.room)].type, s.type, adversarial, &pool);
     for (int k = 0; k < cfg.objects_per_surface; ++k) {
       double total = 0.0;
       for (double x : w) total += x;

@@ -102,7 +102,7 @@ int main(int argc, char** argv) {
             st.placed += 1;
             st.net_correct += (e && e->score > 0) ? 1 : 0;
           }
-          const std::vector<double> p = gen::TargetPosterior(data.model, cfg, h, h.task.target, false);
+          const std::vector<double> p = gen::TargetPosterior(data.model, cfg, h, h.task.target, false, data.Splits());
           const int truth = h.SurfaceIndex(h.objects[h.ObjectIndex(h.task.target)].surface);
           // Rank of the true surface when surfaces are visited by decreasing prior (ties:
           // the true surface after the others with the same prior, a pessimistic count).

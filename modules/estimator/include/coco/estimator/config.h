@@ -34,7 +34,11 @@ struct EstimatorConfig {
   double p_fp = 0.01;                   ///< false-positive rate of the detector (Sec. III-B)
 
   // Similarity transform applied to the gateway's raw cosine before eqs. 8-9 and 15.
-  std::string similarity_transform = "affine_clamp";  ///< identity | affine_clamp
+  /// identity | affine_clamp | calibrated (the fitted map in colocation_map; docs/estimator.md)
+  std::string similarity_transform = "affine_clamp";
+  /// similarity_transform calibrated: the map coco_fit_colocation wrote (raw similarity ->
+  /// sim' at the surface and room level), relative to the working directory.
+  std::string colocation_map = "config/colocation/housekeep_name.yaml";
   double sim_scale = 2.0;        ///< a in clamp(a (sim - b), -c, c)
   /// b: the raw cosine that maps to 0 (no co-location). 0.20 = mean all-MiniLM-L6-v2 cosine
   /// of Housekeep object pairs (measured, docs/estimator.md); the reference used 0.57 with

@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -20,6 +21,7 @@
 #include "coco/core/household.h"
 #include "coco/core/robot.h"
 #include "coco/core/util.h"
+#include "coco/estimator/colocation_map.h"
 #include "coco/estimator/config.h"
 #include "coco/estimator/particle_filter.h"
 #include "coco/estimator/semantic_inputs.h"
@@ -135,7 +137,8 @@ class Estimator {
     int surface = -1;
     int room = -1;
     Eigen::Vector3d position = Eigen::Vector3d::Zero();
-    double sim = 0.0;  // transformed similarity to the task object
+    double sim = 0.0;       // transformed similarity to the task object, surface level
+    double sim_room = 0.0;  // ... at the room level (differs only for a calibrated map)
   };
   struct ResolvedDetection {
     const core::Detection* d = nullptr;
@@ -169,6 +172,7 @@ class Estimator {
   SemanticInputs inputs_;
   std::vector<std::string> task_names_;
   std::vector<ObjectState> objects_;
+  std::optional<ColocationMap> colocation_map_;  // similarity_transform: calibrated
   std::map<std::string, DetectedObject> detected_;  // object_id -> last seen box
   std::set<int64_t> applied_commands_;
   int64_t seq_ = 0;

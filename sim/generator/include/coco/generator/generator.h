@@ -55,6 +55,9 @@ struct GeneratorConfig {
   /// paper mode: the task object is drawn from this split's objects (train | val | test |
   /// all), so priors fitted on train objects are judged on unseen ones.
   std::string target_split = "test";
+  /// paper mode: the classes drawn onto surfaces come from this split (all | train | val |
+  /// test). coco_fit_colocation fits on households of train objects only.
+  std::string object_split = "all";
   /// per_object mode: the classes placed in every household, one instance each.
   std::vector<std::string> object_classes = {"apple",   "banana", "orange",     "lemon",
                                              "peach",   "mug",    "bowl",       "book",
@@ -126,10 +129,16 @@ std::vector<double> ObjectSurfaceDistribution(const PlacementModel& model,
                                               const std::string& object, bool adversarial);
 
 /// paper mode: the class distribution Generate() draws a surface's objects from,
-/// P(object | room type, surface type) over model.Objects() (uniform if adversarial).
+/// P(object | room type, surface type) over model.Objects() (uniform if adversarial), 0 for
+/// classes outside `pool` (a mask over model.Objects(); null = every class).
 std::vector<double> SurfaceObjectDistribution(const PlacementModel& model,
                                               const std::string& room_type,
-                                              const std::string& surface_type, bool adversarial);
+                                              const std::string& surface_type, bool adversarial,
+                                              const std::vector<bool>* pool = nullptr);
+/// The mask over model.Objects() of cfg.object_split (empty = every class). Throws if the
+/// split is not "all" and `splits` is null.
+std::vector<bool> ClassPool(const PlacementModel& model, const ObjectSplits* splits,
+                            const GeneratorConfig& cfg);
 
 /// The chance that `k` weighted draws without replacement from `weights` include index
 /// `target` (successive sampling, as Generate() draws a surface's classes). Exact up to the
@@ -145,7 +154,7 @@ double InclusionProbability(const std::vector<double>& weights, int target, int 
 /// (all 0 if the object cannot be placed anywhere). This is the Human-prior reference.
 std::vector<double> TargetPosterior(const PlacementModel& model, const GeneratorConfig& cfg,
                                     const core::Household& h, const std::string& target,
-                                    bool adversarial);
+                                    bool adversarial, const ObjectSplits* splits = nullptr);
 
 /// Index drawn from unnormalised weights with one 53-bit uniform from rng (portable).
 int SampleIndex(const std::vector<double>& weights, core::Rng& rng);

@@ -1,0 +1,184 @@
+// coco_fit_colocation: fits the co-location model's sim' (docs/estimator.md, "Calibrated
+// co-location") as a monotone function of a similarity source, on generated paper-mode
+// households of train-split objects only (its own seeds, never the benchmark's), and measures
+// the source's signal on held-out households (pairs with a val-split object; test objects are
+// never looked up).
+//
+//   coco_fit_colocation --housekeep ../shared/housekeep/housekeep_rankings.csv
+//       --source name --out config/colocation/housekeep_name.yaml
+//       --png docs/figures/colocation_name.png
+//
+// Sources: name (embedding cosine of class names), description (of LLM-written descriptions;
+// both through the gateway and its cache, llm section of --config), annotation
+// (PlacementModel::AnnotationSimilarity). stdout: one markdown table row per fit; stderr: logs.
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+#include "coco/bench/colocation_pairs.h"
+#include "coco/core/config.h"
+#include "coco/core/util.h"
+#include "coco/estimator/colocation_map.h"
+#include "coco/llm/config.h"
+#include "coco/llm/gateway.h"
+
+int main(int argc, char** argv) {
+  namespace gen = coco::generator;
+  namespace est = coco::estimator;
+  CLI::App app{"coco_fit_colocation: fit sim' of the co-location model on training households"};
+  std::string housekeep, splits, config = "config/coco.yaml", source = "name", out, png,
+                                 layouts_s;
+  int households = 100, eval_households = 50, bins = 50;
+  uint64_t seed = 20261216;
+  bool exclude_spread = false;
+  app.add_option("--housekeep", housekeep, "housekeep_rankings.csv (overrides the config)");
+  app.add_option("--splits", splits, "splits.yaml (overrides generator.splits_yaml)");
+  app.add_option("--config", config, "config (generator and llm sections)")->check(CLI::ExistingFile);
+  app.add_option("--source", source, "similarity source: name, description or annotation")
+      ->check(CLI::IsMember({"name", "description", "annotation"}));
+  app.add_option("--households", households, "fit households per layout (train objects)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--eval-households", eval_households,
+                 "held-out households per layout (pairs with a val object)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--bins", bins, "equal-count bins of the fit")->check(CLI::PositiveNumber);
+  app.add_option("--seed", seed, "base seed of the fit's households (not the benchmark's)");
+  app.add_option("--layouts", layouts_s, "comma list (default: the six benchmark layouts)");
+  app.add_option("--out", out, "write the fitted map (YAML) here");
+  app.add_option("--png", png, "write the fitted curve as a PNG here");
+  app.add_flag("--exclude-spread", exclude_spread,
+               "drop pairs with a class of llm.toggle_spread_classes (the toggler's list)");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    coco::core::InitLogging("coco_fit_colocation", "warn");
+    gen::GeneratorConfig gcfg;
+    coco::llm::LlmConfig lcfg;
+    {
+      auto root = coco::core::ConfigReader::FromFile(config);
+      coco::core::ReadSection(root, "generator", &gcfg);
+      lcfg = coco::llm::LoadLlmConfig(config);
+    }
+    if (!housekeep.empty()) gcfg.housekeep_csv = housekeep;
+    if (!splits.empty()) gcfg.splits_yaml = splits;
+    gcfg.mode = "paper";
+    const gen::GeneratorData data = gen::LoadGeneratorData(gcfg);
+    if (!data.splits) throw std::runtime_error("paper mode needs the splits");
+    const auto& sp = *data.splits;
+
+    std::unique_ptr<coco::llm::Gateway> gateway;
+    int64_t fallbacks = 0;
+    coco::bench::SimilarityFn sim;
+    if (source == "annotation") {
+      sim = [&](const std::string& a, const std::string& b) {
+        return data.model.AnnotationSimilarity(a, b);
+      };
+    } else {
+      lcfg.similarity_source = source;
+      gateway = std::make_unique<coco::llm::Gateway>(lcfg);
+      sim = [&](const std::string& a, const std::string& b) {
+        const coco::llm::Reply r = gateway->Similarity(a, b);
+        if (!r.ok()) ++fallbacks;
+        return r.value;
+      };
+    }
+
+    coco::bench::PairOptions fit;
+    if (!layouts_s.empty()) {
+      fit.layouts.clear();
+      std::istringstream in(layouts_s);
+      for (std::string l; std::getline(in, l, ',');)
+        if (!l.empty()) fit.layouts.push_back(l);
+    }
+    fit.households = households;
+    fit.seed = seed;
+    for (const auto& c : sp.train) fit.allowed.insert(c);
+    if (exclude_spread)
+      for (const auto& c : lcfg.toggle_spread_classes) fit.exclude.insert(c);
+    gen::GeneratorConfig train_cfg = gcfg;  // households of train objects, train targets
+    train_cfg.object_split = "train";
+    train_cfg.target_split = "train";
+    train_cfg.target = "";
+    const double t0 = coco::core::MonotonicSeconds();
+    std::set<std::string> seen;
+    const auto pairs = coco::bench::CollectPairs(data, train_cfg, fit, sim, &seen);
+    for (const auto& c : seen)
+      if (sp.SplitOf(c) != "train")
+        throw std::logic_error("fit read a non-train class '" + c + "'");
+    if (fallbacks > 0)
+      throw std::runtime_error(std::to_string(fallbacks) +
+                               " similarity replies were fallbacks (model server down?): the "
+                               "fit would learn the fallback value; start the servers");
+    est::FitOptions fo;
+    fo.bins = bins;
+    est::ColocationMap m = est::FitColocation(pairs, fo);
+    m.source = source;
+    std::cerr << "coco_fit_colocation: " << pairs.size() << " training pairs of " << seen.size()
+              << " classes in " << fit.layouts.size() * households << " households ("
+              << coco::core::MonotonicSeconds() - t0 << " s)\n";
+
+    // Held-out households: new seeds, any class on the surfaces, but only pairs with a val
+    // object and no test object are looked up.
+    std::vector<est::PairSample> held;
+    if (eval_households > 0) {
+      coco::bench::PairOptions ev = fit;
+      ev.households = eval_households;
+      ev.seed = coco::core::DeriveSeed(seed, "held-out");
+      ev.allowed.clear();
+      for (const auto& c : sp.train) ev.allowed.insert(c);
+      for (const auto& c : sp.val) {
+        ev.allowed.insert(c);
+        ev.require_one.insert(c);
+      }
+      gen::GeneratorConfig val_cfg = gcfg;
+      val_cfg.object_split = "all";
+      val_cfg.target_split = "val";
+      val_cfg.target = "";
+      held = coco::bench::CollectPairs(data, val_cfg, ev, sim);
+    }
+    const auto top_val = est::SameSurfaceAtTop(held);
+    // sim' the map gives at the top decile's lowest raw similarity (held-out pairs).
+    std::vector<double> raws;
+    for (const auto& p : held) raws.push_back(p.raw);
+    std::sort(raws.begin(), raws.end());
+    const double top_raw = raws.empty() ? m.raw.back() : raws[raws.size() * 9 / 10];
+    char row[512];
+    std::snprintf(row, sizeof(row),
+                  "| %s%s | %zu | %.3f | %zu | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f |\n",
+                  source.c_str(), exclude_spread ? " (no spread classes)" : "", pairs.size(),
+                  est::SameSurfaceAuc(pairs), held.size(), est::SameSurfaceAuc(held), top_val.top,
+                  top_val.all, m.Surface(top_raw), m.Room(top_raw), m.surface.back(),
+                  m.room.back());
+    std::cout << "| source | fit pairs | fit AUC | val pairs | val AUC | val P(same surface), "
+                 "top decile | all pairs | sim' surface at the top decile | sim' room there | "
+                 "max sim' surface | max sim' room |\n|---|---|---|---|---|---|---|---|---|---|---|\n"
+              << row;
+    if (!out.empty()) {
+      std::ostringstream hdr;
+      hdr << "Calibrated co-location map (estimator.similarity_transform: calibrated), fitted by\n"
+          << "coco_fit_colocation --source " << source << " --households " << households
+          << " --bins " << bins << " --seed " << seed << (exclude_spread ? " --exclude-spread" : "")
+          << "\non " << pairs.size() << " pairs of train-split objects in generated paper-mode "
+          << "households (docs/estimator.md).\nraw: similarity knots; surface / room: sim' there "
+          << "(P(same) = sim' + (1 - sim') / n); pairs: per knot.";
+      coco::core::WriteFileAtomic(out, m.ToYaml(hdr.str()));
+      std::cerr << "coco_fit_colocation: wrote " << out << "\n";
+    }
+    if (!png.empty()) {
+      coco::bench::WriteColocationPlot(png, "sim' fitted for " + source + " (train households)", m,
+                                       pairs, bins);
+      std::cerr << "coco_fit_colocation: wrote " << png << "\n";
+    }
+    if (gateway) {
+      const auto st = gateway->stats();
+      std::cerr << "coco_fit_colocation: LLM " << st.http_calls << " HTTP calls, " << st.cache_hits
+                << " cache hits\n";
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "coco_fit_colocation: " << e.what() << "\n";
+    return 1;
+  }
+}
