@@ -34,6 +34,16 @@ llm:
   max_concurrency: 2           # HTTP requests in flight
   seed: 1
   # Priors (Sec. III-A): cloze scoring for small local models, mcqa (lettered) for GPT-4o.
+  # prior_source (docs/priors.md): model x base rate of the train split's annotations; a
+  # hosted GPT-4o: prior_source: model, prior_mode: mcqa, prior_examples: 0 (docs/llm.md).
+  prior_source: model_x_base_rate   # model | base_rate | model_x_base_rate
+  prior_room_weights: [0.2, 0.8]    # (model, base rate) exponents, fitted on the val split
+  prior_surface_weights: [0.2, 0.9]
+  prior_examples: 4            # few-shot: train objects with their human-preferred place
+  prior_data_csv: ../shared/housekeep/housekeep_rankings.csv   # base rate + examples
+  prior_data_splits: ../shared/housekeep/splits.yaml
+  prior_data_split: train      # only train objects' annotations reach the prior
+  prior_data_normalisation: positive
   prior_mode: cloze            # cloze | mcqa | embedding
   embedding_temperature: 0.05  # softmax temperature on cosines (prior_mode embedding)
   mcqa_orders: 4               # cyclic option orders averaged
@@ -47,6 +57,7 @@ llm:
   cloze_room_template: "In a house, {a_object} is usually found in the"
   cloze_surface_template: "In {a_room}, {a_object} is usually found on the"
   cloze_null_object: "thing"
+  cloze_calibrate: false       # content-free calibration (off: it hurt with examples)
   cloze_temperature: 8.0      # softmax temperature on cloze scores (fitted, docs/priors.md)
   # Co-location model (Sec. III-B, Appendix A).
   similarity_source: name      # description (paper; for hosted models) | name (docs/llm.md)

@@ -29,6 +29,7 @@
 #include "coco/core/config.h"
 #include "coco/core/util.h"
 #include "coco/estimator/config.h"
+#include "coco/estimator/estimator.h"
 #include "coco/executor/in_process.h"
 #include "coco/generator/generator.h"
 #include "coco/llm/gateway.h"
@@ -172,6 +173,20 @@ struct Job {
   std::string method;
 };
 
+// Who answers a method's LLM queries: the gateway, with the references' priors (and
+// human_comodel's similarity) answered by this tool.
+coco::executor::AnswerFn AnswersFor(const std::string& method, const coco::core::Household& truth,
+                                    coco::llm::Gateway* gateway,
+                                    const coco::generator::PlacementModel* model,
+                                    const coco::generator::ObjectSplits* splits,
+                                    const coco::generator::GeneratorConfig& gcfg) {
+  coco::executor::AnswerFn answers = coco::executor::GatewayAnswers(gateway);
+  if (method == "oracle") answers = OracleAnswers(truth, answers);
+  if (method == "human_prior" || method == "human_comodel")
+    answers = HumanPriorAnswers(model, splits, gcfg, truth, method == "human_comodel", answers);
+  return answers;
+}
+
 EpisodeRow RunOne(const coco::core::Household& truth, const coco::executor::StackConfig& base,
                   const Job& job, int replan_limit, coco::llm::Gateway* gateway,
                   const coco::generator::PlacementModel* model,
@@ -193,10 +208,7 @@ EpisodeRow RunOne(const coco::core::Household& truth, const coco::executor::Stac
     cfg.estimator.similarity_transform = "identity";
   opt.episode_id = job.layout + ":" + std::to_string(job.index) + ":" + job.method;
   opt.replan_limit = replan_limit;
-  coco::executor::AnswerFn answers = coco::executor::GatewayAnswers(gateway);
-  if (job.method == "oracle") answers = OracleAnswers(truth, answers);
-  if (job.method == "human_prior" || job.method == "human_comodel")
-    answers = HumanPriorAnswers(model, splits, gcfg, truth, job.method == "human_comodel", answers);
+  coco::executor::AnswerFn answers = AnswersFor(job.method, truth, gateway, model, splits, gcfg);
   auto fallbacks = std::make_shared<int>(0);  // replies the gateway marked as fallbacks
   answers = [inner = answers, fallbacks](const coco::estimator::LlmQuery& q, std::string* fallback) {
     std::string reason;
@@ -303,6 +315,82 @@ void WriteSummary(const std::string& out, const std::vector<EpisodeRow>& rows,
   coco::bench::WriteFigures(out, rows, layouts, methods, adversarial);
 }
 
+// --prior-ranks: no episodes. For each household, the initial belief each method's prior
+// gives (the estimator's own initialisation) and the rank of the true surface in it: the looks
+// an idealised search (perfect looks, surfaces in belief order, ties broken at random) needs.
+// Fast enough to choose a prior on val households before running the benchmark.
+int PriorRanks(const coco::executor::StackConfig& cfg, const coco::generator::GeneratorData& data,
+               const coco::generator::GeneratorConfig& gcfg, const std::vector<std::string>& layouts,
+               const std::vector<std::string>& methods, int problems, uint64_t seed,
+               bool adversarial) {
+  coco::llm::Gateway gateway(cfg.llm);
+  struct Acc {
+    double rank = 0, uniform = 0;
+    int n = 0;
+  };
+  std::map<std::string, std::map<std::string, Acc>> acc;  // method -> layout -> ranks
+  for (const auto& l : layouts)
+    for (int i = 0; i < problems; ++i) {
+      const uint64_t hs = coco::core::DeriveSeed(seed, l + ":" + std::to_string(i));
+      const auto truth = coco::generator::Generate(
+          data.model, data.Splits(), gcfg, coco::generator::LayoutSpec::Parse(l), hs, adversarial);
+      const auto known = truth.KnownLayout();
+      const std::string target = truth.task.target;
+      const int t = truth.SurfaceIndex(truth.objects[truth.ObjectIndex(target)].surface);
+      for (const auto& m : methods) {
+        const auto spec = coco::estimator::ParseMethod(RunsAs(m));
+        const auto answers = AnswersFor(m, truth, &gateway, &data.model, data.Splits(), gcfg);
+        coco::estimator::SemanticInputs in;
+        for (const auto& q : coco::estimator::RequiredQueries(known, {target}, spec))
+          if (q.kind == coco::estimator::QueryKind::kPriorRoom ||
+              q.kind == coco::estimator::QueryKind::kPriorSurface)
+            coco::estimator::StoreAnswer(q, answers(q, nullptr), &in);
+        coco::core::FrustumVisibility vis(cfg.camera);
+        coco::estimator::EstimatorConfig ec = cfg.estimator;
+        ec.method = RunsAs(m);
+        ec.num_particles = 1;  // only the discrete prior is read
+        coco::estimator::Estimator est(known, ec, cfg.camera, &vis, 1);
+        est.Initialize({target}, in);
+        const auto b = est.Export().objects.at(0);
+        const double pt = b.SurfaceJoint(known, t);
+        double higher = 0, ties = 0;
+        for (int s = 0; s < static_cast<int>(known.surfaces.size()); ++s) {
+          if (s == t) continue;
+          const double p = b.SurfaceJoint(known, s);
+          if (p > pt * (1 + 1e-12)) ++higher;
+          else if (p >= pt * (1 - 1e-12)) ++ties;
+        }
+        Acc& a = acc[m][l];
+        a.rank += 1 + higher + 0.5 * ties;
+        a.uniform += 0.5 * (static_cast<double>(known.surfaces.size()) + 1.0);
+        ++a.n;
+      }
+    }
+  std::cout << "| method |";
+  for (const auto& l : layouts) std::cout << " " << l << " |";
+  std::cout << " mean saving |\n|---|";
+  for (size_t i = 0; i <= layouts.size(); ++i) std::cout << "---|";
+  std::cout << "\n";
+  for (const auto& m : methods) {
+    std::cout << "| " << coco::bench::DisplayName(m) << " |";
+    double saving = 0;
+    for (const auto& l : layouts) {
+      const Acc& a = acc[m][l];
+      const double r = a.rank / a.n, u = a.uniform / a.n;
+      saving += 1.0 - (r - 1.0) / (u - 1.0);
+      char buf[64];
+      std::snprintf(buf, sizeof(buf), " %.2f (%.0f%%) |", r, 100.0 * (1.0 - (r - 1.0) / (u - 1.0)));
+      std::cout << buf;
+    }
+    char buf[32];
+    std::snprintf(buf, sizeof(buf), " %.0f%% |\n", 100.0 * saving / layouts.size());
+    std::cout << buf;
+  }
+  std::cerr << "coco_bench: prior ranks over " << problems << " households per layout; cells are "
+            << "the mean looks an idealised search needs (saving of avoidable looks vs uniform)\n";
+  return 0;
+}
+
 int Scenario(const std::string& path, const coco::executor::StackConfig& cfg,
              const std::vector<std::string>& methods, int replan_limit,
              const coco::generator::PlacementModel* model,
@@ -356,6 +444,10 @@ int main(int argc, char** argv) {
                  "only these household seeds (column household_seed of episodes.csv; repeatable): "
                  "rerun one row, e.g. with --log-level info");
   app.add_flag("--adversarial", adversarial, "uniform object placements (Fig. 6)");
+  bool prior_ranks = false;
+  app.add_flag("--prior-ranks", prior_ranks,
+               "no episodes: the rank of the true surface in each method's initial belief "
+               "(idealised looks), a table on stdout");
   app.add_option("--replan-limit", replan_limit, "override executor.replan_limit (<= 0: config)");
   app.add_option("--scenario", scenario, "run one layout with ground truth and print detects")
       ->check(CLI::ExistingFile);
@@ -399,7 +491,7 @@ int main(int argc, char** argv) {
     const auto cfg = coco::executor::StackConfig::Load(config);
     if (scenario.empty()) {
       if (housekeep.empty()) throw std::invalid_argument("--housekeep PATH is required");
-      if (out.empty()) throw std::invalid_argument("--out DIR is required");
+      if (out.empty() && !prior_ranks) throw std::invalid_argument("--out DIR is required");
     }
     int shard_i = 0, shard_n = 1;
     if (!shard_s.empty()) {
@@ -431,6 +523,8 @@ int main(int argc, char** argv) {
     }
     const auto data = coco::generator::LoadGeneratorData(gcfg);
     const auto& model = data.model;
+    if (prior_ranks)
+      return PriorRanks(cfg, data, gcfg, layouts, methods, problems, seed, adversarial);
 
     fs::create_directories(out);
     const std::string csv = out + "/episodes.csv";

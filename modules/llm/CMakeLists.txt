@@ -10,7 +10,8 @@ coco_library(NAME coco_llm
     src/prompts.cpp
     src/scoring.cpp
     src/gateway.cpp
-  DEPS coco_core CURL::libcurl nlohmann_json::nlohmann_json SQLite::SQLite3 Threads::Threads
+    src/prior_data.cpp
+  DEPS coco_core coco_housekeep CURL::libcurl nlohmann_json::nlohmann_json SQLite::SQLite3 Threads::Threads
   PRIVATE_DEPS spdlog::spdlog)
 
 # The LCM side of the node, a library so the node test can drive it over memq://.
@@ -38,7 +39,7 @@ coco_executable(NAME coco_llm_cache
 # Unit: pure functions, the cache, and the client against a scripted HTTP server in-process.
 coco_gtest(NAME llm_unit_test
   SOURCES test/prompts_test.cpp test/parse_test.cpp test/scoring_test.cpp test/cache_test.cpp
-          test/config_test.cpp
+          test/config_test.cpp test/prior_data_test.cpp
   DEPS coco_llm
   LABELS unit)
 

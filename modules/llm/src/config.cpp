@@ -34,6 +34,18 @@ void LlmConfig::Read(core::ConfigReader& r) {
   r.Get("cloze_surface_template", &cloze_surface_template);
   r.Get("cloze_null_object", &cloze_null_object);
   r.Get("cloze_temperature", &cloze_temperature, Range::Positive());
+  r.Get("cloze_calibrate", &cloze_calibrate);
+  r.Get("prior_examples", &prior_examples, Range::Between(0, 32));
+  r.GetChoice("prior_source", &prior_source, {"model", "base_rate", "model_x_base_rate"});
+  r.Get("prior_room_weights", &prior_room_weights, 2, core::Presence::kOptional,
+        Range::NonNegative());
+  r.Get("prior_surface_weights", &prior_surface_weights, 2, core::Presence::kOptional,
+        Range::NonNegative());
+  r.Get("prior_data_csv", &prior_data_csv);
+  r.Get("prior_data_splits", &prior_data_splits);
+  r.GetChoice("prior_data_split", &prior_data_split, {"train", "val", "test", "all"});
+  r.GetChoice("prior_data_normalisation", &prior_data_normalisation,
+              {"absolute", "room_minmax", "positive", "share"});
   r.GetChoice("similarity_source", &similarity_source, {"description", "name"});
   r.Get("description_max_tokens", &description_max_tokens, Range::Between(1, 4096));
   r.GetChoice("toggle_mode", &toggle_mode, {"llm", "list"});
@@ -61,6 +73,8 @@ void LlmConfig::Validate() const {
   if (cloze_surface_template.find("{a_object}") == std::string::npos &&
       cloze_surface_template.find("{object}") == std::string::npos)
     throw std::invalid_argument("llm.cloze_surface_template: must contain {object} or {a_object}");
+  if (prior_room_weights.size() != 2 || prior_surface_weights.size() != 2)
+    throw std::invalid_argument("llm.prior_*_weights: expected [model, base_rate] exponents");
   if (backoff_max_s < backoff_initial_s)
     throw std::invalid_argument("llm.backoff_max_s: must be >= llm.backoff_initial_s");
 }

@@ -87,6 +87,9 @@ Gateway::Gateway(LlmConfig cfg) : cfg_(std::move(cfg)) {
   h.api_key_env = cfg_.api_key_env;
   http_ = std::make_unique<HttpClient>(h);
   if (!cfg_.cache_path.empty()) cache_ = std::make_unique<ResponseCache>(cfg_.cache_path);
+  if (cfg_.NeedsPriorData())
+    prior_data_ = PriorData::Load(cfg_.prior_data_csv, cfg_.prior_data_splits,
+                                  cfg_.prior_data_split, cfg_.prior_data_normalisation);
 }
 
 Gateway::~Gateway() = default;
@@ -204,8 +207,57 @@ Reply Gateway::Fallback(Reply r, const std::string& reason) {
 
 // ---------------------------------------------------------------- priors
 
+std::vector<double> Gateway::BaseRate(PriorKind kind,
+                                      const std::vector<std::string>& options) const {
+  if (!prior_data_) throw std::logic_error("Gateway::BaseRate: no prior data (llm.prior_source)");
+  return kind == PriorKind::kRoom ? prior_data_->RoomBaseRate(options)
+                                  : prior_data_->SurfaceBaseRate(options);
+}
+
 Reply Gateway::Prior(PriorKind kind, const std::string& object,
                      const std::vector<std::string>& options) {
+  if (cfg_.prior_source == "model") return ModelPrior(kind, object, options);
+  Reply r;
+  r.options = options;
+  if (object.find_first_not_of(" \t") == std::string::npos) {
+    ++errors_;
+    r.model = "base rate";
+    return Error(r, "field 'object' is empty");
+  }
+  if (std::string bad = CheckOptions(options, 100000); !bad.empty()) {
+    ++errors_;
+    r.model = "base rate";
+    return Error(r, bad);
+  }
+  const std::vector<double> base = BaseRate(kind, options);
+  if (cfg_.prior_source == "base_rate") {
+    r.model = "base rate (" + cfg_.prior_data_split + " split)";
+    r.cached = true;
+    r.distribution = FloorNormalise(base, cfg_.prob_floor);
+    return r;
+  }
+  Reply m = ModelPrior(kind, object, options);
+  if (m.status == ReplyStatus::kError) return m;
+  const auto& w = kind == PriorKind::kRoom ? cfg_.prior_room_weights : cfg_.prior_surface_weights;
+  m.model += " x base rate";
+  // A model fallback (server down): the base rate alone is still a prior.
+  m.distribution = FloorNormalise(
+      m.ok() ? ProductPrior(m.distribution, base, w[0], w[1]) : base, cfg_.prob_floor);
+  return m;
+}
+
+std::string Gateway::ExamplePrefix(const std::string& tmpl, const std::string& room,
+                                   const std::string& object) const {
+  if (cfg_.prior_examples <= 0 || !prior_data_) return "";
+  std::string out;
+  for (const auto& e :
+       prior_data_->Examples(room, cfg_.prior_examples, static_cast<uint64_t>(cfg_.seed), object))
+    out += FillTemplate(tmpl, e.object, room.empty() ? "house" : room) + " " + e.answer + ".\n";
+  return out;
+}
+
+Reply Gateway::ModelPrior(PriorKind kind, const std::string& object,
+                          const std::vector<std::string>& options) {
   Reply r;
   r.model = cfg_.model;
   r.options = options;
@@ -306,14 +358,19 @@ Reply Gateway::PriorCloze(PriorKind kind, const std::string& object,
                           const std::vector<std::string>& options) {
   const std::string tmpl =
       kind == PriorKind::kSurface ? cfg_.cloze_surface_template : cfg_.cloze_room_template;
-  return ClozeOverOptions(kind, options, [&](const std::string& room) {
-    return FillTemplate(tmpl, object, room);
-  });
+  return ClozeOverOptions(
+      kind, options,
+      [&](const std::string& room) {
+        return ExamplePrefix(tmpl, kind == PriorKind::kSurface ? room : "", object) +
+               FillTemplate(tmpl, object, room);
+      },
+      &object);
 }
 
 Reply Gateway::ClozeOverOptions(
     PriorKind kind, const std::vector<std::string>& options,
-    const std::function<std::string(const std::string& room)>& object_prefix) {
+    const std::function<std::string(const std::string& room)>& object_prefix,
+    const std::string* prior_object) {
   Reply r;
   r.model = cfg_.model;
   r.options = options;
@@ -338,8 +395,13 @@ Reply Gateway::ClozeOverOptions(
       return Fallback(r, "cloze request failed: " + fail);
     }
     found_obj += found ? 1 : 0;
-    lp_null[i] = ClozeOptionLogprob(FillTemplate(tmpl, cfg_.cloze_null_object, room), cont,
-                                    &memo, &t, &fail, &found);
+    if (prior_object && !cfg_.cloze_calibrate) continue;  // raw scores: lp_null stays 0
+    // The same examples as the object's prompt (they exclude the object itself).
+    const std::string null_prefix =
+        (prior_object ? ExamplePrefix(tmpl, kind == PriorKind::kSurface ? room : "", *prior_object)
+                      : "") +
+        FillTemplate(tmpl, cfg_.cloze_null_object, room);
+    lp_null[i] = ClozeOptionLogprob(null_prefix, cont, &memo, &t, &fail, &found);
     if (!fail.empty()) {
       t.Apply(&r);
       r.distribution = Uniform(n);

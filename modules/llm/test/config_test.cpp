@@ -24,6 +24,15 @@ TEST(LlmConfig, RepoConfigEqualsStructDefaults) {
   EXPECT_EQ(file.similarity_source, d.similarity_source);
   EXPECT_EQ(file.toggle_top_logprobs, d.toggle_top_logprobs);
   EXPECT_EQ(file.embedding_temperature, d.embedding_temperature);
+  EXPECT_EQ(file.prior_source, d.prior_source);
+  EXPECT_EQ(file.prior_examples, d.prior_examples);
+  EXPECT_EQ(file.cloze_calibrate, d.cloze_calibrate);
+  EXPECT_EQ(file.prior_room_weights, d.prior_room_weights);
+  EXPECT_EQ(file.prior_surface_weights, d.prior_surface_weights);
+  EXPECT_EQ(file.prior_data_csv, d.prior_data_csv);
+  EXPECT_EQ(file.prior_data_splits, d.prior_data_splits);
+  EXPECT_EQ(file.prior_data_split, d.prior_data_split);
+  EXPECT_EQ(file.prior_data_normalisation, d.prior_data_normalisation);
 }
 
 TEST(LlmConfig, UnknownKeyAndBadValueAreNamed) {

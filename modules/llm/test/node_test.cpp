@@ -36,6 +36,9 @@ TEST(Node, AnswersPriorsAndRejectsMalformedRequests) {
   c.completions_base_url = c.embeddings_base_url = srv.base_url();
   c.cache_path = "";
   c.cloze_temperature = 1.0;  // the hand-worked numbers use raw scores
+  c.prior_source = "model";   // ... of the model's answer alone, zero-shot, calibrated
+  c.prior_examples = 0;
+  c.cloze_calibrate = true;
   Gateway gw(c);
   transport::Bus bus("memq://");
   RequestServer server(&gw, &bus, 1, "REQ", "REP");

@@ -1,177 +1,308 @@
-// coco_prior_eval: measures the gateway's room and surface priors against the Housekeep human
-// placement distribution (coco_housekeep: coco/housekeep/placement_model.h has the scoring),
-// next to the uniform prior, and optionally the toggler against a labelled list. Writes a
-// Markdown report (docs/priors.md).
+// coco_prior_eval: how much of the Housekeep annotators' knowledge a prior recovers, on the
+// objects of one split (test by default: never the objects the base rate and the few-shot
+// examples are learned from). docs/priors.md is its output.
 //
-//   coco_prior_eval --housekeep /work/shared/housekeep/housekeep_rankings.csv
-//                   --config config/coco.yaml [--objects 0] [--out docs/priors.md]
+//   coco_prior_eval --housekeep ../shared/housekeep/housekeep_rankings.csv      # the default
+//   coco_prior_eval ... --candidates config/priors/candidates.yaml --out docs/priors.md
+//   coco_prior_eval ... --split val --fit-weights                              # fit (a, b)
+//
+// Questions: per object one room prior over all Housekeep room types, and surface priors over
+// the receptacles of `--surface-rooms` rooms (a seeded subset of the rooms with >= 2
+// receptacles), written "receptacle in room". Reference: the human distribution with the
+// generator's weights (--human-normalisation, default positive: w = max(S, 0) / (10 N)).
+// Metrics: gain share = (LL(prior) - LL(uniform)) / (LL(human) - LL(uniform)), where LL is the
+// expected log-likelihood of a human placement summed over the questions (1 = as good as the
+// annotators themselves, 0 = uniform); top-1 agreement; KL(human || prior).
+// stdout: the report (the configured default's lines `surface_gain_share: X`,
+// `room_gain_share: Y`); stderr: progress.
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
+#include <memory>
 #include <sstream>
 
 #include "coco/core/config.h"
 #include "coco/core/util.h"
 #include "coco/housekeep/metrics.h"
 #include "coco/housekeep/placement_model.h"
-#include "coco/llm/cache.h"
+#include "coco/housekeep/splits.h"
 #include "coco/llm/config.h"
 #include "coco/llm/gateway.h"
+#include "coco/llm/prior_data.h"
 #include "coco/llm/prompts.h"
+#include "coco/llm/scoring.h"
 
 namespace {
 
 using namespace coco::llm;
-using coco::housekeep::ExpectedLogLikelihood;
-using coco::housekeep::KlDivergence;
-using coco::housekeep::Normalisation;
 using coco::housekeep::PlacementModel;
-using coco::housekeep::Top1Agreement;
 
-// The two human weightings reported, under the names the report has always used: "range" is
-// the library's absolute normalisation, (S + 10N) / (20N).
-struct HumanWeights {
-  Normalisation norm;
-  const char* label;
+struct Question {
+  PriorKind kind;
+  std::string object;
+  std::vector<std::string> options;
+  std::vector<double> human;
 };
-const HumanWeights kHumanWeights[2] = {{Normalisation::kAbsolute, "range"},
-                                       {Normalisation::kPositive, "positive"}};
 
 struct Acc {
-  double top1 = 0, ell = 0, kl = 0;
-  double u_top1 = 0, u_ell = 0, u_kl = 0;
-  double h_ell = 0;  // sum h log h (the human prior's own expected log-likelihood)
+  double top1 = 0, ll = 0, kl = 0, ll_u = 0, ll_h = 0;
   int n = 0;
   void Add(const std::vector<double>& h, const std::vector<double>& p) {
     const std::vector<double> u(h.size(), 1.0 / h.size());
-    top1 += Top1Agreement(h, p);
-    ell += ExpectedLogLikelihood(h, p);
-    kl += KlDivergence(h, p);
-    // A uniform prior's argmax is a random option: expected agreement = |argmax h| / R.
-    const double hmax = *std::max_element(h.begin(), h.end());
-    int ties = 0;
-    for (double v : h) ties += v >= hmax - 1e-12 ? 1 : 0;
-    u_top1 += double(ties) / h.size();
-    u_ell += ExpectedLogLikelihood(h, u);
-    u_kl += KlDivergence(h, u);
-    h_ell += ExpectedLogLikelihood(h, h);
+    top1 += coco::housekeep::Top1Agreement(h, p);
+    ll += coco::housekeep::ExpectedLogLikelihood(h, p);
+    kl += coco::housekeep::KlDivergence(h, p);
+    ll_u += coco::housekeep::ExpectedLogLikelihood(h, u);
+    ll_h += coco::housekeep::ExpectedLogLikelihood(h, h);
     ++n;
   }
+  double Share() const { return (ll - ll_u) / (ll_h - ll_u); }
 };
 
-std::string Fmt(double v, int prec = 3) {
+struct Result {
+  Acc room, surface;
+  double cold_s = 0, warm_s = 0;  // seconds per question: first and second pass
+  int64_t http_calls = 0;
+  int fallbacks = 0;
+  std::string first_fallback;
+};
+
+std::string Fmt(double v, int prec = 2) {
   char b[32];
   std::snprintf(b, sizeof(b), "%.*f", prec, v);
   return b;
 }
 
-std::string Lines(const std::string& name, const Acc& a) {
-  const double n = std::max(1, a.n);
+// Both passes of one prior over every question.
+Result Evaluate(Gateway& gw, const std::vector<Question>& qs, const std::string& label) {
+  Result res;
+  const auto s0 = gw.stats();
+  for (int pass = 0; pass < 2; ++pass) {
+    const double t0 = coco::core::MonotonicSeconds();
+    for (size_t i = 0; i < qs.size(); ++i) {
+      const Question& q = qs[i];
+      const Reply r = gw.Prior(q.kind, q.object, q.options);
+      if (pass == 0) {
+        if (!r.ok()) {
+          ++res.fallbacks;
+          if (res.first_fallback.empty()) res.first_fallback = q.object + ": " + r.reason;
+        }
+        (q.kind == PriorKind::kRoom ? res.room : res.surface).Add(q.human, r.distribution);
+        if ((i + 1) % 200 == 0)
+          std::fprintf(stderr, "[prior_eval] %s: %zu/%zu questions, %.0f s\n", label.c_str(),
+                       i + 1, qs.size(), coco::core::MonotonicSeconds() - t0);
+      }
+    }
+    const double per = (coco::core::MonotonicSeconds() - t0) / std::max<size_t>(1, qs.size());
+    (pass == 0 ? res.cold_s : res.warm_s) = per;
+    if (pass == 0) res.http_calls = gw.stats().http_calls - s0.http_calls;
+  }
+  return res;
+}
+
+std::string Lines(const Result& r, const LlmConfig& cfg) {
   std::ostringstream o;
-  o << name << "_top1: " << Fmt(a.top1 / n, 2) << " (uniform " << Fmt(a.u_top1 / n, 2) << ")\n"
-    << name << "_mean_loglik: " << Fmt(a.ell / n) << " (uniform " << Fmt(a.u_ell / n)
-    << ", human " << Fmt(a.h_ell / n) << ")\n"
-    << name << "_kl: " << Fmt(a.kl / n) << " (uniform " << Fmt(a.u_kl / n) << ")\n";
+  o << "room_gain_share: " << Fmt(r.room.Share()) << "\n"
+    << "room_top1: " << Fmt(r.room.top1 / std::max(1, r.room.n)) << "\n"
+    << "room_kl: " << Fmt(r.room.kl / std::max(1, r.room.n), 3) << "\n"
+    << "surface_gain_share: " << Fmt(r.surface.Share()) << "\n"
+    << "surface_top1: " << Fmt(r.surface.top1 / std::max(1, r.surface.n)) << "\n"
+    << "surface_kl: " << Fmt(r.surface.kl / std::max(1, r.surface.n), 3) << "\n"
+    << "seconds_per_question: " << Fmt(r.cold_s, 3) << " first pass (" << r.http_calls
+    << " HTTP calls), " << Fmt(r.warm_s, 4) << " cached\n"
+    << "fallbacks: " << r.fallbacks
+    << (r.first_fallback.empty() ? "" : " (first: " + r.first_fallback + ")") << "\n"
+    << "prior: source " << cfg.prior_source << ", model " << cfg.model << " (" << cfg.prior_mode
+    << ", examples " << cfg.prior_examples << ", calibrated " << (cfg.cloze_calibrate ? 1 : 0)
+    << ", temperature " << cfg.cloze_temperature << "), weights room [" << cfg.prior_room_weights[0]
+    << ", " << cfg.prior_room_weights[1] << "] surface [" << cfg.prior_surface_weights[0] << ", "
+    << cfg.prior_surface_weights[1] << "]\n";
+  return o.str();
+}
+
+std::string TableRow(const std::string& name, const Result& r) {
+  std::ostringstream o;
+  o << "| " << name << " | " << Fmt(r.surface.Share()) << " | "
+    << Fmt(r.surface.top1 / std::max(1, r.surface.n)) << " | "
+    << Fmt(r.surface.kl / std::max(1, r.surface.n), 3) << " | " << Fmt(r.room.Share()) << " | "
+    << Fmt(r.room.top1 / std::max(1, r.room.n)) << " | " << Fmt(r.room.kl / std::max(1, r.room.n), 3)
+    << " | " << Fmt(r.cold_s, 3) << " | " << Fmt(r.warm_s, 4) << " | " << r.http_calls << " | "
+    << r.fallbacks << " |\n";
+  return o.str();
+}
+
+// Fits (a, b) of model^a x base^b per level by grid search on the questions' log-likelihood.
+std::string FitWeights(Gateway& model_gw, const PriorData& data, const std::vector<Question>& qs) {
+  struct Item {
+    PriorKind kind;
+    std::vector<double> human, model, base;
+  };
+  std::vector<Item> items;
+  for (const auto& q : qs) {
+    const Reply r = model_gw.Prior(q.kind, q.object, q.options);
+    items.push_back({q.kind, q.human, r.distribution,
+                     q.kind == PriorKind::kRoom ? data.RoomBaseRate(q.options)
+                                                : data.SurfaceBaseRate(q.options)});
+  }
+  std::ostringstream o;
+  for (PriorKind kind : {PriorKind::kRoom, PriorKind::kSurface}) {
+    double best_a = 1, best_b = 0, best_ll = -INFINITY;
+    Acc uniform;
+    for (int ai = 0; ai <= 40; ++ai)  // a in [0, 8] (the model's temperature), b in [0, 3]
+      for (int bi = 0; bi <= 30; ++bi) {
+        const double a = 0.2 * ai, b = 0.1 * bi;
+        Acc acc;
+        for (const auto& it : items)
+          if (it.kind == kind)
+            acc.Add(it.human, FloorNormalise(ProductPrior(it.model, it.base, a, b),
+                                             model_gw.config().prob_floor));
+        if (acc.ll > best_ll) best_ll = acc.ll, best_a = a, best_b = b;
+      }
+    Acc best;
+    for (const auto& it : items)
+      if (it.kind == kind)
+        best.Add(it.human, FloorNormalise(ProductPrior(it.model, it.base, best_a, best_b),
+                                          model_gw.config().prob_floor));
+    const char* name = kind == PriorKind::kRoom ? "room" : "surface";
+    o << "fitted_" << name << "_weights: [" << Fmt(best_a, 1) << ", " << Fmt(best_b, 1)
+      << "]  (gain share " << Fmt(best.Share()) << " on " << best.n << " questions)\n";
+  }
   return o.str();
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Measure LLM priors against the Housekeep human placement distribution"};
-  std::string housekeep, config_path = "config/coco.yaml", out = "docs/priors.md";
-  std::string toggle_labels = "modules/llm/data/toggle_labels.yaml";
+  CLI::App app{"coco_prior_eval: room and surface priors against the Housekeep annotators"};
+  std::string housekeep, config_path = "config/coco.yaml", out, candidates_path,
+                         toggle_labels = "modules/llm/data/toggle_labels.yaml",
+                         splits = "../shared/housekeep/splits.yaml", split = "test",
+                         human_norm = "positive", cache_override;
   int max_objects = 0, surface_rooms = 3;
-  std::string splits, split, cache_override;
-  bool skip_surfaces = false, skip_toggle = false;
+  bool skip_toggle = false, fit_weights = false;
   app.add_option("--housekeep", housekeep, "housekeep_rankings.csv")->required();
-  app.add_option("--config", config_path, "config file (section llm)");
-  app.add_option("--objects", max_objects, "evaluate the first N objects (0 = all)");
-  app.add_option("--out", out, "Markdown report to write ('' = none)");
-  app.add_option("--toggle-labels", toggle_labels, "labelled toggler classes (YAML)");
-  app.add_flag("--skip-surfaces", skip_surfaces, "room prior only");
-  app.add_option("--surface-rooms", surface_rooms,
-                 "rooms per object for the surface prior, a fixed seeded subset (0 = all)");
-  app.add_option("--cache", cache_override, "cache file (overrides llm.cache_path)");
-  app.add_option("--splits", splits, "Housekeep splits.yaml (with --split)");
-  app.add_option("--split", split, "evaluate only objects of this split (train|val|test)");
+  app.add_option("--config", config_path, "config file (section llm: the configured default)");
+  app.add_option("--splits", splits, "Housekeep splits.yaml");
+  app.add_option("--split", split, "objects evaluated: test (report), val (choose), train, all")
+      ->check(CLI::IsMember({"train", "val", "test", "all"}));
+  app.add_option("--human-normalisation", human_norm, "reference weights (generator.normalisation)")
+      ->check(CLI::IsMember({"absolute", "room_minmax", "positive", "share"}));
+  app.add_option("--objects", max_objects, "evaluate the first N objects of the split (0 = all)");
+  app.add_option("--surface-rooms", surface_rooms, "rooms per object for surface priors (0 = all)");
+  app.add_option("--candidates", candidates_path,
+                 "YAML list of {name, llm: {overrides}}: one table row each");
+  app.add_flag("--fit-weights", fit_weights,
+               "fit the model x base-rate exponents on this split (use --split val)");
+  app.add_option("--out", out, "also write the report as Markdown (docs/priors.md)");
+  app.add_option("--toggle-labels", toggle_labels, "labelled toggler classes (YAML, '' = none)");
   app.add_flag("--skip-toggle", skip_toggle, "no toggler evaluation");
+  app.add_option("--cache", cache_override, "cache file (overrides llm.cache_path)");
   CLI11_PARSE(app, argc, argv);
   try {
     coco::core::InitLogging("coco_prior_eval", "warn");
-    LlmConfig cfg = LoadLlmConfig(config_path);
+    auto root = coco::core::ConfigReader::FromFile(config_path);
+    LlmConfig cfg;
+    coco::core::ReadSection(root, "llm", &cfg);
+    cfg.Validate();
     if (!cache_override.empty()) cfg.cache_path = cache_override;
-    // One model per weighting (the weights are fixed at load time); same rows, same order.
-    const PlacementModel hks[2] = {PlacementModel::Load(housekeep, kHumanWeights[0].norm),
-                                   PlacementModel::Load(housekeep, kHumanWeights[1].norm)};
-    const PlacementModel& hk = hks[0];
-    Gateway gw(cfg);
-    std::vector<std::string> objects = hk.Objects();
-    if (!split.empty()) {
-      if (splits.empty()) throw std::runtime_error("--split needs --splits FILE");
-      auto sr = coco::core::ConfigReader::FromFile(splits);
-      auto os = sr.Section("objects");
-      std::vector<std::string> keep;
-      os.Get(split, &keep, coco::core::Presence::kRequired);
-      std::vector<std::string> kept;
-      for (const auto& o : objects)
-        if (std::find(keep.begin(), keep.end(), o) != keep.end()) kept.push_back(o);
-      objects = kept;
-    }
+    const PlacementModel hk =
+        PlacementModel::Load(housekeep, coco::housekeep::ParseNormalisation(human_norm));
+    const auto sp = coco::housekeep::LoadSplits(splits);
+    std::vector<std::string> objects;
+    for (const auto& o : sp.Get(split))
+      if (hk.Known(o)) objects.push_back(o);
     if (max_objects > 0 && static_cast<size_t>(max_objects) < objects.size())
       objects.resize(static_cast<size_t>(max_objects));
+
+    // The questions.
+    std::vector<Question> qs;
     const std::vector<std::string> rooms = hk.RoomTypes();
-    Acc room_acc[2], surf_acc[2];
-    int fallbacks = 0, surf_pairs = 0;
-    std::string first_fallback;
-    const double t0 = coco::core::MonotonicSeconds();
-    const auto s0 = gw.stats();
-    for (size_t oi = 0; oi < objects.size(); ++oi) {
-      const std::string& obj = objects[oi];
-      Reply r = gw.Prior(PriorKind::kRoom, obj, rooms);
-      if (!r.ok()) {
-        ++fallbacks;
-        if (first_fallback.empty()) first_fallback = obj + ": " + r.reason;
+    std::vector<std::string> room_options;
+    for (const auto& r : rooms) room_options.push_back(Humanize(r));
+    int surface_questions = 0;
+    for (const auto& obj : objects) {
+      qs.push_back({PriorKind::kRoom, obj, room_options, hk.RoomTypeDistribution(obj, rooms)});
+      std::vector<std::string> srooms;
+      for (const std::string& room : rooms)
+        if (hk.ReceptaclesInFileOrder(room).size() >= 2) srooms.push_back(room);
+      coco::core::Rng rng(coco::core::DeriveSeed(static_cast<uint64_t>(cfg.seed), obj));
+      std::shuffle(srooms.begin(), srooms.end(), rng);
+      if (surface_rooms > 0 && static_cast<size_t>(surface_rooms) < srooms.size())
+        srooms.resize(static_cast<size_t>(surface_rooms));
+      for (const std::string& room : srooms) {
+        std::vector<std::string> opts;
+        for (const auto& rec : hk.ReceptaclesInFileOrder(room))
+          opts.push_back(Humanize(rec) + " in " + Humanize(room));
+        qs.push_back({PriorKind::kSurface, obj, opts, hk.ReceptacleDistribution(obj, room)});
+        ++surface_questions;
       }
-      for (int k = 0; k < 2; ++k)
-        room_acc[k].Add(hks[k].RoomTypeDistribution(obj, rooms), r.distribution);
-      if (!skip_surfaces) {
-        // A fixed subset of the rooms with >= 2 receptacles, seeded per object (llm.seed).
-        std::vector<std::string> srooms;
-        for (const std::string& room : rooms)
-          if (hk.ReceptaclesInFileOrder(room).size() >= 2) srooms.push_back(room);
-        coco::core::Rng rng(coco::core::DeriveSeed(static_cast<uint64_t>(cfg.seed), obj));
-        std::shuffle(srooms.begin(), srooms.end(), rng);
-        if (surface_rooms > 0 && static_cast<size_t>(surface_rooms) < srooms.size())
-          srooms.resize(static_cast<size_t>(surface_rooms));
-        for (const std::string& room : srooms) {
-          const auto& recs = hk.ReceptaclesInFileOrder(room);
-          std::vector<std::string> opts;
-          for (const auto& rec : recs) opts.push_back(Humanize(rec) + " in " + Humanize(room));
-          Reply s = gw.Prior(PriorKind::kSurface, obj, opts);
-          if (!s.ok()) {
-            ++fallbacks;
-            if (first_fallback.empty()) first_fallback = obj + "/" + room + ": " + s.reason;
-          }
-          ++surf_pairs;
-          for (int k = 0; k < 2; ++k)
-            surf_acc[k].Add(hks[k].ReceptacleDistribution(obj, room), s.distribution);
-        }
-      }
-      if ((oi + 1) % 25 == 0)
-        std::fprintf(stderr, "[prior_eval] %zu/%zu objects, %.0f s\n", oi + 1, objects.size(),
-                     coco::core::MonotonicSeconds() - t0);
     }
-    const double secs = coco::core::MonotonicSeconds() - t0;
-    const auto s1 = gw.stats();
+
+    std::ostringstream rep;
+    rep << "split: " << split << " (" << objects.size() << " objects), " << objects.size()
+        << " room questions over " << rooms.size() << " room types, " << surface_questions
+        << " surface questions (" << (surface_rooms > 0 ? std::to_string(surface_rooms) : "all")
+        << " rooms per object)\nreference: human weights " << human_norm << "\n";
+
+    // The configured default (the lines the acceptance reads).
+    {
+      Gateway gw(cfg);
+      const Result r = Evaluate(gw, qs, "default");
+      rep << "\n[configured default: " << config_path << "]\n" << Lines(r, cfg);
+    }
+
+    if (fit_weights) {
+      LlmConfig mc = cfg;
+      mc.prior_source = "model";
+      Gateway gw(mc);
+      const auto data = PriorData::Load(cfg.prior_data_csv, cfg.prior_data_splits,
+                                        cfg.prior_data_split, cfg.prior_data_normalisation);
+      rep << "\n[fit on split " << split << ": model x base rate, model " << mc.model
+          << ", examples " << mc.prior_examples << "]\n"
+          << FitWeights(gw, *data, qs);
+    }
+
+    std::string table;
+    if (!candidates_path.empty()) {
+      auto cr = coco::core::ConfigReader::FromFile(candidates_path);
+      std::ostringstream t;
+      t << "| prior | surface gain share | surface top-1 | surface KL | room gain share | room "
+           "top-1 | room KL | s / question, first pass | s / question, cached | HTTP calls | "
+           "fallbacks |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+      {  // the two references
+        Result u, h;
+        for (const auto& q : qs) {
+          const std::vector<double> uni(q.options.size(), 1.0 / q.options.size());
+          (q.kind == PriorKind::kRoom ? u.room : u.surface).Add(q.human, uni);
+          (q.kind == PriorKind::kRoom ? h.room : h.surface).Add(q.human, q.human);
+        }
+        t << TableRow("uniform (reference)", u) << TableRow("human (reference)", h);
+      }
+      for (auto& c : cr.List("candidates", coco::core::Presence::kRequired)) {
+        std::string name;
+        c.Get("name", &name, coco::core::Presence::kRequired);
+        LlmConfig v = cfg;
+        if (auto o = c.OptionalSection("llm")) {
+          v.Read(*o);
+          o->Finish();
+        }
+        c.Finish();
+        v.Validate();
+        std::fprintf(stderr, "[prior_eval] candidate %s\n", name.c_str());
+        Gateway gw(v);
+        const std::string row = TableRow(name, Evaluate(gw, qs, name));
+        std::cerr << row;
+        t << row;
+      }
+      table = t.str();
+      rep << "\n" << table;
+    }
 
     // Toggler against the labelled list (always asks the model, whatever toggle_mode says).
-    std::string toggle_text;
     if (!skip_toggle && !toggle_labels.empty()) {
       auto lr = coco::core::ConfigReader::FromFile(toggle_labels);
       std::vector<std::string> spread, local;
@@ -182,80 +313,35 @@ int main(int argc, char** argv) {
       tc.toggle_mode = "llm";
       Gateway tg(tc);
       int tp = 0, tn = 0, fb = 0;
-      double p_sum_spread = 0, p_sum_local = 0;
+      double p_spread = 0, p_local = 0;
       for (const auto& c : spread) {
-        Reply t = tg.Toggle(c);
+        const Reply t = tg.Toggle(c);
         fb += t.ok() ? 0 : 1;
-        p_sum_spread += t.value;
+        p_spread += t.value;
         tp += t.ok() && t.value > 0.5 ? 1 : 0;
       }
       for (const auto& c : local) {
-        Reply t = tg.Toggle(c);
+        const Reply t = tg.Toggle(c);
         fb += t.ok() ? 0 : 1;
-        p_sum_local += t.value;
+        p_local += t.value;
         tn += t.ok() && t.value <= 0.5 ? 1 : 0;
       }
       const double bal = 0.5 * (double(tp) / spread.size() + double(tn) / local.size());
-      std::ostringstream o;
-      o << "toggle_balanced_accuracy: " << Fmt(bal, 2) << " (chance 0.50; " << spread.size()
-        << " spread, " << local.size() << " not spread; " << tp << " and " << tn
-        << " right; mean P(true) " << Fmt(p_sum_spread / spread.size(), 2) << " vs "
-        << Fmt(p_sum_local / local.size(), 2) << "; fallbacks " << fb << ")\n";
-      toggle_text = o.str();
+      rep << "\ntoggle_balanced_accuracy: " << Fmt(bal) << " (model " << cfg.model
+          << "; chance 0.50; " << spread.size() << " spread, " << local.size() << " not spread; "
+          << tp << " and " << tn << " right; mean P(true) " << Fmt(p_spread / spread.size())
+          << " vs " << Fmt(p_local / local.size()) << "; fallbacks " << fb << ")\n";
     }
-
-    std::ostringstream rep;
-    rep << "objects: " << objects.size() << ", rooms: " << rooms.size()
-        << ", (object, room) surface questions: " << surf_pairs << "\n";
-    rep << "split: " << (split.empty() ? "all" : split) << ", surface rooms per object: "
-        << (surface_rooms > 0 ? std::to_string(surface_rooms) : "all") << "\n";
-    rep << "model: " << cfg.model << " at " << cfg.completions_base_url << ", prior_mode "
-        << cfg.prior_mode << ", cloze_max_tokens " << cfg.cloze_max_tokens << ", cloze_logprobs "
-        << cfg.cloze_logprobs << ", cloze_temperature " << cfg.cloze_temperature << ", prob_floor "
-        << cfg.prob_floor << "\n";
-    for (int k = 0; k < 2; ++k) {
-      rep << "\n[human weights: " << kHumanWeights[k].label << "]\n";
-      rep << Lines("room", room_acc[k]);
-      if (!skip_surfaces) rep << Lines("surface", surf_acc[k]);
-    }
-    rep << "\nfallbacks: " << fallbacks << (first_fallback.empty() ? "" : " (first: " + first_fallback + ")")
-        << "\nhttp_calls: " << (s1.http_calls - s0.http_calls) << ", cache_hits: "
-        << (s1.cache_hits - s0.cache_hits) << ", seconds: " << Fmt(secs, 1) << "\n";
-    rep << toggle_text;
     std::cout << rep.str();
-
     if (!out.empty()) {
       std::ostringstream md;
       md << "# Prior quality against the Housekeep annotations\n\n"
-         << "Generated by `coco_prior_eval` (modules/llm/tools/prior_eval.cpp); numbers below are\n"
-         << "that tool's output, re-run it to refresh them. See docs/llm.md for the model.\n\n"
-         << "    build/bin/coco_prior_eval --housekeep /work/shared/housekeep/housekeep_rankings.csv \\\n"
-         << "        --config " << config_path << " --surface-rooms " << surface_rooms
-         << (split.empty() ? "" : " --splits " + splits + " --split " + split)
-         << (max_objects ? " --objects " + std::to_string(max_objects) : "")
-         << "\n\n"
-         << "## What is measured\n\n"
-         << "- Room prior: for every object, one `Prior(room)` over all " << rooms.size()
-         << " Housekeep room types\n  (no subset). Surface prior: for every object, "
-         << (surface_rooms > 0 ? std::to_string(surface_rooms) : std::string("all"))
-         << " rooms drawn once from the rooms with >= 2 receptacles\n"
-         << "  (std::shuffle with mt19937_64 seeded by DeriveSeed(llm.seed, object)), one `Prior(surface)`\n"
-         << "  over that room's receptacles written \"receptacle in room\".\n"
-         << "- Human distribution (the reference; coco_housekeep, the generator's reader): per\n"
-         << "  (object, room) of N receptacles and per annotator, correct rank k scores N-(k-1),\n"
-         << "  incorrect rank k (1 = least likely) scores -(N-(k-1)), implausible 0 (a rank beyond N,\n"
-         << "  one label of the data, counts as N); summed over the 10 annotators; a receptacle called\n"
-         << "  implausible by more than 5 annotators is dropped (weight 0). Summed scores S in\n"
-         << "  [-10N, 10N] become weights w: `range` w = (S+10N)/(20N) (the appendix's \"normalised\n"
-         << "  to [0,1]\", literal); `positive` w = max(S,0)/(10N) (only net-correct placements).\n"
-         << "  P(surface | room) is proportional to w; P(room) to the mean w of the room's kept\n"
-         << "  receptacles.\n"
-         << "- Metrics, averaged over objects (rooms) or (object, room) pairs (surfaces):\n"
-         << "  top-1 = the prior's argmax is a human argmax; mean_loglik = sum_i h_i log p_i [nats]\n"
-         << "  (the expected log-likelihood of a human placement); kl = KL(h || p) [nats]. Next to\n"
-         << "  each: the uniform prior (its top-1 is the chance a random argmax is a human one) and,\n"
-         << "  for mean_loglik, the human distribution itself (its negative entropy, the best possible).\n\n"
-         << "## Figures\n\n```\n" << rep.str() << "```\n";
+         << "Generated by `coco_prior_eval` (modules/llm/tools/prior_eval.cpp); rerun it to\n"
+         << "refresh. Command:\n\n    build/bin/coco_prior_eval --housekeep " << housekeep
+         << " --split " << split << (candidates_path.empty() ? "" : " --candidates " + candidates_path)
+         << " --out " << out << "\n\n"
+         << (table.empty() ? "" : "## Every candidate (" + split + " split)\n\n" + table + "\n")
+         << "## The tool's report\n\n```\n" << rep.str() << "```\n";
       coco::core::WriteFileAtomic(out, md.str());
       std::cerr << "wrote " << out << "\n";
     }

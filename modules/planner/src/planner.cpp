@@ -370,11 +370,18 @@ class Evaluator : public StreamEvaluator {
     const double radius = robot_.base_radius_m + cfg_.clearance_m;
     const int nh = std::max(1, cfg_.view_heights);
     const std::vector<core::Particle>* probes = pb.index >= 0 ? &Probes(pb.index) : nullptr;
-    // Of the first sample_candidates valid samples keep the one nearest (by path) to the
-    // robot, which shortens the first move.
-    int found = 0;
-    double best = kInfCost;
-    for (int i = 0; i < cfg_.vis_attempts && found < cfg_.sample_candidates; ++i) {
+    // Of the first sample_candidates valid samples keep the one that sees most of the
+    // surface's belief; among those within view_height_min_gain of it, the nearest (by path)
+    // to the robot, which shortens the first move.
+    struct Candidate {
+      core::Pose2 base;
+      Payload head;
+      double share = 0.0, distance = 0.0;
+    };
+    std::vector<Candidate> found;
+    for (int i = 0; i < cfg_.vis_attempts &&
+                    static_cast<int>(found.size()) < cfg_.sample_candidates;
+         ++i) {
       const double r = ur(*rng), th = ua(*rng);
       const Eigen::Vector2d xy = pb.point.head<2>() + r * Eigen::Vector2d(std::cos(th), std::sin(th));
       const Eigen::Vector2d d = pb.point.head<2>() - xy;
@@ -402,7 +409,7 @@ class Evaluator : public StreamEvaluator {
           vis_->Visible(cp, {pb.point}, &mask);
           if (mask.empty() || !mask[0]) continue;
         }
-        const double share = probes && nh > 1 ? Coverage(cp, *probes) : 0.0;
+        const double share = probes ? Coverage(cp, *probes) : 0.0;
         if (view_share < 0.0 || share >= view_share + cfg_.view_height_min_gain) {
           view_share = share;
           view.pan = p;
@@ -411,15 +418,18 @@ class Evaluator : public StreamEvaluator {
         }
       }
       if (view_share < 0.0) continue;  // no height sees the belief pose from here
-      ++found;
-      const double score = geo_->Distance(xy, start_);
-      if (score < best) {
-        best = score;
-        *base = q;
-        *head = view;
-      }
+      found.push_back({q, view, view_share, geo_->Distance(xy, start_)});
     }
-    return found > 0;
+    if (found.empty()) return false;
+    double top = 0.0;
+    for (const auto& c : found) top = std::max(top, c.share);
+    const Candidate* best = nullptr;
+    for (const auto& c : found)
+      if (c.share >= top - cfg_.view_height_min_gain && (!best || c.distance < best->distance))
+        best = &c;
+    *base = best->base;
+    *head = best->head;
+    return true;
   }
 
   // The arm reaches over furniture and clutter but not through a wall: true iff the

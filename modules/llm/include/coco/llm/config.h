@@ -51,6 +51,25 @@ struct LlmConfig {
   /// 270M model are far too confident for the Housekeep placement distribution; the default
   /// is fitted on the Housekeep train objects (docs/priors.md).
   double cloze_temperature = 8.0;
+  /// Content-free calibration: subtract each option's score after cloze_null_object (false:
+  /// the raw scores).
+  bool cloze_calibrate = false;  // with examples, calibration hurt (docs/priors.md)
+  /// Few-shot prompts: this many train-split objects with their human-preferred receptacle
+  /// (room) before the question (0 = zero-shot). Needs prior_data_*.
+  int prior_examples = 4;
+
+  /// Where the prior comes from (docs/priors.md): model (the paper: the LLM's answer; a
+  /// hosted GPT-4o), base_rate (the train split's receptacle and room base rates, no model),
+  /// model_x_base_rate (model^a x base^b, the weights below fitted on the val split).
+  std::string prior_source = "model_x_base_rate";
+  std::vector<double> prior_room_weights = {0.2, 0.8};     ///< (a, b) for room priors (val fit)
+  std::vector<double> prior_surface_weights = {0.2, 0.9};  ///< (a, b) for surface priors
+  /// The annotations the base rate and the examples are learned from: the CSV, the splits
+  /// file and the split (train: a val or test object's own annotations never reach it).
+  std::string prior_data_csv = "../shared/housekeep/housekeep_rankings.csv";
+  std::string prior_data_splits = "../shared/housekeep/splits.yaml";
+  std::string prior_data_split = "train";
+  std::string prior_data_normalisation = "positive";  ///< as generator.normalisation
 
   // --- co-location model (Sec. III-B, Appendix A) ---
   /// description (the paper: embed the model's three sentences) | name (embed the class name).
@@ -87,6 +106,8 @@ struct LlmConfig {
   void Read(core::ConfigReader& r);
   /// Throws std::invalid_argument naming the key if values are inconsistent.
   void Validate() const;
+  /// prior_source or prior_examples need the annotations (prior_data_*).
+  bool NeedsPriorData() const { return prior_source != "model" || prior_examples > 0; }
 };
 
 /// Loads section `llm` of a config file (absent section = defaults).

@@ -21,6 +21,7 @@
 
 #include "coco/llm/config.h"
 #include "coco/llm/openai.h"
+#include "coco/llm/prior_data.h"
 
 
 namespace coco::llm {
@@ -63,8 +64,17 @@ class Gateway {
   Gateway& operator=(const Gateway&) = delete;
 
   /// Sec. III-A: distribution over `options` (rooms, or surfaces written "surface in room")
-  /// for where `object` is, by cfg.prior_mode (cloze | mcqa). Fallback: uniform.
+  /// for where `object` is: the model's answer by cfg.prior_mode (cloze | mcqa | embedding),
+  /// combined with the train split's base rate as cfg.prior_source says. Fallback: the base
+  /// rate if the source has one, else uniform.
   Reply Prior(PriorKind kind, const std::string& object, const std::vector<std::string>& options);
+  /// The model part of Prior() alone (what prior_source model gives), and the base rate alone
+  /// (needs prior data; throws std::logic_error without). For evaluation and fitting.
+  Reply ModelPrior(PriorKind kind, const std::string& object,
+                   const std::vector<std::string>& options);
+  std::vector<double> BaseRate(PriorKind kind, const std::vector<std::string>& options) const;
+  /// The annotations of the prior (null unless cfg.NeedsPriorData()).
+  const PriorData* prior_data() const { return prior_data_.get(); }
   /// Sec. III-B / Appendix A: cosine similarity of the embeddings of the two classes'
   /// three-sentence descriptions (or names, cfg.similarity_source). Same class: 1. Fallback: 0.
   Reply Similarity(const std::string& a, const std::string& b);
@@ -102,8 +112,11 @@ class Gateway {
   /// Cloze scores of `options` (rooms, or "surface in room" when kind is kSurface): each
   /// option's first token after object_prefix(room), minus the same after the content-free
   /// prior template, softmax at cloze_temperature, floored. Priors and LGBU share it.
+  /// `prior_object`: the object of a prior question (its null prompt gets the same few-shot
+  /// examples, and cfg.cloze_calibrate applies); null for LGBU (calibrated, no examples).
   Reply ClozeOverOptions(PriorKind kind, const std::vector<std::string>& options,
-                         const std::function<std::string(const std::string& room)>& object_prefix);
+                         const std::function<std::string(const std::string& room)>& object_prefix,
+                         const std::string* prior_object = nullptr);
   Reply PriorMcqa(const std::string& object, const std::vector<std::string>& options);
   Reply PriorEmbedding(const std::string& object, const std::vector<std::string>& options);
   Reply McqaOverOrders(const std::string& system_prompt,
@@ -114,7 +127,12 @@ class Gateway {
                             ClozeMemo* memo, Tally* t, std::string* fail, bool* found);
   Reply Fallback(Reply r, const std::string& reason);
 
+  /// The few-shot lines before a cloze prompt for `room` (empty room: the room prior).
+  std::string ExamplePrefix(const std::string& tmpl, const std::string& room,
+                            const std::string& object) const;
+
   LlmConfig cfg_;
+  std::shared_ptr<const PriorData> prior_data_;
   std::unique_ptr<HttpClient> http_;
   std::unique_ptr<ResponseCache> cache_;
   std::atomic<int64_t> http_calls_{0}, cache_hits_{0}, fallbacks_{0}, errors_{0};
