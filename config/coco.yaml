@@ -203,3 +203,5 @@ bench:                          # coco_bench on generated households only (docs/
   similarity_transform: calibrated   # their co-location is measured: use the fitted map
   colocation_map: config/colocation/housekeep_name.yaml         # coco_fit_colocation --source name
   annotation_colocation_map: config/colocation/housekeep_annotation.yaml  # human_comodel's
+  prior_source: model           # llm.prior_source there: every surface holds 3 objects, so the
+                                # base rate is no evidence (docs/priors.md, docs/results.md)

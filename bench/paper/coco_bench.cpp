@@ -158,7 +158,12 @@ struct BenchSettings {
   std::string colocation_map = "config/colocation/housekeep_name.yaml";  ///< the methods' source
   /// human_comodel's source is the annotations: its own map.
   std::string annotation_colocation_map = "config/colocation/housekeep_annotation.yaml";
+  /// llm.prior_source on generated households. In paper mode every surface holds
+  /// objects_per_surface objects, so a receptacle's base rate says nothing about where one
+  /// object is (measured: MCQA -74 % against Baseline with model_x_base_rate): the model alone.
+  std::string prior_source = "model";
   void Read(coco::core::ConfigReader& r) {
+    r.GetChoice("prior_source", &prior_source, {"model", "base_rate", "model_x_base_rate"});
     r.GetChoice("similarity_transform", &similarity_transform,
                 {"identity", "affine_clamp", "calibrated"});
     r.Get("colocation_map", &colocation_map);
@@ -428,7 +433,10 @@ int main(int argc, char** argv) {
   std::vector<uint64_t> only_households;
   app.add_option("--housekeep", housekeep, "housekeep_rankings.csv (required to run a sweep)");
   app.add_option("--splits", splits, "Housekeep splits.yaml (overrides generator.splits_yaml)");
-  std::string similarity_transform;
+  std::string similarity_transform, prior_source;
+  app.add_option("--prior-source", prior_source,
+                 "override bench.prior_source (e.g. model_x_base_rate: the deployment default)")
+      ->check(CLI::IsMember({"model", "base_rate", "model_x_base_rate"}));
   app.add_option("--similarity-transform", similarity_transform,
                  "override bench.similarity_transform (e.g. affine_clamp: the paper's transform)")
       ->check(CLI::IsMember({"identity", "affine_clamp", "calibrated"}));
@@ -488,7 +496,7 @@ int main(int argc, char** argv) {
       return 0;
     }
 
-    const auto cfg = coco::executor::StackConfig::Load(config);
+    auto cfg = coco::executor::StackConfig::Load(config);
     if (scenario.empty()) {
       if (housekeep.empty()) throw std::invalid_argument("--housekeep PATH is required");
       if (out.empty() && !prior_ranks) throw std::invalid_argument("--out DIR is required");
@@ -507,6 +515,7 @@ int main(int argc, char** argv) {
       coco::core::ReadSection(root, "bench", &bench);
     }
     if (!similarity_transform.empty()) bench.similarity_transform = similarity_transform;
+    if (!prior_source.empty()) bench.prior_source = prior_source;
     if (!housekeep.empty()) gcfg.housekeep_csv = housekeep;
     if (!splits.empty()) gcfg.splits_yaml = splits;
     const bool human = std::any_of(methods.begin(), methods.end(), [](const std::string& m) {
@@ -521,6 +530,9 @@ int main(int argc, char** argv) {
           coco::generator::ParseIncorrectOrder(gcfg.incorrect_rank1));
       return Scenario(scenario, cfg, methods, replan_limit, &scenario_model, gcfg);
     }
+    // Generated households from here on: the bench section's prior (scenarios keep the
+    // config's, above).
+    cfg.llm.prior_source = bench.prior_source;
     const auto data = coco::generator::LoadGeneratorData(gcfg);
     const auto& model = data.model;
     if (prior_ranks)

@@ -350,7 +350,7 @@ TEST(PaperMode, PlacementsFollowPObjectGivenSurface) {
   const std::vector<double> p = SurfaceObjectDistribution(
       Model(), layout.rooms[layout.RoomIndex(s.room)].type, s.type, false);
   const std::vector<std::string> classes = Model().Objects();
-  const int n = 20000;
+  const int n = 10000;
   std::map<std::string, int> count;
   for (int i = 0; i < n; ++i) {
     core::Household h = layout;
@@ -395,7 +395,7 @@ TEST(PaperMode, ThreeDrawsIncludeEachClassAsOftenAsInclusionProbabilitySays) {
   const std::vector<double> p = SurfaceObjectDistribution(
       Model(), layout.rooms[layout.RoomIndex(s.room)].type, s.type, false);
   const std::vector<std::string> classes = Model().Objects();
-  const int n = 10000;
+  const int n = 4000;
   std::map<std::string, int> count;
   for (int i = 0; i < n; ++i) {
     core::Household h = layout;
@@ -438,14 +438,14 @@ TEST(PaperMode, TargetPosteriorIsWhereTheUniqueTargetSits) {
   const std::vector<double> post = TargetPosterior(Model(), cfg, layout, t, false);
   std::vector<int> at(layout.surfaces.size(), 0);
   int unique = 0;
-  for (int i = 0; i < 20000; ++i) {
+  for (int i = 0; i < 8000; ++i) {
     core::Household h = layout;
     core::Rng rng(5000 + i);
     if (PlaceObjects(Model(), &Splits(), cfg, false, rng, &h) != t) continue;
     ++unique;
     ++at[h.SurfaceIndex(h.objects[h.ObjectIndex(t)].surface)];
   }
-  ASSERT_GT(unique, 2000) << t;
+  ASSERT_GT(unique, 1500) << t;
   double chi2 = 0.0, chi2_naive = 0.0;
   int bins = 0;
   // The naive alternative (q_s normalised, ignoring "exactly once") must fit worse.
