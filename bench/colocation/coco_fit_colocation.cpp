@@ -86,12 +86,7 @@ int main(int argc, char** argv) {
     }
 
     coco::bench::PairOptions fit;
-    if (!layouts_s.empty()) {
-      fit.layouts.clear();
-      std::istringstream in(layouts_s);
-      for (std::string l; std::getline(in, l, ',');)
-        if (!l.empty()) fit.layouts.push_back(l);
-    }
+    if (!layouts_s.empty()) fit.layouts = coco::core::SplitList(layouts_s);
     fit.households = households;
     fit.seed = seed;
     for (const auto& c : sp.train) fit.allowed.insert(c);

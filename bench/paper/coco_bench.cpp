@@ -55,18 +55,9 @@ std::string RunsAs(const std::string& method) {
   return method;
 }
 
-std::vector<std::string> SplitList(const std::string& s) {
-  std::vector<std::string> out;
-  std::string cur;
-  std::istringstream in(s);
-  while (std::getline(in, cur, ','))
-    if (!cur.empty()) out.push_back(cur);
-  return out;
-}
-
 std::vector<std::string> ParseMethods(const std::string& s) {
   if (s == "all") return kAllMethods;
-  std::vector<std::string> out = SplitList(s);
+  std::vector<std::string> out = coco::core::SplitList(s);
   if (out.empty()) throw std::invalid_argument("--methods is empty");
   for (const auto& m : out)
     if (std::find(kAllMethods.begin(), kAllMethods.end(), m) == kAllMethods.end())
@@ -468,7 +459,7 @@ int main(int argc, char** argv) {
   try {
     coco::core::InitLogging("coco_bench", log_level);
     const std::vector<std::string> methods = ParseMethods(methods_s);
-    std::vector<std::string> layouts = layouts_s.empty() ? kAllLayouts : SplitList(layouts_s);
+    std::vector<std::string> layouts = layouts_s.empty() ? kAllLayouts : coco::core::SplitList(layouts_s);
     for (const auto& l : layouts) coco::generator::LayoutSpec::Parse(l);  // validate early
 
     if (*merge) {

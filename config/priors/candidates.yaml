@@ -21,3 +21,9 @@ candidates:
     llm: {prior_source: model, completions_base_url: "http://127.0.0.1:18083/v1", model: qwen2.5-coder-1.5b-instruct-q4_k_m, prior_examples: 4, cloze_calibrate: true}
   - name: Qwen2.5-Coder-1.5B cloze, 4 examples, uncalibrated
     llm: {prior_source: model, completions_base_url: "http://127.0.0.1:18083/v1", model: qwen2.5-coder-1.5b-instruct-q4_k_m, prior_examples: 4, cloze_calibrate: false}
+  - name: SmolLM2-135M cloze, 4 examples, uncalibrated
+    llm: {prior_source: model, completions_base_url: "http://127.0.0.1:18084/v1", model: smollm2-135m-instruct-q4_1, prior_examples: 4, cloze_calibrate: false}
+  - name: Gemma-270M cloze, 4 examples, uncalibrated, x base rate (the default)
+    llm: {prior_source: model_x_base_rate, prior_examples: 4, cloze_calibrate: false}
+  - name: Qwen2.5-Coder-1.5B cloze, 4 examples, uncalibrated, x base rate (weights fitted on val)
+    llm: {prior_source: model_x_base_rate, completions_base_url: "http://127.0.0.1:18083/v1", model: qwen2.5-coder-1.5b-instruct-q4_k_m, prior_examples: 4, cloze_calibrate: false, prior_room_weights: [0.2, 0.8], prior_surface_weights: [0.0, 0.9]}

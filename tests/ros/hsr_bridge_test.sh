@@ -184,7 +184,7 @@ check "state has the raised head" near lift height=1.35
 check "lower the head again" client lower move-head --id 61 --pan 0 --tilt -0.3 --height 1.0 --timeout 20
 check "state has the head down" near lower height=1.0
 check "a head above the lift's range is rejected" client lift_bad move-head --id 62 --height 1.6 --expect rejected --timeout 10
-check "rejection names the range" has lift_bad "reason=head_height 1.6 m outside \[1, 1.35\]"
+check "rejection names the range" has lift_bad "reason=head_height 1.60 m outside \[1.00, 1.35\]"
 
 # 7. A goal outside every room: move_base aborts -> FAILED with the server's text.
 check "move_base outside the map fails" client move3 move-base --id 6 --to 20,20,0 --expect failed --timeout 20

@@ -74,4 +74,19 @@ bool ReadFile(const std::string& path, std::string* contents) {
   return true;
 }
 
+std::vector<std::string> SplitList(const std::string& text, char separator) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char c : text) {
+    if (c == separator) {
+      if (!cur.empty()) out.push_back(cur);
+      cur.clear();
+    } else {
+      cur.push_back(c);
+    }
+  }
+  if (!cur.empty()) out.push_back(cur);
+  return out;
+}
+
 }  // namespace coco::core

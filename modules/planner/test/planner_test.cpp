@@ -177,6 +177,16 @@ const core::Action* FirstDetect(const PlanResult& p) {
   return nullptr;
 }
 
+// Where the base is when the plan reaches action `d`.
+core::Pose2 BaseAt(const PlanRequest& req, const PlanResult& p, const core::Action* d) {
+  core::Pose2 at = req.robot.base;
+  for (const auto& a : p.actions) {
+    if (&a == d) break;
+    if (a.kind == ActionKind::kMoveBase) at = a.path.back();
+  }
+  return at;
+}
+
 class ApartmentTest : public ::testing::Test {
  protected:
   core::Household h = Apartment();
@@ -561,11 +571,7 @@ TEST(ApartmentBullet, DetectViewIsUnoccludedPerBullet) {
   const core::Action* d = FirstDetect(p);
   ASSERT_NE(d, nullptr);
   EXPECT_EQ(d->surface, "table");
-  core::Pose2 at = req.robot.base;
-  for (const auto& a : p.actions) {
-    if (&a == d) break;
-    if (a.kind == ActionKind::kMoveBase) at = a.path.back();
-  }
+  const core::Pose2 at = BaseAt(req, p, d);
   std::vector<uint8_t> mask;
   vis.Visible(core::CameraFromRobot(cam, at, d->head_pan, d->head_tilt, d->head_height_m),
               {d->target}, &mask);
@@ -609,11 +615,7 @@ TEST(ApartmentBullet, AfterAnOccludedMissTheViewLooksPastTheSeenBoxes) {
       const core::Action* d = FirstDetect(p);
       ASSERT_NE(d, nullptr);
       EXPECT_EQ(d->surface, "table");
-      core::Pose2 at = req.robot.base;
-      for (const auto& a : p.actions) {
-        if (&a == d) break;
-        if (a.kind == ActionKind::kMoveBase) at = a.path.back();
-      }
+      const core::Pose2 at = BaseAt(req, p, d);
       std::vector<uint8_t> mask;
       check.Visible(core::CameraFromRobot(cam, at, d->head_pan, d->head_tilt, d->head_height_m),
                     {d->target}, &mask);
@@ -666,11 +668,7 @@ walls:
     }
     // What the chosen height sees of the shelf's particles, against the lowest head's view
     // from the same base pose.
-    core::Pose2 at = req.robot.base;
-    for (const auto& a : p.actions) {
-      if (&a == d) break;
-      if (a.kind == ActionKind::kMoveBase) at = a.path.back();
-    }
+    const core::Pose2 at = BaseAt(req, p, d);
     const auto& parts = b.particles[h.SurfaceIndex(d->surface)];
     auto seen = [&](double height) {
       double pan = 0, tilt = 0;

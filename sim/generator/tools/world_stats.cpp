@@ -27,15 +27,6 @@
 
 namespace {
 
-std::vector<std::string> SplitList(const std::string& s) {
-  std::vector<std::string> out;
-  std::string cur;
-  std::istringstream in(s);
-  while (std::getline(in, cur, ','))
-    if (!cur.empty()) out.push_back(cur);
-  return out;
-}
-
 struct Stats {
   double placed = 0, net_correct = 0, looks_uniform = 0, looks_human = 0, classes = 0;
   int households = 0;
@@ -75,10 +66,10 @@ int main(int argc, char** argv) {
     }
     if (!housekeep.empty()) base.housekeep_csv = housekeep;
     if (!splits.empty()) base.splits_yaml = splits;
-    const auto layouts = SplitList(layouts_s);
+    const auto layouts = coco::core::SplitList(layouts_s);
     std::cout << "| normalisation | layout | net_correct | looks_uniform | looks_human | saving | "
                  "classes |\n|---|---|---|---|---|---|---|\n";
-    for (const auto& norm : SplitList(norms_s)) {
+    for (const auto& norm : coco::core::SplitList(norms_s)) {
       gen::GeneratorConfig cfg = base;
       cfg.normalisation = norm;
       gen::ParseNormalisation(norm);  // a clear error for a bad name

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <random>
 #include <string>
+#include <vector>
 
 namespace coco::core {
 
@@ -25,5 +26,8 @@ uint64_t DeriveSeed(uint64_t base, const std::string& label);
 void WriteFileAtomic(const std::string& path, const std::string& contents);
 /// Reads a whole file; returns false if it cannot be opened.
 bool ReadFile(const std::string& path, std::string* contents);
+
+/// "a,b,,c" -> {"a", "b", "c"} (empty items dropped): comma lists of CLI flags.
+std::vector<std::string> SplitList(const std::string& text, char separator = ',');
 
 }  // namespace coco::core
