@@ -172,7 +172,8 @@ planner:
   heuristic: hff                # hff, hadd, hmax or blind
   search_weight: 1.0            # weighted A*: f = g + w h (< 0: greedy best-first)
   default_time_budget_s: 10.0   # when a request gives none (SS-Replan: 10 s per call)
-  detect_cost_scale: 4.0        # c_a of DetectCost = c_a / bel(x_r, x_s), in MoveCost units
+  detect_cost_scale: 8.0        # c_a of DetectCost = c_a / bel(x_r, x_s), in MoveCost units
+                                # (apartment: 8-12 reproduce the paper's order, docs/planner.md)
   max_detect_cost: 1000.0       # DetectCost = min(this, c_a / bel(x_r, x_s))
   vis_min_dist_m: 0.5           # inverse-visibility ring around the belief pose
   vis_max_dist_m: 1.5
@@ -203,5 +204,6 @@ bench:                          # coco_bench on generated households only (docs/
   similarity_transform: calibrated   # their co-location is measured: use the fitted map
   colocation_map: config/colocation/housekeep_name.yaml         # coco_fit_colocation --source name
   annotation_colocation_map: config/colocation/housekeep_annotation.yaml  # human_comodel's
+  detect_cost_scale: 4.0        # planner.detect_cost_scale there (val: insensitive, docs/planner.md)
   prior_source: model           # llm.prior_source there: every surface holds 3 objects, so the
                                 # base rate is no evidence (docs/priors.md, docs/results.md)

@@ -153,7 +153,12 @@ struct BenchSettings {
   /// objects_per_surface objects, so a receptacle's base rate says nothing about where one
   /// object is (measured: MCQA -74 % against Baseline with model_x_base_rate): the model alone.
   std::string prior_source = "model";
+  /// planner.detect_cost_scale (c_a) there. The deployment's c_a is set on the apartment,
+  /// where a look in the wrong room costs a 5 m drive each way; on generated households c_a
+  /// measured insensitive on val within noise (docs/planner.md), and the sweep ran with 4.
+  double detect_cost_scale = 4.0;
   void Read(coco::core::ConfigReader& r) {
+    r.Get("detect_cost_scale", &detect_cost_scale, coco::core::Range::Positive());
     r.GetChoice("prior_source", &prior_source, {"model", "base_rate", "model_x_base_rate"});
     r.GetChoice("similarity_transform", &similarity_transform,
                 {"identity", "affine_clamp", "calibrated"});
@@ -524,6 +529,7 @@ int main(int argc, char** argv) {
     // Generated households from here on: the bench section's prior (scenarios keep the
     // config's, above).
     cfg.llm.prior_source = bench.prior_source;
+    cfg.planner.detect_cost_scale = bench.detect_cost_scale;
     const auto data = coco::generator::LoadGeneratorData(gcfg);
     const auto& model = data.model;
     if (prior_ranks)
