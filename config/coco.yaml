@@ -58,7 +58,7 @@ llm:
   cloze_surface_template: "In {a_room}, {a_object} is usually found on the"
   cloze_null_object: "thing"
   cloze_calibrate: false       # content-free calibration (off: it hurt with examples)
-  cloze_temperature: 8.0      # softmax temperature on cloze scores (fitted, docs/priors.md)
+  cloze_temperature: 8.0      # softmax temperature on cloze scores (fitted, docs/llm.md)
   # Co-location model (Sec. III-B, Appendix A).
   similarity_source: name      # description (paper; for hosted models) | name (docs/llm.md)
   description_max_tokens: 120
