@@ -22,12 +22,12 @@
 #include <memory>
 #include <mutex>
 #include <set>
-#include <sstream>
 #include <thread>
 
 #include "coco/bench/bench.h"
 #include "coco/core/config.h"
 #include "coco/core/util.h"
+#include "coco/housekeep/metrics.h"
 #include "coco/estimator/config.h"
 #include "coco/estimator/estimator.h"
 #include "coco/executor/in_process.h"
@@ -353,16 +353,10 @@ int PriorRanks(const coco::executor::StackConfig& cfg, const coco::generator::Ge
         coco::estimator::Estimator est(known, ec, cfg.camera, &vis, 1);
         est.Initialize({target}, in);
         const auto b = est.Export().objects.at(0);
-        const double pt = b.SurfaceJoint(known, t);
-        double higher = 0, ties = 0;
-        for (int s = 0; s < static_cast<int>(known.surfaces.size()); ++s) {
-          if (s == t) continue;
-          const double p = b.SurfaceJoint(known, s);
-          if (p > pt * (1 + 1e-12)) ++higher;
-          else if (p >= pt * (1 - 1e-12)) ++ties;
-        }
+        std::vector<double> joint(known.surfaces.size());
+        for (size_t s = 0; s < joint.size(); ++s) joint[s] = b.SurfaceJoint(known, static_cast<int>(s));
         Acc& a = acc[m][l];
-        a.rank += 1 + higher + 0.5 * ties;
+        a.rank += coco::housekeep::SearchLooks(joint, t, 0.5);
         a.uniform += 0.5 * (static_cast<double>(known.surfaces.size()) + 1.0);
         ++a.n;
       }
@@ -378,9 +372,10 @@ int PriorRanks(const coco::executor::StackConfig& cfg, const coco::generator::Ge
     for (const auto& l : layouts) {
       const Acc& a = acc[m][l];
       const double r = a.rank / a.n, u = a.uniform / a.n;
-      saving += 1.0 - (r - 1.0) / (u - 1.0);
+      const double layout_saving = 1.0 - (r - 1.0) / (u - 1.0);  // of the avoidable looks
+      saving += layout_saving;
       char buf[64];
-      std::snprintf(buf, sizeof(buf), " %.2f (%.0f%%) |", r, 100.0 * (1.0 - (r - 1.0) / (u - 1.0)));
+      std::snprintf(buf, sizeof(buf), " %.2f (%.0f%%) |", r, 100.0 * layout_saving);
       std::cout << buf;
     }
     char buf[32];

@@ -12,6 +12,6 @@ coco_library(NAME coco_housekeep
   DEPS coco_core)
 
 coco_gtest(NAME housekeep_test
-  SOURCES test/placement_model_test.cpp test/reference_test.cpp
+  SOURCES test/placement_model_test.cpp test/reference_test.cpp test/metrics_test.cpp
   DEPS coco_housekeep
   LABELS unit)

@@ -26,4 +26,15 @@ double KlDivergence(const std::vector<double>& h, const std::vector<double>& p) 
   return s;
 }
 
+double SearchLooks(const std::vector<double>& belief, int truth, double tie_share) {
+  const double pt = belief.at(static_cast<size_t>(truth));
+  double looks = 1.0;
+  for (size_t s = 0; s < belief.size(); ++s) {
+    if (static_cast<int>(s) == truth) continue;
+    if (belief[s] > pt * (1 + 1e-12)) looks += 1.0;
+    else if (belief[s] >= pt * (1 - 1e-12)) looks += tie_share;
+  }
+  return looks;
+}
+
 }  // namespace coco::housekeep

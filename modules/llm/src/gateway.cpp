@@ -48,6 +48,13 @@ std::string CheckOptions(const std::vector<std::string>& options, size_t max_n) 
   return "";
 }
 
+// A question needs a non-blank object and valid options (CheckOptions).
+std::string CheckQuestion(const std::string& object, const std::vector<std::string>& options,
+                          size_t max_n) {
+  if (object.find_first_not_of(" \t") == std::string::npos) return "field 'object' is empty";
+  return CheckOptions(options, max_n);
+}
+
 }  // namespace
 
 const char* ToString(ReplyStatus s) {
@@ -219,14 +226,9 @@ Reply Gateway::Prior(PriorKind kind, const std::string& object,
   if (cfg_.prior_source == "model") return ModelPrior(kind, object, options);
   Reply r;
   r.options = options;
-  if (object.find_first_not_of(" \t") == std::string::npos) {
+  r.model = "base rate";
+  if (std::string bad = CheckQuestion(object, options, 100000); !bad.empty()) {
     ++errors_;
-    r.model = "base rate";
-    return Error(r, "field 'object' is empty");
-  }
-  if (std::string bad = CheckOptions(options, 100000); !bad.empty()) {
-    ++errors_;
-    r.model = "base rate";
     return Error(r, bad);
   }
   const std::vector<double> base = BaseRate(kind, options);
@@ -262,11 +264,7 @@ Reply Gateway::ModelPrior(PriorKind kind, const std::string& object,
   r.model = cfg_.model;
   r.options = options;
   const bool mcqa = cfg_.prior_mode == "mcqa";
-  if (object.find_first_not_of(" \t") == std::string::npos) {
-    ++errors_;
-    return Error(r, "field 'object' is empty");
-  }
-  if (std::string bad = CheckOptions(options, mcqa ? 26 : 100000); !bad.empty()) {
+  if (std::string bad = CheckQuestion(object, options, mcqa ? 26 : 100000); !bad.empty()) {
     ++errors_;
     return Error(r, bad);
   }
@@ -503,12 +501,8 @@ Reply Gateway::Lgbu(const std::string& object, const std::vector<std::string>& o
   Reply r;
   r.model = cfg_.model;
   r.options = options;
-  if (object.find_first_not_of(" \t") == std::string::npos) {
-    ++errors_;
-    return Error(r, "field 'object' is empty");
-  }
   const bool mcqa = cfg_.lgbu_mode == "mcqa";
-  if (std::string bad = CheckOptions(options, mcqa ? 26 : 100000); !bad.empty()) {
+  if (std::string bad = CheckQuestion(object, options, mcqa ? 26 : 100000); !bad.empty()) {
     ++errors_;
     return Error(r, bad);
   }

@@ -13,7 +13,6 @@
 #include <map>
 #include <thread>
 #include <random>
-#include <sstream>
 
 #include "coco/core/util.h"
 #include "coco/transport/bus.h"
@@ -24,14 +23,6 @@
 #include "coco_lcm/task_t.hpp"
 
 namespace {
-
-std::vector<std::string> Split(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ',')) if (!item.empty()) out.push_back(item);
-  return out;
-}
 
 template <class Msg>
 std::vector<uint8_t> Bytes(const Msg& m) {
@@ -64,7 +55,7 @@ int main(int argc, char** argv) {
       std::string detail;
     };
     std::map<std::string, Seen> seen;
-    const auto expected = Split(expect_list);
+    const auto expected = coco::core::SplitList(expect_list);
     bus.Subscribe<coco_lcm::heartbeat_t>(t::kHeartbeat, [&](const coco_lcm::heartbeat_t& hb) {
       Seen& s = seen[hb.process];
       if (s.first_errors < 0) s.first_errors = hb.decode_errors;

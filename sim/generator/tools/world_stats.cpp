@@ -19,11 +19,11 @@
 #include <algorithm>
 #include <iostream>
 #include <numeric>
-#include <sstream>
 
 #include "coco/core/config.h"
 #include "coco/core/util.h"
 #include "coco/generator/generator.h"
+#include "coco/housekeep/metrics.h"
 
 namespace {
 
@@ -95,12 +95,8 @@ int main(int argc, char** argv) {
           }
           const std::vector<double> p = gen::TargetPosterior(data.model, cfg, h, h.task.target, false, data.Splits());
           const int truth = h.SurfaceIndex(h.objects[h.ObjectIndex(h.task.target)].surface);
-          // Rank of the true surface when surfaces are visited by decreasing prior (ties:
-          // the true surface after the others with the same prior, a pessimistic count).
-          int rank = 1;
-          for (size_t s = 0; s < p.size(); ++s)
-            if (static_cast<int>(s) != truth && p[s] >= p[truth]) ++rank;
-          st.looks_human += rank;
+          // Ties: the true surface after the others with the same prior (pessimistic).
+          st.looks_human += coco::housekeep::SearchLooks(p, truth, 1.0);
           st.looks_uniform += 0.5 * (static_cast<double>(h.surfaces.size()) + 1.0);
           st.classes += static_cast<double>(h.object_classes.size());
           ++st.households;
