@@ -34,10 +34,13 @@ llm:
   max_concurrency: 2           # HTTP requests in flight
   seed: 1
   # Priors (Sec. III-A): cloze scoring for small local models, mcqa (lettered) for GPT-4o.
-  # prior_source (docs/priors.md): model x base rate of the train split's annotations; a
-  # hosted GPT-4o: prior_source: model, prior_mode: mcqa, prior_examples: 0 (docs/llm.md).
-  prior_source: model_x_base_rate   # model | base_rate | model_x_base_rate
-  prior_room_weights: [0.2, 0.8]    # (model, base rate) exponents, fitted on the val split
+  # prior_source (docs/priors.md): calibrated = the model's answer and the train split's base
+  # rate weighted as fitted on val data of the world the prior serves (config/priors/*.yaml):
+  # a weak model costs nothing, a strong one shows. The paper's uncalibrated MCQA: model.
+  prior_source: calibrated     # model | base_rate | model_x_base_rate | calibrated
+  prior_calibration: config/priors/gemma_housekeep.yaml   # deployment: Housekeep val objects
+  bench_prior_calibration: config/priors/gemma_bench.yaml # coco_bench: generated val households
+  prior_room_weights: [0.2, 0.8]    # model_x_base_rate: (model, base rate) exponents
   prior_surface_weights: [0.2, 0.9]
   prior_examples: 4            # few-shot: train objects with their human-preferred place
   prior_data_csv: ../shared/housekeep/housekeep_rankings.csv   # base rate + examples
@@ -205,5 +208,6 @@ bench:                          # coco_bench on generated households only (docs/
   colocation_map: config/colocation/housekeep_name.yaml         # coco_fit_colocation --source name
   annotation_colocation_map: config/colocation/housekeep_annotation.yaml  # human_comodel's
   detect_cost_scale: 4.0        # planner.detect_cost_scale there (val: insensitive, docs/planner.md)
-  prior_source: model           # llm.prior_source there: every surface holds 3 objects, so the
-                                # base rate is no evidence (docs/priors.md, docs/results.md)
+  prior_source: calibrated      # llm.prior_source there, with llm.bench_prior_calibration: every
+                                # surface holds 3 objects, so the fit divides by the base rate
+                                # (docs/priors.md, docs/results.md)

@@ -53,6 +53,13 @@ elif [ ! -d "$ROOT/.venv" ]; then
   run_step "python virtual environment .venv" /usr/bin/python3 -m venv "$ROOT/.venv"
 fi
 
+# 2b. Plotting (matplotlib in .venv, from PyPI): the figures of docs/ (scripts/plots/) ------
+MPL_VERSION=3.11.2
+if ! "$ROOT/.venv/bin/python" -c "import matplotlib, sys; sys.exit(matplotlib.__version__ != '$MPL_VERSION')" 2>/dev/null; then
+  run_step "matplotlib $MPL_VERSION into .venv" "$ROOT/.venv/bin/python" -m pip \
+    --disable-pip-version-check install "matplotlib==$MPL_VERSION"
+fi
+
 # 3. Build ---------------------------------------------------------------------------------
 if [ ! -f "$BUILD/build.ninja" ]; then
   run_step "cmake configure into $BUILD" cmake -S "$ROOT" -B "$BUILD" -G Ninja \

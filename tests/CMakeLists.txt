@@ -5,6 +5,15 @@ coco_script_test(NAME launch_supervisor
 coco_script_test(NAME lcm_spy
   COMMAND ${CMAKE_SOURCE_DIR}/tests/integration/lcm_spy_test.sh
   LABELS integration TIMEOUT 180)
+coco_script_test(NAME standin_config
+  COMMAND ${CMAKE_SOURCE_DIR}/tests/integration/standin_config_test.sh
+  LABELS unit TIMEOUT 60)
+# The stand-in for a hosted model (modules/llm/server/standin_server.py): schema, quality,
+# determinism, validation, over HTTP on 127.0.0.1 (standard-library Python only).
+coco_script_test(NAME standin_server
+  COMMAND /usr/bin/python3 -m unittest discover -s ${CMAKE_SOURCE_DIR}/modules/llm/server
+          -p test_standin_server.py -v
+  LABELS unit TIMEOUT 120)
 
 # End-to-end: the whole simulated stack (needs the offline model servers from setup).
 coco_script_test(NAME e2e_demo_methods

@@ -32,7 +32,9 @@
 #include "coco/estimator/estimator.h"
 #include "coco/executor/in_process.h"
 #include "coco/generator/generator.h"
+#include "coco/llm/calibration.h"
 #include "coco/llm/gateway.h"
+#include "coco/llm/prior_data.h"
 
 namespace fs = std::filesystem;
 using coco::bench::EpisodeRow;
@@ -46,11 +48,11 @@ const std::vector<std::string> kAllLayouts = {"4r8s", "4r16s", "6r12s", "6r24s",
 // (human_comodel: also the similarity queries) answered by this tool.
 const std::vector<std::string> kAllMethods = {
     "baseline", "comodel",   "mcqa",   "mcqa_comodel", "lgbu",
-    "mcqa_lgbu", "oracle", "human_prior", "human_comodel"};
+    "mcqa_lgbu", "oracle", "human_prior", "human_comodel", "human_answers"};
 
 // The estimator method a benchmark method runs as (references: the LLM path they answer).
 std::string RunsAs(const std::string& method) {
-  if (method == "oracle" || method == "human_prior") return "mcqa";
+  if (method == "oracle" || method == "human_prior" || method == "human_answers") return "mcqa";
   if (method == "human_comodel") return "mcqa_comodel";
   return method;
 }
@@ -140,6 +142,52 @@ coco::executor::AnswerFn HumanPriorAnswers(const coco::generator::PlacementModel
   };
 }
 
+// The human_answers reference: the MCQA path whose prior questions are answered as a perfect
+// model would answer the paper's questions ("where is an X usually found?"), from the
+// annotators' per-object distribution alone (it knows nothing of how the generator fills a
+// household): rooms = PlacementModel::RoomTypeDistribution over the household's room types;
+// surfaces = per room the placement weight of each surface's type, normalised within the
+// room (uniform if all 0), each room's block with mass 1 / rooms, as the gateway answers a
+// lettered question per room (Gateway::Prior). The stand-in model server at quality 1 gives
+// the same answers through the real protocol.
+coco::executor::AnswerFn HumanAnswers(const coco::generator::PlacementModel* model,
+                                      const coco::core::Household& truth,
+                                      coco::executor::AnswerFn inner) {
+  if (!model) throw std::invalid_argument("human_answers needs the Housekeep model: give --housekeep");
+  return [model, truth, inner](const coco::estimator::LlmQuery& q, std::string* fallback) {
+    using coco::estimator::QueryKind;
+    if (q.kind != QueryKind::kPriorRoom && q.kind != QueryKind::kPriorSurface)
+      return inner(q, fallback);
+    coco::estimator::LlmAnswer a;
+    if (q.kind == QueryKind::kPriorRoom) {
+      std::vector<std::string> types;
+      for (const auto& r : truth.rooms) types.push_back(r.type.empty() ? r.name : r.type);
+      a.distribution = model->Known(q.object) ? model->RoomTypeDistribution(q.object, types)
+                                              : std::vector<double>(types.size(), 1.0 / types.size());
+    } else {
+      const int R = static_cast<int>(truth.rooms.size());
+      a.distribution.assign(truth.surfaces.size(), 0.0);
+      for (int r = 0; r < R; ++r) {
+        std::vector<int> in_room;
+        double sum = 0.0;
+        for (int s = 0; s < static_cast<int>(truth.surfaces.size()); ++s)
+          if (truth.RoomOfSurface(s) == r) {
+            in_room.push_back(s);
+            const std::string& type = truth.rooms[r].type.empty() ? truth.rooms[r].name : truth.rooms[r].type;
+            const auto* e = model->Find(type, truth.surfaces[s].type, q.object);
+            sum += a.distribution[s] = e ? e->weight : 0.0;  // dropped: weight 0
+          }
+        for (int s : in_room)
+          a.distribution[s] = (sum > 0.0 ? a.distribution[s] / sum : 1.0 / in_room.size()) / R;
+      }
+    }
+    if (a.distribution.size() != q.options.size())
+      throw std::logic_error(
+          "human_answers: options of the prior query do not follow the household order");
+    return a;
+  };
+}
+
 // The `bench:` section of the config: what coco_bench changes for generated households.
 // Their co-location statistics are measured (coco_fit_colocation on households of train
 // objects), so the benchmark uses the fitted map; the deployment default of the estimator
@@ -149,17 +197,19 @@ struct BenchSettings {
   std::string colocation_map = "config/colocation/housekeep_name.yaml";  ///< the methods' source
   /// human_comodel's source is the annotations: its own map.
   std::string annotation_colocation_map = "config/colocation/housekeep_annotation.yaml";
-  /// llm.prior_source on generated households. In paper mode every surface holds
-  /// objects_per_surface objects, so a receptacle's base rate says nothing about where one
-  /// object is (measured: MCQA -74 % against Baseline with model_x_base_rate): the model alone.
-  std::string prior_source = "model";
+  /// llm.prior_source on generated households; calibrated uses llm.bench_prior_calibration
+  /// (the model's calibration fitted on val households: coco_bench --fit-calibration). In
+  /// paper mode every surface holds objects_per_surface objects, so a popular receptacle
+  /// holds any one object less often: the fit divides by the base rate (docs/priors.md).
+  std::string prior_source = "calibrated";
   /// planner.detect_cost_scale (c_a) there. The deployment's c_a is set on the apartment,
   /// where a look in the wrong room costs a 5 m drive each way; on generated households c_a
   /// measured insensitive on val within noise (docs/planner.md), and the sweep ran with 4.
   double detect_cost_scale = 4.0;
   void Read(coco::core::ConfigReader& r) {
     r.Get("detect_cost_scale", &detect_cost_scale, coco::core::Range::Positive());
-    r.GetChoice("prior_source", &prior_source, {"model", "base_rate", "model_x_base_rate"});
+    r.GetChoice("prior_source", &prior_source,
+                {"model", "base_rate", "model_x_base_rate", "calibrated"});
     r.GetChoice("similarity_transform", &similarity_transform,
                 {"identity", "affine_clamp", "calibrated"});
     r.Get("colocation_map", &colocation_map);
@@ -172,6 +222,7 @@ struct Job {
   int index = 0;
   uint64_t seed = 0;
   std::string method;
+  std::string label;  ///< the row's method column: method, or method@variant (--variant)
 };
 
 // Who answers a method's LLM queries: the gateway, with the references' priors (and
@@ -185,6 +236,7 @@ coco::executor::AnswerFn AnswersFor(const std::string& method, const coco::core:
   if (method == "oracle") answers = OracleAnswers(truth, answers);
   if (method == "human_prior" || method == "human_comodel")
     answers = HumanPriorAnswers(model, splits, gcfg, truth, method == "human_comodel", answers);
+  if (method == "human_answers") answers = HumanAnswers(model, truth, answers);
   return answers;
 }
 
@@ -235,7 +287,7 @@ EpisodeRow RunOne(const coco::core::Household& truth, const coco::executor::Stac
   EpisodeRow r;
   r.layout = job.layout;
   r.household_seed = job.seed;
-  r.method = job.method;
+  r.method = job.label.empty() ? job.method : job.label;
   r.success = res.report.success;
   r.replans = res.report.replans;
   r.planning_s = res.report.planning_s;
@@ -311,6 +363,7 @@ void WriteSummary(const std::string& out, const std::vector<EpisodeRow>& rows,
   }
   if (layouts.empty()) layouts = Ordered(kAllLayouts, pl);
   if (methods.empty()) methods = Ordered(kAllMethods, pm);
+  coco::core::WriteFileAtomic(out + "/summary.csv", coco::bench::SummaryCsv(rows, layouts, methods));
   coco::core::WriteFileAtomic(out + "/summary.md",
                               coco::bench::SummaryMarkdown(rows, layouts, methods, adversarial));
   coco::bench::WriteFigures(out, rows, layouts, methods, adversarial);
@@ -387,6 +440,91 @@ int PriorRanks(const coco::executor::StackConfig& cfg, const coco::generator::Ge
   return 0;
 }
 
+// --fit-calibration: fits the prior calibration (coco/llm/calibration.h) of the configured
+// model for generated households, on households whose targets come from the val split: per
+// household the model's answers to the estimator's own room and surface questions, the train
+// split's base rate over the same options, and the true room (room level) and the true
+// surface among its room's surfaces (surface level: the estimator keeps bel(x_s | x_r)).
+int FitCalibration(const coco::executor::StackConfig& cfg,
+                   const coco::generator::GeneratorData& data,
+                   const coco::generator::GeneratorConfig& gcfg,
+                   const std::vector<std::string>& layouts, int problems, uint64_t seed,
+                   const std::string& out, const std::string& command) {
+  coco::llm::LlmConfig mc = cfg.llm;
+  mc.prior_source = "model";  // the model's answer as it is; the base rate from the data
+  coco::llm::Gateway gw(mc);
+  const auto pd = coco::llm::PriorData::Load(mc.prior_data_csv, mc.prior_data_splits,
+                                             mc.prior_data_split, mc.prior_data_normalisation);
+  std::vector<coco::llm::CalibrationItem> rooms, surfaces;
+  int fallbacks = 0;
+  std::string first_fallback;
+  const auto spec = coco::estimator::ParseMethod("mcqa");
+  for (const auto& l : layouts) {
+    for (int i = 0; i < problems; ++i) {
+      const uint64_t hs = coco::core::DeriveSeed(seed, l + ":" + std::to_string(i));
+      const auto truth = coco::generator::Generate(data.model, data.Splits(), gcfg,
+                                                   coco::generator::LayoutSpec::Parse(l), hs, false);
+      const auto known = truth.KnownLayout();
+      const std::string target = truth.task.target;
+      const int ts = truth.SurfaceIndex(truth.objects[truth.ObjectIndex(target)].surface);
+      const int tr = truth.RoomOfSurface(ts);
+      for (const auto& q : coco::estimator::RequiredQueries(known, {target}, spec)) {
+        const bool room = q.kind == coco::estimator::QueryKind::kPriorRoom;
+        if (!room && q.kind != coco::estimator::QueryKind::kPriorSurface) continue;
+        const coco::llm::Reply r = gw.ModelPrior(
+            room ? coco::llm::PriorKind::kRoom : coco::llm::PriorKind::kSurface, q.object, q.options);
+        if (r.status == coco::llm::ReplyStatus::kError)
+          throw std::runtime_error("--fit-calibration: " + q.object + ": " + r.reason);
+        if (!r.ok() && fallbacks++ == 0) first_fallback = q.object + ": " + r.reason;
+        const std::vector<double> base =
+            room ? pd->RoomBaseRate(q.options) : pd->SurfaceBaseRate(q.options);
+        coco::llm::CalibrationItem it;
+        if (room) {
+          it = {r.distribution, base, std::vector<double>(q.options.size(), 0.0)};
+          it.reference[tr] = 1.0;
+          rooms.push_back(std::move(it));
+          continue;
+        }
+        for (int s = 0; s < static_cast<int>(known.surfaces.size()); ++s)
+          if (known.RoomOfSurface(s) == tr) {
+            it.model.push_back(r.distribution[s]);
+            it.base.push_back(base[s]);
+            it.reference.push_back(s == ts ? 1.0 : 0.0);
+          }
+        if (it.model.size() >= 2) surfaces.push_back(std::move(it));
+      }
+    }
+    std::cerr << "coco_bench: --fit-calibration: " << l << " done (" << rooms.size()
+              << " room questions so far)\n";
+  }
+  if (fallbacks > 0)
+    std::cerr << "coco_bench: --fit-calibration: " << fallbacks
+              << " fallback answers (first: " << first_fallback << "); is the model server up?\n";
+  coco::llm::PriorCalibration c;
+  const double floor = mc.prob_floor;
+  const coco::llm::LevelFit fr = coco::llm::FitLevel(rooms, floor);
+  const coco::llm::LevelFit fs = coco::llm::FitLevel(surfaces, floor);
+  c.room = fr.cal;
+  c.surface = fs.cal;
+  c.fit.world = "benchmark";
+  c.fit.split = gcfg.target_split;
+  c.fit.model = mc.model + " (" + mc.prior_mode + ", examples " + std::to_string(mc.prior_examples) + ")";
+  c.fit.command = command;
+  c.fit.room_questions = fr.questions;
+  c.fit.surface_questions = fs.questions;
+  c.fit.room_ll = fr.ll;
+  c.fit.room_ll_model = fr.ll_model;
+  c.fit.room_ll_uniform = fr.ll_uniform;
+  c.fit.surface_ll = fs.ll;
+  c.fit.surface_ll_model = fs.ll_model;
+  c.fit.surface_ll_uniform = fs.ll_uniform;
+  const std::string yaml = coco::llm::PriorCalibrationToYaml(c);
+  coco::core::WriteFileAtomic(out, yaml);
+  std::cout << yaml;
+  std::cerr << "coco_bench: wrote " << out << " (" << fallbacks << " fallbacks)\n";
+  return fallbacks > 0 ? 1 : 0;
+}
+
 int Scenario(const std::string& path, const coco::executor::StackConfig& cfg,
              const std::vector<std::string>& methods, int replan_limit,
              const coco::generator::PlacementModel* model,
@@ -394,7 +532,7 @@ int Scenario(const std::string& path, const coco::executor::StackConfig& cfg,
   const coco::core::Household truth = coco::core::LoadLayout(path);
   coco::llm::Gateway gateway(cfg.llm);
   for (const auto& m : methods) {
-    Job job{fs::path(path).stem().string(), 0, cfg.seed, m};
+    Job job{fs::path(path).stem().string(), 0, cfg.seed, m, m};
     std::vector<coco::core::DetectRecord> detects;
     const EpisodeRow r =
         RunOne(truth, cfg, job, replan_limit, &gateway, model, nullptr, gcfg, nullptr, &detects);
@@ -443,6 +581,16 @@ int main(int argc, char** argv) {
                  "only these household seeds (column household_seed of episodes.csv; repeatable): "
                  "rerun one row, e.g. with --log-level info");
   app.add_flag("--adversarial", adversarial, "uniform object placements (Fig. 6)");
+  std::string variant, target_split, fit_calibration;
+  app.add_option("--variant", variant,
+                 "label the rows METHOD@LABEL (e.g. a second config: --config config/standin.yaml "
+                 "--variant standin_q1); labels starting with 'standin' are references");
+  app.add_option("--target-split", target_split,
+                 "override generator.target_split (val: choose and fit; test: report)")
+      ->check(CLI::IsMember({"train", "val", "test", "all"}));
+  app.add_option("--fit-calibration", fit_calibration,
+                 "no episodes: fit the configured model's prior calibration on households of "
+                 "--target-split (default val) and write it to this YAML file");
   bool prior_ranks = false;
   app.add_flag("--prior-ranks", prior_ranks,
                "no episodes: the rank of the true surface in each method's initial belief "
@@ -490,7 +638,8 @@ int main(int argc, char** argv) {
     auto cfg = coco::executor::StackConfig::Load(config);
     if (scenario.empty()) {
       if (housekeep.empty()) throw std::invalid_argument("--housekeep PATH is required");
-      if (out.empty() && !prior_ranks) throw std::invalid_argument("--out DIR is required");
+      if (out.empty() && !prior_ranks && fit_calibration.empty())
+        throw std::invalid_argument("--out DIR is required");
     }
     int shard_i = 0, shard_n = 1;
     if (!shard_s.empty()) {
@@ -507,6 +656,13 @@ int main(int argc, char** argv) {
     }
     if (!similarity_transform.empty()) bench.similarity_transform = similarity_transform;
     if (!prior_source.empty()) bench.prior_source = prior_source;
+    if (!fit_calibration.empty() && target_split.empty()) target_split = "val";
+    if (!fit_calibration.empty() && target_split == "test")
+      throw std::invalid_argument("--fit-calibration: fit on val (or train) households, "
+                                  "never on the test split that is reported");
+    if (!target_split.empty()) gcfg.target_split = target_split;
+    if (variant.find_first_of("@, ") != std::string::npos)
+      throw std::invalid_argument("--variant '" + variant + "': no '@', ',' or spaces");
     if (!housekeep.empty()) gcfg.housekeep_csv = housekeep;
     if (!splits.empty()) gcfg.splits_yaml = splits;
     const bool human = std::any_of(methods.begin(), methods.end(), [](const std::string& m) {
@@ -524,9 +680,17 @@ int main(int argc, char** argv) {
     // Generated households from here on: the bench section's prior (scenarios keep the
     // config's, above).
     cfg.llm.prior_source = bench.prior_source;
+    if (!cfg.llm.bench_prior_calibration.empty())
+      cfg.llm.prior_calibration = cfg.llm.bench_prior_calibration;
+    cfg.llm.Validate();
     cfg.planner.detect_cost_scale = bench.detect_cost_scale;
     const auto data = coco::generator::LoadGeneratorData(gcfg);
     const auto& model = data.model;
+    if (!fit_calibration.empty()) {
+      std::string command = "coco_bench";
+      for (int a = 1; a < argc; ++a) command += std::string(" ") + argv[a];
+      return FitCalibration(cfg, data, gcfg, layouts, problems, seed, fit_calibration, command);
+    }
     if (prior_ranks)
       return PriorRanks(cfg, data, gcfg, layouts, methods, problems, seed, adversarial);
 
@@ -548,7 +712,8 @@ int main(int argc, char** argv) {
         const bool wanted = only_households.empty() || listed;
         for (const auto& m : methods) {
           const bool mine = index++ % shard_n == shard_i;
-          if (mine && wanted && !done.count({l, hs, m})) todo.push_back({l, i, hs, m});
+          const std::string label = variant.empty() ? m : m + "@" + variant;
+          if (mine && wanted && !done.count({l, hs, label})) todo.push_back({l, i, hs, m, label});
         }
       }
     if (!only_households.empty() && !household_found)
@@ -584,7 +749,9 @@ int main(int argc, char** argv) {
     for (int t = 0; t < jobs; ++t) threads.emplace_back(worker);
     for (auto& t : threads) t.join();
 
-    WriteSummary(out, coco::bench::ReadEpisodes(csv), layouts, methods, adversarial);
+    std::vector<std::string> labels;
+    for (const auto& m : methods) labels.push_back(variant.empty() ? m : m + "@" + variant);
+    WriteSummary(out, coco::bench::ReadEpisodes(csv), layouts, labels, adversarial);
     const coco::llm::GatewayStats st = gateway.stats();
     std::cerr << "coco_bench: LLM " << st.http_calls << " HTTP calls, " << st.cache_hits
               << " cache hits, " << st.fallbacks << " fallbacks (cache "

@@ -11,6 +11,7 @@ coco_library(NAME coco_llm
     src/scoring.cpp
     src/gateway.cpp
     src/prior_data.cpp
+    src/calibration.cpp
   DEPS coco_core coco_housekeep CURL::libcurl nlohmann_json::nlohmann_json SQLite::SQLite3 Threads::Threads
   PRIVATE_DEPS spdlog::spdlog)
 
@@ -39,7 +40,7 @@ coco_executable(NAME coco_llm_cache
 # Unit: pure functions, the cache, and the client against a scripted HTTP server in-process.
 coco_gtest(NAME llm_unit_test
   SOURCES test/prompts_test.cpp test/parse_test.cpp test/scoring_test.cpp test/cache_test.cpp
-          test/config_test.cpp test/prior_data_test.cpp
+          test/config_test.cpp test/prior_data_test.cpp test/calibration_test.cpp
   DEPS coco_llm
   LABELS unit)
 
@@ -61,3 +62,10 @@ coco_gtest(NAME llm_real_model_test
   DEPS coco_llm
   LABELS llm
   TIMEOUT 600)
+
+# The MCQA prior through the real OpenAI protocol against the stand-in for a hosted model
+# (server/standin_server.py, started by the test on a free port with a synthetic table).
+coco_gtest(NAME llm_standin_test
+  SOURCES test/standin_test.cpp
+  DEPS coco_llm
+  LABELS integration)

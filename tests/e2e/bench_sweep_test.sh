@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# e2e: a small coco_bench sweep (2 layouts x 5 households x all 9 methods) writes one CSV row per
+# e2e: a small coco_bench sweep (2 layouts x 5 households x all 10 methods) writes one CSV row per
 # episode, summary.md with Tables II and III for every method (cells recomputed here from the
 # CSV: paired difference to the best method, t-interval with df = n - 1), the figures; a rerun
 # appends nothing (resume), a row cut short by a kill is re-run, shards + merge give the same
@@ -19,7 +19,7 @@ rm -rf "$OUT"; mkdir -p "$OUT"
 fail() { echo "FAIL: $*"; exit 1; }
 
 ARGS=(--housekeep "$HK" --layouts 4r8s,6r12s --problems 5 --methods all --jobs 2)
-N_METHODS=9  # baseline comodel mcqa mcqa_comodel lgbu mcqa_lgbu oracle human_prior human_comodel
+N_METHODS=10  # baseline comodel mcqa mcqa_comodel lgbu mcqa_lgbu oracle human_prior human_comodel human_answers
 EXPECT=$((2 * 5 * N_METHODS))
 
 echo "== sweep"
@@ -36,7 +36,7 @@ awk -F, 'NR > 1 && NF != 10 { bad = 1 } END { exit bad }' "$CSV" || fail "a row 
 dups=$(tail -n +2 "$CSV" | cut -d, -f1-3 | sort | uniq -d | wc -l)
 (( dups == 0 )) || fail "$dups duplicate (layout, household, method) rows"
 for l in 4r8s 6r12s; do
-  for m in baseline comodel mcqa mcqa_comodel lgbu mcqa_lgbu oracle human_prior human_comodel; do
+  for m in baseline comodel mcqa mcqa_comodel lgbu mcqa_lgbu oracle human_prior human_comodel human_answers; do
     n=$(awk -F, -v l=$l -v m=$m '$1 == l && $3 == m' "$CSV" | wc -l)
     (( n == 5 )) || fail "$l/$m has $n rows, expected 5"
   done
@@ -51,8 +51,9 @@ rows = list(csv.DictReader(open(sys.argv[1])))
 text = open(sys.argv[2]).read()
 names = {"baseline": "Baseline", "comodel": "Co-Model", "mcqa": "MCQA",
          "mcqa_comodel": "MCQA with Co-Model", "lgbu": "LGBU", "mcqa_lgbu": "MCQA with LGBU",
-         "oracle": "Oracle", "human_prior": "Human prior",
-         "human_comodel": "Human prior with annotation Co-Model"}
+         "oracle": "Oracle (reference)", "human_prior": "Human prior (reference)",
+         "human_comodel": "Human prior with annotation Co-Model (reference)",
+         "human_answers": "Human answers (reference)"}
 t975 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571}
 layouts = ["4r8s", "6r12s"]
 def table(title):
@@ -76,7 +77,7 @@ for title, metric in [("Table II", lambda r: float(r["planning_s"]) + float(r["e
                 v.setdefault(r["method"], {})[r["household_seed"]] = metric(r)
         means = {m: sum(x.values()) / len(x) for m, x in v.items()}
         order = ["baseline", "comodel", "mcqa", "mcqa_comodel", "lgbu", "mcqa_lgbu", "oracle",
-                 "human_prior", "human_comodel"]
+                 "human_prior", "human_comodel", "human_answers"]
         # The best of the paper's six; the references' rows are their difference to it.
         best = min(order[:6], key=lambda m: (means[m], order.index(m)))
         for m in order:

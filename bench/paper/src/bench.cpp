@@ -152,13 +152,22 @@ std::string DisplayName(const std::string& method) {
       {"mcqa_lgbu", "MCQA with LGBU"},
       {"oracle", "Oracle"},
       {"human_prior", "Human prior"},
-      {"human_comodel", "Human prior with annotation Co-Model"}};
-  const auto it = kNames.find(method);
-  return it == kNames.end() ? method : it->second;
+      {"human_comodel", "Human prior with annotation Co-Model"},
+      {"human_answers", "Human answers"}};
+  // method@variant (coco_bench --variant): "MCQA [standin_q1]".
+  const size_t at = method.find('@');
+  const std::string base = method.substr(0, at);
+  const auto it = kNames.find(base);
+  const std::string name = it == kNames.end() ? base : it->second;
+  return at == std::string::npos ? name : name + " [" + method.substr(at + 1) + "]";
 }
 
 bool IsReference(const std::string& method) {
-  return method == "oracle" || method == "human_prior" || method == "human_comodel";
+  const size_t at = method.find('@');
+  if (at != std::string::npos && method.compare(at + 1, 7, "standin") == 0) return true;
+  const std::string base = method.substr(0, at);
+  return base == "oracle" || base == "human_prior" || base == "human_comodel" ||
+         base == "human_answers";
 }
 
 double Value(const EpisodeRow& r, Metric m) {
@@ -217,6 +226,37 @@ void LayoutHeader(const std::vector<std::string>& layouts, std::ostringstream* o
   *o << "\n";
 }
 
+// A method's name in the tables: references say so.
+std::string TableName(const std::string& m) {
+  return DisplayName(m) + (IsReference(m) ? " (reference)" : "");
+}
+
+// Per layout the paired difference of each method to Baseline, marked "slower" when Baseline
+// is significantly faster (mean - CI > 0) and "faster" when the method is (mean + CI < 0).
+std::string VersusBaselineTable(const Samples& s, const std::vector<std::string>& layouts,
+                                const std::vector<std::string>& methods, int digits) {
+  std::ostringstream o;
+  LayoutHeader(layouts, &o);
+  for (const auto& m : methods) {
+    if (m == "baseline") continue;
+    o << "| " << TableName(m) << " |";
+    for (const auto& l : layouts) {
+      const auto lit = s.find(l);
+      if (lit == s.end() || !lit->second.count(m) || !lit->second.count("baseline")) {
+        o << " - |";
+        continue;
+      }
+      const MeanCi d = PairedDifference(lit->second.at(m), lit->second.at("baseline"));
+      const bool ci = std::isfinite(d.half_width);
+      o << " " << Fmt(d.mean, digits) << " ± " << Fmt(d.half_width, digits)
+        << (ci && d.mean - d.half_width > 0.0 ? " slower" : "")
+        << (ci && d.mean + d.half_width < 0.0 ? " faster" : "") << " |";
+    }
+    o << "\n";
+  }
+  return o.str();
+}
+
 std::string PairedTable(const Samples& s, const std::vector<std::string>& layouts,
                         const std::vector<std::string>& methods, int digits) {
   std::ostringstream o;
@@ -233,7 +273,7 @@ std::string PairedTable(const Samples& s, const std::vector<std::string>& layout
     best[l] = it == s.end() ? "" : BestMethod(it->second, candidates);
   }
   for (const auto& m : methods) {
-    o << "| **" << DisplayName(m) << "** |";
+    o << "| **" << TableName(m) << "** |";
     for (const auto& l : layouts) {
       const auto lit = s.find(l);
       if (lit == s.end() || !lit->second.count(m) || best[l].empty()) {
@@ -260,7 +300,7 @@ std::string MeansTable(const Samples& s, const std::vector<std::string>& layouts
   std::ostringstream o;
   LayoutHeader(layouts, &o);
   for (const auto& m : methods) {
-    o << "| " << DisplayName(m) << " |";
+    o << "| " << TableName(m) << " |";
     for (const auto& l : layouts) {
       const auto lit = s.find(l);
       if (lit == s.end() || !lit->second.count(m)) {
@@ -314,10 +354,13 @@ std::string SummaryMarkdown(const std::vector<EpisodeRow>& rows,
       sum += 1.0 - MeanWithCi(a).mean / mb;
       ++n;
     }
-    o << "| " << DisplayName(m) << " | " << (n ? Fmt(100.0 * sum / n, 1) : "n/a") << " | " << n
+    o << "| " << TableName(m) << " | " << (n ? Fmt(100.0 * sum / n, 1) : "n/a") << " | " << n
       << " |\n";
   }
-  o << "\n## Mean cumulative time [s] (mean ± 95% CI of the mean)\n\n"
+  o << "\n## Cumulative time [s] against Baseline, paired per household\n\n"
+    << "Mean ± 95% CI of (method - Baseline); slower / faster: the CI excludes 0.\n\n"
+    << VersusBaselineTable(time, layouts, methods, 1) << "\n";
+  o << "## Mean cumulative time [s] (mean ± 95% CI of the mean)\n\n"
     << MeansTable(time, layouts, methods, 1) << "\n";
   o << "## Mean replans (mean ± 95% CI of the mean)\n\n"
     << MeansTable(replans, layouts, methods, 2) << "\n";
@@ -333,8 +376,55 @@ std::string SummaryMarkdown(const std::vector<EpisodeRow>& rows,
           ok += r.success ? 1 : 0;
           fb += r.fallbacks;
         }
-      if (n) o << "| " << l << " | " << DisplayName(m) << " | " << n << " | " << ok << " | " << fb
+      if (n) o << "| " << l << " | " << TableName(m) << " | " << n << " | " << ok << " | " << fb
                << " |\n";
+    }
+  return o.str();
+}
+
+std::string SummaryCsv(const std::vector<EpisodeRow>& rows, const std::vector<std::string>& layouts,
+                       const std::vector<std::string>& methods) {
+  const Samples time = Collect(rows, Metric::kTime);
+  const Samples replans = Collect(rows, Metric::kReplans);
+  std::ostringstream o;
+  o << "layout,method,display_name,reference,n,successes,fallbacks,time_mean_s,time_ci_s,"
+       "replans_mean,replans_ci,time_vs_baseline_mean_s,time_vs_baseline_ci_s,"
+       "replans_vs_baseline_mean,replans_vs_baseline_ci,time_reduction_vs_baseline\n";
+  auto num = [](double v) {
+    if (!std::isfinite(v)) return std::string();
+    char b[32];
+    std::snprintf(b, sizeof(b), "%.6g", v);
+    return std::string(b);
+  };
+  for (const auto& l : layouts)
+    for (const auto& m : methods) {
+      const auto tl = time.find(l);
+      if (tl == time.end() || !tl->second.count(m)) continue;
+      int ok = 0, fb = 0;
+      for (const auto& r : rows)
+        if (r.layout == l && r.method == m) {
+          ok += r.success ? 1 : 0;
+          fb += r.fallbacks;
+        }
+      std::vector<double> t, rp;
+      for (const auto& kv : tl->second.at(m)) t.push_back(kv.second);
+      for (const auto& kv : replans.at(l).at(m)) rp.push_back(kv.second);
+      const MeanCi ct = MeanWithCi(t), cr = MeanWithCi(rp);
+      o << l << "," << m << "," << DisplayName(m) << "," << (IsReference(m) ? 1 : 0) << ","
+        << ct.n << "," << ok << "," << fb << "," << num(ct.mean) << "," << num(ct.half_width) << ","
+        << num(cr.mean) << "," << num(cr.half_width) << ",";
+      if (m != "baseline" && tl->second.count("baseline")) {
+        const MeanCi dt = PairedDifference(tl->second.at(m), tl->second.at("baseline"));
+        const MeanCi dr = PairedDifference(replans.at(l).at(m), replans.at(l).at("baseline"));
+        std::vector<double> b;
+        for (const auto& kv : tl->second.at("baseline")) b.push_back(kv.second);
+        const double mb = MeanWithCi(b).mean;
+        o << num(dt.mean) << "," << num(dt.half_width) << "," << num(dr.mean) << ","
+          << num(dr.half_width) << "," << (mb > 0 ? num(1.0 - ct.mean / mb) : "");
+      } else {
+        o << ",,,,";
+      }
+      o << "\n";
     }
   return o.str();
 }

@@ -128,7 +128,28 @@ TEST(BenchSummary, OracleIsAReferenceNotTheBest) {
   }
   const std::string md = SummaryMarkdown(rows, {"4r8s"}, {"mcqa", "oracle"}, false);
   EXPECT_NE(md.find("| **MCQA** | 0 |"), std::string::npos) << md;
-  EXPECT_NE(md.find("| **Oracle** | -2.0 ± 2.5 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| **Oracle (reference)** | -2.0 ± 2.5 |"), std::string::npos) << md;
+}
+
+TEST(BenchSummary, CsvHasTheNumbersBehindTheTables) {
+  // Baseline 10, 20, 30 s; MCQA 8, 14, 26 s: d = -2, -6, -4 -> mean -4, sd 2,
+  // CI 4.303 * 2 / sqrt(3) = 4.96868; reduction 1 - 16 / 20 = 0.2.
+  std::vector<EpisodeRow> rows;
+  const double base[] = {10, 20, 30}, mcqa[] = {8, 14, 26};
+  for (uint64_t s = 1; s <= 3; ++s) {
+    rows.push_back({"4r8s", s, "baseline", true, 2, 0, base[s - 1], 1, 0, 0});
+    rows.push_back({"4r8s", s, "mcqa@standin_q1", s != 2, 1, 0, mcqa[s - 1], 1, 0, 1});
+  }
+  const std::string csv = SummaryCsv(rows, {"4r8s"}, {"baseline", "mcqa@standin_q1"});
+  EXPECT_NE(csv.find("4r8s,baseline,Baseline,0,3,3,0,20,24.84"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("4r8s,mcqa@standin_q1,MCQA [standin_q1],1,3,2,3,16,"), std::string::npos)
+      << csv;
+  EXPECT_NE(csv.find(",-4,4.96868,-1,0,0.2\n"), std::string::npos) << csv;
+  EXPECT_TRUE(IsReference("mcqa@standin_q1"));
+  EXPECT_FALSE(IsReference("mcqa@uncalibrated"));
+  EXPECT_TRUE(IsReference("human_answers"));
+  const std::string md = SummaryMarkdown(rows, {"4r8s"}, {"baseline", "mcqa@standin_q1"}, false);
+  EXPECT_NE(md.find("| MCQA [standin_q1] (reference) | -4.0 ± 5.0 |"), std::string::npos) << md;
 }
 
 }  // namespace

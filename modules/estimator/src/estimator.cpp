@@ -134,20 +134,24 @@ void Estimator::Initialize(const std::vector<std::string>& task_objects,
       }
       NormalizeInPlace(&o.room_prob, "room prior");
       o.surface_given_room = sp->second;
-      for (double& p : o.surface_given_room) {
+      for (double& p : o.surface_given_room)
         if (!std::isfinite(p) || p < 0.0)
           throw std::invalid_argument("Initialize: surface prior of '" + k +
                                       "' not a probability");
-        p = std::max(p, floor);
-      }
       // The surface prior is a distribution over all surfaces; bel(x_s | x_r) is it
-      // conditioned on each room. A room with no surface mass gets uniform.
+      // conditioned on each room (a room with no surface mass gets uniform), then floored:
+      // the floor applies to what the filter keeps, whatever share of the whole answer the
+      // room had (the paper asks surfaces per room; docs/estimator.md).
       for (int r = 0; r < R; ++r) {
         double sum = 0.0;
         for (int s : room_surfaces_[r]) sum += o.surface_given_room[s];
-        for (int s : room_surfaces_[r])
-          o.surface_given_room[s] =
-              sum > 0.0 ? o.surface_given_room[s] / sum : 1.0 / room_surfaces_[r].size();
+        double floored = 0.0;
+        for (int s : room_surfaces_[r]) {
+          double& p = o.surface_given_room[s];
+          p = std::max(sum > 0.0 ? p / sum : 1.0 / room_surfaces_[r].size(), floor);
+          floored += p;
+        }
+        for (int s : room_surfaces_[r]) o.surface_given_room[s] /= floored;
       }
     }
     o.visibility.assign(S, 0.0);

@@ -250,8 +250,9 @@ TEST(HandWorked, AffineClampTransform) {
 }
 
 TEST(HandWorked, McqaPriorFlooredAndConditioned) {
-  // Room answer (0.9, 0.1); surface answer over all surfaces (0.6, 0.0, 0.4): floored at 0.01
-  // -> (0.6, 0.01, 0.4); conditioned per room: coffee 0.6/0.61, bench 0.01/0.61, table 1.
+  // Room answer (0.9, 0.1); surface answer over all surfaces (0.6, 0.0, 0.4): conditioned
+  // per room -> living room (1.0, 0.0), kitchen (1.0); floored at 0.01 within the room and
+  // renormalised: coffee 1/1.01, bench 0.01/1.01, table 1 (as an LGBU answer is, below).
   Fixture f("mcqa");
   SemanticInputs in;
   in.room_prior["apple"] = {0.9, 0.1};
@@ -259,8 +260,8 @@ TEST(HandWorked, McqaPriorFlooredAndConditioned) {
   f.Init(in);
   const auto& a = f.Apple();
   EXPECT_NEAR(a.room_prob[kLiving], 0.9, kTol);
-  EXPECT_NEAR(a.surface_given_room[kCoffee], 0.6 / 0.61, kTol);
-  EXPECT_NEAR(a.surface_given_room[kBench], 0.01 / 0.61, kTol);
+  EXPECT_NEAR(a.surface_given_room[kCoffee], 1.0 / 1.01, kTol);
+  EXPECT_NEAR(a.surface_given_room[kBench], 0.01 / 1.01, kTol);
   EXPECT_NEAR(a.surface_given_room[kTable], 1.0, kTol);
 }
 

@@ -2,14 +2,25 @@
 # Starts the offline model servers the LLM gateway talks to, on loopback only:
 #   llama-server (completions/chat, the GGUF model)   on 127.0.0.1:${COCO_LLM_PORT:-18081}
 #   embed_server.py (all-MiniLM-L6-v2 /v1/embeddings)  on 127.0.0.1:${COCO_EMBED_PORT:-18082}
-# and waits. SIGTERM/SIGINT stop both (the real llama-server binary is started directly, not
-# through the llama-cpp-server wrapper, whose child would outlive it). If either server dies,
-# the other is stopped and the script exits non-zero, so a supervisor can restart the pair.
+# and waits. SIGTERM/SIGINT stop them all (the real llama-server binary is started directly,
+# not through the llama-cpp-server wrapper, whose child would outlive it). If any server dies,
+# the others are stopped and the script exits non-zero, so a supervisor can restart them.
+#
+# --only standin starts instead the stand-in for a hosted model (a REFERENCE, never a default;
+# docs/llm.md): standin_server.py, the paper's MCQA prior answered from the Housekeep
+# annotations at quality Q, on 127.0.0.1:${COCO_STANDIN_PORT:-18085} (model names
+# annotator-standin, annotator-standin-q<Q>). Its table, $BUILD/standin/annotations.json
+# ($BUILD = ${COCO_BUILD_DIR:-<repo>/build}), is (re)written by $BUILD/bin/coco_annotations
+# when missing or older than the CSV (or the tool). It needs no venv (/usr/bin/python3).
 #
 #   modules/llm/server/run_model_servers.sh [--llm-port P] [--embed-port P] [--model FILE]
-#                                           [--only llm|embed] [--wait-ready]
+#                                           [--only llm|embed|standin] [--wait-ready]
+#                                           [--standin-quality Q] [--standin-port P]
+#                                           [--standin-seed S] [--housekeep CSV]
 # Environment: COCO_VENV (default <repo>/.venv), COCO_LLM_MODEL (GGUF file),
-# COCO_LLM_THREADS (default 2), COCO_LLM_CTX (default 2048).
+# COCO_LLM_THREADS (default 2), COCO_LLM_CTX (default 2048), COCO_BUILD_DIR (default
+# <repo>/build), COCO_STANDIN_PORT (default 18085), COCO_HOUSEKEEP_CSV (default
+# <repo>/../shared/housekeep/housekeep_rankings.csv).
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../../.." && pwd)"
 VENV="${COCO_VENV:-$ROOT/.venv}"
@@ -18,6 +29,11 @@ EMBED_PORT="${COCO_EMBED_PORT:-18082}"
 MODEL="${COCO_LLM_MODEL:-$VENV/models/gemma-3-270m-q4_k_m.gguf}"
 THREADS="${COCO_LLM_THREADS:-2}"
 CTX="${COCO_LLM_CTX:-2048}"
+STANDIN_PORT="${COCO_STANDIN_PORT:-18085}"
+STANDIN_QUALITY=1.0
+STANDIN_SEED=1
+HOUSEKEEP_CSV="${COCO_HOUSEKEEP_CSV:-$ROOT/../shared/housekeep/housekeep_rankings.csv}"
+BUILD="${COCO_BUILD_DIR:-$ROOT/build}"
 ONLY=""
 WAIT_READY=0
 while [[ $# -gt 0 ]]; do
@@ -26,16 +42,28 @@ while [[ $# -gt 0 ]]; do
     --embed-port) EMBED_PORT="$2"; shift 2 ;;
     --model) MODEL="$2"; shift 2 ;;
     --only) ONLY="$2"; shift 2 ;;
+    --standin-quality) STANDIN_QUALITY="$2"; shift 2 ;;
+    --standin-port) STANDIN_PORT="$2"; shift 2 ;;
+    --standin-seed) STANDIN_SEED="$2"; shift 2 ;;
+    --housekeep) HOUSEKEEP_CSV="$2"; shift 2 ;;
     --wait-ready) WAIT_READY=1; shift ;;
     *) echo "run_model_servers: unknown argument '$1'" >&2; exit 2 ;;
   esac
 done
+case "$ONLY" in
+  ""|llm|embed|standin) ;;
+  *) echo "run_model_servers: --only '$ONLY': expected llm, embed or standin" >&2; exit 2 ;;
+esac
 
 # Never reach out for weights or tokenizers at run time.
 export HF_HUB_OFFLINE=1 TRANSFORMERS_OFFLINE=1 HF_DATASETS_OFFLINE=1
 
 PY="$VENV/bin/python"
-[[ -x "$PY" ]] || { echo "run_model_servers: no venv at $VENV (run scripts/setup-llm.sh)" >&2; exit 1; }
+if [[ "$ONLY" == "standin" ]]; then
+  [[ -x "$PY" ]] || PY=/usr/bin/python3  # the stand-in is standard-library Python
+else
+  [[ -x "$PY" ]] || { echo "run_model_servers: no venv at $VENV (run scripts/setup-llm.sh)" >&2; exit 1; }
+fi
 
 pids=()
 stop_all() {
@@ -45,7 +73,7 @@ stop_all() {
 trap 'stop_all; exit 0' TERM INT
 trap 'stop_all' EXIT
 
-if [[ "$ONLY" != "embed" ]]; then
+if [[ "$ONLY" == "" || "$ONLY" == "llm" ]]; then
   [[ -f "$MODEL" ]] || { echo "run_model_servers: model file $MODEL missing (run scripts/setup-llm.sh)" >&2; exit 1; }
   # Importing llama_cpp_bin also restores its shared-library symlinks.
   BIN="$("$PY" -c 'import llama_cpp_bin; print(llama_cpp_bin.get_binary_path())')"
@@ -58,17 +86,39 @@ if [[ "$ONLY" != "embed" ]]; then
     --threads "$THREADS" --parallel 1 --no-webui --log-disable --swa-full &
   pids+=($!)
 fi
-if [[ "$ONLY" != "llm" ]]; then
+if [[ "$ONLY" == "" || "$ONLY" == "embed" ]]; then
   echo "run_model_servers: embed_server on 127.0.0.1:$EMBED_PORT"
   "$PY" "$ROOT/modules/llm/server/embed_server.py" --host 127.0.0.1 --port "$EMBED_PORT" &
+  pids+=($!)
+fi
+if [[ "$ONLY" == "standin" ]]; then
+  TABLE="$BUILD/standin/annotations.json"
+  TOOL="$BUILD/bin/coco_annotations"
+  [[ -f "$HOUSEKEEP_CSV" ]] || { echo "run_model_servers: Housekeep CSV $HOUSEKEEP_CSV missing (--housekeep CSV)" >&2; exit 1; }
+  if [[ ! -f "$TABLE" || "$TABLE" -ot "$HOUSEKEEP_CSV" || ( -x "$TOOL" && "$TABLE" -ot "$TOOL" ) ]]; then
+    [[ -x "$TOOL" ]] || { echo "run_model_servers: $TOOL missing (cmake --build build --target coco_annotations)" >&2; exit 1; }
+    mkdir -p "$BUILD/standin"
+    "$TOOL" --housekeep "$HOUSEKEEP_CSV" --out "$TABLE" ||
+      { echo "run_model_servers: coco_annotations failed for $HOUSEKEEP_CSV" >&2; exit 1; }
+  fi
+  echo "run_model_servers: standin_server (quality $STANDIN_QUALITY, seed $STANDIN_SEED, a reference) on 127.0.0.1:$STANDIN_PORT"
+  "$PY" "$ROOT/modules/llm/server/standin_server.py" --host 127.0.0.1 --port "$STANDIN_PORT" \
+    --table "$TABLE" --quality "$STANDIN_QUALITY" --seed "$STANDIN_SEED" &
   pids+=($!)
 fi
 
 if [[ $WAIT_READY -eq 1 ]]; then
   for _ in $(seq 1 300); do
     ok=1
-    [[ "$ONLY" == "embed" ]] || curl -sf "http://127.0.0.1:$LLM_PORT/health" >/dev/null || ok=0
-    [[ "$ONLY" == "llm" ]] || curl -sf "http://127.0.0.1:$EMBED_PORT/health" >/dev/null || ok=0
+    if [[ "$ONLY" == "" || "$ONLY" == "llm" ]]; then
+      curl -sf "http://127.0.0.1:$LLM_PORT/health" >/dev/null || ok=0
+    fi
+    if [[ "$ONLY" == "" || "$ONLY" == "embed" ]]; then
+      curl -sf "http://127.0.0.1:$EMBED_PORT/health" >/dev/null || ok=0
+    fi
+    if [[ "$ONLY" == "standin" ]]; then
+      curl -sf "http://127.0.0.1:$STANDIN_PORT/health" >/dev/null || ok=0
+    fi
     [[ $ok -eq 1 ]] && { echo "run_model_servers: ready"; break; }
     for p in "${pids[@]}"; do
       kill -0 "$p" 2>/dev/null || { echo "run_model_servers: a server died while starting" >&2; exit 1; }
@@ -77,9 +127,9 @@ if [[ $WAIT_READY -eq 1 ]]; then
   done
 fi
 
-# Exit (and stop the other) as soon as either server exits.
+# Exit (and stop the others) as soon as any server exits.
 set +e
 wait -n "${pids[@]}"
 rc=$?
-echo "run_model_servers: a server exited (status $rc); stopping the other" >&2
+echo "run_model_servers: a server exited (status $rc); stopping the others" >&2
 exit $(( rc == 0 ? 1 : rc ))

@@ -36,7 +36,10 @@ void LlmConfig::Read(core::ConfigReader& r) {
   r.Get("cloze_temperature", &cloze_temperature, Range::Positive());
   r.Get("cloze_calibrate", &cloze_calibrate);
   r.Get("prior_examples", &prior_examples, Range::Between(0, 32));
-  r.GetChoice("prior_source", &prior_source, {"model", "base_rate", "model_x_base_rate"});
+  r.GetChoice("prior_source", &prior_source,
+              {"model", "base_rate", "model_x_base_rate", "calibrated"});
+  r.Get("prior_calibration", &prior_calibration);
+  r.Get("bench_prior_calibration", &bench_prior_calibration);
   r.Get("prior_room_weights", &prior_room_weights, 2, core::Presence::kOptional,
         Range::NonNegative());
   r.Get("prior_surface_weights", &prior_surface_weights, 2, core::Presence::kOptional,
@@ -75,6 +78,10 @@ void LlmConfig::Validate() const {
     throw std::invalid_argument("llm.cloze_surface_template: must contain {object} or {a_object}");
   if (prior_room_weights.size() != 2 || prior_surface_weights.size() != 2)
     throw std::invalid_argument("llm.prior_*_weights: expected [model, base_rate] exponents");
+  if (prior_source == "calibrated" && prior_calibration.empty())
+    throw std::invalid_argument(
+        "llm.prior_calibration: prior_source calibrated needs a calibration file "
+        "(config/priors/, docs/priors.md)");
   if (backoff_max_s < backoff_initial_s)
     throw std::invalid_argument("llm.backoff_max_s: must be >= llm.backoff_initial_s");
 }

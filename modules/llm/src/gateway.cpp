@@ -97,6 +97,9 @@ Gateway::Gateway(LlmConfig cfg) : cfg_(std::move(cfg)) {
   if (cfg_.NeedsPriorData())
     prior_data_ = PriorData::Load(cfg_.prior_data_csv, cfg_.prior_data_splits,
                                   cfg_.prior_data_split, cfg_.prior_data_normalisation);
+  if (cfg_.prior_source == "calibrated")
+    calibration_ = std::make_unique<const PriorCalibration>(
+        LoadPriorCalibration(cfg_.prior_calibration));
 }
 
 Gateway::~Gateway() = default;
@@ -238,6 +241,25 @@ Reply Gateway::Prior(PriorKind kind, const std::string& object,
     r.distribution = FloorNormalise(base, cfg_.prob_floor);
     return r;
   }
+  if (calibration_) {
+    const LevelCalibration& c = kind == PriorKind::kRoom ? calibration_->room : calibration_->surface;
+    Reply m;
+    if (c.model_exponent != 0.0) {  // a = 0: the fit says the model carries no evidence
+      m = ModelPrior(kind, object, options);
+      if (m.status == ReplyStatus::kError) return m;
+      m.model += " (calibrated)";
+    } else {
+      m = r;
+      m.model = "base rate (calibrated; model exponent 0)";
+      m.cached = true;
+    }
+    // A model fallback (server down): uniform model answer, i.e. the calibrated base rate.
+    const std::vector<double> model =
+        m.ok() && c.model_exponent != 0.0 ? m.distribution : Uniform(options.size());
+    m.distribution = ApplyGrouped(c, model, base, OptionGroups(options, kind == PriorKind::kSurface),
+                                  cfg_.prob_floor);
+    return m;
+  }
   Reply m = ModelPrior(kind, object, options);
   if (m.status == ReplyStatus::kError) return m;
   const auto& w = kind == PriorKind::kRoom ? cfg_.prior_room_weights : cfg_.prior_surface_weights;
@@ -264,10 +286,17 @@ Reply Gateway::ModelPrior(PriorKind kind, const std::string& object,
   r.model = cfg_.model;
   r.options = options;
   const bool mcqa = cfg_.prior_mode == "mcqa";
-  if (std::string bad = CheckQuestion(object, options, mcqa ? 26 : 100000); !bad.empty()) {
+  if (std::string bad = CheckQuestion(object, options, 100000); !bad.empty()) {
     ++errors_;
     return Error(r, bad);
   }
+  if (mcqa)  // one lettered question per room (PriorMcqa): at most 26 options in each
+    for (const auto& g : OptionGroups(options, true))
+      if (g.size() > 26) {
+        ++errors_;
+        return Error(r, "field 'options' has " + std::to_string(g.size()) +
+                            " entries in one room; at most 26 (A-Z) in mcqa mode");
+      }
   if (cfg_.prior_mode == "embedding") return PriorEmbedding(object, options);
   return mcqa ? PriorMcqa(object, options) : PriorCloze(kind, object, options);
 }
@@ -488,10 +517,35 @@ Reply Gateway::McqaOverOrders(
 }
 
 Reply Gateway::PriorMcqa(const std::string& object, const std::vector<std::string>& options) {
-  return McqaOverOrders("", options, cfg_.mcqa_orders,
-                        [&](const std::vector<std::string>& shown) {
-                          return McqaPrompt(object, shown);
-                        });
+  auto ask = [&](const std::vector<std::string>& opts) {
+    return McqaOverOrders("", opts, cfg_.mcqa_orders, [&](const std::vector<std::string>& shown) {
+      return McqaPrompt(object, shown);
+    });
+  };
+  // Surface options of several rooms: one question per room, as the paper factorises the
+  // belief (room, then surface within it); each room's answer gets mass 1 / rooms.
+  const auto groups = OptionGroups(options, true);
+  if (groups.size() <= 1) return ask(options);
+  Reply r;
+  r.model = cfg_.model;
+  r.options = options;
+  r.distribution.assign(options.size(), 0.0);
+  r.cached = true;
+  for (const auto& g : groups) {
+    std::vector<std::string> opts;
+    for (size_t i : g) opts.push_back(options[i]);
+    const Reply part = ask(opts);
+    r.http_calls += part.http_calls;
+    r.cached = r.cached && part.cached;
+    if (part.status == ReplyStatus::kError) return Error(r, part.reason);
+    for (size_t k = 0; k < g.size(); ++k)
+      r.distribution[g[k]] = part.distribution[k] / static_cast<double>(groups.size());
+    if (!part.ok() && r.ok()) {  // counted once by the part already
+      r.status = ReplyStatus::kFallback;
+      r.reason = part.reason;
+    }
+  }
+  return r;
 }
 
 // ---------------------------------------------------------------- LGBU

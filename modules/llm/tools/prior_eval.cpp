@@ -4,7 +4,7 @@
 //
 //   coco_prior_eval --housekeep ../shared/housekeep/housekeep_rankings.csv      # the default
 //   coco_prior_eval ... --candidates config/priors/candidates.yaml --out docs/priors.md
-//   coco_prior_eval ... --split val --fit-weights                              # fit (a, b)
+//   coco_prior_eval ... --split val --fit-calibration config/priors/gemma_housekeep.yaml
 //
 // Questions: per object one room prior over all Housekeep room types, and surface priors over
 // the receptacles of `--surface-rooms` rooms (a seeded subset of the rooms with >= 2
@@ -30,6 +30,7 @@
 #include "coco/housekeep/metrics.h"
 #include "coco/housekeep/placement_model.h"
 #include "coco/housekeep/splits.h"
+#include "coco/llm/calibration.h"
 #include "coco/llm/config.h"
 #include "coco/llm/gateway.h"
 #include "coco/llm/prior_data.h"
@@ -117,10 +118,15 @@ std::string Lines(const Result& r, const LlmConfig& cfg) {
     << "fallbacks: " << r.fallbacks
     << (r.first_fallback.empty() ? "" : " (first: " + r.first_fallback + ")") << "\n"
     << "prior: source " << cfg.prior_source << ", model " << cfg.model << " (" << cfg.prior_mode
-    << ", examples " << cfg.prior_examples << ", calibrated " << (cfg.cloze_calibrate ? 1 : 0)
-    << ", temperature " << cfg.cloze_temperature << "), weights room [" << cfg.prior_room_weights[0]
-    << ", " << cfg.prior_room_weights[1] << "] surface [" << cfg.prior_surface_weights[0] << ", "
-    << cfg.prior_surface_weights[1] << "]\n";
+    << ", examples " << cfg.prior_examples << ", content-free calibration "
+    << (cfg.cloze_calibrate ? 1 : 0) << ", temperature " << cfg.cloze_temperature << ")";
+  if (cfg.prior_source == "calibrated")
+    o << ", calibration " << cfg.prior_calibration;
+  else if (cfg.prior_source == "model_x_base_rate")
+    o << ", weights room [" << cfg.prior_room_weights[0] << ", " << cfg.prior_room_weights[1]
+      << "] surface [" << cfg.prior_surface_weights[0] << ", " << cfg.prior_surface_weights[1]
+      << "]";
+  o << "\n";
   return o.str();
 }
 
@@ -135,42 +141,53 @@ std::string TableRow(const std::string& name, const Result& r) {
   return o.str();
 }
 
-// Fits (a, b) of model^a x base^b per level by grid search on the questions' log-likelihood.
-std::string FitWeights(Gateway& model_gw, const PriorData& data, const std::vector<Question>& qs) {
-  struct Item {
-    PriorKind kind;
-    std::vector<double> human, model, base;
-  };
-  std::vector<Item> items;
+// Fits the calibration (coco/llm/calibration.h) of the model's answer on these questions,
+// against the annotators' distribution; writes it to `out` and returns a report.
+std::string FitCalibration(Gateway& model_gw, const PriorData& data, const std::vector<Question>& qs,
+                           const std::string& split, const std::string& out,
+                           const std::string& command) {
+  std::vector<CalibrationItem> rooms, surfaces;
+  int fallbacks = 0;
   for (const auto& q : qs) {
-    const Reply r = model_gw.Prior(q.kind, q.object, q.options);
-    items.push_back({q.kind, q.human, r.distribution,
-                     q.kind == PriorKind::kRoom ? data.RoomBaseRate(q.options)
-                                                : data.SurfaceBaseRate(q.options)});
+    const Reply r = model_gw.ModelPrior(q.kind, q.object, q.options);
+    fallbacks += r.ok() ? 0 : 1;
+    CalibrationItem it{r.distribution,
+                       q.kind == PriorKind::kRoom ? data.RoomBaseRate(q.options)
+                                                  : data.SurfaceBaseRate(q.options),
+                       q.human};
+    (q.kind == PriorKind::kRoom ? rooms : surfaces).push_back(std::move(it));
   }
+  const LlmConfig& mc = model_gw.config();
+  const LevelFit fr = FitLevel(rooms, mc.prob_floor);
+  const LevelFit fs = FitLevel(surfaces, mc.prob_floor);
+  PriorCalibration c;
+  c.room = fr.cal;
+  c.surface = fs.cal;
+  c.fit.world = "housekeep";
+  c.fit.split = split;
+  c.fit.model = mc.model + " (" + mc.prior_mode + ", examples " +
+                std::to_string(mc.prior_examples) + ")";
+  c.fit.command = command;
+  c.fit.room_questions = fr.questions;
+  c.fit.surface_questions = fs.questions;
+  c.fit.room_ll = fr.ll;
+  c.fit.room_ll_model = fr.ll_model;
+  c.fit.room_ll_uniform = fr.ll_uniform;
+  c.fit.surface_ll = fs.ll;
+  c.fit.surface_ll_model = fs.ll_model;
+  c.fit.surface_ll_uniform = fs.ll_uniform;
+  coco::core::WriteFileAtomic(out, PriorCalibrationToYaml(c));
   std::ostringstream o;
-  for (PriorKind kind : {PriorKind::kRoom, PriorKind::kSurface}) {
-    double best_a = 1, best_b = 0, best_ll = -INFINITY;
-    Acc uniform;
-    for (int ai = 0; ai <= 40; ++ai)  // a in [0, 8] (the model's temperature), b in [0, 3]
-      for (int bi = 0; bi <= 30; ++bi) {
-        const double a = 0.2 * ai, b = 0.1 * bi;
-        Acc acc;
-        for (const auto& it : items)
-          if (it.kind == kind)
-            acc.Add(it.human, FloorNormalise(ProductPrior(it.model, it.base, a, b),
-                                             model_gw.config().prob_floor));
-        if (acc.ll > best_ll) best_ll = acc.ll, best_a = a, best_b = b;
-      }
-    Acc best;
-    for (const auto& it : items)
-      if (it.kind == kind)
-        best.Add(it.human, FloorNormalise(ProductPrior(it.model, it.base, best_a, best_b),
-                                          model_gw.config().prob_floor));
-    const char* name = kind == PriorKind::kRoom ? "room" : "surface";
-    o << "fitted_" << name << "_weights: [" << Fmt(best_a, 1) << ", " << Fmt(best_b, 1)
-      << "]  (gain share " << Fmt(best.Share()) << " on " << best.n << " questions)\n";
-  }
+  auto line = [&](const char* name, const LevelFit& f) {
+    o << "fitted_" << name << ": model_exponent " << Fmt(f.cal.model_exponent, 3)
+      << ", base_rate_exponent " << Fmt(f.cal.base_rate_exponent, 3) << ", uniform_weight "
+      << Fmt(f.cal.uniform_weight, 3) << " (mean log-likelihood " << Fmt(f.ll, 4)
+      << " nats; the model as it is " << Fmt(f.ll_model, 4) << ", uniform "
+      << Fmt(f.ll_uniform, 4) << "; " << f.questions << " questions)\n";
+  };
+  line("room", fr);
+  line("surface", fs);
+  o << "wrote " << out << " (" << fallbacks << " fallback answers)\n";
   return o.str();
 }
 
@@ -183,7 +200,8 @@ int main(int argc, char** argv) {
                          splits = "../shared/housekeep/splits.yaml", split = "test",
                          human_norm = "positive", cache_override;
   int max_objects = 0, surface_rooms = 3;
-  bool skip_toggle = false, fit_weights = false;
+  bool skip_toggle = false;
+  std::string fit_calibration;
   app.add_option("--housekeep", housekeep, "housekeep_rankings.csv")->required();
   app.add_option("--config", config_path, "config file (section llm: the configured default)");
   app.add_option("--splits", splits, "Housekeep splits.yaml");
@@ -195,18 +213,25 @@ int main(int argc, char** argv) {
   app.add_option("--surface-rooms", surface_rooms, "rooms per object for surface priors (0 = all)");
   app.add_option("--candidates", candidates_path,
                  "YAML list of {name, llm: {overrides}}: one table row each");
-  app.add_flag("--fit-weights", fit_weights,
-               "fit the model x base-rate exponents on this split (use --split val)");
+  app.add_option("--fit-calibration", fit_calibration,
+                 "fit the configured model's prior calibration on this split (val) against the "
+                 "annotators and write it to this YAML file (llm.prior_calibration)");
   app.add_option("--out", out, "also write the report as Markdown (docs/priors.md)");
   app.add_option("--toggle-labels", toggle_labels, "labelled toggler classes (YAML, '' = none)");
   app.add_flag("--skip-toggle", skip_toggle, "no toggler evaluation");
   app.add_option("--cache", cache_override, "cache file (overrides llm.cache_path)");
+  std::string source_override;
+  app.add_option("--source", source_override,
+                 "override llm.prior_source of the configured default (e.g. model: the model's "
+                 "answer as it is)")
+      ->check(CLI::IsMember({"model", "base_rate", "model_x_base_rate", "calibrated"}));
   CLI11_PARSE(app, argc, argv);
   try {
     coco::core::InitLogging("coco_prior_eval", "warn");
     auto root = coco::core::ConfigReader::FromFile(config_path);
     LlmConfig cfg;
     coco::core::ReadSection(root, "llm", &cfg);
+    if (!source_override.empty()) cfg.prior_source = source_override;
     cfg.Validate();
     if (!cache_override.empty()) cfg.cache_path = cache_override;
     const PlacementModel hk =
@@ -255,15 +280,19 @@ int main(int argc, char** argv) {
       rep << "\n[configured default: " << config_path << "]\n" << Lines(r, cfg);
     }
 
-    if (fit_weights) {
+    if (!fit_calibration.empty()) {
+      if (split == "test")
+        throw std::invalid_argument("--fit-calibration: fit on --split val, never on test");
       LlmConfig mc = cfg;
       mc.prior_source = "model";
       Gateway gw(mc);
       const auto data = PriorData::Load(cfg.prior_data_csv, cfg.prior_data_splits,
                                         cfg.prior_data_split, cfg.prior_data_normalisation);
-      rep << "\n[fit on split " << split << ": model x base rate, model " << mc.model
-          << ", examples " << mc.prior_examples << "]\n"
-          << FitWeights(gw, *data, qs);
+      std::string command = "coco_prior_eval";
+      for (int a = 1; a < argc; ++a) command += std::string(" ") + argv[a];
+      rep << "\n[calibration fit on split " << split << ", model " << mc.model << ", "
+          << mc.prior_mode << ", examples " << mc.prior_examples << "]\n"
+          << FitCalibration(gw, *data, qs, split, fit_calibration, command);
     }
 
     std::string table;

@@ -89,6 +89,13 @@ std::string SummaryMarkdown(const std::vector<EpisodeRow>& rows,
                             const std::vector<std::string>& layouts,
                             const std::vector<std::string>& methods, bool adversarial);
 
+/// summary.csv: the numbers behind the tables, one row per (layout, method): n, successes,
+/// fallbacks, mean and 95% CI half-width of time and replans, the paired difference to
+/// Baseline (mean, CI) of both, and the reduction in mean time against Baseline. Empty cells
+/// where a value does not exist (Baseline against itself, a CI of n < 2).
+std::string SummaryCsv(const std::vector<EpisodeRow>& rows, const std::vector<std::string>& layouts,
+                       const std::vector<std::string>& methods);
+
 /// One bar per label with a symmetric error bar; written as PNG. Throws on write failure.
 struct Bar {
   std::string label;

@@ -58,10 +58,19 @@ struct LlmConfig {
   /// (room) before the question (0 = zero-shot). Needs prior_data_*.
   int prior_examples = 4;
 
-  /// Where the prior comes from (docs/priors.md): model (the paper: the LLM's answer; a
-  /// hosted GPT-4o), base_rate (the train split's receptacle and room base rates, no model),
-  /// model_x_base_rate (model^a x base^b, the weights below fitted on the val split).
-  std::string prior_source = "model_x_base_rate";
+  /// Where the prior comes from (docs/priors.md): model (the paper: the LLM's answer as it
+  /// is), base_rate (the train split's receptacle and room base rates, no model),
+  /// model_x_base_rate (model^a x base^b with the weights below), calibrated (the model's
+  /// answer and the base rate as the file prior_calibration says, fitted on val data of the
+  /// world the prior serves: coco/llm/calibration.h).
+  std::string prior_source = "calibrated";
+  /// prior_source calibrated: the calibration for deployment (fitted on the Housekeep
+  /// annotators' per-object distribution of val objects: coco_prior_eval --fit-calibration).
+  std::string prior_calibration = "config/priors/gemma_housekeep.yaml";
+  /// The calibration of this model for the benchmark's generated households (fitted on val
+  /// households: coco_bench --fit-calibration); coco_bench uses it instead of
+  /// prior_calibration there. "" = prior_calibration.
+  std::string bench_prior_calibration = "config/priors/gemma_bench.yaml";
   std::vector<double> prior_room_weights = {0.2, 0.8};     ///< (a, b) for room priors (val fit)
   std::vector<double> prior_surface_weights = {0.2, 0.9};  ///< (a, b) for surface priors
   /// The annotations the base rate and the examples are learned from: the CSV, the splits

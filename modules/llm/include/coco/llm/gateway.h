@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "coco/llm/calibration.h"
 #include "coco/llm/config.h"
 #include "coco/llm/openai.h"
 #include "coco/llm/prior_data.h"
@@ -66,7 +67,10 @@ class Gateway {
   /// Sec. III-A: distribution over `options` (rooms, or surfaces written "surface in room")
   /// for where `object` is: the model's answer by cfg.prior_mode (cloze | mcqa | embedding),
   /// combined with the train split's base rate as cfg.prior_source says. Fallback: the base
-  /// rate if the source has one, else uniform.
+  /// rate if the source has one, else uniform. Surface options of several rooms: mcqa asks
+  /// one question per room (as the paper factorises room, then surface) and calibrated
+  /// applies per room; each room's block then has mass 1 / rooms (the estimator keeps
+  /// bel(x_s | x_r), so only ratios within a room count).
   Reply Prior(PriorKind kind, const std::string& object, const std::vector<std::string>& options);
   /// The model part of Prior() alone (what prior_source model gives), and the base rate alone
   /// (needs prior data; throws std::logic_error without). For evaluation and fitting.
@@ -75,6 +79,8 @@ class Gateway {
   std::vector<double> BaseRate(PriorKind kind, const std::vector<std::string>& options) const;
   /// The annotations of the prior (null unless cfg.NeedsPriorData()).
   const PriorData* prior_data() const { return prior_data_.get(); }
+  /// The calibration in use (prior_source calibrated; null otherwise).
+  const PriorCalibration* calibration() const { return calibration_.get(); }
   /// Sec. III-B / Appendix A: cosine similarity of the embeddings of the two classes'
   /// three-sentence descriptions (or names, cfg.similarity_source). Same class: 1. Fallback: 0.
   Reply Similarity(const std::string& a, const std::string& b);
@@ -133,6 +139,7 @@ class Gateway {
 
   LlmConfig cfg_;
   std::shared_ptr<const PriorData> prior_data_;
+  std::unique_ptr<const PriorCalibration> calibration_;
   std::unique_ptr<HttpClient> http_;
   std::unique_ptr<ResponseCache> cache_;
   std::atomic<int64_t> http_calls_{0}, cache_hits_{0}, fallbacks_{0}, errors_{0};
