@@ -104,6 +104,7 @@ estimator:
   jitter_sigma_m: [0.05, 0.05, 0.0]   # resampling jitter x, y, z [m]
   lgbu_floor: 0.01              # floor on LGBU answers before normalising
   prior_floor: 0.01             # floor on MCQA priors before normalising
+  prior_room_from_surfaces: false  # true: bel(x_r) also from the surface answer's room masses
   human_prior_colocation: false # human_prior method with the co-location model
   colocation_once_per_object: true   # co-location evidence once per object placement
   summary_particles: 64         # particles per surface in the exported belief
@@ -214,6 +215,7 @@ bench:                          # coco_bench on generated households only (docs/
   colocation_map: config/colocation/housekeep_name.yaml         # coco_fit_colocation --source name
   annotation_colocation_map: config/colocation/housekeep_annotation.yaml  # human_comodel's
   detect_cost_scale: 4.0        # planner.detect_cost_scale there (val: insensitive, docs/planner.md)
+  prior_room_from_surfaces: true  # estimator.prior_room_from_surfaces there (docs/priors.md)
   prior_source: calibrated      # llm.prior_source there, with llm.bench_prior_calibration: every
                                 # surface holds 3 objects, so the fit divides by the base rate
                                 # (docs/priors.md, docs/results.md)

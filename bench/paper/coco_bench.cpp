@@ -106,10 +106,10 @@ coco::executor::AnswerFn HumanPriorAnswers(const coco::generator::PlacementModel
                                            const coco::generator::ObjectSplits* splits,
                                            const coco::generator::GeneratorConfig& gcfg,
                                            const coco::core::Household& truth,
-                                           bool annotation_similarity,
+                                           bool annotation_similarity, bool room_from_surfaces,
                                            coco::executor::AnswerFn inner) {
   if (!model) throw std::invalid_argument("human_prior needs the Housekeep model: give --housekeep");
-  return [model, splits, gcfg, truth, annotation_similarity, inner](
+  return [model, splits, gcfg, truth, annotation_similarity, room_from_surfaces, inner](
              const coco::estimator::LlmQuery& q, std::string* fallback) {
     using coco::estimator::QueryKind;
     if (q.kind == QueryKind::kSimilarity && annotation_similarity) {
@@ -130,6 +130,10 @@ coco::executor::AnswerFn HumanPriorAnswers(const coco::generator::PlacementModel
     coco::estimator::LlmAnswer a;
     if (q.kind == QueryKind::kPriorSurface) {
       a.distribution = p;
+    } else if (room_from_surfaces) {
+      // The estimator takes the room from the surface answer's masses (the exact marginal):
+      // a room answer on top would count it twice.
+      a.distribution.assign(truth.rooms.size(), 1.0 / truth.rooms.size());
     } else {
       a.distribution.assign(truth.rooms.size(), 0.0);
       for (size_t s = 0; s < p.size(); ++s)
@@ -146,10 +150,10 @@ coco::executor::AnswerFn HumanPriorAnswers(const coco::generator::PlacementModel
 // model would answer the paper's questions ("where is an X usually found?"), from the
 // annotators' per-object distribution alone (it knows nothing of how the generator fills a
 // household): rooms = PlacementModel::RoomTypeDistribution over the household's room types;
-// surfaces = per room the placement weight of each surface's type, normalised within the
-// room (uniform if all 0), each room's block with mass 1 / rooms, as the gateway answers a
-// lettered question per room (Gateway::Prior). The stand-in model server at quality 1 gives
-// the same answers through the real protocol.
+// surfaces = the placement weight of each surface's (room type, type) normalised over the
+// household's surfaces, one list as the gateway asks it (Gateway::Prior; with more than 26
+// surfaces one block per room, each with mass 1 / rooms, as the gateway then asks per room).
+// The stand-in model server at quality 1 gives the same answers through the real protocol.
 coco::executor::AnswerFn HumanAnswers(const coco::generator::PlacementModel* model,
                                       const coco::core::Household& truth,
                                       coco::executor::AnswerFn inner) {
@@ -166,19 +170,23 @@ coco::executor::AnswerFn HumanAnswers(const coco::generator::PlacementModel* mod
                                               : std::vector<double>(types.size(), 1.0 / types.size());
     } else {
       const int R = static_cast<int>(truth.rooms.size());
-      a.distribution.assign(truth.surfaces.size(), 0.0);
-      for (int r = 0; r < R; ++r) {
-        std::vector<int> in_room;
+      const int S = static_cast<int>(truth.surfaces.size());
+      a.distribution.assign(S, 0.0);
+      const bool per_room = S > 26;  // the gateway's lettered lists (A-Z)
+      for (int r = 0; r < (per_room ? R : 1); ++r) {
+        std::vector<int> group;
         double sum = 0.0;
-        for (int s = 0; s < static_cast<int>(truth.surfaces.size()); ++s)
-          if (truth.RoomOfSurface(s) == r) {
-            in_room.push_back(s);
-            const std::string& type = truth.rooms[r].type.empty() ? truth.rooms[r].name : truth.rooms[r].type;
-            const auto* e = model->Find(type, truth.surfaces[s].type, q.object);
-            sum += a.distribution[s] = e ? e->weight : 0.0;  // dropped: weight 0
-          }
-        for (int s : in_room)
-          a.distribution[s] = (sum > 0.0 ? a.distribution[s] / sum : 1.0 / in_room.size()) / R;
+        for (int s = 0; s < S; ++s) {
+          const int sr = truth.RoomOfSurface(s);
+          if (per_room && sr != r) continue;
+          group.push_back(s);
+          const std::string& type = truth.rooms[sr].type.empty() ? truth.rooms[sr].name : truth.rooms[sr].type;
+          const auto* e = model->Find(type, truth.surfaces[s].type, q.object);
+          sum += a.distribution[s] = e ? e->weight : 0.0;  // dropped: weight 0
+        }
+        const double share = per_room ? 1.0 / R : 1.0;
+        for (int s : group)
+          a.distribution[s] = share * (sum > 0.0 ? a.distribution[s] / sum : 1.0 / group.size());
       }
     }
     if (a.distribution.size() != q.options.size())
@@ -206,7 +214,11 @@ struct BenchSettings {
   /// where a look in the wrong room costs a 5 m drive each way; on generated households c_a
   /// measured insensitive on val within noise (docs/planner.md), and the sweep ran with 4.
   double detect_cost_scale = 4.0;
+  /// estimator.prior_room_from_surfaces there: the surface answer over the household's
+  /// surfaces carries which room (docs/priors.md).
+  bool prior_room_from_surfaces = true;
   void Read(coco::core::ConfigReader& r) {
+    r.Get("prior_room_from_surfaces", &prior_room_from_surfaces);
     r.Get("detect_cost_scale", &detect_cost_scale, coco::core::Range::Positive());
     r.GetChoice("prior_source", &prior_source,
                 {"model", "base_rate", "model_x_base_rate", "calibrated"});
@@ -231,11 +243,13 @@ coco::executor::AnswerFn AnswersFor(const std::string& method, const coco::core:
                                     coco::llm::Gateway* gateway,
                                     const coco::generator::PlacementModel* model,
                                     const coco::generator::ObjectSplits* splits,
-                                    const coco::generator::GeneratorConfig& gcfg) {
+                                    const coco::generator::GeneratorConfig& gcfg,
+                                    bool room_from_surfaces) {
   coco::executor::AnswerFn answers = coco::executor::GatewayAnswers(gateway);
   if (method == "oracle") answers = OracleAnswers(truth, answers);
   if (method == "human_prior" || method == "human_comodel")
-    answers = HumanPriorAnswers(model, splits, gcfg, truth, method == "human_comodel", answers);
+    answers = HumanPriorAnswers(model, splits, gcfg, truth, method == "human_comodel",
+                                room_from_surfaces, answers);
   if (method == "human_answers") answers = HumanAnswers(model, truth, answers);
   return answers;
 }
@@ -261,7 +275,8 @@ EpisodeRow RunOne(const coco::core::Household& truth, const coco::executor::Stac
     cfg.estimator.similarity_transform = "identity";
   opt.episode_id = job.layout + ":" + std::to_string(job.index) + ":" + job.method;
   opt.replan_limit = replan_limit;
-  coco::executor::AnswerFn answers = AnswersFor(job.method, truth, gateway, model, splits, gcfg);
+  coco::executor::AnswerFn answers = AnswersFor(job.method, truth, gateway, model, splits, gcfg,
+                                                        cfg.estimator.prior_room_from_surfaces);
   auto fallbacks = std::make_shared<int>(0);  // replies the gateway marked as fallbacks
   answers = [inner = answers, fallbacks](const coco::estimator::LlmQuery& q, std::string* fallback) {
     std::string reason;
@@ -393,7 +408,8 @@ int PriorRanks(const coco::executor::StackConfig& cfg, const coco::generator::Ge
       const int t = truth.SurfaceIndex(truth.objects[truth.ObjectIndex(target)].surface);
       for (const auto& m : methods) {
         const auto spec = coco::estimator::ParseMethod(RunsAs(m));
-        const auto answers = AnswersFor(m, truth, &gateway, &data.model, data.Splits(), gcfg);
+        const auto answers = AnswersFor(m, truth, &gateway, &data.model, data.Splits(), gcfg,
+                                      cfg.estimator.prior_room_from_surfaces);
         coco::estimator::SemanticInputs in;
         for (const auto& q : coco::estimator::RequiredQueries(known, {target}, spec))
           if (q.kind == coco::estimator::QueryKind::kPriorRoom ||
@@ -455,7 +471,15 @@ int FitCalibration(const coco::executor::StackConfig& cfg,
   coco::llm::Gateway gw(mc);
   const auto pd = coco::llm::PriorData::Load(mc.prior_data_csv, mc.prior_data_splits,
                                              mc.prior_data_split, mc.prior_data_normalisation);
-  std::vector<coco::llm::CalibrationItem> rooms, surfaces;
+  // Per household: the model's answers and the base rates, kept until the surface level is
+  // fitted (the room level is fitted with the calibrated surface answer's room masses when
+  // estimator.prior_room_from_surfaces is on, as the estimator then combines them).
+  struct Household {
+    std::vector<double> room_model, room_base, surface_model, surface_base;
+    std::vector<int> room_of_surface;
+    int true_room = 0, true_surface = 0;
+  };
+  std::vector<Household> hh;
   int fallbacks = 0;
   std::string first_fallback;
   const auto spec = coco::estimator::ParseMethod("mcqa");
@@ -466,8 +490,11 @@ int FitCalibration(const coco::executor::StackConfig& cfg,
                                                    coco::generator::LayoutSpec::Parse(l), hs, false);
       const auto known = truth.KnownLayout();
       const std::string target = truth.task.target;
-      const int ts = truth.SurfaceIndex(truth.objects[truth.ObjectIndex(target)].surface);
-      const int tr = truth.RoomOfSurface(ts);
+      Household h;
+      h.true_surface = truth.SurfaceIndex(truth.objects[truth.ObjectIndex(target)].surface);
+      h.true_room = truth.RoomOfSurface(h.true_surface);
+      for (int s = 0; s < static_cast<int>(known.surfaces.size()); ++s)
+        h.room_of_surface.push_back(known.RoomOfSurface(s));
       for (const auto& q : coco::estimator::RequiredQueries(known, {target}, spec)) {
         const bool room = q.kind == coco::estimator::QueryKind::kPriorRoom;
         if (!room && q.kind != coco::estimator::QueryKind::kPriorSurface) continue;
@@ -476,34 +503,47 @@ int FitCalibration(const coco::executor::StackConfig& cfg,
         if (r.status == coco::llm::ReplyStatus::kError)
           throw std::runtime_error("--fit-calibration: " + q.object + ": " + r.reason);
         if (!r.ok() && fallbacks++ == 0) first_fallback = q.object + ": " + r.reason;
-        const std::vector<double> base =
+        (room ? h.room_model : h.surface_model) = r.distribution;
+        (room ? h.room_base : h.surface_base) =
             room ? pd->RoomBaseRate(q.options) : pd->SurfaceBaseRate(q.options);
-        coco::llm::CalibrationItem it;
-        if (room) {
-          it = {r.distribution, base, std::vector<double>(q.options.size(), 0.0)};
-          it.reference[tr] = 1.0;
-          rooms.push_back(std::move(it));
-          continue;
-        }
-        for (int s = 0; s < static_cast<int>(known.surfaces.size()); ++s)
-          if (known.RoomOfSurface(s) == tr) {
-            it.model.push_back(r.distribution[s]);
-            it.base.push_back(base[s]);
-            it.reference.push_back(s == ts ? 1.0 : 0.0);
-          }
-        if (it.model.size() >= 2) surfaces.push_back(std::move(it));
       }
+      hh.push_back(std::move(h));
     }
-    std::cerr << "coco_bench: --fit-calibration: " << l << " done (" << rooms.size()
-              << " room questions so far)\n";
+    std::cerr << "coco_bench: --fit-calibration: " << l << " done (" << hh.size()
+              << " households so far)\n";
   }
   if (fallbacks > 0)
     std::cerr << "coco_bench: --fit-calibration: " << fallbacks
               << " fallback answers (first: " << first_fallback << "); is the model server up?\n";
+  const bool from_surfaces = cfg.estimator.prior_room_from_surfaces;
+  // Surfaces: the true surface among all of the household's, when the estimator reads the
+  // answer's room masses; otherwise among its room's surfaces (bel(x_s | x_r) alone counts).
+  std::vector<coco::llm::CalibrationItem> surfaces;
+  for (const Household& h : hh) {
+    coco::llm::CalibrationItem it;
+    for (size_t s = 0; s < h.surface_model.size(); ++s)
+      if (from_surfaces || h.room_of_surface[s] == h.true_room) {
+        it.model.push_back(h.surface_model[s]);
+        it.base.push_back(h.surface_base[s]);
+        it.reference.push_back(static_cast<int>(s) == h.true_surface ? 1.0 : 0.0);
+      }
+    if (it.model.size() >= 2) surfaces.push_back(std::move(it));
+  }
+  const coco::llm::LevelFit fs = coco::llm::FitLevel(surfaces, mc.prob_floor);
+  std::vector<coco::llm::CalibrationItem> rooms;
+  for (const Household& h : hh) {
+    coco::llm::CalibrationItem it{h.room_model, h.room_base,
+                                  std::vector<double>(h.room_model.size(), 0.0), {}};
+    it.reference[h.true_room] = 1.0;
+    if (from_surfaces) {
+      const std::vector<double> p = fs.cal.Apply(h.surface_model, h.surface_base, mc.prob_floor);
+      it.evidence.assign(h.room_model.size(), 0.0);
+      for (size_t s = 0; s < p.size(); ++s) it.evidence[h.room_of_surface[s]] += p[s];
+    }
+    rooms.push_back(std::move(it));
+  }
   coco::llm::PriorCalibration c;
-  const double floor = mc.prob_floor;
-  const coco::llm::LevelFit fr = coco::llm::FitLevel(rooms, floor);
-  const coco::llm::LevelFit fs = coco::llm::FitLevel(surfaces, floor);
+  const coco::llm::LevelFit fr = coco::llm::FitLevel(rooms, mc.prob_floor);
   c.room = fr.cal;
   c.surface = fs.cal;
   c.fit.world = "benchmark";
@@ -684,6 +724,7 @@ int main(int argc, char** argv) {
       cfg.llm.prior_calibration = cfg.llm.bench_prior_calibration;
     cfg.llm.Validate();
     cfg.planner.detect_cost_scale = bench.detect_cost_scale;
+    cfg.estimator.prior_room_from_surfaces = bench.prior_room_from_surfaces;
     const auto data = coco::generator::LoadGeneratorData(gcfg);
     const auto& model = data.model;
     if (!fit_calibration.empty()) {

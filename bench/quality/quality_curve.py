@@ -35,11 +35,23 @@ import sys
 import time
 import urllib.request
 
-ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+sys.path.insert(0, os.path.dirname(__file__))
+import benchtools as bt  # noqa: E402
+
+ROOT = bt.ROOT
+TOOL = "quality_curve"
 
 
 def log(msg):
-    print(f"quality_curve: {msg}", file=sys.stderr, flush=True)
+    bt.log(TOOL, msg)
+
+
+def run(cmd, capture=False):
+    return bt.run(TOOL, cmd, capture)
+
+
+def write_config(path, base, llm):
+    bt.write_config(TOOL, path, base, llm)
 
 
 def up(port):
@@ -84,31 +96,6 @@ class Servers:
             p.wait()
 
 
-def run(cmd, capture=False):
-    log("$ " + " ".join(cmd))
-    r = subprocess.run(cmd, cwd=ROOT, stdout=subprocess.PIPE if capture else sys.stderr,
-                       stderr=sys.stderr, text=True)
-    if r.returncode != 0:
-        raise SystemExit(f"quality_curve: command failed ({r.returncode}): {' '.join(cmd)}")
-    return r.stdout if capture else ""
-
-
-def write_config(path, base, llm):
-    """A copy of `base` with some llm keys replaced (each must exist in the llm section)."""
-    text = open(os.path.join(ROOT, base)).read()
-    a = text.index("\nllm:\n") + 1
-    b = text.index("\nestimator:\n") + 1
-    section = text[a:b]
-    for key, val in llm.items():
-        pat = re.compile(r"^(  " + re.escape(key) + r":)[^\n]*$", re.M)
-        if not pat.search(section):
-            raise SystemExit(f"quality_curve: {base} has no llm.{key}")
-        section = pat.sub(lambda m: f"  {key}: {val}", section, count=1)
-    os.makedirs(os.path.dirname(path), exist_ok=True)
-    with open(path, "w") as f:
-        f.write(text[:a] + section + text[b:])
-
-
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--housekeep", required=True)
@@ -116,7 +103,8 @@ def main():
     ap.add_argument("--out", required=True)
     ap.add_argument("--layout", default="6r12s")
     ap.add_argument("--problems", type=int, default=50)
-    ap.add_argument("--fit-problems", type=int, default=50, help="val households per calibration fit")
+    ap.add_argument("--fit-problems", type=int, default=100, help="val households per calibration fit")
+    ap.add_argument("--shrink-problems", type=int, default=30, help="val households per shrink level")
     ap.add_argument("--qualities", default="0,0.25,0.5,0.75,0.9,1")
     ap.add_argument("--locals", default="gemma,smollm2,base_rate,product",
                     help="local candidates (gemma, smollm2, base_rate, product; '' = none)")
@@ -176,21 +164,31 @@ def main():
             run(bench + ["--config", cfg, "--prior-source", p["source"], "--methods", "mcqa,mcqa_comodel",
                          "--variant", p["name"]])
             if p["source"] == "model":  # base_rate and product are fixed mixtures already
+                # Calibrated: the likelihood fit on val households of this layout (seed 1001),
+                # then the shrink chosen on other val households (seed 2002), as for the sweep.
                 run([os.path.join(bindir, "coco_bench"), "--housekeep", a.housekeep, *splits,
                      "--config", cfg, "--prior-source", p["source"], "--layouts", a.layout,
                      "--problems", str(a.fit_problems), "--seed", "1001",
                      "--fit-calibration", cal])
+                run([sys.executable, os.path.join(ROOT, "bench/quality/choose_shrink.py"),
+                     "--housekeep", a.housekeep, "--config", cfg, "--layouts", a.layout,
+                     "--problems", str(a.shrink_problems), "--levels", "0,0.5,0.9,1",
+                     "--jobs", str(a.jobs), "--build", a.build,
+                     "--out", os.path.join(out, "shrink", p["name"])], capture=True)
                 run(bench + ["--config", cfg, "--prior-source", "calibrated",
                              "--methods", "mcqa,mcqa_comodel", "--variant", p["name"] + "_cal"])
             rows.append((p, share))
-        # Join with coco_bench's numbers.
-        summary = {}
-        with open(os.path.join(bench_out, "summary.csv")) as f:
-            for r in csv.DictReader(f):
-                summary[(r["layout"], r["method"])] = r
+        # Join with coco_bench's numbers (the summary of every run together).
+        run([os.path.join(bindir, "coco_bench"), "merge", bench_out, "--out", os.path.join(out, "all")])
+        summary = bt.read_summary(os.path.join(out, "all", "summary.csv"))
+        def shrink_of(p):
+            cal = os.path.join(cfgdir, p["name"] + "_bench_calibration.yaml")
+            m = re.search(r"^shrink:\s*([\d.]+)", open(cal).read(), re.M) if os.path.exists(cal) else None
+            return m.group(1) if m else ""
+
         path = os.path.join(out, "quality_curve.csv")
         fields = ["prior", "kind", "quality", "surface_gain_share", "room_gain_share", "method",
-                  "calibrated", "n", "successes", "fallbacks", "time_vs_baseline_mean_s",
+                  "calibrated", "shrink", "n", "successes", "fallbacks", "time_vs_baseline_mean_s",
                   "time_vs_baseline_ci_s", "replans_vs_baseline_mean", "replans_vs_baseline_ci",
                   "time_reduction_vs_baseline", "layout"]
         with open(path, "w", newline="") as f:
@@ -205,7 +203,9 @@ def main():
                         w.writerow({"prior": p["name"], "kind": p["kind"], "quality": p["quality"],
                                     "surface_gain_share": share.get("surface", ""),
                                     "room_gain_share": share.get("room", ""), "method": method,
-                                    "calibrated": calibrated, "n": s["n"], "successes": s["successes"],
+                                    "calibrated": calibrated,
+                                    "shrink": shrink_of(p) if calibrated else "",
+                                    "n": s["n"], "successes": s["successes"],
                                     "fallbacks": s["fallbacks"],
                                     "time_vs_baseline_mean_s": s["time_vs_baseline_mean_s"],
                                     "time_vs_baseline_ci_s": s["time_vs_baseline_ci_s"],

@@ -69,6 +69,7 @@ void EstimatorConfig::Read(core::ConfigReader& r) {
         core::Range::NonNegative());
   r.Get("lgbu_floor", &lgbu_floor, core::Range::Between(0.0, 0.5));
   r.Get("prior_floor", &prior_floor, core::Range::Between(0.0, 0.5));
+  r.Get("prior_room_from_surfaces", &prior_room_from_surfaces);
   r.Get("human_prior_colocation", &human_prior_colocation);
   r.Get("colocation_once_per_object", &colocation_once_per_object);
   r.Get("summary_particles", &summary_particles, core::Range::Between(0, 1e7));

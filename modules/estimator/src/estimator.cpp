@@ -127,11 +127,26 @@ void Estimator::Initialize(const std::vector<std::string>& task_objects,
                                     std::to_string(R) + " / " + std::to_string(S));
       const double floor = method_.prior == PriorSource::kLlm ? cfg_.prior_floor : 0.0;
       o.room_prob = rp->second;
-      for (double& p : o.room_prob) {
+      for (double& p : o.room_prob)
         if (!std::isfinite(p) || p < 0.0)
           throw std::invalid_argument("Initialize: room prior of '" + k + "' not a probability");
-        p = std::max(p, floor);
+      if (cfg_.prior_room_from_surfaces) {
+        // The surface answer's mass in each room is evidence about the room too.
+        std::vector<double> mass(R, 0.0);
+        double total = 0.0;
+        for (int s = 0; s < S; ++s) {
+          const double v = sp->second[s];
+          if (!std::isfinite(v) || v < 0.0) continue;  // rejected below, with the message
+          mass[known_.RoomOfSurface(s)] += v;
+          total += v;
+        }
+        if (total > 0.0)
+          for (int r = 0; r < R; ++r) o.room_prob[r] *= mass[r] / total;
+        double sum = 0.0;
+        for (double p : o.room_prob) sum += p;
+        if (!(sum > 0.0)) o.room_prob = rp->second;  // no overlap: the room answer alone
       }
+      for (double& p : o.room_prob) p = std::max(p, floor);
       NormalizeInPlace(&o.room_prob, "room prior");
       o.surface_given_room = sp->second;
       for (double& p : o.surface_given_room)

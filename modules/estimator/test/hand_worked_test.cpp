@@ -265,6 +265,30 @@ TEST(HandWorked, McqaPriorFlooredAndConditioned) {
   EXPECT_NEAR(a.surface_given_room[kTable], 1.0, kTol);
 }
 
+TEST(HandWorked, RoomPriorFromTheSurfaceAnswer) {
+  // prior_room_from_surfaces: room answer (0.5, 0.5) times the surface answer's room masses
+  // (coffee 0.6 + bench 0.0 = 0.6 living room, table 0.4 kitchen) -> (0.3, 0.2) / 0.5 =
+  // (0.6, 0.4); the surface conditionals are as without it.
+  Fixture plain("mcqa");
+  Fixture f("mcqa");
+  f.cfg.prior_room_from_surfaces = true;
+  f.est = std::make_unique<Estimator>(f.house, f.cfg, f.cam, &f.vis, 7);
+  SemanticInputs in;
+  in.room_prior["apple"] = {0.5, 0.5};
+  in.surface_prior["apple"] = {0.6, 0.0, 0.4};
+  f.Init(in);
+  plain.Init(in);
+  EXPECT_NEAR(f.Apple().room_prob[kLiving], 0.6, kTol);
+  EXPECT_NEAR(f.Apple().room_prob[kKitchen], 0.4, kTol);
+  EXPECT_NEAR(plain.Apple().room_prob[kLiving], 0.5, kTol);
+  EXPECT_NEAR(f.Apple().surface_given_room[kCoffee], 1.0 / 1.01, kTol);
+  // A room answer of 0 and no surface mass elsewhere: the floor keeps it possible.
+  in.room_prior["apple"] = {1.0, 0.0};
+  in.surface_prior["apple"] = {0.0, 0.0, 1.0};
+  f.Init(in);
+  EXPECT_NEAR(f.Apple().room_prob[kKitchen], 0.01 / 1.01, kTol);
+}
+
 TEST(HandWorked, LgbuReplacesTheBelief) {
   // LGBU: the Bayes update is skipped, the LLM's answer (floored at 0.01, normalised) replaces
   // the belief: rooms (1.0, 0.0) -> (1.0, 0.01)/1.01.

@@ -103,6 +103,8 @@ void PriorCalibration::Read(core::ConfigReader& r) {
     surface.Read(s);
     s.Finish();
   }
+  r.Get("shrink", &shrink, core::Range::Unit());
+  r.Get("shrink_note", &shrink_note);
   core::ReadSection(r, "fit", &fit);
 }
 
@@ -140,6 +142,9 @@ std::string PriorCalibrationToYaml(const PriorCalibration& c) {
        "# mixed with uniform by w. Written by the fitting tool; `fit` says on what.\n";
   level("room", c.room);
   level("surface", c.surface);
+  o << "shrink: " << Num(c.shrink) << "   # lambda: final mix with uniform, chosen on val episodes\n"
+    << "shrink_note: " << quoted(c.shrink_note.empty() ? "not chosen yet (0)" : c.shrink_note)
+    << "\n";
   const CalibrationProvenance& f = c.fit;
   o << "fit:\n"
     << "  world: " << (f.world.empty() ? "synthetic" : f.world) << "\n"
@@ -178,33 +183,17 @@ std::vector<std::vector<size_t>> OptionGroups(const std::vector<std::string>& op
   return groups;
 }
 
-std::vector<double> ApplyGrouped(const LevelCalibration& cal, const std::vector<double>& model,
-                                 const std::vector<double>& base,
-                                 const std::vector<std::vector<size_t>>& groups, double floor) {
-  std::vector<double> out(model.size(), 0.0);
-  const double share = 1.0 / static_cast<double>(std::max<size_t>(1, groups.size()));
-  for (const auto& g : groups) {
-    std::vector<double> m, b;
-    for (size_t i : g) {
-      m.push_back(model.at(i));
-      if (!base.empty()) b.push_back(base.at(i));
-    }
-    const std::vector<double> p = cal.Apply(m, b, floor);
-    for (size_t k = 0; k < g.size(); ++k) out[g[k]] = share * p[k];
-  }
-  return out;
-}
-
 LevelFit FitLevel(const std::vector<CalibrationItem>& items, double floor) {
   if (items.empty()) throw std::invalid_argument("FitLevel: no questions");
   struct Pre {
-    std::vector<double> lm, lb, ref;
+    std::vector<double> lm, lb, ref, ev;
   };
   std::vector<Pre> pre;
   for (size_t k = 0; k < items.size(); ++k) {
     const CalibrationItem& it = items[k];
     if (it.model.empty() || it.model.size() != it.base.size() ||
-        it.model.size() != it.reference.size())
+        it.model.size() != it.reference.size() ||
+        (!it.evidence.empty() && it.evidence.size() != it.model.size()))
       throw std::invalid_argument("FitLevel: question " + std::to_string(k) +
                                   " has model/base/reference of sizes " +
                                   std::to_string(it.model.size()) + "/" +
@@ -215,7 +204,7 @@ LevelFit FitLevel(const std::vector<CalibrationItem>& items, double floor) {
     if (!(rs > 0.0)) continue;  // nothing to explain (e.g. implausible everywhere)
     std::vector<double> ref = it.reference;
     for (double& v : ref) v /= rs;
-    pre.push_back({Logs(it.model), Logs(it.base), std::move(ref)});
+    pre.push_back({Logs(it.model), Logs(it.base), std::move(ref), it.evidence});
   }
   if (pre.empty()) throw std::invalid_argument("FitLevel: every reference is all zero");
   std::vector<double> p;
@@ -223,6 +212,10 @@ LevelFit FitLevel(const std::vector<CalibrationItem>& items, double floor) {
     double s = 0.0;
     for (const Pre& q : pre) {
       ApplyLogs(c, q.lm, q.lb, floor, &p);
+      if (!q.ev.empty()) {
+        for (size_t i = 0; i < p.size(); ++i) p[i] *= q.ev[i];
+        p = FloorNormalise(std::move(p), floor);
+      }
       for (size_t i = 0; i < p.size(); ++i)
         if (q.ref[i] > 0.0) s += q.ref[i] * std::log(p[i]);
     }

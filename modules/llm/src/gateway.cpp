@@ -256,8 +256,13 @@ Reply Gateway::Prior(PriorKind kind, const std::string& object,
     // A model fallback (server down): uniform model answer, i.e. the calibrated base rate.
     const std::vector<double> model =
         m.ok() && c.model_exponent != 0.0 ? m.distribution : Uniform(options.size());
-    m.distribution = ApplyGrouped(c, model, base, OptionGroups(options, kind == PriorKind::kSurface),
-                                  cfg_.prob_floor);
+    m.distribution = c.Apply(model, base, cfg_.prob_floor);
+    if (const double lambda = calibration_->shrink; lambda >= 1.0) {
+      m.distribution = Uniform(options.size());  // exactly Baseline's belief
+    } else if (lambda > 0.0) {
+      for (double& v : m.distribution) v = (1.0 - lambda) * v + lambda / options.size();
+      m.distribution = FloorNormalise(std::move(m.distribution), cfg_.prob_floor);
+    }
     return m;
   }
   Reply m = ModelPrior(kind, object, options);
@@ -290,7 +295,7 @@ Reply Gateway::ModelPrior(PriorKind kind, const std::string& object,
     ++errors_;
     return Error(r, bad);
   }
-  if (mcqa)  // one lettered question per room (PriorMcqa): at most 26 options in each
+  if (mcqa && options.size() > 26)  // then one lettered question per room (PriorMcqa)
     for (const auto& g : OptionGroups(options, true))
       if (g.size() > 26) {
         ++errors_;
@@ -522,10 +527,10 @@ Reply Gateway::PriorMcqa(const std::string& object, const std::vector<std::strin
       return McqaPrompt(object, shown);
     });
   };
-  // Surface options of several rooms: one question per room, as the paper factorises the
-  // belief (room, then surface within it); each room's answer gets mass 1 / rooms.
+  // One lettered list when the letters suffice (A-Z); more surface options than that: one
+  // question per room, each room's answer with mass 1 / rooms.
   const auto groups = OptionGroups(options, true);
-  if (groups.size() <= 1) return ask(options);
+  if (options.size() <= 26 || groups.size() <= 1) return ask(options);
   Reply r;
   r.model = cfg_.model;
   r.options = options;

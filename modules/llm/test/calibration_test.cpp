@@ -32,18 +32,13 @@ TEST(Calibration, ApplyMatchesHandWorkedNumbers) {
   EXPECT_THROW(c.Apply({0.5, 0.5}, {1.0}, 0.0), std::invalid_argument);
 }
 
-TEST(Calibration, GroupsByRoomEachWithEqualMass) {
+TEST(Calibration, GroupsOptionsByRoom) {
   const std::vector<std::string> opts = {"counter in kitchen", "bed in bedroom", "sink in kitchen"};
   const auto g = OptionGroups(opts, true);
   ASSERT_EQ(g.size(), 2u);
   EXPECT_EQ(g[0], (std::vector<size_t>{0, 2}));
   EXPECT_EQ(g[1], (std::vector<size_t>{1}));
   EXPECT_EQ(OptionGroups(opts, false).size(), 1u);
-  // Within the kitchen 0.3 : 0.1 -> 0.75 : 0.25, each room 1/2 of the mass.
-  const auto p = ApplyGrouped(LevelCalibration{}, {0.3, 0.6, 0.1}, {}, g, 0.0);
-  EXPECT_NEAR(p[0], 0.375, 1e-12);
-  EXPECT_NEAR(p[2], 0.125, 1e-12);
-  EXPECT_NEAR(p[1], 0.5, 1e-12);
 }
 
 // Synthetic questions: model and base rate random, the truth p ~ m^a b^b mixed with uniform.
@@ -113,6 +108,33 @@ TEST(Calibration, AModelThatKnowsNothingFitsToExponentZero) {
   EXPECT_LT(f.ll_model, f.ll_uniform);  // taken at face value it would cost
 }
 
+TEST(Calibration, EvidenceThatAlreadyKnowsLeavesTheModelNothing) {
+  // The answer is multiplied by evidence that is the truth itself: the best calibration of a
+  // noise answer is uniform (a = 0), and the fit's likelihood is the evidence's.
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<CalibrationItem> items;
+  double ll_evidence = 0.0;
+  for (int q = 0; q < 500; ++q) {
+    CalibrationItem it;
+    double sum = 0.0;
+    for (int i = 0; i < 4; ++i) {
+      it.model.push_back(std::exp(3.0 * u(rng)));
+      it.base.push_back(1.0);
+      it.evidence.push_back(std::exp(2.0 * u(rng)));
+      sum += it.evidence.back();
+    }
+    for (double e : it.evidence) {
+      it.reference.push_back(e / sum);
+      ll_evidence += e / sum * std::log(e / sum);
+    }
+    items.push_back(std::move(it));
+  }
+  const LevelFit f = FitLevel(items, 0.0);
+  EXPECT_LT(f.cal.model_exponent, 0.02);
+  EXPECT_NEAR(f.ll, ll_evidence / 500.0, 1e-4);
+}
+
 TEST(Calibration, FileRoundTripsAndBadFilesNameFileLineAndKey) {
   PriorCalibration c;
   c.room = {0.25, -0.5, 0.1};
@@ -121,7 +143,9 @@ TEST(Calibration, FileRoundTripsAndBadFilesNameFileLineAndKey) {
   c.fit.split = "val";
   c.fit.model = "m \"q\"";
   c.fit.room_questions = 12;
+  c.shrink = 0.25;
   const PriorCalibration back = ParsePriorCalibration(PriorCalibrationToYaml(c), "x.yaml");
+  EXPECT_EQ(back.shrink, 0.25);
   EXPECT_EQ(back.room, c.room);
   EXPECT_EQ(back.surface, c.surface);
   EXPECT_EQ(back.fit.model, c.fit.model);

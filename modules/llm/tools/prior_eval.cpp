@@ -154,7 +154,7 @@ std::string FitCalibration(Gateway& model_gw, const PriorData& data, const std::
     CalibrationItem it{r.distribution,
                        q.kind == PriorKind::kRoom ? data.RoomBaseRate(q.options)
                                                   : data.SurfaceBaseRate(q.options),
-                       q.human};
+                       q.human, {}};
     (q.kind == PriorKind::kRoom ? rooms : surfaces).push_back(std::move(it));
   }
   const LlmConfig& mc = model_gw.config();

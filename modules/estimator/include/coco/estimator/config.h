@@ -57,6 +57,12 @@ struct EstimatorConfig {
 
   double lgbu_floor = 0.01;   ///< floor on LGBU answers before normalising (Appendix C)
   double prior_floor = 0.01;  ///< floor on MCQA priors before normalising (0 = none)
+  /// The surface answer is a distribution over every surface of the household, so it also
+  /// says which room: true = bel(x_r, 0) proportional to the room answer times the surface
+  /// answer's mass in each room (a product of the two answers; the calibration of the room
+  /// answer is then fitted with that mass, coco_bench --fit-calibration); false = the room
+  /// answer alone (the paper's factorisation).
+  bool prior_room_from_surfaces = false;
   bool human_prior_colocation = false;  ///< human_prior method uses the co-location model
   /// Apply an object's co-location evidence once per placement (its first sighting there),
   /// not at every look that sees it again (objects are stationary; docs/estimator.md).

@@ -56,6 +56,13 @@ struct CalibrationProvenance {
 
 struct PriorCalibration {
   LevelCalibration room, surface;
+  /// lambda in [0, 1]: both levels' answers are finally mixed with uniform by this much,
+  /// (1 - lambda) p + lambda / n. The likelihood fit leaves it 0; it is chosen on val
+  /// episodes (bench/quality/choose_shrink.py), because the planner's DetectCost = c_a / bel
+  /// turns small belief differences into long drives: the best belief for the likelihood of
+  /// the true location is not always the one that finds it fastest.
+  double shrink = 0.0;
+  std::string shrink_note;  ///< how shrink was chosen
   CalibrationProvenance fit;
   void Read(core::ConfigReader& r);
 };
@@ -70,17 +77,15 @@ std::string PriorCalibrationToYaml(const PriorCalibration& c);
 /// "surface in room" by room, in first-appearance order; anything else one group.
 std::vector<std::vector<size_t>> OptionGroups(const std::vector<std::string>& options,
                                               bool by_room);
-/// Applies `cal` within every group and gives each group the same total mass 1 / groups (the
-/// estimator conditions a surface prior on each room, so only the ratios within a room count).
-std::vector<double> ApplyGrouped(const LevelCalibration& cal, const std::vector<double>& model,
-                                 const std::vector<double>& base,
-                                 const std::vector<std::vector<size_t>>& groups, double floor);
 
 /// One question of a fit: one group of options, the model's and the base rate's answers over
 /// it (each normalised or not: only ratios count) and the reference distribution (one-hot at
-/// the true option, or the annotators' distribution).
+/// the true option, or the annotators' distribution). `evidence` (optional): what the
+/// calibrated answer is multiplied by before it is used, then floored and normalised again
+/// (a room answer times the surface answer's room masses, estimator.prior_room_from_surfaces).
 struct CalibrationItem {
   std::vector<double> model, base, reference;
+  std::vector<double> evidence;
 };
 struct LevelFit {
   LevelCalibration cal;

@@ -67,10 +67,9 @@ class Gateway {
   /// Sec. III-A: distribution over `options` (rooms, or surfaces written "surface in room")
   /// for where `object` is: the model's answer by cfg.prior_mode (cloze | mcqa | embedding),
   /// combined with the train split's base rate as cfg.prior_source says. Fallback: the base
-  /// rate if the source has one, else uniform. Surface options of several rooms: mcqa asks
-  /// one question per room (as the paper factorises room, then surface) and calibrated
-  /// applies per room; each room's block then has mass 1 / rooms (the estimator keeps
-  /// bel(x_s | x_r), so only ratios within a room count).
+  /// rate if the source has one, else uniform. mcqa with more than 26 options (A-Z) asks one
+  /// question per room (surfaces written "surface in room"), each room's block with mass
+  /// 1 / rooms. Calibration (prior_source calibrated) applies over the whole list.
   Reply Prior(PriorKind kind, const std::string& object, const std::vector<std::string>& options);
   /// The model part of Prior() alone (what prior_source model gives), and the base rate alone
   /// (needs prior data; throws std::logic_error without). For evaluation and fitting.
