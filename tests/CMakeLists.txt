@@ -5,6 +5,9 @@ coco_script_test(NAME launch_supervisor
 coco_script_test(NAME lcm_spy
   COMMAND ${CMAKE_SOURCE_DIR}/tests/integration/lcm_spy_test.sh
   LABELS integration TIMEOUT 180)
+coco_script_test(NAME plots_quality
+  COMMAND ${CMAKE_SOURCE_DIR}/tests/integration/plots_quality_test.sh
+  LABELS unit TIMEOUT 120)
 coco_script_test(NAME standin_config
   COMMAND ${CMAKE_SOURCE_DIR}/tests/integration/standin_config_test.sh
   LABELS unit TIMEOUT 60)
@@ -26,6 +29,9 @@ coco_script_test(NAME malformed_messages
   COMMAND ${CMAKE_SOURCE_DIR}/tests/integration/malformed_messages_test.sh LABELS integration TIMEOUT 180)
 coco_script_test(NAME e2e_fault_injection
   COMMAND ${CMAKE_SOURCE_DIR}/tests/e2e/fault_injection_test.sh 6 LABELS e2e TIMEOUT 1500)
+# The shrink of a prior calibration chosen on val episodes, against the stand-in server.
+coco_script_test(NAME e2e_choose_shrink
+  COMMAND ${CMAKE_SOURCE_DIR}/tests/e2e/choose_shrink_test.sh LABELS e2e TIMEOUT 300)
 # Model-server faults (slow, down, garbage): a misbehaving server of its own, no real models.
 coco_script_test(NAME e2e_model_fault
   COMMAND ${CMAKE_SOURCE_DIR}/tests/e2e/model_fault_test.sh LABELS e2e TIMEOUT 300)

@@ -52,14 +52,16 @@ def save(fig, prefix):
 
 
 def crossover(points):
-    """Gain share where the paired time difference first turns <= 0 (linear between points)."""
+    """The gain share where the paired time difference first turns <= 0, linear between the
+    measured points, as text: "0.40", "<= 0.20" (it already pays at the lowest quality
+    measured) or "not reached"."""
     pts = sorted((x, y) for x, y in points if not math.isnan(x) and not math.isnan(y))
+    if pts and pts[0][1] <= 0:
+        return f"<= {pts[0][0]:.2f}"
     for (x0, y0), (x1, y1) in zip(pts, pts[1:]):
         if y0 > 0 >= y1:
-            return x0 + (x1 - x0) * y0 / (y0 - y1)
-    if pts and pts[0][1] <= 0:
-        return pts[0][0]
-    return math.nan
+            return f"{x0 + (x1 - x0) * y0 / (y0 - y1):.2f}"
+    return "not reached"
 
 
 def quality(args):
@@ -88,9 +90,8 @@ def quality(args):
                                 ls="-" if cal == "0" else "--", mfc=colour if cal == "0" else "white",
                                 label=label + " (stand-in, reference)")
                     if mkey.startswith("time") and cal == "0":
-                        xc = crossover(zip(x, y))
                         report.append(f"crossover {METHOD_NAME[method]} (uncalibrated): surface gain share "
-                                      + ("not reached" if math.isnan(xc) else f"{xc:.2f}"))
+                                      + crossover(zip(x, y)))
                 for r in pts:
                     if r["kind"] != "local":
                         continue

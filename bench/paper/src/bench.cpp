@@ -232,7 +232,8 @@ std::string TableName(const std::string& m) {
 }
 
 // Per layout the paired difference of each method to Baseline, marked "slower" when Baseline
-// is significantly faster (mean - CI > 0) and "faster" when the method is (mean + CI < 0).
+// is significantly faster (mean - CI > 0) and "faster" when the method is (mean + CI < 0), if
+// the mean shows at the table's precision.
 std::string VersusBaselineTable(const Samples& s, const std::vector<std::string>& layouts,
                                 const std::vector<std::string>& methods, int digits) {
   std::ostringstream o;
@@ -247,7 +248,9 @@ std::string VersusBaselineTable(const Samples& s, const std::vector<std::string>
         continue;
       }
       const MeanCi d = PairedDifference(lit->second.at(m), lit->second.at("baseline"));
-      const bool ci = std::isfinite(d.half_width);
+      // A difference below the table's resolution (identical episodes whose planning wall
+      // times differ by milliseconds) is not called slower or faster.
+      const bool ci = std::isfinite(d.half_width) && std::abs(d.mean) >= 0.5 * std::pow(10.0, -digits);
       o << " " << Fmt(d.mean, digits) << " ± " << Fmt(d.half_width, digits)
         << (ci && d.mean - d.half_width > 0.0 ? " slower" : "")
         << (ci && d.mean + d.half_width < 0.0 ? " faster" : "") << " |";

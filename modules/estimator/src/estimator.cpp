@@ -15,6 +15,15 @@
 namespace coco::estimator {
 
 namespace {
+
+// A prior whose entries are all equal (to rounding) is the uniform prior: exactly 1/n, as
+// Baseline's, so a method whose answers carry no information (a calibration that shrinks to
+// uniform) plans exactly as Baseline does instead of on ties broken by the last bit.
+void SnapFlatToUniform(std::vector<double>* p) {
+  if (p->empty()) return;
+  const auto [lo, hi] = std::minmax_element(p->begin(), p->end());
+  if (*hi - *lo <= 1e-12 * *hi) p->assign(p->size(), 1.0 / static_cast<double>(p->size()));
+}
 /// Two sightings of one object within this distance are the same placement [m].
 constexpr double kSamePlaceM = 0.3;
 }  // namespace
@@ -148,6 +157,7 @@ void Estimator::Initialize(const std::vector<std::string>& task_objects,
       }
       for (double& p : o.room_prob) p = std::max(p, floor);
       NormalizeInPlace(&o.room_prob, "room prior");
+      SnapFlatToUniform(&o.room_prob);
       o.surface_given_room = sp->second;
       for (double& p : o.surface_given_room)
         if (!std::isfinite(p) || p < 0.0)
@@ -167,6 +177,11 @@ void Estimator::Initialize(const std::vector<std::string>& task_objects,
           floored += p;
         }
         for (int s : room_surfaces_[r]) o.surface_given_room[s] /= floored;
+        std::vector<double> in_room;
+        for (int s : room_surfaces_[r]) in_room.push_back(o.surface_given_room[s]);
+        SnapFlatToUniform(&in_room);
+        for (size_t i = 0; i < in_room.size(); ++i)
+          o.surface_given_room[room_surfaces_[r][i]] = in_room[i];
       }
     }
     o.visibility.assign(S, 0.0);
