@@ -605,7 +605,7 @@ int main(int argc, char** argv) {
   std::string similarity_transform, prior_source;
   app.add_option("--prior-source", prior_source,
                  "override bench.prior_source (e.g. model_x_base_rate: the deployment default)")
-      ->check(CLI::IsMember({"model", "base_rate", "model_x_base_rate"}));
+      ->check(CLI::IsMember({"model", "base_rate", "model_x_base_rate", "calibrated"}));
   app.add_option("--similarity-transform", similarity_transform,
                  "override bench.similarity_transform (e.g. affine_clamp: the paper's transform)")
       ->check(CLI::IsMember({"identity", "affine_clamp", "calibrated"}));

@@ -5,10 +5,11 @@ The likelihood fit (coco_bench --fit-calibration) gives the belief that best exp
 val targets are; the planner's DetectCost = c_a / bel can still turn small belief differences
 into long drives. This runs Baseline and the calibrated MCQA methods on val households
 (generator target split val, a seed the fit did not use) with the calibration's answers mixed
-with uniform by each lambda, and writes into the calibration file the lambda whose mean time
-reduction against Baseline (averaged over layouts and methods) is largest; ties go to the
-larger lambda (the more cautious prior). lambda = 1 is Baseline's uniform belief, so the
-chosen prior never loses time on val in expectation.
+with uniform by each lambda (always including 1: exactly the uniform belief, i.e. the method
+without a prior: Baseline for MCQA, Co-Model for MCQA with Co-Model), and writes into the
+calibration file the lambda whose mean time reduction against the same method at lambda 1
+(averaged over layouts and methods) is largest; ties go to the larger lambda (the more
+cautious prior). So the chosen prior never loses time on val.
 
     bench/quality/choose_shrink.py --housekeep ../shared/housekeep/housekeep_rankings.csv \\
         --config config/coco.yaml --out build/artifacts/shrink/gemma
@@ -49,7 +50,7 @@ def main():
              "--target-split", "val", "--seed", a.seed, "--layouts", a.layouts,
              "--problems", str(a.problems), "--jobs", str(a.jobs), "--out", os.path.join(out, "bench")]
     bt.run(TOOL, bench + ["--config", a.config, "--methods", "baseline"])
-    levels = [float(x) for x in a.levels.split(",")]
+    levels = sorted({float(x) for x in a.levels.split(",")} | {1.0})  # 1: the method without a prior
     base_text = open(cal).read()
     for lam in levels:
         path = os.path.join(out, f"calibration_shrink{lam:g}.yaml")
@@ -65,26 +66,37 @@ def main():
     summary = bt.read_summary(os.path.join(out, "all", "summary.csv"))
     layouts = a.layouts.split(",")
     methods = a.methods.split(",")
+    # Each method against itself without a prior (shrink 1: Baseline for MCQA, Co-Model for
+    # MCQA with Co-Model): the shrink changes only the prior.
+    def mean_time(l, m, lam):
+        s = summary.get((l, f"{m}@shrink{lam:g}"))
+        return float(s["time_mean_s"]) if s else None
+
     rows = []
     for lam in levels:
-        red, slower = [], 0
+        red, rel, slower = [], [], 0
         for l in layouts:
             for m in methods:
                 s = summary.get((l, f"{m}@shrink{lam:g}"))
                 if s is None or s["time_reduction_vs_baseline"] == "":
                     continue
                 red.append(float(s["time_reduction_vs_baseline"]))
+                t, t1 = mean_time(l, m, lam), mean_time(l, m, 1.0)
+                if t is not None and t1:
+                    rel.append(1.0 - t / t1)
                 mu, ci = s["time_vs_baseline_mean_s"], s["time_vs_baseline_ci_s"]
                 if mu and ci and float(mu) - float(ci) > 0:
                     slower += 1
-        rows.append((lam, sum(red) / len(red) if red else float("nan"), slower, len(red)))
-    print("| shrink | mean reduction vs Baseline (val) | cells significantly slower | cells |")
-    print("|---|---|---|---|")
-    for lam, r, s, n in rows:
-        print(f"| {lam:g} | {100 * r:.1f} % | {s} | {n} |")
+        avg = lambda v: sum(v) / len(v) if v else float("nan")
+        rows.append((lam, avg(rel), avg(red), slower, len(red)))
+    print("| shrink | mean reduction vs the same method without a prior (val) | vs Baseline | "
+          "cells significantly slower than Baseline | cells |")
+    print("|---|---|---|---|---|")
+    for lam, r, rb, s, n in rows:
+        print(f"| {lam:g} | {100 * r:.1f} % | {100 * rb:.1f} % | {s} | {n} |")
     best = max(rows, key=lambda t: (t[1], t[0]))
     note = (f"chosen on val episodes: {a.problems} households x {len(layouts)} layouts, seed {a.seed}, "
-            f"methods {a.methods}; mean reduction {100 * best[1]:.1f} % against Baseline "
+            f"methods {a.methods}; mean reduction {100 * best[1]:.1f} % against the methods without a prior "
             f"(bench/quality/choose_shrink.py, levels {a.levels})")
     bt.log(TOOL, f"best shrink {best[0]:g}: {note}")
     if not a.dry_run:

@@ -8,11 +8,13 @@ surface:
   model_exponent: 0.045        # a: 0 ignores the model
   base_rate_exponent: 1.023    # b: < 0 divides by the train-split base rate
   uniform_weight: 0.194        # w: share of uniform
+shrink: 0   # lambda: final mix with uniform, chosen on val episodes
+shrink_note: "deployment: 0 (no val episodes of real homes exist to choose it on; the likelihood fit alone)"
 fit:
   world: housekeep
   split: "val"
   model: "gemma-3-270m-q4_k_m (cloze, examples 4)"
-  command: "coco_prior_eval --housekeep ../shared/housekeep/housekeep_rankings.csv --split val --surface-rooms 0 --skip-toggle --source model --fit-calibration config/priors/gemma_housekeep.yaml"
+  command: "coco_prior_eval --housekeep ../shared/housekeep/housekeep_rankings.csv --config config/coco.yaml --split val --surface-rooms 0 --skip-toggle --source model --fit-calibration config/priors/gemma_housekeep.yaml"
   room_questions: 27
   surface_questions: 432
   # mean log-likelihood of the true location per question [nats]

@@ -8,6 +8,8 @@ surface:
   model_exponent: 1.074        # a: 0 ignores the model
   base_rate_exponent: -0.002    # b: < 0 divides by the train-split base rate
   uniform_weight: 0        # w: share of uniform
+shrink: 0   # lambda: final mix with uniform, chosen on val episodes
+shrink_note: "deployment: 0 (no val episodes of real homes exist to choose it on; the likelihood fit alone)"
 fit:
   world: housekeep
   split: "val"

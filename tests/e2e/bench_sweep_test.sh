@@ -93,7 +93,7 @@ for title, metric in [("Table II", lambda r: float(r["planning_s"]) + float(r["e
             assert got, f"{title} {l} {m}: cell '{cell}'"
             assert abs(float(got.group(1)) - mu) <= 0.051, f"{title} {l} {m}: mean {got.group(1)} != {mu:.2f}"
             assert abs(float(got.group(2)) - hw) <= 0.051, f"{title} {l} {m}: CI {got.group(2)} != {hw:.2f}"
-            assert (got.group(3) is not None) == (mu - hw > 0), f"{title} {l} {m}: '*' wrong in '{cell}'"
+            assert (got.group(3) is not None) == (mu - hw > 0 and abs(mu) >= 0.05), f"{title} {l} {m}: '*' wrong in '{cell}'"
     print(f"{title}: all {len(names)} methods x {len(layouts)} layouts match the CSV")
 assert "Reduction in cumulative time against Baseline" in text
 EOF

@@ -28,7 +28,17 @@ sed -e "s#^  completions_base_url: .*#  completions_base_url: \"http://127.0.0.1
   --layouts 4r8s --problems 4 --levels 0,1 --methods mcqa --out "$T/out" >"$T/table.md" 2>"$T/run.log" \
   || { tail -20 "$T/run.log"; echo "FAIL: choose_shrink.py"; exit 1; }
 cat "$T/table.md"
-grep -q '^| 1 | 0.0 % | 0 | 1 |$' "$T/table.md" || { echo "FAIL: shrink 1 is not exactly Baseline"; exit 1; }
+grep -q "^| 1 | 0.0 % | -\?0.0 % | 0 | 1 |$" "$T/table.md" || { echo "FAIL: shrink 1 row"; exit 1; }
+# Row for row: MCQA at shrink 1 = Baseline in everything but planning wall time.
+/usr/bin/python3 - "$T/out/bench/episodes.csv" <<'PY' || { echo "FAIL: shrink 1 is not exactly Baseline"; exit 1; }
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+key = lambda r: (r["replans"], r["execution_s"], r["detects"], r["base_distance"], r["success"])
+base = {r["household_seed"]: key(r) for r in rows if r["method"] == "baseline"}
+one = {r["household_seed"]: key(r) for r in rows if r["method"] == "mcqa@shrink1"}
+assert base and base == one, (base, one)
+print(f"shrink 1 = Baseline on all {len(base)} households")
+PY
 grep -q '^shrink: 0 ' "$T/cal.yaml" || { grep shrink "$T/cal.yaml"; echo "FAIL: shrink 0 not chosen for the quality-1 stand-in"; exit 1; }
 grep -q '^shrink_note: "chosen on val episodes: 4 households x 1 layouts' "$T/cal.yaml" || { echo "FAIL: no note"; exit 1; }
 echo "PASS: choose_shrink ran on the stand-in, shrink 1 = Baseline, shrink 0 chosen and written"

@@ -288,8 +288,11 @@ std::string PairedTable(const Samples& s, const std::vector<std::string>& layout
         continue;
       }
       const MeanCi d = PairedDifference(lit->second.at(m), lit->second.at(best[l]));
-      // "*": the best method is statistically superior (mean - CI > 0, Sec. IV-A).
-      const bool superior = std::isfinite(d.half_width) && d.mean - d.half_width > 0.0;
+      // "*": the best method is statistically superior (mean - CI > 0, Sec. IV-A), by a
+      // difference that shows at the table's precision (not wall-time noise between
+      // identical episodes).
+      const bool superior = std::isfinite(d.half_width) && d.mean - d.half_width > 0.0 &&
+                            std::abs(d.mean) >= 0.5 * std::pow(10.0, -digits);
       o << " " << Fmt(d.mean, digits) << " ± " << Fmt(d.half_width, digits)
         << (superior ? " *" : "") << " |";
     }
@@ -333,7 +336,7 @@ std::string SummaryMarkdown(const std::vector<EpisodeRow>& rows,
   o << rows.size() << " episodes" << (adversarial ? " (adversarial placements)" : "")
     << ". Each cell: mean ± 95% confidence interval (Student t) of the paired difference to "
        "the best method (lowest mean among the paper's six; Oracle is a reference) of that layout, over the households both ran; 0 marks "
-       "the best method; * marks mean - CI > 0 (the best method is statistically superior). Time = planning_s (wall) + execution_s (simulated).\n\n";
+       "the best method; * marks mean - CI > 0 (the best method is statistically superior) for a mean that shows at the table's precision. Time = planning_s (wall) + execution_s (simulated).\n\n";
   o << "## Table II: cumulative planning and execution time [s] relative to the best method\n\n"
     << PairedTable(time, layouts, methods, 1) << "\n";
   o << "## Table III: number of replans relative to the best method\n\n"
