@@ -17,6 +17,7 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(Boost 1.74 REQUIRED)                       # header-only: Boost.Math (t quantiles)
 include(GoogleTest)
 
 # Bullet's module-mode variables as one imported target.

@@ -2,8 +2,7 @@
 # calibrated) on generated households of train objects and measures each similarity source.
 coco_library(NAME coco_colocation_fit
   SOURCES src/colocation_pairs.cpp
-  DEPS coco_core coco_generator coco_estimator ${OpenCV_LIBS})
-target_include_directories(coco_colocation_fit SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+  DEPS coco_core coco_generator coco_estimator)
 coco_executable(NAME coco_fit_colocation SOURCES coco_fit_colocation.cpp
   DEPS coco_colocation_fit coco_llm CLI11::CLI11 spdlog::spdlog)
 coco_gtest(NAME colocation_fit_test SOURCES test/colocation_pairs_test.cpp

@@ -6,7 +6,7 @@
 //
 //   coco_fit_colocation --housekeep ../shared/housekeep/housekeep_rankings.csv
 //       --source name --out config/colocation/housekeep_name.yaml
-//       --png docs/figures/colocation_name.png
+//       --csv docs/figures/colocation_name.csv   (then scripts/plots/coco_plots.py colocation)
 //
 // Sources: name (embedding cosine of class names), description (of LLM-written descriptions;
 // both through the gateway and its cache, llm section of --config), annotation
@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
   namespace gen = coco::generator;
   namespace est = coco::estimator;
   CLI::App app{"coco_fit_colocation: fit sim' of the co-location model on training households"};
-  std::string housekeep, splits, config = "config/coco.yaml", source = "name", out, png,
+  std::string housekeep, splits, config = "config/coco.yaml", source = "name", out, csv,
                                  layouts_s;
   int households = 100, eval_households = 50, bins = 50;
   uint64_t seed = 20261216;
@@ -48,7 +48,9 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "base seed of the fit's households (not the benchmark's)");
   app.add_option("--layouts", layouts_s, "comma list (default: the six benchmark layouts)");
   app.add_option("--out", out, "write the fitted map (YAML) here");
-  app.add_option("--png", png, "write the fitted curve as a PNG here");
+  app.add_option("--csv", csv,
+                 "write the fitted curve and its bins as CSV here (the figure's data: "
+                 "scripts/plots/coco_plots.py colocation CSV --out PREFIX draws it)");
   app.add_flag("--exclude-spread", exclude_spread,
                "drop pairs with a class of llm.toggle_spread_classes (the toggler's list)");
   CLI11_PARSE(app, argc, argv);
@@ -161,10 +163,9 @@ int main(int argc, char** argv) {
       coco::core::WriteFileAtomic(out, m.ToYaml(hdr.str()));
       std::cerr << "coco_fit_colocation: wrote " << out << "\n";
     }
-    if (!png.empty()) {
-      coco::bench::WriteColocationPlot(png, "sim' fitted for " + source + " (train households)", m,
-                                       pairs, bins);
-      std::cerr << "coco_fit_colocation: wrote " << png << "\n";
+    if (!csv.empty()) {
+      coco::core::WriteFileAtomic(csv, coco::bench::ColocationCsv(m, pairs, bins));
+      std::cerr << "coco_fit_colocation: wrote " << csv << "\n";
     }
     if (gateway) {
       const auto st = gateway->stats();

@@ -2,12 +2,12 @@
 # episodes (coco_episode). Needs every module of the stack; skipped if one is skipped.
 if(TARGET coco_episode AND TARGET coco_generator AND TARGET coco_render)
   coco_library(NAME coco_bench_lib
-    SOURCES src/bench.cpp src/plots.cpp
-    DEPS coco_core ${OpenCV_LIBS}
+    SOURCES src/bench.cpp
+    DEPS coco_core Boost::headers
     PRIVATE_DEPS spdlog::spdlog)
-  target_include_directories(coco_bench_lib SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
   coco_executable(NAME coco_bench SOURCES coco_bench.cpp
     DEPS coco_bench_lib coco_episode coco_generator CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json Threads::Threads)
+  target_compile_definitions(coco_bench PRIVATE COCO_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   coco_gtest(NAME bench_test SOURCES test/bench_test.cpp DEPS coco_bench_lib)
   coco_script_test(NAME e2e_bench_sweep COMMAND ${CMAKE_SOURCE_DIR}/tests/e2e/bench_sweep_test.sh
     LABELS e2e TIMEOUT 900)

@@ -1,7 +1,8 @@
 // coco_bench: the paper's large-scale simulation benchmark (Sec. IV-A). Generates households
 // from the Housekeep annotations, runs every method on each in-process (the same libraries
 // the nodes run), appends one row per episode to <out>/episodes.csv (resumable), and writes
-// summary.md (Tables II and III) and the figures.
+// summary.md (Tables II and III), summary.csv and paired.csv (their numbers), and the figures
+// (drawn from those CSV files by scripts/plots/coco_plots.py).
 //
 //   coco_bench --housekeep ../shared/housekeep/housekeep_rankings.csv --out results/ --jobs 2
 //   coco_bench merge results/shard0 results/shard1 --out results/all
@@ -11,6 +12,8 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -35,6 +38,8 @@
 #include "coco/llm/calibration.h"
 #include "coco/llm/gateway.h"
 #include "coco/llm/prior_data.h"
+
+extern char** environ;
 
 namespace fs = std::filesystem;
 using coco::bench::EpisodeRow;
@@ -368,6 +373,45 @@ std::vector<std::string> Ordered(const std::vector<std::string>& canon,
   return out;
 }
 
+// Draws the figures from the CSV files with the plotting program (matplotlib, in .venv from
+// scripts/setup.sh). A missing program, Python or matplotlib is said on stderr, not fatal:
+// the CSV files are the data, and the program can be run by hand on the folder.
+void RunPlots(const std::string& dir, bool adversarial) {
+  std::vector<fs::path> roots = {fs::current_path()};
+#ifdef COCO_SOURCE_DIR
+  roots.emplace_back(COCO_SOURCE_DIR);
+#endif
+  fs::path script, python = "/usr/bin/python3";
+  for (const auto& r : roots)
+    if (fs::exists(r / "scripts/plots/coco_plots.py")) {
+      script = r / "scripts/plots/coco_plots.py";
+      if (fs::exists(r / ".venv/bin/python")) python = r / ".venv/bin/python";
+      break;
+    }
+  const std::string by_hand = ".venv/bin/python scripts/plots/coco_plots.py bench " + dir +
+                              (adversarial ? " --adversarial" : "");
+  if (script.empty()) {
+    std::cerr << "coco_bench: figures not drawn: scripts/plots/coco_plots.py not found (run "
+              << by_hand << " from the repository)\n";
+    return;
+  }
+  std::vector<std::string> args = {python.string(), script.string(), "--quiet", "bench", dir};
+  if (adversarial) args.push_back("--adversarial");
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  int status = 0;
+  if (posix_spawn(&pid, args[0].c_str(), nullptr, nullptr, argv.data(), environ) != 0 ||
+      waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    std::cerr << "coco_bench: figures not drawn (the plotting program failed; matplotlib comes "
+                 "with scripts/setup.sh): "
+              << by_hand << "\n";
+  else
+    std::cerr << "coco_bench: figures (PNG, SVG, PDF) drawn in " << dir << " by " << script.string()
+              << "\n";
+}
+
 void WriteSummary(const std::string& out, const std::vector<EpisodeRow>& rows,
                   std::vector<std::string> layouts, std::vector<std::string> methods,
                   bool adversarial) {
@@ -379,9 +423,10 @@ void WriteSummary(const std::string& out, const std::vector<EpisodeRow>& rows,
   if (layouts.empty()) layouts = Ordered(kAllLayouts, pl);
   if (methods.empty()) methods = Ordered(kAllMethods, pm);
   coco::core::WriteFileAtomic(out + "/summary.csv", coco::bench::SummaryCsv(rows, layouts, methods));
+  coco::core::WriteFileAtomic(out + "/paired.csv", coco::bench::PairedCsv(rows, layouts, methods));
   coco::core::WriteFileAtomic(out + "/summary.md",
                               coco::bench::SummaryMarkdown(rows, layouts, methods, adversarial));
-  coco::bench::WriteFigures(out, rows, layouts, methods, adversarial);
+  RunPlots(out, adversarial);
 }
 
 // --prior-ranks: no episodes. For each household, the initial belief each method's prior

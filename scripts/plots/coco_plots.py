@@ -1,24 +1,36 @@
 #!/usr/bin/env python3
-"""The project's plotting program (matplotlib): figures from the CSV files the tools write.
+"""The project's plotting program (matplotlib): every figure, from the CSV files the tools write.
 
-    scripts/plots/coco_plots.py quality CSV --out PREFIX
+    coco_plots.py bench DIR [--adversarial] [--out-dir D]
+        the paper's Figs. 3 and 4 per layout (and Fig. 6 with --adversarial) from coco_bench's
+        DIR/summary.csv and DIR/paired.csv: fig3_time_<layout>, fig4_replans_<layout>,
+        fig6_adversarial (.png, .svg, .pdf). coco_bench runs this when it finishes.
+    coco_plots.py quality CSV --out PREFIX
         the paper's Fig. 5 as a curve (bench/quality/quality_curve.py's quality_curve.csv):
         time and replans against Baseline over the prior's measured surface gain share;
-        writes PREFIX.png, PREFIX.svg, PREFIX.pdf and prints the crossover (the gain share
-        at which MCQA stops costing time) on stdout.
+        prints the crossover (the gain share at which MCQA stops costing time) on stdout.
+    coco_plots.py colocation CSV --out PREFIX [--title T]
+        the fitted co-location curves (coco_fit_colocation --csv): sim' against the raw
+        similarity at surface and room level, with each bin's estimate.
 
-Run it with the project's virtual environment (.venv/bin/python, matplotlib installed by
-scripts/setup.sh). Every figure has one fixed colour and marker per method.
+Run it with the project's virtual environment (.venv/bin/python; matplotlib is installed by
+scripts/setup.sh). One fixed colour and marker per method in every figure (variants of a
+method, METHOD@LABEL, keep its colour with a hatch); n on every bar; a method with n < 3 is a
+point without an interval; an interval far beyond the others is cut at the axis and its
+value written there. Files written go to stderr.
 """
 import argparse
 import csv
 import math
+import os
 import sys
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.lines  # noqa: E402,F401
+import matplotlib.ticker  # noqa: E402,F401
 
 # One colour and marker per method, the same in every figure (colour-blind safe: Okabe-Ito).
 METHOD_STYLE = {
@@ -45,10 +57,14 @@ def fnum(s):
         return math.nan
 
 
+QUIET = False
+
+
 def save(fig, prefix):
     for ext in ("png", "svg", "pdf"):
         fig.savefig(f"{prefix}.{ext}", dpi=150 if ext == "png" else None, bbox_inches="tight")
-        print(f"{prefix}.{ext}", file=sys.stderr)
+        if not QUIET:
+            print(f"{prefix}.{ext}", file=sys.stderr)
 
 
 def crossover(points):
@@ -64,20 +80,149 @@ def crossover(points):
     return "not reached"
 
 
+HATCHES = ["", "//", "..", "xx", "\\\\", "++", "oo"]
+DISPLAY = {"baseline": "Baseline", "comodel": "Co-Model", "mcqa": "MCQA",
+           "mcqa_comodel": "MCQA with Co-Model", "lgbu": "LGBU", "mcqa_lgbu": "MCQA with LGBU",
+           "oracle": "Oracle", "human_prior": "Human prior",
+           "human_comodel": "Human prior with annotation Co-Model", "human_answers": "Human answers"}
+
+
+def style(method, variants):
+    """Colour and marker of the method; a variant (METHOD@LABEL) adds its label's hatch, the
+    same for every method of that label."""
+    base, _, label = method.partition("@")
+    colour, marker = METHOD_STYLE.get(base, ("#666666", "o"))
+    hatch = HATCHES[1 + variants.index(label) % (len(HATCHES) - 1)] if label in variants else ""
+    return colour, marker, hatch
+
+
+def read_csv(path):
+    try:
+        with open(path) as f:
+            return list(csv.DictReader(f))
+    except FileNotFoundError:
+        raise SystemExit(f"coco_plots: {path} not found (written by coco_bench)")
+
+
+def bar_chart(prefix, title, xlabel, bars, zero_line=False):
+    """Horizontal bars (labels never overlap), one per (label, method, mean, ci, n, reference)."""
+    if not bars:
+        return
+    variants = []
+    for _, m, *_ in bars:
+        label = m.partition("@")[2]
+        if label and label not in variants:
+            variants.append(label)
+    n_bars = len(bars)
+    fig, ax = plt.subplots(figsize=(8.0, 0.42 * n_bars + 1.4), constrained_layout=True)
+    means = [b[2] for b in bars]
+    scale = max([abs(v) for v in means] + [1e-9])
+    # The axis follows the means and the intervals that stay within 1.5x the largest mean;
+    # a longer interval is cut at the axis and its half-width written there.
+    lo = min([0.0] + [m - min(c, 1.5 * scale) for _, _, m, c, *_ in bars if not math.isnan(c)] + means)
+    hi = max([0.0] + [m + min(c, 1.5 * scale) for _, _, m, c, *_ in bars if not math.isnan(c)] + means)
+    pad = 0.08 * (hi - lo or 1.0)
+    lo, hi = lo - pad, hi + 2.5 * pad
+    for i, (label, method, mean, ci, n, ref) in enumerate(bars):
+        y = n_bars - 1 - i
+        colour, marker, hatch = style(method, variants)
+        if n < 3 or math.isnan(ci):
+            ax.plot([mean], [y], marker=marker, color=colour, ms=8, ls="none")
+        else:
+            ax.barh(y, mean, color=colour, alpha=0.85, hatch=hatch, edgecolor="#333333", lw=0.5)
+            ax.errorbar([mean], [y], xerr=[[min(ci, mean - lo)], [min(ci, hi - mean)]], color="#222222",
+                        capsize=3, lw=1)
+            if mean + ci > hi or mean - ci < lo:
+                ax.annotate(f"±{ci:.0f}", (hi if mean + ci > hi else lo, y), fontsize=7,
+                            ha="right" if mean + ci > hi else "left", va="bottom", color="#aa0000")
+        ax.annotate(f"n={n}", (hi, y), fontsize=7, ha="right", va="center", color="#555555",
+                    xytext=(-2, -9), textcoords="offset points")
+    ax.set_yticks(range(n_bars))
+    ax.set_yticklabels([b[0] + (" (ref.)" if b[5] else "") for b in reversed(bars)], fontsize=8)
+    ax.set_xlim(lo, hi)
+    if zero_line:
+        ax.axvline(0.0, color="#444444", lw=0.8)
+    ax.set_xlabel(xlabel)
+    ax.set_title(title, fontsize=10)
+    ax.grid(True, axis="x", alpha=0.3)
+    ax.xaxis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda v, _: f"{v:g}"))
+    save(fig, prefix)
+    plt.close(fig)
+
+
+def name_of(method):
+    base, _, variant = method.partition("@")
+    return DISPLAY.get(base, base) + (f" [{variant}]" if variant else "")
+
+
+def bench(args):
+    summary = read_csv(os.path.join(args.dir, "summary.csv"))
+    paired = read_csv(os.path.join(args.dir, "paired.csv"))
+    out = args.out_dir or args.dir
+    layouts = []
+    for r in summary:
+        if r["layout"] != "all" and r["layout"] not in layouts:
+            layouts.append(r["layout"])
+    for l in layouts:
+        rows = [r for r in summary if r["layout"] == l]
+        bar_chart(os.path.join(out, f"fig3_time_{l}"),
+                  f"Cumulative planning + execution time, {l} (mean, 95% CI)", "time [s]",
+                  [(name_of(r["method"]), r["method"], fnum(r["time_mean_s"]), fnum(r["time_ci_s"]),
+                    int(r["n"]), r["reference"] == "1") for r in rows])
+        ref = "mcqa_comodel" if any(p["layout"] == l and p["reference"] == "mcqa_comodel" for p in paired) else "baseline"
+        prs = [p for p in paired if p["layout"] == l and p["reference"] == ref and p["metric"] == "replans"]
+        refs = {r["method"]: r["reference"] == "1" for r in rows}
+        bar_chart(os.path.join(out, f"fig4_replans_{l}"),
+                  f"Replans vs {name_of(ref)}, {l} (paired mean difference, 95% CI)", "extra replans",
+                  [(name_of(p["method"]), p["method"], fnum(p["mean"]), fnum(p["ci"]), int(p["n"]),
+                    refs.get(p["method"], False)) for p in prs], zero_line=True)
+    if args.adversarial:
+        rows = [r for r in summary if r["layout"] == "all"]
+        bar_chart(os.path.join(out, "fig6_adversarial"),
+                  f"Replans, adversarial placements ({', '.join(layouts)} pooled; mean, 95% CI)", "replans",
+                  [(name_of(r["method"]), r["method"], fnum(r["replans_mean"]), fnum(r["replans_ci"]),
+                    int(r["n"]), r["reference"] == "1") for r in rows])
+
+
+def colocation(args):
+    rows = read_csv(args.csv)
+    fig, ax = plt.subplots(figsize=(7.5, 4.5), constrained_layout=True)
+    for level, colour, marker in [("surface", "#0072B2", "o"), ("room", "#D55E00", "s")]:
+        bins = [r for r in rows if r["kind"] == "bin"]
+        fit = [r for r in rows if r["kind"] == "fit"]
+        ax.plot([fnum(r["raw"]) for r in bins], [fnum(r[level]) for r in bins], marker=marker, ls="none",
+                color=colour, alpha=0.45, ms=4, label=f"{level}: bin estimate")
+        ax.plot([fnum(r["raw"]) for r in fit], [fnum(r[level]) for r in fit], color=colour, lw=2,
+                label=f"{level}: fitted sim'")
+    ax.axhline(0.0, color="#444444", lw=0.8)
+    ax.set_xlabel("raw similarity")
+    ax.set_ylabel("sim' (share of co-location beyond chance)")
+    ax.set_title(args.title or os.path.basename(args.csv), fontsize=10)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    save(fig, args.out)
+
+
+LOCAL_MARKER = {"gemma": "X", "smollm2": "P", "base_rate": "s", "product": "*"}
+
+
 def quality(args):
     rows = list(csv.DictReader(open(args.csv)))
     if not rows:
         raise SystemExit(f"coco_plots: {args.csv} has no rows")
     layout = rows[0].get("layout", "")
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2), constrained_layout=True)
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.6), constrained_layout=True)
     metrics = [("time_vs_baseline_mean_s", "time_vs_baseline_ci_s", "cumulative time vs Baseline [s]"),
                ("replans_vs_baseline_mean", "replans_vs_baseline_ci", "replans vs Baseline")]
     report = []
+    handles = {}
     for ax, (mkey, ckey, ylabel) in zip(axes, metrics):
         ax.axhline(0.0, color="#444444", lw=0.8)
-        for method in ("mcqa", "mcqa_comodel"):
+        for k, method in enumerate(("mcqa", "mcqa_comodel")):
             colour, marker = METHOD_STYLE[method]
             for cal in ("0", "1"):
+                # Series side by side at each x (a small offset), so intervals do not overlap.
+                dx = 0.006 * (2 * k + int(cal) - 1.5)
                 pts = [r for r in rows if r["method"] == method and r["calibrated"] == cal]
                 stand = sorted((r for r in pts if r["kind"] == "standin"),
                                key=lambda r: fnum(r["surface_gain_share"]))
@@ -86,9 +231,10 @@ def quality(args):
                     x = [fnum(r["surface_gain_share"]) for r in stand]
                     y = [fnum(r[mkey]) for r in stand]
                     e = [0.0 if math.isnan(fnum(r[ckey])) else fnum(r[ckey]) for r in stand]
-                    ax.errorbar(x, y, yerr=e, color=colour, marker=marker, ms=5, capsize=2,
-                                ls="-" if cal == "0" else "--", mfc=colour if cal == "0" else "white",
-                                label=label + " (stand-in, reference)")
+                    h = ax.errorbar([v + dx for v in x], y, yerr=e, color=colour, marker=marker, ms=5,
+                                    capsize=2, ls="-" if cal == "0" else "--",
+                                    mfc=colour if cal == "0" else "white")
+                    handles.setdefault(label + " (stand-in, reference)", h)
                     if mkey.startswith("time") and cal == "0":
                         report.append(f"crossover {METHOD_NAME[method]} (uncalibrated): surface gain share "
                                       + crossover(zip(x, y)))
@@ -96,19 +242,19 @@ def quality(args):
                     if r["kind"] != "local":
                         continue
                     x, y, e = fnum(r["surface_gain_share"]), fnum(r[mkey]), fnum(r[ckey])
-                    ax.errorbar([x], [y], yerr=[0.0 if math.isnan(e) else e], color=colour,
-                                marker="x" if cal == "0" else "+", ms=8, capsize=2, ls="none")
-                    if method == "mcqa" and mkey.startswith("time"):
-                        ax.annotate(LOCAL_NAME.get(r["prior"], r["prior"]) + (" cal." if cal == "1" else ""),
-                                    (x, y), textcoords="offset points", xytext=(4, 4 if cal == "0" else -10),
-                                    fontsize=7, color="#333333")
+                    lm = LOCAL_MARKER.get(r["prior"], "o")
+                    ax.errorbar([x + dx], [y], yerr=[0.0 if math.isnan(e) else e], color=colour, marker=lm,
+                                ms=7, capsize=2, ls="none", mfc=colour if cal == "0" else "white")
+                    key = LOCAL_NAME.get(r["prior"], r["prior"]) + " (local model; hollow: calibrated)"
+                    if key not in handles:
+                        handles[key] = matplotlib.lines.Line2D([], [], color="#333333", marker=lm, ls="none", ms=7)
         ax.set_xlabel("prior quality: test-split surface gain share (0 = uniform, 1 = annotators)")
         ax.set_ylabel(ylabel + " (mean, 95% CI)")
         ax.grid(True, alpha=0.3)
-    axes[0].legend(fontsize=7, loc="best")
+    fig.legend(list(handles.values()), list(handles.keys()), loc="outside lower center", ncol=2, fontsize=7)
     n = rows[0].get("n", "")
-    fig.suptitle(f"How good must the model be for MCQA to pay? {layout}, n = {n} households per point; "
-                 "x markers: local models (+: calibrated)", fontsize=9)
+    fig.suptitle(f"How good must the model be for MCQA to pay? {layout}, n = {n} households per point",
+                 fontsize=10)
     save(fig, args.out)
     for line in report:
         print(line)
@@ -117,11 +263,24 @@ def quality(args):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     sub = ap.add_subparsers(dest="cmd", required=True)
+    b = sub.add_parser("bench", help="Figs. 3, 4 (and 6) from a coco_bench output folder")
+    b.add_argument("dir")
+    b.add_argument("--adversarial", action="store_true", help="also Fig. 6 (pooled replans)")
+    b.add_argument("--out-dir", default=None, help="where the figures go (default DIR)")
+    b.set_defaults(func=bench)
+    c = sub.add_parser("colocation", help="the fitted co-location curves")
+    c.add_argument("csv")
+    c.add_argument("--out", required=True)
+    c.add_argument("--title", default="")
+    c.set_defaults(func=colocation)
     q = sub.add_parser("quality", help="Fig. 5 as a curve over prior quality")
     q.add_argument("csv")
     q.add_argument("--out", required=True, help="output prefix (PREFIX.png/.svg/.pdf)")
     q.set_defaults(func=quality)
+    ap.add_argument("--quiet", action="store_true", help="do not list the files written")
     args = ap.parse_args()
+    global QUIET
+    QUIET = args.quiet
     args.func(args)
 
 

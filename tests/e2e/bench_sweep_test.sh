@@ -54,7 +54,7 @@ names = {"baseline": "Baseline", "comodel": "Co-Model", "mcqa": "MCQA",
          "oracle": "Oracle (reference)", "human_prior": "Human prior (reference)",
          "human_comodel": "Human prior with annotation Co-Model (reference)",
          "human_answers": "Human answers (reference)"}
-t975 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571}
+t975 = {1: 12.7062, 2: 4.30265, 3: 3.18245, 4: 2.77645, 5: 2.57058}
 layouts = ["4r8s", "6r12s"]
 def table(title):
     m = re.search(r"## " + title + r"[^\n]*\n\n(.*?)\n\n", text, re.S)
@@ -97,10 +97,20 @@ for title, metric in [("Table II", lambda r: float(r["planning_s"]) + float(r["e
     print(f"{title}: all {len(names)} methods x {len(layouts)} layouts match the CSV")
 assert "Reduction in cumulative time against Baseline" in text
 EOF
-for l in 4r8s 6r12s; do
-  for f in "fig3_time_$l.png" "fig4_replans_$l.png"; do
-    [[ -s "$OUT/run/$f" ]] || fail "$f missing or empty"
-    head -c 8 "$OUT/run/$f" | od -An -tx1 | tr -d ' \n' | grep -q '^89504e470d0a1a0a$' || fail "$f is not a PNG"
+[[ -s "$OUT/run/summary.csv" && -s "$OUT/run/paired.csv" ]] || fail "summary.csv / paired.csv missing"
+grep -q "figures (PNG, SVG, PDF) drawn in" "$OUT/run.log" || fail "coco_bench did not draw the figures"
+echo "== the plotting program by hand on the sweep's output"
+mkdir -p "$OUT/replot"
+"$ROOT/.venv/bin/python" "$ROOT/scripts/plots/coco_plots.py" --quiet bench "$OUT/run" --out-dir "$OUT/replot" \
+  || fail "coco_plots.py bench failed"
+for dir in "$OUT/run" "$OUT/replot"; do
+  for l in 4r8s 6r12s; do
+    for f in "fig3_time_$l" "fig4_replans_$l"; do
+      for ext in png svg pdf; do [[ -s "$dir/$f.$ext" ]] || fail "$dir/$f.$ext missing or empty"; done
+      head -c 8 "$dir/$f.png" | od -An -tx1 | tr -d ' \n' | grep -q '^89504e470d0a1a0a$' || fail "$f.png is not a PNG"
+      head -c 5 "$dir/$f.pdf" | grep -q '%PDF-' || fail "$f.pdf is not a PDF"
+      grep -q '<svg' "$dir/$f.svg" || fail "$f.svg is not an SVG"
+    done
   done
 done
 
@@ -136,12 +146,12 @@ n0=$(($(wc -l <"$OUT/s0/episodes.csv") - 1)); n1=$(($(wc -l <"$OUT/s1/episodes.c
 diff <(tail -n +2 "$CSV" | awk -F, 'NF == 10' | cut -d, -f1-5,7-10 | sort) \
      <(tail -n +2 "$OUT/merged/episodes.csv" | cut -d, -f1-5,7-10 | sort) || fail "merged shard episodes differ from the single run's"
 grep -q "## Table II" "$OUT/merged/summary.md" || fail "merge wrote no summary"
-[[ -s "$OUT/merged/fig3_time_6r12s.png" ]] || fail "merge wrote no figures"
+[[ -s "$OUT/merged/fig3_time_6r12s.png" && -s "$OUT/merged/fig3_time_6r12s.svg" ]] || fail "merge wrote no figures"
 
 echo "== adversarial"
 "$BIN" --housekeep "$HK" --layouts 6r12s --problems 1 --methods baseline,mcqa_comodel --adversarial \
   --out "$OUT/adv" 2>"$OUT/adv.log" || fail "adversarial run failed"
-[[ -s "$OUT/adv/fig6_adversarial.png" ]] || fail "fig6_adversarial.png missing"
+for ext in png svg pdf; do [[ -s "$OUT/adv/fig6_adversarial.$ext" ]] || fail "fig6_adversarial.$ext missing"; done
 
 echo "== scenario"
 "$BIN" --scenario config/scenarios/hsr_apartment.yaml --methods baseline,comodel,mcqa_comodel \

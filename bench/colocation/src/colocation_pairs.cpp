@@ -4,9 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
+#include <sstream>
 #include <stdexcept>
 
 #include "coco/core/util.h"
@@ -59,17 +57,19 @@ std::vector<estimator::PairSample> CollectPairs(const generator::GeneratorData& 
   return out;
 }
 
-void WriteColocationPlot(const std::string& path, const std::string& title,
-                         const estimator::ColocationMap& m,
-                         const std::vector<estimator::PairSample>& pairs_in, int bins) {
+std::string ColocationCsv(const estimator::ColocationMap& m,
+                          const std::vector<estimator::PairSample>& pairs_in, int bins) {
+  std::ostringstream o;
+  o << "kind,raw,surface,room,pairs\n";
+  auto num = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof(b), "%.6g", v);
+    return std::string(b);
+  };
   // Per-bin raw estimates (before pooling and clamping), as the fit computes them.
   std::vector<estimator::PairSample> pairs = pairs_in;
   std::stable_sort(pairs.begin(), pairs.end(),
                    [](const auto& a, const auto& b) { return a.raw < b.raw; });
-  struct Dot {
-    double raw, s, r;
-  };
-  std::vector<Dot> dots;
   const size_t n = pairs.size();
   for (int b = 0; b < bins && n > 0; ++b) {
     const size_t lo = n * b / bins, hi = n * (b + 1) / bins;
@@ -83,61 +83,12 @@ void WriteColocationPlot(const std::string& path, const std::string& title,
       r += p.rooms > 1 ? ((p.same_room ? 1.0 : 0.0) - ur) / (1.0 - ur) : 0.0;
     }
     const double k = static_cast<double>(hi - lo);
-    dots.push_back({raw / k, s / k, r / k});
+    o << "bin," << num(raw / k) << "," << num(s / k) << "," << num(r / k) << "," << hi - lo << "\n";
   }
-  const int W = 900, H = 560, left = 90, right = 30, top = 60, bottom = 80;
-  cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
-  const int font = cv::FONT_HERSHEY_SIMPLEX;
-  double x0 = m.raw.front(), x1 = m.raw.back(), y0 = -0.2, y1 = 0.5;
-  for (const auto& d : dots) {
-    x0 = std::min(x0, d.raw);
-    x1 = std::max(x1, d.raw);
-    y0 = std::min({y0, d.s, d.r});
-    y1 = std::max({y1, d.s, d.r});
-  }
-  for (double v : m.surface) y1 = std::max(y1, v);
-  for (double v : m.room) y1 = std::max(y1, v);
-  if (!(x1 > x0)) x1 = x0 + 1.0;
-  y0 = std::floor(y0 * 10) / 10;
-  y1 = std::ceil(y1 * 10) / 10;
-  const int pw = W - left - right, ph = H - top - bottom;
-  auto X = [&](double v) { return left + static_cast<int>((v - x0) / (x1 - x0) * pw); };
-  auto Y = [&](double v) { return top + static_cast<int>((y1 - v) / (y1 - y0) * ph); };
-  cv::putText(img, title, {left, 35}, font, 0.65, cv::Scalar(0, 0, 0), 2, cv::LINE_AA);
-  char buf[64];
-  for (double v = y0; v <= y1 + 1e-9; v += 0.1) {
-    cv::line(img, {left, Y(v)}, {W - right, Y(v)},
-             std::abs(v) < 1e-9 ? cv::Scalar(150, 150, 150) : cv::Scalar(228, 228, 228), 1);
-    std::snprintf(buf, sizeof(buf), "%.1f", v);
-    cv::putText(img, buf, {left - 45, Y(v) + 5}, font, 0.45, cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
-  }
-  for (int k = 0; k <= 5; ++k) {
-    const double v = x0 + (x1 - x0) * k / 5.0;
-    std::snprintf(buf, sizeof(buf), "%.2f", v);
-    cv::putText(img, buf, {X(v) - 18, H - bottom + 22}, font, 0.45, cv::Scalar(60, 60, 60), 1,
-                cv::LINE_AA);
-  }
-  cv::putText(img, "raw similarity", {left + pw / 2 - 60, H - 25}, font, 0.5,
-              cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-  cv::putText(img, "sim'", {10, top - 12}, font, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-  const cv::Scalar blue(180, 90, 30), orange(40, 130, 240);
-  for (size_t i = 1; i < m.raw.size(); ++i) {
-    cv::line(img, {X(m.raw[i - 1]), Y(m.surface[i - 1])}, {X(m.raw[i]), Y(m.surface[i])}, blue, 2,
-             cv::LINE_AA);
-    cv::line(img, {X(m.raw[i - 1]), Y(m.room[i - 1])}, {X(m.raw[i]), Y(m.room[i])}, orange, 2,
-             cv::LINE_AA);
-  }
-  for (const auto& d : dots) {
-    cv::circle(img, {X(d.raw), Y(d.s)}, 4, blue, cv::FILLED, cv::LINE_AA);
-    cv::circle(img, {X(d.raw), Y(d.r)}, 4, orange, 1, cv::LINE_AA);
-  }
-  cv::putText(img, "surface: fit (line), bins (dots)", {W - right - 330, top + 20}, font, 0.45,
-              blue, 1, cv::LINE_AA);
-  cv::putText(img, "room: fit (line), bins (circles)", {W - right - 330, top + 40}, font, 0.45,
-              orange, 1, cv::LINE_AA);
-  std::vector<uchar> png;
-  if (!cv::imencode(".png", img, png)) throw std::runtime_error(path + ": PNG encoding failed");
-  core::WriteFileAtomic(path, std::string(png.begin(), png.end()));
+  for (size_t i = 0; i < m.raw.size(); ++i)
+    o << "fit," << num(m.raw[i]) << "," << num(m.surface[i]) << "," << num(m.room[i]) << ","
+      << (i < m.pairs.size() ? std::to_string(m.pairs[i]) : std::string()) << "\n";
+  return o.str();
 }
 
 }  // namespace coco::bench

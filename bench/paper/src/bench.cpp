@@ -1,5 +1,7 @@
 #include "coco/bench/bench.h"
 
+#include <boost/math/distributions/students_t.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -111,17 +113,8 @@ void EpisodeWriter::Append(const EpisodeRow& r) {
 }
 
 double TQuantile975(int df) {
-  static const double kTable[] = {12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306,
-                                  2.262,  2.228, 2.201, 2.179, 2.160, 2.145, 2.131, 2.120,
-                                  2.110,  2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064,
-                                  2.060,  2.056, 2.052, 2.048, 2.045, 2.042};
   if (df < 1) return std::numeric_limits<double>::quiet_NaN();
-  if (df <= 30) return kTable[df - 1];
-  // Beyond the table: the value at the next tabulated df below (conservative), then normal.
-  if (df < 40) return 2.042;
-  if (df < 60) return 2.021;
-  if (df < 120) return 2.000;
-  return 1.96;
+  return boost::math::quantile(boost::math::students_t_distribution<double>(df), 0.975);
 }
 
 MeanCi MeanWithCi(const std::vector<double>& x) {
@@ -388,8 +381,29 @@ std::string SummaryMarkdown(const std::vector<EpisodeRow>& rows,
   return o.str();
 }
 
-std::string SummaryCsv(const std::vector<EpisodeRow>& rows, const std::vector<std::string>& layouts,
+namespace {
+// The rows with layout "all": every household of the given layouts pooled (seeds are unique
+// across layouts, so pairing by seed still pairs the same household).
+std::vector<EpisodeRow> Pooled(const std::vector<EpisodeRow>& rows,
+                               const std::vector<std::string>& layouts) {
+  std::vector<EpisodeRow> out;
+  for (const auto& r : rows)
+    if (std::find(layouts.begin(), layouts.end(), r.layout) != layouts.end()) {
+      out.push_back(r);
+      out.back().layout = "all";
+    }
+  return out;
+}
+}  // namespace
+
+std::string SummaryCsv(const std::vector<EpisodeRow>& rows_in,
+                       const std::vector<std::string>& layouts_in,
                        const std::vector<std::string>& methods) {
+  std::vector<EpisodeRow> rows = rows_in;
+  const std::vector<EpisodeRow> pooled = Pooled(rows_in, layouts_in);
+  rows.insert(rows.end(), pooled.begin(), pooled.end());
+  std::vector<std::string> layouts = layouts_in;
+  layouts.push_back("all");
   const Samples time = Collect(rows, Metric::kTime);
   const Samples replans = Collect(rows, Metric::kReplans);
   std::ostringstream o;
@@ -432,6 +446,35 @@ std::string SummaryCsv(const std::vector<EpisodeRow>& rows, const std::vector<st
       }
       o << "\n";
     }
+  return o.str();
+}
+
+std::string PairedCsv(const std::vector<EpisodeRow>& rows, const std::vector<std::string>& layouts,
+                      const std::vector<std::string>& methods) {
+  std::ostringstream o;
+  o << "layout,reference,method,metric,n,mean,ci\n";
+  auto num = [](double v) {
+    if (!std::isfinite(v)) return std::string();
+    char b[32];
+    std::snprintf(b, sizeof(b), "%.6g", v);
+    return std::string(b);
+  };
+  for (Metric metric : {Metric::kTime, Metric::kReplans}) {
+    const Samples s = Collect(rows, metric);
+    for (const auto& l : layouts) {
+      const auto lit = s.find(l);
+      if (lit == s.end()) continue;
+      for (const std::string ref : {"baseline", "mcqa_comodel"}) {
+        if (!lit->second.count(ref)) continue;
+        for (const auto& m : methods) {
+          if (m == ref || !lit->second.count(m)) continue;
+          const MeanCi d = PairedDifference(lit->second.at(m), lit->second.at(ref));
+          o << l << "," << ref << "," << m << "," << (metric == Metric::kTime ? "time_s" : "replans")
+            << "," << d.n << "," << num(d.mean) << "," << num(d.half_width) << "\n";
+        }
+      }
+    }
+  }
   return o.str();
 }
 

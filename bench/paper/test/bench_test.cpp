@@ -10,34 +10,37 @@
 namespace coco::bench {
 namespace {
 
-TEST(BenchStats, TQuantileTable) {
-  EXPECT_DOUBLE_EQ(TQuantile975(1), 12.706);
-  EXPECT_DOUBLE_EQ(TQuantile975(2), 4.303);
-  EXPECT_DOUBLE_EQ(TQuantile975(30), 2.042);
-  EXPECT_DOUBLE_EQ(TQuantile975(49), 2.021);  // 50 households: df 49, conservative
-  EXPECT_DOUBLE_EQ(TQuantile975(500), 1.96);
+TEST(BenchStats, TQuantileIsExact) {
+  // Student t, two-sided 95 % (the 0.975 quantile), to the tables' 4-5 digits.
+  EXPECT_NEAR(TQuantile975(1), 12.7062, 1e-4);
+  EXPECT_NEAR(TQuantile975(2), 4.30265, 1e-5);
+  EXPECT_NEAR(TQuantile975(4), 2.77645, 1e-5);
+  EXPECT_NEAR(TQuantile975(30), 2.04227, 1e-5);
+  EXPECT_NEAR(TQuantile975(49), 2.00958, 1e-5);  // 50 households: df 49 (the old table: 2.021)
+  EXPECT_NEAR(TQuantile975(99), 1.98422, 1e-5);  // (the old table: 2.000)
+  EXPECT_NEAR(TQuantile975(100000), 1.95998, 1e-5);
   EXPECT_TRUE(std::isnan(TQuantile975(0)));
 }
 
 TEST(BenchStats, MeanWithCiByHand) {
-  // x = 1,2,3,4: mean 2.5, sample sd sqrt(5/3) = 1.290994, t(3) = 3.182,
-  // half width = 3.182 * 1.290994 / 2 = 2.054.
+  // x = 1,2,3,4: mean 2.5, sample sd sqrt(5/3) = 1.290994, t(3) = 3.182446,
+  // half width = 3.182446 * 1.290994 / 2 = 2.054260.
   const MeanCi c = MeanWithCi({1, 2, 3, 4});
   EXPECT_EQ(c.n, 4);
   EXPECT_DOUBLE_EQ(c.mean, 2.5);
-  EXPECT_NEAR(c.half_width, 3.182 * std::sqrt(5.0 / 3.0) / 2.0, 1e-12);
-  EXPECT_NEAR(c.half_width, 2.054, 1e-3);
+  EXPECT_NEAR(c.half_width, 3.182446 * std::sqrt(5.0 / 3.0) / 2.0, 1e-6);
+  EXPECT_NEAR(c.half_width, 2.054260, 1e-6);
   EXPECT_TRUE(std::isnan(MeanWithCi({7}).half_width));
 }
 
 TEST(BenchStats, PairedDifferenceUsesCommonHouseholdsOnly) {
-  // Households 1,2,3 in both: d = 2, 4, 6 -> mean 4, sd 2, t(2) = 4.303, hw = 4.303*2/sqrt(3).
+  // Households 1,2,3 in both: d = 2, 4, 6 -> mean 4, sd 2, t(2) = 4.302653, hw = 4.968276.
   const std::map<uint64_t, double> m = {{1, 12}, {2, 14}, {3, 16}, {9, 1000}};
   const std::map<uint64_t, double> ref = {{1, 10}, {2, 10}, {3, 10}};
   const MeanCi d = PairedDifference(m, ref);
   EXPECT_EQ(d.n, 3);
   EXPECT_DOUBLE_EQ(d.mean, 4.0);
-  EXPECT_NEAR(d.half_width, 4.303 * 2.0 / std::sqrt(3.0), 1e-12);
+  EXPECT_NEAR(d.half_width, 4.302653 * 2.0 / std::sqrt(3.0), 1e-6);
 }
 
 TEST(BenchStats, BestMethodIsLowestMeanFirstOnTies) {
@@ -97,17 +100,17 @@ TEST(BenchSummary, TablesHaveEveryMethodAndZeroForTheBest) {
     rows.push_back({"4r8s", s, "mcqa", true, static_cast<int>(s), 0, 5.0 * s, 1, 0, 0});
   }
   const std::string md = SummaryMarkdown(rows, {"4r8s"}, {"baseline", "mcqa"}, false);
-  // Replans: baseline - mcqa = 1,2,3 -> 2.0 ± 4.303 * 1 / sqrt(3) = 2.484.
+  // Replans: baseline - mcqa = 1,2,3 -> 2.0 ± 4.302653 * 1 / sqrt(3) = 2.484.
   EXPECT_NE(md.find("| **Baseline** | 2.0 ± 2.5 |"), std::string::npos) << md;
   EXPECT_NE(md.find("| **MCQA** | 0 |"), std::string::npos) << md;
-  // Time: baseline - mcqa = 5,10,15 -> 10.0 ± 4.303 * 5 / sqrt(3) = 12.42.
+  // Time: baseline - mcqa = 5,10,15 -> 10.0 ± 4.302653 * 5 / sqrt(3) = 12.42.
   EXPECT_NE(md.find("| **Baseline** | 10.0 ± 12.4 |"), std::string::npos) << md;
   // Reduction against Baseline: 1 - 10/20 = 50%.
   EXPECT_NE(md.find("| MCQA | 50.0 | 1 |"), std::string::npos) << md;
 }
 
 TEST(BenchSummary, StarMarksStatisticallySuperiorBest) {
-  // Replans baseline 3,5,7 vs mcqa 1,2,3: d = 2,3,4 -> mean 3, sd 1, hw 4.303/sqrt(3) = 2.484;
+  // Replans baseline 3,5,7 vs mcqa 1,2,3: d = 2,3,4 -> mean 3, sd 1, hw 4.302653/sqrt(3) = 2.484;
   // 3 - 2.484 > 0: the best (MCQA) is statistically superior to Baseline.
   std::vector<EpisodeRow> rows;
   for (uint64_t s = 1; s <= 3; ++s) {
@@ -133,7 +136,7 @@ TEST(BenchSummary, OracleIsAReferenceNotTheBest) {
 
 TEST(BenchSummary, CsvHasTheNumbersBehindTheTables) {
   // Baseline 10, 20, 30 s; MCQA 8, 14, 26 s: d = -2, -6, -4 -> mean -4, sd 2,
-  // CI 4.303 * 2 / sqrt(3) = 4.96868; reduction 1 - 16 / 20 = 0.2.
+  // CI 4.302653 * 2 / sqrt(3) = 4.968276; reduction 1 - 16 / 20 = 0.2.
   std::vector<EpisodeRow> rows;
   const double base[] = {10, 20, 30}, mcqa[] = {8, 14, 26};
   for (uint64_t s = 1; s <= 3; ++s) {
@@ -144,7 +147,7 @@ TEST(BenchSummary, CsvHasTheNumbersBehindTheTables) {
   EXPECT_NE(csv.find("4r8s,baseline,Baseline,0,3,3,0,20,24.84"), std::string::npos) << csv;
   EXPECT_NE(csv.find("4r8s,mcqa@standin_q1,MCQA [standin_q1],1,3,2,3,16,"), std::string::npos)
       << csv;
-  EXPECT_NE(csv.find(",-4,4.96868,-1,0,0.2\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",-4,4.96828,-1,0,0.2\n"), std::string::npos) << csv;
   EXPECT_TRUE(IsReference("mcqa@standin_q1"));
   EXPECT_FALSE(IsReference("mcqa@uncalibrated"));
   EXPECT_TRUE(IsReference("human_answers"));

@@ -130,6 +130,24 @@ std::string Lines(const Result& r, const LlmConfig& cfg) {
   return o.str();
 }
 
+// One CSV row per prior (--csv): the numbers of the Markdown table.
+std::string CsvRow(const std::string& name, const Result& r) {
+  std::ostringstream o;
+  std::string q = "\"";
+  for (char c : name) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  q += "\"";
+  o << q << "," << r.surface.Share() << "," << r.surface.top1 / std::max(1, r.surface.n) << ","
+    << r.surface.kl / std::max(1, r.surface.n) << "," << r.room.Share() << ","
+    << r.room.top1 / std::max(1, r.room.n) << "," << r.room.kl / std::max(1, r.room.n) << ","
+    << r.surface.n << "," << r.room.n << "," << r.cold_s << "," << r.warm_s << "," << r.http_calls
+    << "," << r.fallbacks << "\n";
+  return o.str();
+}
+const char* kCsvHeader =
+    "prior,surface_gain_share,surface_top1,surface_kl,room_gain_share,room_top1,room_kl,"
+    "surface_questions,room_questions,s_per_question_first,s_per_question_cached,http_calls,"
+    "fallbacks\n";
+
 std::string TableRow(const std::string& name, const Result& r) {
   std::ostringstream o;
   o << "| " << name << " | " << Fmt(r.surface.Share()) << " | "
@@ -217,6 +235,8 @@ int main(int argc, char** argv) {
                  "fit the configured model's prior calibration on this split (val) against the "
                  "annotators and write it to this YAML file (llm.prior_calibration)");
   app.add_option("--out", out, "also write the report as Markdown (docs/priors.md)");
+  std::string csv_out;
+  app.add_option("--csv", csv_out, "also write every row (the default, references, candidates) as CSV");
   app.add_option("--toggle-labels", toggle_labels, "labelled toggler classes (YAML, '' = none)");
   app.add_flag("--skip-toggle", skip_toggle, "no toggler evaluation");
   app.add_option("--cache", cache_override, "cache file (overrides llm.cache_path)");
@@ -267,6 +287,7 @@ int main(int argc, char** argv) {
       }
     }
 
+    std::string csv = kCsvHeader;
     std::ostringstream rep;
     rep << "split: " << split << " (" << objects.size() << " objects), " << objects.size()
         << " room questions over " << rooms.size() << " room types, " << surface_questions
@@ -277,6 +298,7 @@ int main(int argc, char** argv) {
     {
       Gateway gw(cfg);
       const Result r = Evaluate(gw, qs, "default");
+      csv += CsvRow("configured default: " + config_path, r);
       rep << "\n[configured default: " << config_path << "]\n" << Lines(r, cfg);
     }
 
@@ -310,6 +332,7 @@ int main(int argc, char** argv) {
           (q.kind == PriorKind::kRoom ? h.room : h.surface).Add(q.human, q.human);
         }
         t << TableRow("uniform (reference)", u) << TableRow("human (reference)", h);
+        csv += CsvRow("uniform (reference)", u) + CsvRow("human (reference)", h);
       }
       for (auto& c : cr.List("candidates", coco::core::Presence::kRequired)) {
         std::string name;
@@ -323,7 +346,9 @@ int main(int argc, char** argv) {
         v.Validate();
         std::fprintf(stderr, "[prior_eval] candidate %s\n", name.c_str());
         Gateway gw(v);
-        const std::string row = TableRow(name, Evaluate(gw, qs, name));
+        const Result res = Evaluate(gw, qs, name);
+        csv += CsvRow(name, res);
+        const std::string row = TableRow(name, res);
         std::cerr << row;
         t << row;
       }
@@ -362,6 +387,10 @@ int main(int argc, char** argv) {
           << " vs " << Fmt(p_local / local.size()) << "; fallbacks " << fb << ")\n";
     }
     std::cout << rep.str();
+    if (!csv_out.empty()) {
+      coco::core::WriteFileAtomic(csv_out, csv);
+      std::cerr << "wrote " << csv_out << "\n";
+    }
     if (!out.empty()) {
       std::ostringstream md;
       md << "# Prior quality against the Housekeep annotations\n\n"

@@ -35,10 +35,11 @@ std::vector<estimator::PairSample> CollectPairs(const generator::GeneratorData& 
                                                 const SimilarityFn& similarity,
                                                 std::set<std::string>* classes_seen = nullptr);
 
-/// The fitted curve as a PNG: sim' against the raw similarity at the surface and room level
-/// (lines), with each bin's raw estimate (dots). Throws on a write failure.
-void WriteColocationPlot(const std::string& path, const std::string& title,
-                         const estimator::ColocationMap& fitted,
-                         const std::vector<estimator::PairSample>& pairs, int bins);
+/// The numbers of the co-location figure as CSV (kind,raw,surface,room,pairs): one "bin" row
+/// per equal-count bin of `pairs` with its raw estimate of sim' at both levels (before the
+/// fit's pooling and clamping), then one "fit" row per knot of the fitted map.
+/// scripts/plots/coco_plots.py colocation draws it.
+std::string ColocationCsv(const estimator::ColocationMap& fitted,
+                          const std::vector<estimator::PairSample>& pairs, int bins);
 
 }  // namespace coco::bench

@@ -1,6 +1,7 @@
 // The paper's benchmark bookkeeping (Sec. IV-A): one CSV row per episode, resumable, and the
 // summary statistics of Tables II and III (paired differences to the best method with 95%
-// confidence intervals over households) plus the bar charts of Figs. 3, 4 and 6.
+// confidence intervals over households), written as Markdown and as the CSV files the
+// plotting program (scripts/plots/coco_plots.py) draws Figs. 3, 4 and 6 from.
 #pragma once
 
 #include <cstdint>
@@ -50,8 +51,8 @@ class EpisodeWriter {
   std::ofstream out_;
 };
 
-/// Two-sided 95% quantile of Student's t with `df` degrees of freedom (table up to 30,
-/// 1.96 beyond). df < 1 gives NaN.
+/// Two-sided 95% quantile of Student's t with `df` degrees of freedom, exact for every df
+/// (Boost.Math). df < 1 gives NaN.
 double TQuantile975(int df);
 
 struct MeanCi {
@@ -91,25 +92,17 @@ std::string SummaryMarkdown(const std::vector<EpisodeRow>& rows,
 
 /// summary.csv: the numbers behind the tables, one row per (layout, method): n, successes,
 /// fallbacks, mean and 95% CI half-width of time and replans, the paired difference to
-/// Baseline (mean, CI) of both, and the reduction in mean time against Baseline. Empty cells
-/// where a value does not exist (Baseline against itself, a CI of n < 2).
+/// Baseline (mean, CI) of both, and the reduction in mean time against Baseline; then the
+/// same per method with layout "all" (every household of every layout pooled: Fig. 6). Empty
+/// cells where a value does not exist (Baseline against itself, a CI of n < 2).
 std::string SummaryCsv(const std::vector<EpisodeRow>& rows, const std::vector<std::string>& layouts,
                        const std::vector<std::string>& methods);
 
-/// One bar per label with a symmetric error bar; written as PNG. Throws on write failure.
-struct Bar {
-  std::string label;
-  double value = 0.0;
-  double error = 0.0;  ///< half width (NaN/0: none)
-  int colour = -1;     ///< palette index (< 0: the bar's position), so a method keeps its colour
-};
-void WriteBarChart(const std::string& path, const std::string& title, const std::string& y_label,
-                   const std::vector<Bar>& bars);
-
-/// The figures: fig3_time_<layout>.png, fig4_replans_<layout>.png and (adversarial)
-/// fig6_adversarial.png in `dir`. Returns the files written.
-std::vector<std::string> WriteFigures(const std::string& dir, const std::vector<EpisodeRow>& rows,
-                                      const std::vector<std::string>& layouts,
-                                      const std::vector<std::string>& methods, bool adversarial);
+/// paired.csv: for Fig. 4 and any paired comparison, one row per (layout, reference, method,
+/// metric): the paired difference of the method to the reference over the households both
+/// ran (mean, 95% CI half-width, n). References: Baseline and MCQA with Co-Model (the paper's
+/// Fig. 4), those of them that ran. Metrics: time_s, replans.
+std::string PairedCsv(const std::vector<EpisodeRow>& rows, const std::vector<std::string>& layouts,
+                      const std::vector<std::string>& methods);
 
 }  // namespace coco::bench
