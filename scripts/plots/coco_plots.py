@@ -104,7 +104,7 @@ def read_csv(path):
         raise SystemExit(f"coco_plots: {path} not found (written by coco_bench)")
 
 
-def bar_chart(prefix, title, xlabel, bars, zero_line=False):
+def bar_chart(prefix, title, xlabel, bars, zero_line=False, nonnegative=False):
     """Horizontal bars (labels never overlap), one per (label, method, mean, ci, n, reference)."""
     if not bars:
         return
@@ -121,8 +121,10 @@ def bar_chart(prefix, title, xlabel, bars, zero_line=False):
     # a longer interval is cut at the axis and its half-width written there.
     lo = min([0.0] + [m - min(c, 1.5 * scale) for _, _, m, c, *_ in bars if not math.isnan(c)] + means)
     hi = max([0.0] + [m + min(c, 1.5 * scale) for _, _, m, c, *_ in bars if not math.isnan(c)] + means)
+    if nonnegative:  # times and counts: the axis starts at 0
+        lo = 0.0
     pad = 0.08 * (hi - lo or 1.0)
-    lo, hi = lo - pad, hi + 2.5 * pad
+    lo, hi = lo - (0.0 if nonnegative else pad), hi + 2.5 * pad
     for i, (label, method, mean, ci, n, ref) in enumerate(bars):
         y = n_bars - 1 - i
         colour, marker, hatch = style(method, variants)
@@ -168,7 +170,7 @@ def bench(args):
         bar_chart(os.path.join(out, f"fig3_time_{l}"),
                   f"Cumulative planning + execution time, {l} (mean, 95% CI)", "time [s]",
                   [(name_of(r["method"]), r["method"], fnum(r["time_mean_s"]), fnum(r["time_ci_s"]),
-                    int(r["n"]), r["reference"] == "1") for r in rows])
+                    int(r["n"]), r["reference"] == "1") for r in rows], nonnegative=True)
         ref = "mcqa_comodel" if any(p["layout"] == l and p["reference"] == "mcqa_comodel" for p in paired) else "baseline"
         prs = [p for p in paired if p["layout"] == l and p["reference"] == ref and p["metric"] == "replans"]
         refs = {r["method"]: r["reference"] == "1" for r in rows}
@@ -181,7 +183,7 @@ def bench(args):
         bar_chart(os.path.join(out, "fig6_adversarial"),
                   f"Replans, adversarial placements ({', '.join(layouts)} pooled; mean, 95% CI)", "replans",
                   [(name_of(r["method"]), r["method"], fnum(r["replans_mean"]), fnum(r["replans_ci"]),
-                    int(r["n"]), r["reference"] == "1") for r in rows])
+                    int(r["n"]), r["reference"] == "1") for r in rows], nonnegative=True)
 
 
 def colocation(args):
