@@ -587,23 +587,13 @@ int FitCalibration(const coco::executor::StackConfig& cfg,
     }
     rooms.push_back(std::move(it));
   }
-  coco::llm::PriorCalibration c;
   const coco::llm::LevelFit fr = coco::llm::FitLevel(rooms, mc.prob_floor);
-  c.room = fr.cal;
-  c.surface = fs.cal;
-  c.fit.world = "benchmark";
-  c.fit.split = gcfg.target_split;
-  c.fit.model = mc.model + " (" + mc.prior_mode + ", examples " + std::to_string(mc.prior_examples) + ")";
-  c.fit.command = command;
-  c.fit.room_questions = fr.questions;
-  c.fit.surface_questions = fs.questions;
-  c.fit.room_ll = fr.ll;
-  c.fit.room_ll_model = fr.ll_model;
-  c.fit.room_ll_uniform = fr.ll_uniform;
-  c.fit.surface_ll = fs.ll;
-  c.fit.surface_ll_model = fs.ll_model;
-  c.fit.surface_ll_uniform = fs.ll_uniform;
-  const std::string yaml = coco::llm::PriorCalibrationToYaml(c);
+  coco::llm::CalibrationProvenance prov;
+  prov.world = "benchmark";
+  prov.split = gcfg.target_split;
+  prov.model = mc.model + " (" + mc.prior_mode + ", examples " + std::to_string(mc.prior_examples) + ")";
+  prov.command = command;
+  const std::string yaml = coco::llm::PriorCalibrationToYaml(coco::llm::FromFits(fr, fs, prov));
   coco::core::WriteFileAtomic(out, yaml);
   std::cout << yaml;
   std::cerr << "coco_bench: wrote " << out << " (" << fallbacks << " fallbacks)\n";

@@ -22,7 +22,10 @@ import signal
 import sys
 import threading
 import time
-from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
+from http.server import ThreadingHTTPServer
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from json_http import JsonHandler  # noqa: E402
 
 os.environ.setdefault("HF_HUB_OFFLINE", "1")
 os.environ.setdefault("TRANSFORMERS_OFFLINE", "1")
@@ -87,20 +90,8 @@ class Embedder:
 
 
 def make_handler(embedder, model_name):
-    class Handler(BaseHTTPRequestHandler):
+    class Handler(JsonHandler):
         server_version = "coco-embed/1.0"
-        protocol_version = "HTTP/1.1"
-
-        def log_message(self, fmt, *args):  # quiet; errors are logged explicitly
-            pass
-
-        def _send(self, code, obj):
-            body = json.dumps(obj).encode("utf-8")
-            self.send_response(code)
-            self.send_header("Content-Type", "application/json")
-            self.send_header("Content-Length", str(len(body)))
-            self.end_headers()
-            self.wfile.write(body)
 
         def _error(self, code, msg):
             self._send(code, {"error": {"message": msg, "type": "invalid_request_error"}})

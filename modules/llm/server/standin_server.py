@@ -42,6 +42,7 @@ import hashlib
 import ipaddress
 import json
 import math
+import os
 import random
 import re
 import signal
@@ -49,7 +50,10 @@ import socket
 import sys
 import threading
 import time
-from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
+from http.server import ThreadingHTTPServer
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from json_http import JsonHandler  # noqa: E402
 
 BASE_MODEL = "annotator-standin"
 MODEL_RE = re.compile(r"^annotator-standin(?:-q([0-9]+(?:\.[0-9]*)?|\.[0-9]+))?$")
@@ -402,20 +406,8 @@ def make_handler(ann, quality, seed, fingerprint, verbose):
     def model_obj(mid):
         return {"id": mid, "object": "model", "created": created, "owned_by": "coco-standin"}
 
-    class Handler(BaseHTTPRequestHandler):
+    class Handler(JsonHandler):
         server_version = "coco-standin/1.0"
-        protocol_version = "HTTP/1.1"
-
-        def log_message(self, fmt, *args):  # quiet; requests and errors are logged below
-            pass
-
-        def _send(self, code, obj):
-            body = json.dumps(obj).encode("utf-8")
-            self.send_response(code)
-            self.send_header("Content-Type", "application/json")
-            self.send_header("Content-Length", str(len(body)))
-            self.end_headers()
-            self.wfile.write(body)
 
         def _error(self, e):
             log("HTTP %d %s %s: %s" % (e.status, self.command, self.path, e.message))

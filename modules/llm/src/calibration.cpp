@@ -264,4 +264,20 @@ LevelFit FitLevel(const std::vector<CalibrationItem>& items, double floor) {
   return f;
 }
 
+PriorCalibration FromFits(const LevelFit& room, const LevelFit& surface, CalibrationProvenance fit) {
+  PriorCalibration c;
+  c.room = room.cal;
+  c.surface = surface.cal;
+  fit.room_questions = room.questions;
+  fit.surface_questions = surface.questions;
+  fit.room_ll = room.ll;
+  fit.room_ll_model = room.ll_model;
+  fit.room_ll_uniform = room.ll_uniform;
+  fit.surface_ll = surface.ll;
+  fit.surface_ll_model = surface.ll_model;
+  fit.surface_ll_uniform = surface.ll_uniform;
+  c.fit = std::move(fit);
+  return c;
+}
+
 }  // namespace coco::llm

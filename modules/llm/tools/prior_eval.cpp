@@ -178,23 +178,12 @@ std::string FitCalibration(Gateway& model_gw, const PriorData& data, const std::
   const LlmConfig& mc = model_gw.config();
   const LevelFit fr = FitLevel(rooms, mc.prob_floor);
   const LevelFit fs = FitLevel(surfaces, mc.prob_floor);
-  PriorCalibration c;
-  c.room = fr.cal;
-  c.surface = fs.cal;
-  c.fit.world = "housekeep";
-  c.fit.split = split;
-  c.fit.model = mc.model + " (" + mc.prior_mode + ", examples " +
-                std::to_string(mc.prior_examples) + ")";
-  c.fit.command = command;
-  c.fit.room_questions = fr.questions;
-  c.fit.surface_questions = fs.questions;
-  c.fit.room_ll = fr.ll;
-  c.fit.room_ll_model = fr.ll_model;
-  c.fit.room_ll_uniform = fr.ll_uniform;
-  c.fit.surface_ll = fs.ll;
-  c.fit.surface_ll_model = fs.ll_model;
-  c.fit.surface_ll_uniform = fs.ll_uniform;
-  coco::core::WriteFileAtomic(out, PriorCalibrationToYaml(c));
+  CalibrationProvenance prov;
+  prov.world = "housekeep";
+  prov.split = split;
+  prov.model = mc.model + " (" + mc.prior_mode + ", examples " + std::to_string(mc.prior_examples) + ")";
+  prov.command = command;
+  coco::core::WriteFileAtomic(out, PriorCalibrationToYaml(FromFits(fr, fs, prov)));
   std::ostringstream o;
   auto line = [&](const char* name, const LevelFit& f) {
     o << "fitted_" << name << ": model_exponent " << Fmt(f.cal.model_exponent, 3)
