@@ -6,6 +6,8 @@
 // ROS_MASTER_URI / ROS_IP come from the environment (docs/hsr.md); ROS remappings
 // (name:=other) on the command line are passed to ros::init.
 #include <CLI/CLI.hpp>
+
+#include "coco/core/cli.h"
 #include <ros/ros.h>
 #include <spdlog/spdlog.h>
 
@@ -28,7 +30,7 @@ int main(int argc, char** argv) {
   app.add_option("--layout", layout, "known layout YAML (overrides bridge.layout_file)");
   app.add_option("--lcm-url", url, "LCM provider URL (default: $LCM_DEFAULT_URL)");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error");
-  CLI11_PARSE(app, argc, argv);
+  COCO_CLI_PARSE(app, argc, argv);
   try {
     coco::core::InitLogging("coco_ros1_bridge", log_level);
     coco::ros1_bridge::BridgeOptions opts;
@@ -52,6 +54,6 @@ int main(int argc, char** argv) {
     return rc;
   } catch (const std::exception& e) {
     std::cerr << "coco_ros1_bridge: " << e.what() << std::endl;
-    return 1;
+    return coco::core::ExitCodeFor(e);
   }
 }

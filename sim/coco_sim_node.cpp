@@ -5,6 +5,8 @@
 //   coco_sim --config config/coco.yaml --layout config/scenarios/hsr_apartment.yaml
 //            [--lcm-url URL]
 #include <CLI/CLI.hpp>
+
+#include "coco/core/cli.h"
 #include <spdlog/spdlog.h>
 
 #include <iostream>
@@ -56,12 +58,12 @@ int main(int argc, char** argv) {
   app.add_option("--config", config_path, "config file (seed, sim, camera, robot sections)");
   app.add_option("--layout", layout, "layout YAML with ground-truth objects")->required();
   app.add_option("--lcm-url", url, "LCM provider URL (default: $LCM_DEFAULT_URL)");
-  CLI11_PARSE(app, argc, argv);
+  COCO_CLI_PARSE(app, argc, argv);
   try {
     coco::core::InitLogging("coco_sim");
     return Run(config_path, layout, url);
   } catch (const std::exception& e) {
     std::cerr << "coco_sim: " << e.what() << "\n";
-    return 1;
+    return coco::core::ExitCodeFor(e);
   }
 }

@@ -32,6 +32,9 @@ coco_script_test(NAME e2e_fault_injection
 # The shrink of a prior calibration chosen on val episodes, against the stand-in server.
 coco_script_test(NAME e2e_choose_shrink
   COMMAND ${CMAKE_SOURCE_DIR}/tests/e2e/choose_shrink_test.sh LABELS e2e TIMEOUT 300)
+# The benchmark fails loudly: --max-fallbacks with its servers down, --version, range errors.
+coco_script_test(NAME e2e_bench_fail_loudly
+  COMMAND ${CMAKE_SOURCE_DIR}/tests/e2e/bench_fail_loudly_test.sh LABELS e2e TIMEOUT 120)
 # Model-server faults (slow, down, garbage): a misbehaving server of its own, no real models.
 coco_script_test(NAME e2e_model_fault
   COMMAND ${CMAKE_SOURCE_DIR}/tests/e2e/model_fault_test.sh LABELS e2e TIMEOUT 300)

@@ -13,6 +13,8 @@
 // (PlacementModel::AnnotationSimilarity). stdout: one markdown table row per fit; stderr: logs.
 #include <CLI/CLI.hpp>
 
+#include "coco/core/cli.h"
+
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -40,11 +42,11 @@ int main(int argc, char** argv) {
   app.add_option("--source", source, "similarity source: name, description or annotation")
       ->check(CLI::IsMember({"name", "description", "annotation"}));
   app.add_option("--households", households, "fit households per layout (train objects)")
-      ->check(CLI::PositiveNumber);
+      ->check(coco::core::AtLeast(1));
   app.add_option("--eval-households", eval_households,
                  "held-out households per layout (pairs with a val object)")
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--bins", bins, "equal-count bins of the fit")->check(CLI::PositiveNumber);
+      ->check(coco::core::AtLeast(0));
+  app.add_option("--bins", bins, "equal-count bins of the fit")->check(coco::core::AtLeast(1));
   app.add_option("--seed", seed, "base seed of the fit's households (not the benchmark's)");
   app.add_option("--layouts", layouts_s, "comma list (default: the six benchmark layouts)");
   app.add_option("--out", out, "write the fitted map (YAML) here");
@@ -53,7 +55,7 @@ int main(int argc, char** argv) {
                  "scripts/plots/coco_plots.py colocation CSV --out PREFIX draws it)");
   app.add_flag("--exclude-spread", exclude_spread,
                "drop pairs with a class of llm.toggle_spread_classes (the toggler's list)");
-  CLI11_PARSE(app, argc, argv);
+  COCO_CLI_PARSE(app, argc, argv);
   try {
     coco::core::InitLogging("coco_fit_colocation", "warn");
     gen::GeneratorConfig gcfg;
@@ -175,6 +177,6 @@ int main(int argc, char** argv) {
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "coco_fit_colocation: " << e.what() << "\n";
-    return 1;
+    return coco::core::ExitCodeFor(e);
   }
 }

@@ -10,6 +10,8 @@
 //
 // See docs/benchmark.md.
 #include <CLI/CLI.hpp>
+
+#include "coco/core/cli.h"
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 #include <spawn.h>
@@ -647,10 +649,15 @@ int main(int argc, char** argv) {
   app.add_option("--config", config, "stack config")->check(CLI::ExistingFile);
   app.add_option("--layouts", layouts_s, "comma list (default: all six)");
   app.add_option("--methods", methods_s, "comma list or 'all'");
-  app.add_option("--problems", problems, "households per layout")->check(CLI::PositiveNumber);
+  app.add_option("--problems", problems, "households per layout")->check(coco::core::AtLeast(1));
   app.add_option("--seed", seed, "base seed; household i of layout L: DeriveSeed(seed, \"L:i\")");
   app.add_option("--out", out, "output directory");
-  app.add_option("--jobs", jobs, "worker threads")->check(CLI::PositiveNumber);
+  app.add_option("--jobs", jobs, "worker threads")->check(coco::core::AtLeast(1));
+  int64_t max_fallbacks = -1;
+  app.add_option("--max-fallbacks", max_fallbacks,
+                 "stop with exit 1 once the LLM gateway has given more than N fallback answers "
+                 "(server down, no cached reply); -1 = no limit")
+      ->check(coco::core::AtLeast(-1));
   app.add_option("--shard", shard_s, "i/N: run only episodes with index % N == i");
   app.add_option("--household", only_households,
                  "only these household seeds (column household_seed of episodes.csv; repeatable): "
@@ -677,7 +684,7 @@ int main(int argc, char** argv) {
   auto* merge = app.add_subcommand("merge", "join shard outputs (DIR/episodes.csv) into --out");
   std::vector<std::string> merge_dirs;
   merge->add_option("dirs", merge_dirs, "shard output directories")->required();
-  CLI11_PARSE(app, argc, argv);
+  COCO_CLI_PARSE(app, argc, argv);
 
   try {
     coco::core::InitLogging("coco_bench", log_level);
@@ -804,15 +811,23 @@ int main(int argc, char** argv) {
     Progress progress(static_cast<int>(todo.size()));
     std::atomic<size_t> next{0};
     std::atomic<int> errors{0};
+    std::atomic<bool> too_many_fallbacks{false};
     auto worker = [&] {
-      for (size_t k = next++; k < todo.size(); k = next++) {
+      for (size_t k = next++; k < todo.size() && !too_many_fallbacks; k = next++) {
         const Job& job = todo[k];
         try {
           const auto truth = coco::generator::Generate(
               model, data.Splits(), gcfg, coco::generator::LayoutSpec::Parse(job.layout), job.seed,
               adversarial);
-          writer.Append(RunOne(truth, cfg, job, replan_limit, &gateway, &model, data.Splits(), gcfg,
-                               &bench));
+          const EpisodeRow row = RunOne(truth, cfg, job, replan_limit, &gateway, &model,
+                                        data.Splits(), gcfg, &bench);
+          // Past --max-fallbacks the run stops and the episode that crossed it is not written:
+          // rows answered by fallbacks look plausible and are not the model's.
+          if (max_fallbacks >= 0 && gateway.stats().fallbacks > max_fallbacks) {
+            too_many_fallbacks = true;
+            continue;
+          }
+          writer.Append(row);
         } catch (const std::exception& e) {
           ++errors;
           spdlog::error("episode {} household {} ({}) {}: {}", job.layout, job.index, job.seed,
@@ -825,6 +840,16 @@ int main(int argc, char** argv) {
     for (int t = 0; t < jobs; ++t) threads.emplace_back(worker);
     for (auto& t : threads) t.join();
 
+    if (too_many_fallbacks) {
+      std::cerr << "coco_bench: stopped: " << gateway.stats().fallbacks
+                << " LLM fallback answers, more than --max-fallbacks " << max_fallbacks
+                << ": the model servers at " << cfg.llm.completions_base_url << " and "
+                << cfg.llm.embeddings_base_url
+                << " did not answer and the cache had no reply (start them: "
+                   "modules/llm/server/run_model_servers.sh). Rows written so far are kept; a "
+                   "rerun resumes.\n";
+      return coco::core::kExitFailed;
+    }
     std::vector<std::string> labels;
     for (const auto& m : methods) labels.push_back(variant.empty() ? m : m + "@" + variant);
     WriteSummary(out, coco::bench::ReadEpisodes(csv), layouts, labels, adversarial);
@@ -835,11 +860,11 @@ int main(int argc, char** argv) {
     if (errors > 0) {
       std::cerr << "coco_bench: " << errors << " episodes failed with an error (not recorded; a "
                 << "rerun retries them)\n";
-      return 1;
+      return coco::core::kExitFailed;
     }
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "coco_bench: " << e.what() << std::endl;
-    return 2;
+    return coco::core::ExitCodeFor(e);
   }
 }

@@ -6,7 +6,18 @@ coco_library(NAME coco_core
     src/camera.cpp
     src/util.cpp
     src/robot.cpp
-  DEPS Eigen3::Eigen yaml-cpp spdlog::spdlog)
+    src/cli.cpp
+  DEPS Eigen3::Eigen yaml-cpp spdlog::spdlog CLI11::CLI11)
+
+# The build's git description for --version (coco/core/cli.h), refreshed at every build.
+set(COCO_VERSION_HEADER ${CMAKE_BINARY_DIR}/generated/coco/core/version_string.h)
+add_custom_target(coco_version
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${COCO_VERSION_HEADER}
+          -P ${CMAKE_SOURCE_DIR}/cmake/WriteVersion.cmake
+  BYPRODUCTS ${COCO_VERSION_HEADER}
+  COMMENT "git describe for --version")
+add_dependencies(coco_core coco_version)
+target_include_directories(coco_core PRIVATE ${CMAKE_BINARY_DIR}/generated)
 
 coco_gtest(NAME core_test
   SOURCES

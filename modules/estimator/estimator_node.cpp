@@ -4,6 +4,8 @@
 // COCO_BELIEF (after every change and periodically). The belief is snapshotted after every
 // change and restored on start.
 #include <CLI/CLI.hpp>
+
+#include "coco/core/cli.h"
 #include <spdlog/spdlog.h>
 
 #include <cstdio>
@@ -70,7 +72,7 @@ int main(int argc, char** argv) {
   app.add_option("--snapshot", snapshot_path, "belief snapshot file (written after every update)");
   app.add_option("--method", method, "override estimator.method");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error");
-  CLI11_PARSE(app, argc, argv);
+  COCO_CLI_PARSE(app, argc, argv);
 
   try {
     core::InitLogging("coco_estimator", log_level);
@@ -171,6 +173,6 @@ int main(int argc, char** argv) {
     return loop.Run();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "coco_estimator: %s\n", e.what());
-    return 1;
+    return coco::core::ExitCodeFor(e);
   }
 }

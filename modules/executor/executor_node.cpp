@@ -3,6 +3,8 @@
 // publishes COCO_PLAN_REQUEST, COCO_ACTION_CMD, COCO_EPISODE_REPORT. The episode state is
 // written to --state after every event, so a restarted executor resumes where it was.
 #include <CLI/CLI.hpp>
+
+#include "coco/core/cli.h"
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -192,7 +194,7 @@ int main(int argc, char** argv) {
   app.add_option("--config", config, "config file")->check(CLI::ExistingFile);
   app.add_option("--lcm-url", url, "LCM URL (default: $LCM_DEFAULT_URL)");
   app.add_option("--state", state, "episode state file (\"\" = none)");
-  CLI11_PARSE(app, argc, argv);
+  COCO_CLI_PARSE(app, argc, argv);
   try {
     coco::core::InitLogging("coco_executor");
     auto root = coco::core::ConfigReader::FromFile(config);
@@ -209,6 +211,6 @@ int main(int argc, char** argv) {
     return loop.Run();
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
-    return 1;
+    return coco::core::ExitCodeFor(e);
   }
 }

@@ -2,6 +2,8 @@
 // with the same request_id, through coco::llm::Gateway (HTTP to OpenAI-compatible servers,
 // SQLite cache). Requests are answered on worker threads; replies are published from the loop.
 #include <CLI/CLI.hpp>
+
+#include "coco/core/cli.h"
 #include <spdlog/spdlog.h>
 
 #include <iostream>
@@ -19,7 +21,7 @@ int main(int argc, char** argv) {
   app.add_option("--config", config_path, "config file (section llm)");
   app.add_option("--lcm-url", lcm_url, "LCM provider URL (default: $LCM_DEFAULT_URL)");
   app.add_option("--log-level", log_level, "trace|debug|info|warn|error");
-  CLI11_PARSE(app, argc, argv);
+  COCO_CLI_PARSE(app, argc, argv);
   try {
     coco::core::InitLogging("coco_llm_gateway", log_level);
     coco::llm::LlmConfig cfg = coco::llm::LoadLlmConfig(config_path);
@@ -48,6 +50,6 @@ int main(int argc, char** argv) {
     return loop.Run();
   } catch (const std::exception& e) {
     std::cerr << "coco_llm_gateway: " << e.what() << "\n";
-    return 1;
+    return coco::core::ExitCodeFor(e);
   }
 }

@@ -4,6 +4,8 @@
 //
 //   coco_planner --config config/coco.yaml [--lcm-url memq://]
 #include <CLI/CLI.hpp>
+
+#include "coco/core/cli.h"
 #include <spdlog/spdlog.h>
 
 #include <iostream>
@@ -155,12 +157,12 @@ int main(int argc, char** argv) {
   std::string config_path = "config/coco.yaml", url;
   app.add_option("--config", config_path, "config file (planner, camera, robot)");
   app.add_option("--lcm-url", url, "LCM provider URL (default: $LCM_DEFAULT_URL)");
-  CLI11_PARSE(app, argc, argv);
+  COCO_CLI_PARSE(app, argc, argv);
   try {
     coco::core::InitLogging("coco_planner");
     return Run(config_path, url);
   } catch (const std::exception& e) {
     std::cerr << "coco_planner: " << e.what() << "\n";
-    return 1;
+    return coco::core::ExitCodeFor(e);
   }
 }

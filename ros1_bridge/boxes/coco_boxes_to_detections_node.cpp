@@ -6,6 +6,8 @@
 //
 // Logs go to stderr; stdout carries only --list-topics output.
 #include <CLI/CLI.hpp>
+
+#include "coco/core/cli.h"
 #include <ros/ros.h>
 #include <spdlog/spdlog.h>
 
@@ -37,7 +39,7 @@ int main(int argc, char** argv) {
   app.add_flag("--list-topics", list_topics,
                "print the bridge's and this node's ROS topics (for rosbag record) and exit");
   app.add_flag("--with-images", with_images, "--list-topics: add the depth image and camera_info");
-  CLI11_PARSE(app, argc, argv);
+  COCO_CLI_PARSE(app, argc, argv);
   try {
     coco::core::InitLogging("coco_boxes_to_detections", log_level);
     coco::ros1_bridge::HsrConfig cfg = coco::ros1_bridge::LoadHsrConfig(hsr_path);
@@ -63,6 +65,6 @@ int main(int argc, char** argv) {
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "coco_boxes_to_detections: " << e.what() << std::endl;
-    return 1;
+    return coco::core::ExitCodeFor(e);
   }
 }

@@ -4,6 +4,8 @@
 //   coco_fake_hsr --scenario config/scenarios/hsr_apartment.yaml
 //       [--hsr-config config/hsr.yaml] [--config config/coco.yaml]
 #include <CLI/CLI.hpp>
+
+#include "coco/core/cli.h"
 #include <ros/ros.h>
 #include <spdlog/spdlog.h>
 
@@ -26,7 +28,7 @@ int main(int argc, char** argv) {
   app.add_option("--hsr-config", hsr_path,
                  "ROS names (config/hsr.yaml, incl. its fake_hsr section)");
   app.add_option("--config", coco_path, "module config (camera, robot, sim sections)");
-  CLI11_PARSE(app, argc, argv);
+  COCO_CLI_PARSE(app, argc, argv);
   try {
     coco::core::InitLogging("coco_fake_hsr");
     coco::ros1_bridge::FakeHsrOptions o;
@@ -52,6 +54,6 @@ int main(int argc, char** argv) {
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "coco_fake_hsr: " << e.what() << std::endl;
-    return 1;
+    return coco::core::ExitCodeFor(e);
   }
 }

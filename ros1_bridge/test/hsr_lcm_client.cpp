@@ -17,6 +17,8 @@
 //   coco_hsr_lcm_client pick --id 4 --object banana --surface table
 #include <CLI/CLI.hpp>
 
+#include "coco/core/cli.h"
+
 #include <cstdio>
 #include <iostream>
 #include <optional>
@@ -90,7 +92,7 @@ int main(int argc, char** argv) {
   app.add_option("--expect", expect, "expected final outcome")
       ->check(CLI::IsMember({"succeeded", "failed", "preempted", "rejected"}));
   app.add_flag("--no-wait", no_wait, "send, wait for RUNNING (or any status) and exit 0");
-  CLI11_PARSE(app, argc, argv);
+  COCO_CLI_PARSE(app, argc, argv);
   try {
     core::InitLogging("coco_hsr_lcm_client", "warn");  // logs on stderr; stdout is the report
     transport::Bus bus(url);
@@ -208,6 +210,6 @@ int main(int argc, char** argv) {
     return OutcomeName(final_status->outcome) == expect ? 0 : 1;
   } catch (const std::exception& e) {
     std::cerr << "coco_hsr_lcm_client: " << e.what() << std::endl;
-    return 1;
+    return coco::core::ExitCodeFor(e);
   }
 }

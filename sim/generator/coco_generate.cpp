@@ -4,6 +4,8 @@
 //                 --seed 3 --out build/layouts/6r12s_3.yaml [--adversarial] [--config FILE]
 //                 [--splits ../shared/housekeep/splits.yaml]
 #include <CLI/CLI.hpp>
+
+#include "coco/core/cli.h"
 #include <spdlog/spdlog.h>
 
 #include <iostream>
@@ -24,7 +26,7 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "household seed (household_seed of episodes.csv, up to 2^64-1)");
   app.add_option("--out", out, "output layout YAML")->required();
   app.add_flag("--adversarial", adversarial, "place objects uniformly over surfaces");
-  CLI11_PARSE(app, argc, argv);
+  COCO_CLI_PARSE(app, argc, argv);
   try {
     coco::core::InitLogging("coco_generate");
     coco::generator::GeneratorConfig cfg;
@@ -45,6 +47,6 @@ int main(int argc, char** argv) {
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "coco_generate: " << e.what() << "\n";
-    return 1;
+    return coco::core::ExitCodeFor(e);
   }
 }

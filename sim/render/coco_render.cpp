@@ -3,6 +3,8 @@
 //   coco_render --layout config/scenarios/hsr_apartment.yaml --out build/artifacts/apartment.png
 //               [--config config/coco.yaml] [--pan RAD --tilt RAD]
 #include <CLI/CLI.hpp>
+
+#include "coco/core/cli.h"
 #include <spdlog/spdlog.h>
 
 #include <filesystem>
@@ -24,7 +26,7 @@ int main(int argc, char** argv) {
   app.add_option("--tilt", tilt, "head tilt for the drawn frustum [rad]");
   app.add_option("--head-height", head_height, "camera height [m] (default camera.min_height_m)");
   app.add_flag("--no-robot", no_robot, "do not draw the robot at robot_start");
-  CLI11_PARSE(app, argc, argv);
+  COCO_CLI_PARSE(app, argc, argv);
   try {
     coco::core::InitLogging("coco_render");
     coco::render::RenderOptions opt;
@@ -47,6 +49,6 @@ int main(int argc, char** argv) {
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "coco_render: " << e.what() << "\n";
-    return 1;
+    return coco::core::ExitCodeFor(e);
   }
 }

@@ -6,6 +6,8 @@
 // Prints "replayed N observations, matched M beliefs" and exits 0, or names the first
 // mismatch (seq, object, field) and exits 1.
 #include <CLI/CLI.hpp>
+
+#include "coco/core/cli.h"
 #include <lcm/lcm-cpp.hpp>
 
 #include <cmath>
@@ -71,7 +73,7 @@ int main(int argc, char** argv) {
   std::string log_path, config_path = "config/coco.yaml";
   app.add_option("--log", log_path, "lcm-logger file")->required()->check(CLI::ExistingFile);
   app.add_option("--config", config_path, "config the recorded run used")->check(CLI::ExistingFile);
-  CLI11_PARSE(app, argc, argv);
+  COCO_CLI_PARSE(app, argc, argv);
   try {
     core::InitLogging("coco_replay_check", "warn");
     core::ConfigReader root = core::ConfigReader::FromFile(config_path);
@@ -177,6 +179,6 @@ int main(int argc, char** argv) {
     return matched == static_cast<int>(by_seq.size()) ? 0 : 1;
   } catch (const std::exception& e) {
     std::cerr << "coco_replay_check: " << e.what() << std::endl;
-    return 2;
+    return coco::core::ExitCodeFor(e);
   }
 }

@@ -4,6 +4,8 @@
 //
 //   coco_episode_run --layout config/scenarios/hsr_apartment.yaml --method mcqa_comodel
 #include <CLI/CLI.hpp>
+
+#include "coco/core/cli.h"
 #include <spdlog/spdlog.h>
 
 #include <iostream>
@@ -22,7 +24,7 @@ int main(int argc, char** argv) {
   app.add_option("--method", method, "estimator method");
   app.add_option("--replan-limit", replan_limit, "override executor.replan_limit");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error");
-  CLI11_PARSE(app, argc, argv);
+  COCO_CLI_PARSE(app, argc, argv);
   try {
     coco::core::InitLogging("coco_episode_run", log_level);
     const auto cfg = coco::executor::StackConfig::Load(config);
@@ -39,6 +41,6 @@ int main(int argc, char** argv) {
     return result.report.success ? 0 : 1;
   } catch (const std::exception& e) {
     std::cerr << "coco_episode_run: " << e.what() << std::endl;
-    return 2;
+    return coco::core::ExitCodeFor(e);
   }
 }

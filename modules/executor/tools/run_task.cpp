@@ -2,8 +2,10 @@
 // each plan, each action and its outcome, each detect result and the top of the belief,
 // a top-down PNG of the belief per step, and one final line
 //   episode: success=1 replans=N detects=M planning_s=X execution_s=Y
-// Exit code: 0 success, 1 episode failed, 2 timeout.
+// Exit code: 0 success, 1 episode failed, 2 bad usage, 3 timeout (coco/core/cli.h).
 #include <CLI/CLI.hpp>
+
+#include "coco/core/cli.h"
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -36,7 +38,7 @@ int main(int argc, char** argv) {
   app.add_option("--timeout-s", timeout_s, "give up after this wall time [s]");
   app.add_option("--artifacts", artifacts, "directory for per-step belief PNGs (\"\" = none)");
   app.add_option("--lcm-url", url, "LCM URL (default: $LCM_DEFAULT_URL)");
-  CLI11_PARSE(app, argc, argv);
+  COCO_CLI_PARSE(app, argc, argv);
   if (!layout.empty()) {
     try {
       const coco::core::Household h = coco::core::LoadLayout(layout);
@@ -44,7 +46,7 @@ int main(int argc, char** argv) {
       if (goal.empty()) goal = h.task.goal_surface;
     } catch (const std::exception& e) {
       std::cerr << "coco_run_task: " << e.what() << std::endl;
-      return 2;
+      return coco::core::ExitCodeFor(e);
     }
   }
   if (target.empty() || goal.empty()) {
@@ -69,7 +71,7 @@ int main(int argc, char** argv) {
                               const std::string& path) {
       coco::render::SavePng(coco::render::Render(truth ? *truth : known, ropt, &robot, &belief, object), path);
     });
-    int exit_code = 2;
+    int exit_code = 3;  // timeout, unless an episode report comes
     bool acknowledged = false;
     using namespace coco::transport;
     bus.Subscribe<coco_lcm::world_layout_t>(kWorld, [&](const coco_lcm::world_layout_t& m) {
@@ -124,6 +126,6 @@ int main(int argc, char** argv) {
     return exit_code;
   } catch (const std::exception& e) {
     std::cerr << "coco_run_task: " << e.what() << std::endl;
-    return 2;
+    return coco::core::ExitCodeFor(e);
   }
 }

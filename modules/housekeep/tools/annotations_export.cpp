@@ -13,6 +13,8 @@
 // --out, messages to stderr; errors exit 1 naming the file.
 #include <CLI/CLI.hpp>
 
+#include "coco/core/cli.h"
+
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -66,7 +68,7 @@ int main(int argc, char** argv) {
   app.add_option("--housekeep", csv, "housekeep_rankings.csv")->required();
   app.add_option("--normalisation", norm, "positive | absolute | room_minmax | share");
   app.add_option("--out", out_path, "output file (default: stdout)");
-  CLI11_PARSE(app, argc, argv);
+  COCO_CLI_PARSE(app, argc, argv);
   try {
     const PlacementModel m =
         PlacementModel::Load(csv, coco::housekeep::ParseNormalisation(norm));
@@ -95,6 +97,6 @@ int main(int argc, char** argv) {
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "coco_annotations: " << e.what() << "\n";
-    return 1;
+    return coco::core::ExitCodeFor(e);
   }
 }

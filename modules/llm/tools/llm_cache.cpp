@@ -5,6 +5,8 @@
 //   coco_llm_cache --config config/coco.yaml size
 #include <CLI/CLI.hpp>
 
+#include "coco/core/cli.h"
+
 #include <iostream>
 
 #include "coco/llm/cache.h"
@@ -19,7 +21,7 @@ int main(int argc, char** argv) {
       ->required()
       ->check(CLI::IsMember({"export", "import", "size"}));
   app.add_option("file", file, "JSON-lines file for export/import");
-  CLI11_PARSE(app, argc, argv);
+  COCO_CLI_PARSE(app, argc, argv);
   try {
     if (db.empty()) db = coco::llm::LoadLlmConfig(config_path).cache_path;
     if (db.empty()) throw std::runtime_error("llm.cache_path is empty in " + config_path + " and no --db");
@@ -31,6 +33,6 @@ int main(int argc, char** argv) {
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "coco_llm_cache: " << e.what() << "\n";
-    return 1;
+    return coco::core::ExitCodeFor(e);
   }
 }

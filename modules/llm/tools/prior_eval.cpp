@@ -16,6 +16,8 @@
 // stdout: the report (the configured default's lines `surface_gain_share: X`,
 // `room_gain_share: Y`); stderr: progress.
 #include <CLI/CLI.hpp>
+
+#include "coco/core/cli.h"
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -234,7 +236,7 @@ int main(int argc, char** argv) {
                  "override llm.prior_source of the configured default (e.g. model: the model's "
                  "answer as it is)")
       ->check(CLI::IsMember({"model", "base_rate", "model_x_base_rate", "calibrated"}));
-  CLI11_PARSE(app, argc, argv);
+  COCO_CLI_PARSE(app, argc, argv);
   try {
     coco::core::InitLogging("coco_prior_eval", "warn");
     auto root = coco::core::ConfigReader::FromFile(config_path);
@@ -395,6 +397,6 @@ int main(int argc, char** argv) {
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "coco_prior_eval: " << e.what() << "\n";
-    return 1;
+    return coco::core::ExitCodeFor(e);
   }
 }

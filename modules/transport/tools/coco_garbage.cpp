@@ -6,6 +6,8 @@
 //   coco_garbage --expect coco_sim,coco_estimator,coco_planner,coco_executor --rounds 20
 // Exit 0: every expected process kept publishing heartbeats and its decode_errors rose.
 #include <CLI/CLI.hpp>
+
+#include "coco/core/cli.h"
 #include <spdlog/spdlog.h>
 
 #include <iostream>
@@ -44,7 +46,7 @@ int main(int argc, char** argv) {
   app.add_option("--settle-s", settle_s, "wait for heartbeats after sending [s]");
   app.add_option("--seed", seed, "seed for the random bytes");
   app.add_option("--lcm-url", url, "LCM URL (default: $LCM_DEFAULT_URL)");
-  CLI11_PARSE(app, argc, argv);
+  COCO_CLI_PARSE(app, argc, argv);
   try {
     coco::core::InitLogging("coco_garbage", "warn");
     namespace t = coco::transport;
@@ -126,6 +128,6 @@ int main(int argc, char** argv) {
     return failures == 0 ? 0 : 1;
   } catch (const std::exception& e) {
     std::cerr << "coco_garbage: " << e.what() << std::endl;
-    return 2;
+    return coco::core::ExitCodeFor(e);
   }
 }

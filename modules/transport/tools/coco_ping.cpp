@@ -4,6 +4,8 @@
 //   coco_ping --mode pub --channel COCO_PING --period 0.1
 //   coco_ping --mode sub --channel COCO_PING --count 5      # exits 0 after 5 messages
 #include <CLI/CLI.hpp>
+
+#include "coco/core/cli.h"
 #include <spdlog/spdlog.h>
 
 #include <unistd.h>
@@ -22,10 +24,10 @@ int main(int argc, char** argv) {
   app.add_option("--mode", mode, "pub or sub")->check(CLI::IsMember({"pub", "sub"}));
   app.add_option("--channel", channel, "LCM channel");
   app.add_option("--url", url, "LCM URL (default: $LCM_DEFAULT_URL)");
-  app.add_option("--period", period, "publish period [s]")->check(CLI::PositiveNumber);
+  app.add_option("--period", period, "publish period [s]")->check(coco::core::Above(0));
   app.add_option("--count", count, "stop after this many messages (0 = never)");
   app.add_option("--name", name, "process name in messages");
-  CLI11_PARSE(app, argc, argv);
+  COCO_CLI_PARSE(app, argc, argv);
   try {
     coco::core::InitLogging(name);
     coco::transport::Bus bus(url);
@@ -54,6 +56,6 @@ int main(int argc, char** argv) {
     return loop.Run();
   } catch (const std::exception& e) {
     std::cerr << "coco_ping: " << e.what() << std::endl;
-    return 1;
+    return coco::core::ExitCodeFor(e);
   }
 }

@@ -33,6 +33,8 @@
 // publishes nothing and checks the arrays that arrive (e.g. from a replayed bag of "good"): at
 // least --min-arrays, each with one apple within 2 cm of P.
 #include <CLI/CLI.hpp>
+
+#include "coco/core/cli.h"
 #include <ros/ros.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
@@ -204,12 +206,12 @@ int main(int argc, char** argv) {
                                       "unknown_class, bad_probability, size_mismatch, encoding, "
                                       "no_tf, stale_tf, empty");
   app.add_option("--hsr-config", hsr_path, "topic names (boxes and perception sections)");
-  app.add_option("--frames", frames, "depth frames to publish")->check(CLI::PositiveNumber);
-  app.add_option("--rate-hz", rate_hz, "frame rate")->check(CLI::PositiveNumber);
+  app.add_option("--frames", frames, "depth frames to publish")->check(coco::core::AtLeast(1));
+  app.add_option("--rate-hz", rate_hz, "frame rate")->check(coco::core::Above(0));
   app.add_option("--connect-timeout", connect_timeout_s, "wait this long for the node [s]");
   app.add_option("--listen-s", listen_s, "only listen this long and check the arrays (replay)");
   app.add_option("--min-arrays", min_arrays, "--listen-s: arrays needed");
-  CLI11_PARSE(app, argc, argv);
+  COCO_CLI_PARSE(app, argc, argv);
 
   const std::map<std::string, Case> cases = {
       {"good", {"good", false, true, 1, true}},

@@ -16,6 +16,8 @@
 // stdout: one markdown table; stderr: progress.
 #include <CLI/CLI.hpp>
 
+#include "coco/core/cli.h"
+
 #include <algorithm>
 #include <iostream>
 #include <numeric>
@@ -54,9 +56,9 @@ int main(int argc, char** argv) {
   app.add_option("--config", config, "config with a generator: section (default: defaults)");
   app.add_option("--layouts", layouts_s, "comma list");
   app.add_option("--normalisations", norms_s, "comma list of generator.normalisation values");
-  app.add_option("--households", households, "per layout")->check(CLI::PositiveNumber);
+  app.add_option("--households", households, "per layout")->check(coco::core::AtLeast(1));
   app.add_option("--seed", seed, "base seed (household i of layout L: DeriveSeed(seed, \"L:i\"))");
-  CLI11_PARSE(app, argc, argv);
+  COCO_CLI_PARSE(app, argc, argv);
   try {
     coco::core::InitLogging("coco_world_stats", "warn");
     gen::GeneratorConfig base;
@@ -111,6 +113,6 @@ int main(int argc, char** argv) {
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "coco_world_stats: " << e.what() << "\n";
-    return 1;
+    return coco::core::ExitCodeFor(e);
   }
 }
