@@ -32,6 +32,10 @@ coco_script_test(NAME e2e_fault_injection
 # The shrink of a prior calibration chosen on val episodes, against the stand-in server.
 coco_script_test(NAME e2e_choose_shrink
   COMMAND ${CMAKE_SOURCE_DIR}/tests/e2e/choose_shrink_test.sh LABELS e2e TIMEOUT 300)
+# A real Slurm array of a small sweep on this machine (munged, slurmctld, slurmd started by the
+# test in a temporary folder) against a one-process run of the same sweep.
+coco_script_test(NAME e2e_slurm_array
+  COMMAND ${CMAKE_SOURCE_DIR}/tests/slurm/slurm_array_test.sh LABELS e2e TIMEOUT 420)
 # The benchmark fails loudly: --max-fallbacks with its servers down, --version, range errors.
 coco_script_test(NAME e2e_bench_fail_loudly
   COMMAND ${CMAKE_SOURCE_DIR}/tests/e2e/bench_fail_loudly_test.sh LABELS e2e TIMEOUT 120)
