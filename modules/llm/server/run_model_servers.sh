@@ -6,7 +6,7 @@
 # not through the llama-cpp-server wrapper, whose child would outlive it). If any server dies,
 # the others are stopped and the script exits non-zero, so a supervisor can restart them.
 #
-# --only standin starts instead the stand-in for a hosted model (a REFERENCE, never a default;
+# --only standin starts instead (--with-standin: as well) the stand-in for a hosted model (a REFERENCE, never a default;
 # docs/llm.md): standin_server.py, the paper's MCQA prior answered from the Housekeep
 # annotations at quality Q, on 127.0.0.1:${COCO_STANDIN_PORT:-18085} (model names
 # annotator-standin, annotator-standin-q<Q>). Its table, $BUILD/standin/annotations.json
@@ -14,7 +14,7 @@
 # when missing or older than the CSV (or the tool). It needs no venv (/usr/bin/python3).
 #
 #   modules/llm/server/run_model_servers.sh [--llm-port P] [--embed-port P] [--model FILE]
-#                                           [--only llm|embed|standin] [--wait-ready]
+#                                           [--only llm|embed|standin] [--with-standin] [--wait-ready]
 #                                           [--standin-quality Q] [--standin-port P]
 #                                           [--standin-seed S] [--housekeep CSV]
 # Environment: COCO_VENV (default <repo>/.venv), COCO_LLM_MODEL (GGUF file),
@@ -35,6 +35,7 @@ STANDIN_SEED=1
 HOUSEKEEP_CSV="${COCO_HOUSEKEEP_CSV:-$ROOT/../shared/housekeep/housekeep_rankings.csv}"
 BUILD="${COCO_BUILD_DIR:-$ROOT/build}"
 ONLY=""
+WITH_STANDIN=0  # --with-standin: the stand-in as well as the llm and embed servers
 WAIT_READY=0
 while [[ $# -gt 0 ]]; do
   case "$1" in
@@ -42,6 +43,7 @@ while [[ $# -gt 0 ]]; do
     --embed-port) EMBED_PORT="$2"; shift 2 ;;
     --model) MODEL="$2"; shift 2 ;;
     --only) ONLY="$2"; shift 2 ;;
+    --with-standin) WITH_STANDIN=1; shift ;;
     --standin-quality) STANDIN_QUALITY="$2"; shift 2 ;;
     --standin-port) STANDIN_PORT="$2"; shift 2 ;;
     --standin-seed) STANDIN_SEED="$2"; shift 2 ;;
@@ -91,7 +93,9 @@ if [[ "$ONLY" == "" || "$ONLY" == "embed" ]]; then
   "$PY" "$ROOT/modules/llm/server/embed_server.py" --host 127.0.0.1 --port "$EMBED_PORT" &
   pids+=($!)
 fi
-if [[ "$ONLY" == "standin" ]]; then
+STANDIN=0
+[[ "$ONLY" == "standin" || ( -z "$ONLY" && $WITH_STANDIN -eq 1 ) ]] && STANDIN=1
+if [[ $STANDIN -eq 1 ]]; then
   TABLE="$BUILD/standin/annotations.json"
   TOOL="$BUILD/bin/coco_annotations"
   [[ -f "$HOUSEKEEP_CSV" ]] || { echo "run_model_servers: Housekeep CSV $HOUSEKEEP_CSV missing (--housekeep CSV)" >&2; exit 1; }
@@ -116,7 +120,7 @@ if [[ $WAIT_READY -eq 1 ]]; then
     if [[ "$ONLY" == "" || "$ONLY" == "embed" ]]; then
       curl -sf "http://127.0.0.1:$EMBED_PORT/health" >/dev/null || ok=0
     fi
-    if [[ "$ONLY" == "standin" ]]; then
+    if [[ $STANDIN -eq 1 ]]; then
       curl -sf "http://127.0.0.1:$STANDIN_PORT/health" >/dev/null || ok=0
     fi
     [[ $ok -eq 1 ]] && { echo "run_model_servers: ready"; break; }
