@@ -44,6 +44,7 @@ while [[ $# -gt 0 ]]; do
     --model) MODEL="$2"; shift 2 ;;
     --only) ONLY="$2"; shift 2 ;;
     --with-standin) WITH_STANDIN=1; shift ;;
+    "") shift ;;  # an empty launch-file substitution (${env:COCO_MODEL_SERVER_ARGS:-})
     --standin-quality) STANDIN_QUALITY="$2"; shift 2 ;;
     --standin-port) STANDIN_PORT="$2"; shift 2 ;;
     --standin-seed) STANDIN_SEED="$2"; shift 2 ;;
