@@ -108,6 +108,16 @@ void PriorCalibration::Read(core::ConfigReader& r) {
   core::ReadSection(r, "fit", &fit);
 }
 
+std::vector<double> PriorCalibration::Apply(bool is_room, const std::vector<double>& model,
+                                            const std::vector<double>& base, double floor) const {
+  std::vector<double> p = (is_room ? room : surface).Apply(model, base, floor);
+  const double n = static_cast<double>(p.size());
+  if (shrink >= 1.0) return std::vector<double>(p.size(), 1.0 / n);
+  if (shrink <= 0.0) return p;
+  for (double& v : p) v = (1.0 - shrink) * v + shrink / n;
+  return FloorNormalise(std::move(p), floor);
+}
+
 PriorCalibration ParsePriorCalibration(const std::string& yaml_text, const std::string& source) {
   core::ConfigReader r = core::ConfigReader::FromString(yaml_text, source);
   PriorCalibration c;

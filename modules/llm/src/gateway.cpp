@@ -256,13 +256,7 @@ Reply Gateway::Prior(PriorKind kind, const std::string& object,
     // A model fallback (server down): uniform model answer, i.e. the calibrated base rate.
     const std::vector<double> model =
         m.ok() && c.model_exponent != 0.0 ? m.distribution : Uniform(options.size());
-    m.distribution = c.Apply(model, base, cfg_.prob_floor);
-    if (const double lambda = calibration_->shrink; lambda >= 1.0) {
-      m.distribution = Uniform(options.size());  // exactly Baseline's belief
-    } else if (lambda > 0.0) {
-      for (double& v : m.distribution) v = (1.0 - lambda) * v + lambda / options.size();
-      m.distribution = FloorNormalise(std::move(m.distribution), cfg_.prob_floor);
-    }
+    m.distribution = calibration_->Apply(kind == PriorKind::kRoom, model, base, cfg_.prob_floor);
     return m;
   }
   Reply m = ModelPrior(kind, object, options);

@@ -135,6 +135,16 @@ TEST(Calibration, EvidenceThatAlreadyKnowsLeavesTheModelNothing) {
   EXPECT_NEAR(f.ll, ll_evidence / 500.0, 1e-4);
 }
 
+TEST(Calibration, ShrinkMixesWithUniformAndOneIsExactlyUniform) {
+  PriorCalibration c;  // identity levels
+  c.shrink = 0.5;      // (0.7, 0.2, 0.1) -> 0.5 p + 0.5 / 3 = (0.51667, 0.26667, 0.21667)
+  const auto p = c.Apply(true, {0.7, 0.2, 0.1}, {}, 0.0);
+  EXPECT_NEAR(p[0], 0.516667, 1e-6);
+  EXPECT_NEAR(p[2], 0.216667, 1e-6);
+  c.shrink = 1.0;
+  for (double v : c.Apply(false, {0.7, 0.2, 0.1}, {}, 0.0)) EXPECT_EQ(v, 1.0 / 3.0);
+}
+
 TEST(Calibration, FileRoundTripsAndBadFilesNameFileLineAndKey) {
   PriorCalibration c;
   c.room = {0.25, -0.5, 0.1};

@@ -65,6 +65,10 @@ struct PriorCalibration {
   std::string shrink_note;  ///< how shrink was chosen
   CalibrationProvenance fit;
   void Read(core::ConfigReader& r);
+  /// The prior of one question: the level's calibration (room or surface), then the shrink
+  /// (lambda 1: exactly uniform, Baseline's belief).
+  std::vector<double> Apply(bool room, const std::vector<double>& model,
+                            const std::vector<double>& base, double floor) const;
 };
 
 /// Reads a calibration file. Throws core::ConfigError naming file:line:col and the key.
