@@ -139,15 +139,18 @@ void Estimator::Initialize(const std::vector<std::string>& task_objects,
       for (double& p : o.room_prob)
         if (!std::isfinite(p) || p < 0.0)
           throw std::invalid_argument("Initialize: room prior of '" + k + "' not a probability");
+      o.surface_given_room = sp->second;
+      for (double& p : o.surface_given_room)
+        if (!std::isfinite(p) || p < 0.0)
+          throw std::invalid_argument("Initialize: surface prior of '" + k +
+                                      "' not a probability");
       if (cfg_.prior_room_from_surfaces) {
         // The surface answer's mass in each room is evidence about the room too.
         std::vector<double> mass(R, 0.0);
         double total = 0.0;
         for (int s = 0; s < S; ++s) {
-          const double v = sp->second[s];
-          if (!std::isfinite(v) || v < 0.0) continue;  // rejected below, with the message
-          mass[known_.RoomOfSurface(s)] += v;
-          total += v;
+          mass[known_.RoomOfSurface(s)] += sp->second[s];
+          total += sp->second[s];
         }
         if (total > 0.0)
           for (int r = 0; r < R; ++r) o.room_prob[r] *= mass[r] / total;
@@ -158,11 +161,6 @@ void Estimator::Initialize(const std::vector<std::string>& task_objects,
       for (double& p : o.room_prob) p = std::max(p, floor);
       NormalizeInPlace(&o.room_prob, "room prior");
       SnapFlatToUniform(&o.room_prob);
-      o.surface_given_room = sp->second;
-      for (double& p : o.surface_given_room)
-        if (!std::isfinite(p) || p < 0.0)
-          throw std::invalid_argument("Initialize: surface prior of '" + k +
-                                      "' not a probability");
       // The surface prior is a distribution over all surfaces; bel(x_s | x_r) is it
       // conditioned on each room (a room with no surface mass gets uniform), then floored:
       // the floor applies to what the filter keeps, whatever share of the whole answer the
