@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "coco/core/robot_limits.h"
+
 namespace coco::sim {
 namespace {
 
@@ -186,16 +188,13 @@ core::ActionResult Simulator::MoveBase(const core::Action& a) {
 }
 
 core::ActionResult Simulator::MoveHead(const core::Action& a) {
-  if (a.head_pan < robot_.pan_min_rad || a.head_pan > robot_.pan_max_rad)
-    return Fail("move_head: head_pan " + Fmt(a.head_pan) + " rad outside [" +
-                Fmt(robot_.pan_min_rad) + ", " + Fmt(robot_.pan_max_rad) + "]");
-  if (a.head_tilt < robot_.tilt_min_rad || a.head_tilt > robot_.tilt_max_rad)
-    return Fail("move_head: head_tilt " + Fmt(a.head_tilt) + " rad outside [" +
-                Fmt(robot_.tilt_min_rad) + ", " + Fmt(robot_.tilt_max_rad) + "]");
+  constexpr auto kNumbers = core::ReasonNumbers::kSignificant;
+  if (const std::string why = core::CheckHeadLimits(robot_, a.head_pan, a.head_tilt, kNumbers);
+      !why.empty())
+    return Fail("move_head: " + why);
   const double height = a.head_height_m > 0.0 ? a.head_height_m : state_.head_height_m;
-  if (height < camera_.min_height_m - 1e-9 || height > camera_.max_height_m + 1e-9)
-    return Fail("move_head: head_height " + Fmt(height) + " m outside [" +
-                Fmt(camera_.min_height_m) + ", " + Fmt(camera_.max_height_m) + "]");
+  if (const std::string why = core::CheckHeadHeight(camera_, height, kNumbers); !why.empty())
+    return Fail("move_head: " + why);
   const double d = MoveHeadDuration(cfg_.time, state_, a.head_pan, a.head_tilt, height);
   state_.head_pan = a.head_pan;
   state_.head_tilt = a.head_tilt;
