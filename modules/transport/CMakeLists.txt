@@ -1,11 +1,17 @@
 # coco_transport: the only library that links LCM. Nodes use it; logic libraries do not.
 coco_library(NAME coco_transport
-  SOURCES src/bus.cpp src/codec.cpp
+  SOURCES src/bus.cpp src/codec.cpp src/action_server.cpp
   DEPS coco_lcmtypes coco_core PkgConfig::LCM spdlog::spdlog)
 
 coco_gtest(NAME transport_test
   SOURCES test/bus_test.cpp test/lcmtypes_test.cpp test/codec_test.cpp
   DEPS coco_transport)
+
+# The robot side of the action protocol (coco_sim and coco_ros1_bridge) over memq://.
+coco_gtest(NAME action_server_test
+  SOURCES test/action_server_test.cpp
+  DEPS coco_transport
+  LABELS unit)
 
 # Small tools: publish/receive a project type (used by the supervisor integration test and
 # handy for checking a network namespace by hand).
