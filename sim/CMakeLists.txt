@@ -1,13 +1,12 @@
-# Simulator, visibility library, household generator, renderer (issue: simulator).
+# Simulator and household generator (issue: simulator). Visibility and the renderer are
+# deployed code and live in modules/ (modules/visibility, modules/render).
 #
-#   coco_visibility  Bullet ray-cast visibility (core::VisibilityModel) for estimator and sim
 #   coco_generator   household generator (on coco_housekeep's placement model); tool coco_generate
 #   coco_simulator   ground-truth world, robot, time model, detection; node coco_sim
-#   coco_render      top-down OpenCV renderer; tool coco_render
-add_subdirectory(visibility)
+#   coco_stack       the whole stack in one process against the simulator (benchmark harness)
 add_subdirectory(generator)
 add_subdirectory(simulator)
-add_subdirectory(render)
+add_subdirectory(stack)
 
 # The node: message side in coco_sim_node_lib (links coco_transport; tested over memq://),
 # main() in coco_sim_node.cpp.

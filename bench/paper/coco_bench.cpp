@@ -35,7 +35,7 @@
 #include "coco/housekeep/metrics.h"
 #include "coco/estimator/config.h"
 #include "coco/estimator/estimator.h"
-#include "coco/executor/in_process.h"
+#include "coco/stack/in_process.h"
 #include "coco/generator/generator.h"
 #include "coco/llm/calibration.h"
 #include "coco/llm/gateway.h"
@@ -77,8 +77,8 @@ std::vector<std::string> ParseMethods(const std::string& s) {
 // The oracle reference: the MCQA path whose prior queries are answered with the true room and
 // surface of the task object (one-hot; the estimator then applies prior_floor). Every other
 // query (similarity, toggle, LGBU) goes to the gateway as for the other methods.
-coco::executor::AnswerFn OracleAnswers(const coco::core::Household& truth,
-                                       coco::executor::AnswerFn inner) {
+coco::stack::AnswerFn OracleAnswers(const coco::core::Household& truth,
+                                       coco::stack::AnswerFn inner) {
   return [truth, inner](const coco::estimator::LlmQuery& q, std::string* fallback) {
     using coco::estimator::QueryKind;
     if (q.kind != QueryKind::kPriorRoom && q.kind != QueryKind::kPriorSurface)
@@ -109,12 +109,12 @@ coco::executor::AnswerFn OracleAnswers(const coco::core::Household& truth,
 // room. With `annotation_similarity` (human_comodel) the similarity queries are answered from
 // the annotations alone (PlacementModel::AnnotationSimilarity), so the co-location mechanism is
 // measured apart from the embedding model's quality.
-coco::executor::AnswerFn HumanPriorAnswers(const coco::generator::PlacementModel* model,
+coco::stack::AnswerFn HumanPriorAnswers(const coco::generator::PlacementModel* model,
                                            const coco::generator::ObjectSplits* splits,
                                            const coco::generator::GeneratorConfig& gcfg,
                                            const coco::core::Household& truth,
                                            bool annotation_similarity, bool room_from_surfaces,
-                                           coco::executor::AnswerFn inner) {
+                                           coco::stack::AnswerFn inner) {
   if (!model) throw std::invalid_argument("human_prior needs the Housekeep model: give --housekeep");
   return [model, splits, gcfg, truth, annotation_similarity, room_from_surfaces, inner](
              const coco::estimator::LlmQuery& q, std::string* fallback) {
@@ -161,9 +161,9 @@ coco::executor::AnswerFn HumanPriorAnswers(const coco::generator::PlacementModel
 // household's surfaces, one list as the gateway asks it (Gateway::Prior; with more than 26
 // surfaces one block per room, each with mass 1 / rooms, as the gateway then asks per room).
 // The stand-in model server at quality 1 gives the same answers through the real protocol.
-coco::executor::AnswerFn HumanAnswers(const coco::generator::PlacementModel* model,
+coco::stack::AnswerFn HumanAnswers(const coco::generator::PlacementModel* model,
                                       const coco::core::Household& truth,
-                                      coco::executor::AnswerFn inner) {
+                                      coco::stack::AnswerFn inner) {
   if (!model) throw std::invalid_argument("human_answers needs the Housekeep model: give --housekeep");
   return [model, truth, inner](const coco::estimator::LlmQuery& q, std::string* fallback) {
     using coco::estimator::QueryKind;
@@ -246,13 +246,13 @@ struct Job {
 
 // Who answers a method's LLM queries: the gateway, with the references' priors (and
 // human_comodel's similarity) answered by this tool.
-coco::executor::AnswerFn AnswersFor(const std::string& method, const coco::core::Household& truth,
+coco::stack::AnswerFn AnswersFor(const std::string& method, const coco::core::Household& truth,
                                     coco::llm::Gateway* gateway,
                                     const coco::generator::PlacementModel* model,
                                     const coco::generator::ObjectSplits* splits,
                                     const coco::generator::GeneratorConfig& gcfg,
                                     bool room_from_surfaces) {
-  coco::executor::AnswerFn answers = coco::executor::GatewayAnswers(gateway);
+  coco::stack::AnswerFn answers = coco::stack::GatewayAnswers(gateway);
   if (method == "oracle") answers = OracleAnswers(truth, answers);
   if (method == "human_prior" || method == "human_comodel")
     answers = HumanPriorAnswers(model, splits, gcfg, truth, method == "human_comodel",
@@ -261,15 +261,15 @@ coco::executor::AnswerFn AnswersFor(const std::string& method, const coco::core:
   return answers;
 }
 
-EpisodeRow RunOne(const coco::core::Household& truth, const coco::executor::StackConfig& base,
+EpisodeRow RunOne(const coco::core::Household& truth, const coco::stack::StackConfig& base,
                   const Job& job, int replan_limit, coco::llm::Gateway* gateway,
                   const coco::generator::PlacementModel* model,
                   const coco::generator::ObjectSplits* splits,
                   const coco::generator::GeneratorConfig& gcfg, const BenchSettings* bench,
                   std::vector<coco::core::DetectRecord>* detects = nullptr) {
-  coco::executor::StackConfig cfg = base;
+  coco::stack::StackConfig cfg = base;
   cfg.seed = job.seed;  // estimator and simulator seeds differ per household, not per method
-  coco::executor::InProcessOptions opt;
+  coco::stack::InProcessOptions opt;
   opt.method = RunsAs(job.method);
   if (bench) {  // a generated household
     cfg.estimator.similarity_transform = bench->similarity_transform;
@@ -282,7 +282,7 @@ EpisodeRow RunOne(const coco::core::Household& truth, const coco::executor::Stac
     cfg.estimator.similarity_transform = "identity";
   opt.episode_id = job.layout + ":" + std::to_string(job.index) + ":" + job.method;
   opt.replan_limit = replan_limit;
-  coco::executor::AnswerFn answers = AnswersFor(job.method, truth, gateway, model, splits, gcfg,
+  coco::stack::AnswerFn answers = AnswersFor(job.method, truth, gateway, model, splits, gcfg,
                                                         cfg.estimator.prior_room_from_surfaces);
   auto fallbacks = std::make_shared<int>(0);  // replies the gateway marked as fallbacks
   answers = [inner = answers, fallbacks](const coco::estimator::LlmQuery& q, std::string* fallback) {
@@ -305,7 +305,7 @@ EpisodeRow RunOne(const coco::core::Household& truth, const coco::executor::Stac
     }
     return a;
   };
-  const auto res = coco::executor::RunInProcess(truth, cfg, opt, answers);
+  const auto res = coco::stack::RunInProcess(truth, cfg, opt, answers);
   EpisodeRow r;
   r.layout = job.layout;
   r.household_seed = job.seed;
@@ -435,7 +435,7 @@ void WriteSummary(const std::string& out, const std::vector<EpisodeRow>& rows,
 // gives (the estimator's own initialisation) and the rank of the true surface in it: the looks
 // an idealised search (perfect looks, surfaces in belief order, ties broken at random) needs.
 // Fast enough to choose a prior on val households before running the benchmark.
-int PriorRanks(const coco::executor::StackConfig& cfg, const coco::generator::GeneratorData& data,
+int PriorRanks(const coco::stack::StackConfig& cfg, const coco::generator::GeneratorData& data,
                const coco::generator::GeneratorConfig& gcfg, const std::vector<std::string>& layouts,
                const std::vector<std::string>& methods, int problems, uint64_t seed,
                bool adversarial) {
@@ -508,7 +508,7 @@ int PriorRanks(const coco::executor::StackConfig& cfg, const coco::generator::Ge
 // household the model's answers to the estimator's own room and surface questions, the train
 // split's base rate over the same options, and the true room (room level) and the true
 // surface among its room's surfaces (surface level: the estimator keeps bel(x_s | x_r)).
-int FitCalibration(const coco::executor::StackConfig& cfg,
+int FitCalibration(const coco::stack::StackConfig& cfg,
                    const coco::generator::GeneratorData& data,
                    const coco::generator::GeneratorConfig& gcfg,
                    const std::vector<std::string>& layouts, int problems, uint64_t seed,
@@ -602,7 +602,7 @@ int FitCalibration(const coco::executor::StackConfig& cfg,
   return fallbacks > 0 ? 1 : 0;
 }
 
-int Scenario(const std::string& path, const coco::executor::StackConfig& cfg,
+int Scenario(const std::string& path, const coco::stack::StackConfig& cfg,
              const std::vector<std::string>& methods, int replan_limit,
              const coco::generator::PlacementModel* model,
              const coco::generator::GeneratorConfig& gcfg) {
@@ -717,7 +717,7 @@ int main(int argc, char** argv) {
       return 0;
     }
 
-    auto cfg = coco::executor::StackConfig::Load(config);
+    auto cfg = coco::stack::StackConfig::Load(config);
     if (scenario.empty()) {
       if (housekeep.empty()) throw std::invalid_argument("--housekeep PATH is required");
       if (out.empty() && !prior_ranks && fit_calibration.empty())

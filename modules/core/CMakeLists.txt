@@ -7,6 +7,7 @@ coco_library(NAME coco_core
     src/util.cpp
     src/robot.cpp
     src/cli.cpp
+    src/llm_query.cpp
   DEPS Eigen3::Eigen yaml-cpp spdlog::spdlog CLI11::CLI11)
 
 # The build's git description for --version (coco/core/cli.h), refreshed at every build.

@@ -17,3 +17,6 @@ coco_gtest(NAME generator_test
 
 coco_executable(NAME coco_world_stats SOURCES tools/world_stats.cpp
   DEPS coco_generator CLI11::CLI11 spdlog::spdlog)
+
+# Visibility ray casts on generated households (the visibility library is modules/visibility).
+coco_microbench_add(SOURCES bench/visibility_bench.cpp DEPS coco_visibility coco_generator)

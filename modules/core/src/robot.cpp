@@ -2,7 +2,13 @@
 
 #include "coco/core/episode.h"
 
+#include <algorithm>
+
 namespace coco::core {
+
+double DetectCost(double bel, double c_a, double max_cost) {
+  return bel > 0.0 ? std::min(max_cost, c_a / bel) : max_cost;
+}
 
 const char* ToString(ActionKind k) {
   switch (k) {

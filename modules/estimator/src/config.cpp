@@ -82,4 +82,18 @@ void EstimatorConfig::Read(core::ConfigReader& r) {
   if (p_fn + p_fp >= 1.0) r.Fail("p_fp", "p_fn + p_fp must be < 1");
 }
 
+ProcessConfig LoadProcessConfig(const std::string& path, const std::string& method) {
+  ProcessConfig c;
+  auto root = core::ConfigReader::FromFile(path);
+  core::ReadSection(root, "estimator", &c.estimator);
+  core::ReadSection(root, "camera", &c.camera);
+  root.Get("seed", &c.base_seed);
+  root.FinishSections(core::KnownConfigSections());
+  if (!method.empty()) {
+    ParseMethod(method);  // throws listing the valid names
+    c.estimator.method = method;
+  }
+  return c;
+}
+
 }  // namespace coco::estimator

@@ -692,9 +692,7 @@ double Estimator::DetectCost(const std::string& object, int surface,
     throw std::invalid_argument("DetectCost: surface index out of range");
   const double joint = o.room_prob[known_.RoomOfSurface(surface)] * o.surface_given_room[surface];
   const double pose_mass = o.filters[surface].MassWithin(pose, cfg_.detect_cost_radius_m);
-  const double bel = joint * pose_mass;
-  if (!(bel > 0.0)) return cfg_.detect_cost_max;
-  return std::min(cfg_.detect_cost_max, 1.0 / bel);  // c_a = 1
+  return core::DetectCost(joint * pose_mass, 1.0, cfg_.detect_cost_max);  // c_a = 1
 }
 
 }  // namespace coco::estimator

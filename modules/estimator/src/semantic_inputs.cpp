@@ -7,24 +7,6 @@
 
 namespace coco::estimator {
 
-const char* ToString(QueryKind k) {
-  switch (k) {
-    case QueryKind::kPriorRoom: return "PRIOR_ROOM";
-    case QueryKind::kPriorSurface: return "PRIOR_SURFACE";
-    case QueryKind::kSimilarity: return "SIMILARITY";
-    case QueryKind::kToggle: return "TOGGLE";
-    case QueryKind::kLgbu: return "LGBU";
-  }
-  return "?";
-}
-
-std::string LlmQuery::Key() const {
-  std::string k = std::to_string(static_cast<int>(kind)) + "|" + object + "|" + other_object;
-  for (const auto& o : options) k += "|" + o;
-  if (kind == QueryKind::kLgbu) k += "|" + context;
-  return k;
-}
-
 std::optional<double> SemanticInputs::Similarity(const std::string& task,
                                                  const std::string& cls) const {
   auto it = similarity.find({task, cls});
@@ -98,6 +80,7 @@ bool Answered(const SemanticInputs& in, const LlmQuery& q) {
     case QueryKind::kSimilarity: return in.Similarity(q.object, q.other_object).has_value();
     case QueryKind::kToggle: return in.toggle.count(q.object) > 0;
     case QueryKind::kLgbu: return false;
+    case QueryKind::kEmbedding: return false;  // never asked by the estimator
   }
   return false;
 }
@@ -158,6 +141,8 @@ void StoreAnswer(const LlmQuery& q, const LlmAnswer& a, SemanticInputs* in) {
       return;
     case QueryKind::kLgbu:
       throw std::invalid_argument("LGBU answers go to Estimator::ApplyLgbu, not StoreAnswer");
+    case QueryKind::kEmbedding:
+      throw std::invalid_argument("the estimator asks no EMBEDDING questions");
   }
   throw std::invalid_argument("unknown query kind");
 }

@@ -2,7 +2,10 @@
 
 #include <spdlog/spdlog.h>
 
+#include <filesystem>
 #include <stdexcept>
+
+#include "coco/core/util.h"
 
 namespace coco::estimator {
 
@@ -175,6 +178,8 @@ std::optional<UpdateReport> Session::OnObservation(const core::Observation& obs)
     return std::nullopt;
   }
   UpdateReport rep = est_->Update(obs);
+  if (rep.status == UpdateStatus::kDuplicate)
+    spdlog::info("observation of command {} already applied; ignored", obs.command_id);
   if (rep.status != UpdateStatus::kApplied) return rep;
   ++changes_;
   for (const auto& q : rep.lgbu_queries) AddQuery(q);
@@ -191,6 +196,20 @@ int Session::TakeChanges() {
   const int c = changes_;
   changes_ = 0;
   return c;
+}
+
+bool Session::CommitChanges(const std::string& snapshot_path) {
+  if (TakeChanges() == 0 || !ready()) return false;
+  if (!snapshot_path.empty()) {
+    const std::filesystem::path p(snapshot_path);
+    if (p.has_parent_path()) std::filesystem::create_directories(p.parent_path());
+    core::WriteFileAtomic(snapshot_path, est_->Snapshot());
+  }
+  return true;
+}
+
+uint64_t SessionSeed(const EstimatorConfig& cfg, uint64_t base_seed) {
+  return cfg.seed > 0 ? static_cast<uint64_t>(cfg.seed) : core::DeriveSeed(base_seed, "estimator");
 }
 
 }  // namespace coco::estimator

@@ -1,7 +1,6 @@
 // The pose particle filter (Algorithm 1) inside the estimator, against a real ray-cast
-// visibility model: sim/visibility's BulletVisibility when it is built in this tree
-// (COCO_HAVE_BULLET_VISIBILITY), and always the independent analytic ray caster of
-// test_support.h.
+// visibility model: modules/visibility's BulletVisibility and the independent analytic ray
+// caster of test_support.h.
 #include <gtest/gtest.h>
 
 #include <memory>
@@ -10,9 +9,7 @@
 
 #include "coco/estimator/estimator.h"
 #include "test_support.h"
-#ifdef COCO_HAVE_BULLET_VISIBILITY
 #include "coco/visibility/bullet_visibility.h"
-#endif
 
 namespace coco::estimator {
 namespace {
@@ -53,9 +50,7 @@ core::Observation LookAtCoffeeTable(const core::CameraConfig& cam, int64_t id) {
 
 std::unique_ptr<core::VisibilityModel> MakeVis(const std::string& kind, const core::Household& h,
                                                const core::CameraConfig& cam) {
-#ifdef COCO_HAVE_BULLET_VISIBILITY
   if (kind == "bullet") return std::make_unique<visibility::BulletVisibility>(h, cam);
-#endif
   if (kind == "analytic") return std::make_unique<test::AnalyticVisibility>(h, cam);
   return nullptr;
 }

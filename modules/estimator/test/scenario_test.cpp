@@ -6,9 +6,7 @@
 
 #include "coco/estimator/estimator.h"
 #include "test_support.h"
-#ifdef COCO_HAVE_BULLET_VISIBILITY
 #include "coco/visibility/bullet_visibility.h"
-#endif
 
 namespace coco::estimator {
 namespace {
@@ -83,7 +81,6 @@ TEST(Scene, BananaKeepsTheAppleInTheKitchenAnalytic) {
   CheckScene(&a, &b, h, cam);
 }
 
-#ifdef COCO_HAVE_BULLET_VISIBILITY
 TEST(Scene, BananaKeepsTheAppleInTheKitchenBullet) {
   const auto h = Scene();
   core::CameraConfig cam;
@@ -115,7 +112,6 @@ TEST(Scene, BulletAndAnalyticVisibilityAgree) {
   EXPECT_GT(seen, 100);
   EXPECT_LE(differ, 10) << "of " << pts.size();
 }
-#endif
 
 }  // namespace
 }  // namespace coco::estimator

@@ -123,7 +123,7 @@ void Episode::OnActionStatus(int64_t command_id, const core::ActionResult& resul
     rec.object = in_flight_.object;
     rec.surface = in_flight_.surface;
     rec.room = in_flight_.room;
-    rec.belief = in_flight_.cost > 0 ? 1.0 / in_flight_.cost : 0.0;  // DetectCost = 1/bel
+    rec.belief = in_flight_.belief;  // bel(x_r, x_s) the planner charged DetectCost for
     report_.detects.push_back(rec);
     wait_for_command_ = command_id;
     if (auto it = observed_.find(command_id); it != observed_.end()) FillDetect(it->second);
@@ -237,7 +237,7 @@ json ActionToJson(const core::Action& a) {
   return {{"kind", static_cast<int>(a.kind)}, {"object", a.object}, {"surface", a.surface},
           {"room", a.room}, {"path", path}, {"head", {a.head_pan, a.head_tilt}}, {"head_height", a.head_height_m},
           {"target", {a.target.x(), a.target.y(), a.target.z()}}, {"cost", a.cost},
-          {"timeout_s", a.timeout_s}};
+          {"belief", a.belief}, {"timeout_s", a.timeout_s}};
 }
 
 core::Action ActionFromJson(const json& j) {
@@ -254,6 +254,7 @@ core::Action ActionFromJson(const json& j) {
   a.target = Eigen::Vector3d(j.at("target")[0].get<double>(), j.at("target")[1].get<double>(),
                              j.at("target")[2].get<double>());
   a.cost = j.at("cost");
+  a.belief = j.value("belief", 0.0);  // absent in snapshots before the detect belief field
   a.timeout_s = j.at("timeout_s");
   return a;
 }

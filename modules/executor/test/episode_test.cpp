@@ -30,7 +30,10 @@ core::Action Detect(const std::string& surface, double bel) {
   a.object = "apple";
   a.surface = surface;
   a.room = "kitchen";
-  a.cost = 1.0 / bel;
+  // c_a = 4 as in the benchmark: the reported belief must be `bel`, not 1 / cost (which
+  // reported bel / c_a until the plan carried the belief).
+  a.cost = core::DetectCost(bel, 4.0, 1000.0);
+  a.belief = bel;
   return a;
 }
 

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include "coco/core/util.h"
+#include "coco/transport/codec.h"
 
 namespace coco::llm {
 namespace {
@@ -26,15 +27,7 @@ llm_reply_t Skeleton(const llm_request_t& req) {
 }
 
 const char* KindName(int8_t k) {
-  switch (k) {
-    case llm_request_t::PRIOR_ROOM: return "prior_room";
-    case llm_request_t::PRIOR_SURFACE: return "prior_surface";
-    case llm_request_t::SIMILARITY: return "similarity";
-    case llm_request_t::TOGGLE: return "toggle";
-    case llm_request_t::LGBU: return "lgbu";
-    case llm_request_t::EMBEDDING: return "embedding";
-  }
-  return "unknown";
+  return core::ValidQueryKind(k) ? core::ToString(static_cast<core::QueryKind>(k)) : "unknown";
 }
 
 int8_t ToLcmStatus(ReplyStatus s) {
@@ -78,16 +71,7 @@ std::string ValidateRequest(const llm_request_t& req) {
 }
 
 llm_reply_t Answer(Gateway* gw, const llm_request_t& req) {
-  Reply r;
-  switch (req.kind) {
-    case llm_request_t::PRIOR_ROOM: r = gw->Prior(PriorKind::kRoom, req.object, req.options); break;
-    case llm_request_t::PRIOR_SURFACE: r = gw->Prior(PriorKind::kSurface, req.object, req.options); break;
-    case llm_request_t::SIMILARITY: r = gw->Similarity(req.object, req.other_object); break;
-    case llm_request_t::TOGGLE: r = gw->Toggle(req.object); break;
-    case llm_request_t::LGBU: r = gw->Lgbu(req.object, req.options, req.context); break;
-    case llm_request_t::EMBEDDING: r = gw->Embedding(req.object); break;
-    default: r.status = ReplyStatus::kError; r.reason = "field 'kind' has unknown value";
-  }
+  const Reply r = gw->Ask(transport::DecodeLlmRequest(req));
   llm_reply_t out = Skeleton(req);
   out.status = ToLcmStatus(r.status);
   out.reason = r.reason;

@@ -726,4 +726,28 @@ Reply Gateway::Similarity(const std::string& a, const std::string& b) {
   return r;
 }
 
+Reply Gateway::Ask(const core::LlmQuery& q) {
+  using core::QueryKind;
+  switch (q.kind) {
+    case QueryKind::kPriorRoom: return Prior(PriorKind::kRoom, q.object, q.options);
+    case QueryKind::kPriorSurface: return Prior(PriorKind::kSurface, q.object, q.options);
+    case QueryKind::kSimilarity: return Similarity(q.object, q.other_object);
+    case QueryKind::kToggle: return Toggle(q.object);
+    case QueryKind::kLgbu: return Lgbu(q.object, q.options, q.context);
+    case QueryKind::kEmbedding: return Embedding(q.object);
+  }
+  Reply r;
+  r.status = ReplyStatus::kError;
+  r.reason = "field 'kind' has unknown value " + std::to_string(static_cast<int>(q.kind));
+  return r;
+}
+
+core::LlmAnswer Gateway::ToAnswer(const Reply& r) {
+  core::LlmAnswer a;
+  a.distribution = r.distribution;
+  a.options = r.options;
+  a.value = r.value;
+  return a;
+}
+
 }  // namespace coco::llm

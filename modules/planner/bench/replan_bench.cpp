@@ -112,19 +112,20 @@ void BM_Replan(benchmark::State& state, int cols, int rows, int per_room) {
   cfg.domain_file = std::string(COCO_SOURCE_DIR) + "/config/pddl/domain.pddl";
   cfg.stream_file = std::string(COCO_SOURCE_DIR) + "/config/pddl/stream.pddl";
   planner::Planner planner(h, cfg, core::CameraConfig{}, core::RobotConfig{}, nullptr);
-  planner::PlanRequest req;
+  core::PlanRequest req;
+  core::BeliefState belief;
   req.robot.base = h.robot_start;
   req.target_object = "apple";
   req.goal_surface = h.surfaces.back().name;
-  req.belief.objects.push_back(MidEpisodeBelief(h, 3));
+  belief.objects.push_back(MidEpisodeBelief(h, 3));
   req.time_budget_s = 10.0;
   if (getenv("PLANNER_DEBUG")) spdlog::set_level(spdlog::level::debug);
   int64_t solved = 0, calls = 0, iterations = 0, ompl = 0;
   uint64_t seed = 1;
   for (auto _ : state) {
     req.seed = seed++;
-    const planner::PlanResult r = planner.Solve(req);
-    solved += r.status == planner::PlanStatus::kSolved;
+    const planner::PlanResult r = planner.Solve(req, belief);
+    solved += r.status == core::PlanStatus::kSolved;
     calls += r.stream_calls;
     iterations += r.iterations;
     ompl += r.ompl_calls;

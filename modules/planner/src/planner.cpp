@@ -49,15 +49,6 @@ void PlannerConfig::Read(core::ConfigReader& r) {
   if (vis_max_dist_m <= vis_min_dist_m) r.Fail("vis_max_dist_m", "must exceed vis_min_dist_m");
 }
 
-std::string PlanStatus::asString() const {
-  switch (code) {
-    case kSolved: return "Solved";
-    case kNoPlan: return "No plan";
-    case kTimeout: return "Timeout";
-    case kInvalidInput: return "Invalid input";
-  }
-  return "Unknown status";
-}
 
 namespace {
 
@@ -276,8 +267,7 @@ class Evaluator : public StreamEvaluator {
   double Cost(const std::string& fn, const std::vector<int>& args) override {
     if (fn == "detectcost") {
       const double bel = belief_ ? belief_->SurfaceJoint(h_, At(args[1]).index) : 0.0;
-      return bel > 0.0 ? std::min(cfg_.max_detect_cost, cfg_.detect_cost_scale / bel)
-                       : cfg_.max_detect_cost;
+      return core::DetectCost(bel, cfg_.detect_cost_scale, cfg_.max_detect_cost);
     }
     if (fn == "movecost") {
       const Payload& t = At(args[0]);
@@ -552,7 +542,7 @@ Planner::Planner(const core::Household& known, const PlannerConfig& config,
 
 Planner::~Planner() = default;
 
-PlanResult Planner::Solve(const PlanRequest& req) {
+PlanResult Planner::Solve(const PlanRequest& req, const core::BeliefState& belief) {
   const double t0 = core::MonotonicSeconds();
   PlanResult res;
   auto invalid = [&](const std::string& why) {
@@ -564,7 +554,7 @@ PlanResult Planner::Solve(const PlanRequest& req) {
   const core::Household& h = known_;
   // Views must look past the objects seen so far (the estimator's occluders): a view whose
   // line of sight a cereal box blocked is not proposed again.
-  if (vis_) vis_->SetDynamicOccluders(req.belief.occluders);
+  if (vis_) vis_->SetDynamicOccluders(belief.occluders);
   const int goal_s = h.SurfaceIndex(req.goal_surface);
   if (goal_s < 0) return invalid("goal surface '" + req.goal_surface + "' is not in the layout");
   if (req.target_object.empty()) return invalid("no target object");
@@ -572,7 +562,7 @@ PlanResult Planner::Solve(const PlanRequest& req) {
   if (holding && req.robot.held_object != req.target_object)
     return invalid("robot holds '" + req.robot.held_object + "', not the target '" +
                    req.target_object + "'");
-  const core::ObjectBelief* bel = req.belief.Find(req.target_object);
+  const core::ObjectBelief* bel = belief.Find(req.target_object);
   if (!holding) {
     if (!bel) return invalid("belief has no entry for target '" + req.target_object + "'");
     if (bel->room_prob.size() != h.rooms.size() ||
@@ -698,6 +688,8 @@ PlanResult Planner::Solve(const PlanRequest& req) {
       act.head_pan = ev.At(a[5]).pan;
       act.head_tilt = ev.At(a[5]).tilt;
       act.head_height_m = ev.At(a[5]).height;
+      // The bel(x_r, x_s) the cost was charged for (core::DetectCost), reported by the executor.
+      act.belief = bel ? bel->SurfaceJoint(h, ev.At(a[1]).index) : 0.0;
     } else if (name == "pick") {
       act.kind = core::ActionKind::kPick;
       set_place(a[1], a[2]);

@@ -15,9 +15,7 @@
 #include <cmath>
 #include <memory>
 
-#if COCO_HAVE_VISIBILITY
 #include "coco/visibility/bullet_visibility.h"
-#endif
 
 namespace coco::planner {
 namespace {
@@ -62,8 +60,15 @@ core::ObjectBelief Belief(const core::Household& h, std::vector<double> rooms,
   return b;
 }
 
-PlanRequest Request(const core::Household& h, const core::ObjectBelief& b) {
-  PlanRequest r;
+// The wire request plus the belief the planner node would hold for it.
+struct TestRequest : core::PlanRequest {
+  core::BeliefState belief;
+};
+
+PlanResult SolveReq(Planner& planner, const TestRequest& r) { return planner.Solve(r, r.belief); }
+
+TestRequest Request(const core::Household& h, const core::ObjectBelief& b) {
+  TestRequest r;
   r.robot.base = h.robot_start;
   r.target_object = "apple";
   r.goal_surface = "coffee_table";
@@ -120,7 +125,7 @@ void ExpectPathsCollisionFree(const core::Household& h, const core::RobotConfig&
 // Plan shape and continuity: each move starts where the robot is; detect aims at its target;
 // pick/place targets are within the arm's reach of the base.
 void ExpectConsistent(const core::Household& h, const core::CameraConfig& cam,
-                      const core::RobotConfig& robot, const PlanRequest& req,
+                      const core::RobotConfig& robot, const TestRequest& req,
                       const PlanResult& plan) {
   core::Pose2 at = req.robot.base;
   double sum = 0.0;
@@ -178,7 +183,7 @@ const core::Action* FirstDetect(const PlanResult& p) {
 }
 
 // Where the base is when the plan reaches action `d`.
-core::Pose2 BaseAt(const PlanRequest& req, const PlanResult& p, const core::Action* d) {
+core::Pose2 BaseAt(const TestRequest& req, const PlanResult& p, const core::Action* d) {
   core::Pose2 at = req.robot.base;
   for (const auto& a : p.actions) {
     if (&a == d) break;
@@ -202,8 +207,8 @@ TEST_F(ApartmentTest, UniformOverSurfacesDetectsTheGoalSurfaceFirst) {
   // detect adds (At ?o ?s)), so the plan is move + detect. The paper's Baseline, with a
   // uniform prior, also looks at the coffee table first (real-world appendix).
   const auto b = Belief(h, {2.0 / 3, 1.0 / 3}, {0.5, 0.5, 1.0});
-  const PlanRequest req = Request(h, b);
-  const PlanResult p = planner.Solve(req);
+  const TestRequest req = Request(h, b);
+  const PlanResult p = SolveReq(planner, req);
   ASSERT_EQ(p.status, PlanStatus::kSolved) << p.reason;
   EXPECT_EQ(Kinds(p), (std::vector<ActionKind>{ActionKind::kMoveBase, ActionKind::kDetect}));
   const core::Action* d = FirstDetect(p);
@@ -224,8 +229,8 @@ TEST_F(ApartmentTest, UniformOverRoomsTradesBeliefAgainstMotion) {
   // 1 + (4.7 - 0.9 - 0.72 - 0.9 - 0.58) = 2.6. Total >= 10.66. Detecting on the coffee table
   // from the start costs 4 + 1 + (a few metres) and already reaches the goal: cheaper.
   const auto b = Belief(h, {0.5, 0.5}, {0.5, 0.5, 1.0});
-  const PlanRequest req = Request(h, b);
-  const PlanResult p = planner.Solve(req);
+  const TestRequest req = Request(h, b);
+  const PlanResult p = SolveReq(planner, req);
   ASSERT_EQ(p.status, PlanStatus::kSolved) << p.reason;
   const core::Action* d = FirstDetect(p);
   ASSERT_NE(d, nullptr);
@@ -236,6 +241,27 @@ TEST_F(ApartmentTest, UniformOverRoomsTradesBeliefAgainstMotion) {
   ExpectPathsCollisionFree(h, robot, p);
 }
 
+TEST_F(ApartmentTest, DetectCarriesTheBeliefItWasChargedFor) {
+  // c_a = 4: DetectCost(coffee table) = 4 / (0.5 x 0.5) = 16, and the detect action reports
+  // bel = 0.25 itself (the executor used to report 1 / cost = 1/16, off by c_a).
+  PlannerConfig c = Config();
+  c.detect_cost_scale = 4.0;
+  Planner p4(h, c, cam, robot, nullptr);
+  const PlanResult p = SolveReq(p4, Request(h, Belief(h, {0.5, 0.5}, {0.5, 0.5, 1.0})));
+  ASSERT_EQ(p.status, PlanStatus::kSolved) << p.reason;
+  for (const auto& a : p.actions) {
+    if (a.kind != core::ActionKind::kDetect) {
+      EXPECT_EQ(a.belief, 0.0);
+      continue;
+    }
+    const double bel = a.surface == "table" ? 0.5 : 0.25;
+    EXPECT_DOUBLE_EQ(a.belief, bel) << a.surface;
+    EXPECT_DOUBLE_EQ(a.cost, 4.0 / bel) << a.surface;
+    EXPECT_DOUBLE_EQ(a.cost, core::DetectCost(bel, 4.0, c.max_detect_cost));
+  }
+  ASSERT_NE(FirstDetect(p), nullptr);
+}
+
 TEST_F(ApartmentTest, UniformBeliefFromTheKitchenStillLooksAtTheGoalSurface) {
   // All surfaces 1/3 (DetectCost 3), robot at the far side of the kitchen table
   // (8.4, 2.0, pi). Looking at the table first costs at least 3 + 1 (move) + 1 (to the pick
@@ -244,9 +270,9 @@ TEST_F(ApartmentTest, UniformBeliefFromTheKitchenStillLooksAtTheGoalSurface) {
   // = 3.82 at least, through the doorway) and ends the task when it succeeds. With real
   // samples the coffee-table plan is about 3 + 1 + 5 = 9, the table plan about 12 or more.
   const auto b = Belief(h, {2.0 / 3, 1.0 / 3}, {0.5, 0.5, 1.0});
-  PlanRequest req = Request(h, b);
+  TestRequest req = Request(h, b);
   req.robot.base = {8.4, 2.0, core::kPi};
-  const PlanResult p = planner.Solve(req);
+  const PlanResult p = SolveReq(planner, req);
   ASSERT_EQ(p.status, PlanStatus::kSolved) << p.reason;
   const core::Action* d = FirstDetect(p);
   ASSERT_NE(d, nullptr);
@@ -261,10 +287,10 @@ TEST_F(ApartmentTest, NonGoalSurfaceOfHighestBeliefIsLookedAtThenPickAndPlace) {
   // (DetectCost 2) with the robot at the table: the table plan (about 2 + 2 + 2 + 6 = 12)
   // beats any bench plan (8 + 1 + 7 + ... > 16).
   const auto b = Belief(h, {0.5, 0.5}, {0.0, 0.25, 1.0});
-  PlanRequest req = Request(h, b);
+  TestRequest req = Request(h, b);
   req.robot.base = {8.4, 2.0, core::kPi};
   if (getenv("PLANNER_DEBUG")) spdlog::set_level(spdlog::level::debug);
-  const PlanResult p = planner.Solve(req);
+  const PlanResult p = SolveReq(planner, req);
   ASSERT_EQ(p.status, PlanStatus::kSolved) << p.reason;
   const core::Action* d = FirstDetect(p);
   ASSERT_NE(d, nullptr);
@@ -281,8 +307,8 @@ TEST_F(ApartmentTest, NonGoalSurfaceOfHighestBeliefIsLookedAtThenPickAndPlace) {
 TEST_F(ApartmentTest, ConcentratedBeliefDetectsTheKitchenTable) {
   // bel(kitchen, table) = 0.9: DetectCost 1.11 against 1 / (0.1 x 0.5) = 20 elsewhere.
   const auto b = Belief(h, {0.1, 0.9}, {0.5, 0.5, 1.0});
-  const PlanRequest req = Request(h, b);
-  const PlanResult p = planner.Solve(req);
+  const TestRequest req = Request(h, b);
+  const PlanResult p = SolveReq(planner, req);
   ASSERT_EQ(p.status, PlanStatus::kSolved) << p.reason;
   const core::Action* d = FirstDetect(p);
   ASSERT_NE(d, nullptr);
@@ -299,7 +325,7 @@ TEST_F(ApartmentTest, ConcentratedBeliefDetectsTheKitchenTable) {
 TEST_F(ApartmentTest, HeaviestParticleIsTheBeliefPose) {
   auto b = Belief(h, {0.1, 0.9}, {0.5, 0.5, 1.0});
   b.particles[2][5].weight = 0.5;
-  const PlanResult p = planner.Solve(Request(h, b));
+  const PlanResult p = SolveReq(planner, Request(h, b));
   ASSERT_EQ(p.status, PlanStatus::kSolved) << p.reason;
   const core::Action* d = FirstDetect(p);
   ASSERT_NE(d, nullptr);
@@ -311,8 +337,8 @@ TEST_F(ApartmentTest, FoundObjectIsPickedWithoutDetect) {
   b.found = true;
   b.found_surface = 2;
   b.found_position = {6.9, 1.8, 0.79};
-  const PlanRequest req = Request(h, b);
-  const PlanResult p = planner.Solve(req);
+  const TestRequest req = Request(h, b);
+  const PlanResult p = SolveReq(planner, req);
   ASSERT_EQ(p.status, PlanStatus::kSolved) << p.reason;
   EXPECT_EQ(Kinds(p), (std::vector<ActionKind>{ActionKind::kMoveBase, ActionKind::kPick,
                                                ActionKind::kMoveBase, ActionKind::kPlace}));
@@ -348,11 +374,11 @@ walls:
   b.found = true;
   b.found_surface = 0;
   b.found_position = {4.78, 4.75, 0.06};  // 0.17 m from each wall
-  PlanRequest req = Request(h, b);
+  TestRequest req = Request(h, b);
   req.goal_surface = "table";
   core::RobotConfig robot;
   Planner planner(h, Config(), cam, robot, nullptr);
-  const PlanResult p = planner.Solve(req);
+  const PlanResult p = SolveReq(planner, req);
   ASSERT_EQ(p.status, PlanStatus::kSolved) << p.reason;
   EXPECT_EQ(Kinds(p), (std::vector<ActionKind>{ActionKind::kMoveBase, ActionKind::kPick,
                                                ActionKind::kMoveBase, ActionKind::kPlace}));
@@ -360,7 +386,7 @@ walls:
   core::RobotConfig strict = robot;
   strict.drive_over_height_m = 0.0;
   Planner blocked(h, Config(), cam, strict, nullptr);
-  EXPECT_NE(blocked.Solve(req).status, PlanStatus::kSolved);
+  EXPECT_NE(SolveReq(blocked, req).status, PlanStatus::kSolved);
   CollisionWorld on(h, 1.0, robot.drive_over_height_m), off(h, 1.0, 0.0);
   EXPECT_TRUE(on.Free({4.55, 4.2}, 0.22));
   EXPECT_FALSE(off.Free({4.55, 4.2}, 0.22));
@@ -370,7 +396,7 @@ TEST_F(ApartmentTest, HeldObjectIsPlaced) {
   auto req = Request(h, Belief(h, {0.5, 0.5}, {0.5, 0.5, 1.0}));
   req.robot.base = {7.0, 1.0, 0.0};
   req.robot.held_object = "apple";
-  const PlanResult p = planner.Solve(req);
+  const PlanResult p = SolveReq(planner, req);
   ASSERT_EQ(p.status, PlanStatus::kSolved) << p.reason;
   EXPECT_EQ(Kinds(p), (std::vector<ActionKind>{ActionKind::kMoveBase, ActionKind::kPlace}));
   EXPECT_EQ(p.actions[1].surface, "coffee_table");
@@ -385,7 +411,7 @@ TEST_F(ApartmentTest, ObjectAlreadyOnGoalGivesEmptyPlan) {
   b.found = true;
   b.found_surface = 0;
   b.found_position = {2.5, 2.0, 0.49};
-  const PlanResult p = planner.Solve(Request(h, b));
+  const PlanResult p = SolveReq(planner, Request(h, b));
   EXPECT_EQ(p.status, PlanStatus::kSolved);
   EXPECT_TRUE(p.actions.empty());
   EXPECT_DOUBLE_EQ(p.total_cost, 0.0);
@@ -395,24 +421,24 @@ TEST_F(ApartmentTest, InvalidInputsAndTimeout) {
   const auto b = Belief(h, {0.5, 0.5}, {0.5, 0.5, 1.0});
   auto req = Request(h, b);
   req.goal_surface = "sofa";
-  PlanResult p = planner.Solve(req);
+  PlanResult p = SolveReq(planner, req);
   EXPECT_EQ(p.status, PlanStatus::kInvalidInput);
-  EXPECT_EQ(p.status.asString(), "Invalid input");
+  EXPECT_STREQ(core::ToString(p.status), "invalid input");
   EXPECT_EQ(p.reason, "goal surface 'sofa' is not in the layout");
   req = Request(h, b);
   req.target_object = "pear";
-  EXPECT_EQ(planner.Solve(req).reason, "belief has no entry for target 'pear'");
+  EXPECT_EQ(SolveReq(planner, req).reason, "belief has no entry for target 'pear'");
   req = Request(h, b);
   req.robot.base = {2.5, 2.0, 0.0};  // inside the coffee table
-  EXPECT_EQ(planner.Solve(req).status, PlanStatus::kInvalidInput);
+  EXPECT_EQ(SolveReq(planner, req).status, PlanStatus::kInvalidInput);
   req = Request(h, b);
   req.belief.objects[0].surface_given_room.pop_back();
-  EXPECT_EQ(planner.Solve(req).status, PlanStatus::kInvalidInput);
+  EXPECT_EQ(SolveReq(planner, req).status, PlanStatus::kInvalidInput);
   req = Request(h, b);
   req.time_budget_s = 1e-7;
-  p = planner.Solve(req);
+  p = SolveReq(planner, req);
   EXPECT_EQ(p.status, PlanStatus::kTimeout) << p.reason;
-  EXPECT_EQ(p.status.asString(), "Timeout");
+  EXPECT_STREQ(core::ToString(p.status), "timeout");
 }
 
 TEST_F(ApartmentTest, UnreachableGoalSurfaceIsNoPlan) {
@@ -422,7 +448,7 @@ TEST_F(ApartmentTest, UnreachableGoalSurfaceIsNoPlan) {
   tall.surfaces[0].box.half.z() = 0.6;  // top at 1.5 m > 1.35 m
   Planner p2(tall, Config(), cam, robot, nullptr);
   // bel(coffee table) = 0: a detect there cannot end the task, a place is needed.
-  const PlanResult p = p2.Solve(Request(tall, Belief(tall, {0.5, 0.5}, {0.0, 1.0, 1.0})));
+  const PlanResult p = SolveReq(p2, Request(tall, Belief(tall, {0.5, 0.5}, {0.0, 1.0, 1.0})));
   EXPECT_EQ(p.status, PlanStatus::kNoPlan) << p.reason;
   EXPECT_GT(p.stream_failures, 0);
 }
@@ -430,9 +456,9 @@ TEST_F(ApartmentTest, UnreachableGoalSurfaceIsNoPlan) {
 TEST_F(ApartmentTest, SameSeedSameSkeleton) {
   if (getenv("PLANNER_DEBUG")) spdlog::set_level(spdlog::level::debug);
   const auto b = Belief(h, {0.1, 0.9}, {0.5, 0.5, 1.0});
-  const PlanResult p1 = planner.Solve(Request(h, b));
+  const PlanResult p1 = SolveReq(planner, Request(h, b));
   Planner other(h, Config(), cam, robot, nullptr);  // fresh caches, same answer
-  const PlanResult p2 = other.Solve(Request(h, b));
+  const PlanResult p2 = SolveReq(other, Request(h, b));
   ASSERT_EQ(p1.actions.size(), p2.actions.size());
   for (size_t i = 0; i < p1.actions.size(); ++i) {
     EXPECT_EQ(p1.actions[i].kind, p2.actions[i].kind);
@@ -557,7 +583,6 @@ TEST(Collision, HandComputedContacts) {
   EXPECT_TRUE(w.SegmentFree({4.0, 2.0}, {6.0, 2.0}, 0.22, 0.02));
 }
 
-#if COCO_HAVE_VISIBILITY
 TEST(ApartmentBullet, DetectViewIsUnoccludedPerBullet) {
   const core::Household h = Apartment();
   core::CameraConfig cam;
@@ -565,8 +590,8 @@ TEST(ApartmentBullet, DetectViewIsUnoccludedPerBullet) {
   visibility::BulletVisibility vis(h, cam);
   Planner planner(h, Config(), cam, robot, &vis);
   const auto b = Belief(h, {0.1, 0.9}, {0.5, 0.5, 1.0});
-  const PlanRequest req = Request(h, b);
-  const PlanResult p = planner.Solve(req);
+  const TestRequest req = Request(h, b);
+  const PlanResult p = SolveReq(planner, req);
   ASSERT_EQ(p.status, PlanStatus::kSolved) << p.reason;
   const core::Action* d = FirstDetect(p);
   ASSERT_NE(d, nullptr);
@@ -606,11 +631,11 @@ TEST(ApartmentBullet, AfterAnOccludedMissTheViewLooksPastTheSeenBoxes) {
   int blocked_blind = 0;
   for (uint64_t seed = 1; seed <= 8; ++seed)
     for (const bool with : {true, false}) {
-      PlanRequest req = Request(h, b);
+      TestRequest req = Request(h, b);
       req.seed = seed;
       req.robot.base = {6.0, 2.0, 0.0};  // in the doorway, facing the table
       if (with) req.belief.occluders = {cracker, cereal};
-      const PlanResult p = planner.Solve(req);
+      const PlanResult p = SolveReq(planner, req);
       ASSERT_EQ(p.status, PlanStatus::kSolved) << p.reason;
       const core::Action* d = FirstDetect(p);
       ASSERT_NE(d, nullptr);
@@ -654,9 +679,9 @@ walls:
   Planner planner(h, Config(), cam, robot, &vis);
   for (const bool shelf : {true, false}) {
     auto b = Belief(h, {1.0}, shelf ? std::vector<double>{1.0, 0.0} : std::vector<double>{0.0, 1.0});
-    PlanRequest req = Request(h, b);
+    TestRequest req = Request(h, b);
     req.goal_surface = shelf ? "table" : "top_cabinet";
-    const PlanResult p = planner.Solve(req);
+    const PlanResult p = SolveReq(planner, req);
     ASSERT_EQ(p.status, PlanStatus::kSolved) << p.reason;
     const core::Action* d = FirstDetect(p);
     ASSERT_NE(d, nullptr);
@@ -691,12 +716,11 @@ walls:
   PlannerConfig low = Config();
   low.view_heights = 1;  // the head never rises: the camera stays at min_height_m
   Planner fixed(h, low, cam, robot, &vis);
-  const PlanResult p = fixed.Solve(Request(h, Belief(h, {1.0}, {1.0, 0.0})));
+  const PlanResult p = SolveReq(fixed, Request(h, Belief(h, {1.0}, {1.0, 0.0})));
   if (p.status == PlanStatus::kSolved && FirstDetect(p)) {
     EXPECT_NEAR(FirstDetect(p)->head_height_m, cam.min_height_m, 1e-9);
   }
 }
-#endif
 
 }  // namespace
 }  // namespace coco::planner

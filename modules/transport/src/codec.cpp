@@ -166,6 +166,7 @@ coco_lcm::action_command_t EncodeAction(const core::Action& a, int64_t command_i
   m.head_height = a.head_height_m;
   for (int i = 0; i < 3; ++i) m.target[i] = a.target[i];
   m.cost = a.cost;
+  m.belief = a.belief;
   m.timeout_s = a.timeout_s;
   return m;
 }
@@ -195,6 +196,8 @@ core::Action DecodeAction(const coco_lcm::action_command_t& m) {
     a.target[i] = m.target[i];
   }
   a.cost = m.cost;
+  CheckFinite(m.belief, "belief");
+  a.belief = m.belief;
   a.timeout_s = m.timeout_s;
   if (a.kind == core::ActionKind::kMoveBase && a.path.empty()) {
     throw InvalidMessage("field path is empty for move_base");
@@ -471,6 +474,39 @@ core::Plan DecodePlan(const coco_lcm::plan_t& m) {
     }
   }
   return p;
+}
+
+coco_lcm::llm_request_t EncodeLlmRequest(const core::LlmQuery& q, int64_t request_id,
+                                         const std::string& requester, int64_t utime) {
+  coco_lcm::llm_request_t m;
+  m.utime = utime;
+  m.request_id = request_id;
+  m.requester = requester;
+  m.kind = static_cast<int8_t>(q.kind);
+  m.object = q.object;
+  m.other_object = q.other_object;
+  m.options = q.options;
+  m.num_options = static_cast<int32_t>(m.options.size());
+  m.context = q.context;
+  return m;
+}
+
+core::LlmQuery DecodeLlmRequest(const coco_lcm::llm_request_t& msg) {
+  core::LlmQuery q;
+  q.kind = static_cast<core::QueryKind>(msg.kind);
+  q.object = msg.object;
+  q.other_object = msg.other_object;
+  q.options = msg.options;
+  q.context = msg.context;
+  return q;
+}
+
+core::LlmAnswer DecodeLlmAnswer(const coco_lcm::llm_reply_t& msg) {
+  core::LlmAnswer a;
+  a.distribution = msg.distribution;
+  a.options = msg.options;
+  a.value = msg.value;
+  return a;
 }
 
 coco_lcm::episode_report_t EncodeEpisodeReport(const core::EpisodeReport& r, int64_t utime) {

@@ -51,10 +51,12 @@ TEST(Codec, ActionRoundTripAndValidation) {
   a.kind = core::ActionKind::kMoveBase;
   a.path = {{0, 0, 0}, {1, 2, 0.5}};
   a.cost = 3.2;
+  a.belief = 0.35;
   auto m = EncodeAction(a, 7, 1);
   core::Action b = DecodeAction(m);
   EXPECT_EQ(b.path.size(), 2u);
   EXPECT_DOUBLE_EQ(b.path[1].y, 2.0);
+  EXPECT_DOUBLE_EQ(b.belief, 0.35);
   m.kind = 9;
   EXPECT_THROW(DecodeAction(m), InvalidMessage);
   m = EncodeAction(a, 7, 1);
@@ -64,6 +66,14 @@ TEST(Codec, ActionRoundTripAndValidation) {
     FAIL();
   } catch (const InvalidMessage& e) {
     EXPECT_STREQ(e.what(), "field path[1] is not a finite number");
+  }
+  m = EncodeAction(a, 7, 1);
+  m.belief = std::numeric_limits<double>::infinity();
+  try {
+    DecodeAction(m);
+    FAIL();
+  } catch (const InvalidMessage& e) {
+    EXPECT_STREQ(e.what(), "field belief is not a finite number");
   }
 }
 

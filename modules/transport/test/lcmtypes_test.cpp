@@ -91,6 +91,7 @@ coco_lcm::action_command_t Command() {
   c.head[0] = 0.2;
   c.target[2] = 0.8;
   c.cost = 2.5;
+  c.belief = 0.4;
   c.timeout_s = 30;
   return c;
 }
@@ -194,8 +195,10 @@ TEST(LcmTypes, BeliefAndPlans) {
   b.utime = 5;
   b.seq = 17;
   b.method = "mcqa_comodel";
+  b.last_command_id = 0;
   b.num_objects = 1;
   b.objects = {ob};
+  b.num_occluders = 0;  // was left uninitialised: the round trip depended on stack garbage
   CheckRoundTrip(b);
   coco_lcm::plan_request_t rq;
   rq.utime = 3;

@@ -40,8 +40,15 @@ struct Action {
   double head_height_m = 0.0;
   Eigen::Vector3d target = Eigen::Vector3d::Zero();  ///< detect: belief pose; place: point
   double cost = 0.0;        ///< planner cost
+  /// detect: bel(x_r, x_s) of the looked-at surface in the belief the plan was made on (the
+  /// belief DetectCost was charged for); 0 for other kinds.
+  double belief = 0.0;
   double timeout_s = 0.0;   ///< 0 = robot default
 };
+
+/// The paper's DetectCost = c_a / bel(x_r, x_s) (Sec. II), clipped to `max_cost` (also when
+/// bel <= 0). The one definition: the planner charges it, the estimator's pose variant uses it.
+double DetectCost(double bel, double c_a, double max_cost);
 
 /// Numeric values equal the action_status_t constants.
 enum class ActionOutcome : int8_t {

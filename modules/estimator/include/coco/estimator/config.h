@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "coco/core/camera.h"
 #include "coco/core/config.h"
 
 namespace coco::estimator {
@@ -80,5 +81,15 @@ struct EstimatorConfig {
 
   void Read(core::ConfigReader& r);
 };
+
+/// What the coco_estimator process reads from a stack config file: the estimator and camera
+/// sections and the top-level seed (throws core::ConfigError naming file, line and key).
+/// `method` overrides estimator.method unless empty (throws listing the valid names).
+struct ProcessConfig {
+  EstimatorConfig estimator;
+  core::CameraConfig camera;
+  uint64_t base_seed = 1;
+};
+ProcessConfig LoadProcessConfig(const std::string& path, const std::string& method = "");
 
 }  // namespace coco::estimator

@@ -11,37 +11,16 @@
 #include <vector>
 
 #include "coco/core/household.h"
+#include "coco/core/llm_query.h"
 #include "coco/estimator/config.h"
 
 namespace coco::estimator {
 
-/// Numeric values equal the llm_request_t kind constants.
-enum class QueryKind : int8_t {
-  kPriorRoom = 1,
-  kPriorSurface = 2,
-  kSimilarity = 3,
-  kToggle = 4,
-  kLgbu = 5,
-};
-const char* ToString(QueryKind k);
-
-struct LlmQuery {
-  QueryKind kind = QueryKind::kPriorRoom;
-  std::string object;        ///< the class the question is about (task object for priors)
-  std::string other_object;  ///< kSimilarity: the second class
-  std::vector<std::string> options;  ///< kPrior*/kLgbu: options in order
-  std::string context;       ///< kLgbu: JSON (see LgbuContext in estimator.h)
-  /// Identity of the question (kind|object|other|options...), for de-duplication.
-  std::string Key() const;
-};
-
-struct LlmAnswer {
-  std::vector<double> distribution;  ///< kPrior*/kLgbu: one per option
-  /// If non-empty, the options `distribution` refers to (any order; matched to the query's
-  /// options by text). Empty: the query's order.
-  std::vector<std::string> options;
-  double value = 0.0;  ///< kSimilarity: raw cosine [-1,1]; kToggle: P(spread) [0,1]
-};
+/// The question and answer types are core's (one type for the LCM node and the harness).
+using core::LlmAnswer;
+using core::LlmQuery;
+using core::QueryKind;
+using core::ToString;
 
 /// The semantic inputs of one episode. Priors are over the household's rooms / surfaces in
 /// household order (not normalised yet; the estimator floors and normalises).

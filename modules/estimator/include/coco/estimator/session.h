@@ -16,6 +16,10 @@
 
 namespace coco::estimator {
 
+/// The session's seed: estimator.seed if > 0, else DeriveSeed(base_seed, "estimator"), the
+/// same in the node and the in-process harness.
+uint64_t SessionSeed(const EstimatorConfig& cfg, uint64_t base_seed);
+
 class Session {
  public:
   using VisibilityFactory =
@@ -57,6 +61,9 @@ class Session {
   const std::string& detail() const { return detail_; }
   /// Belief changes since the last call (the node publishes + snapshots when > 0).
   int TakeChanges();
+  /// TakeChanges(), and if the belief changed and is ready, writes its snapshot to
+  /// `snapshot_path` atomically (creating the folder; "" = none). True: publish the belief.
+  bool CommitChanges(const std::string& snapshot_path);
 
  private:
   void TryInitialize();

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "coco/core/llm_query.h"
 #include "coco/llm/calibration.h"
 #include "coco/llm/config.h"
 #include "coco/llm/openai.h"
@@ -63,6 +64,12 @@ class Gateway {
   ~Gateway();
   Gateway(const Gateway&) = delete;
   Gateway& operator=(const Gateway&) = delete;
+
+  /// One question of any kind, dispatched to the service below (the one dispatch by kind,
+  /// used by the LCM node and the in-process harness alike).
+  Reply Ask(const core::LlmQuery& q);
+  /// The estimator's view of a reply (distribution, options, value).
+  static core::LlmAnswer ToAnswer(const Reply& r);
 
   /// Sec. III-A: distribution over `options` (rooms, or surfaces written "surface in room")
   /// for where `object` is: the model's answer by cfg.prior_mode (cloze | mcqa | embedding),

@@ -1,7 +1,7 @@
 // The belief-space TAMP planner (SS-Replan style determinised replanning, CoCo-TAMP Sec. II):
 // PDDL domain + streams (config/pddl/), a focused stream solver (focused.h), streams in C++
 // (belief poses, inverse visibility, grasp, simplified HSR inverse kinematics, place poses,
-// OMPL base motion with FCL collisions). DetectCost = 1 / bel(x_r, x_s), MoveCost = 1 + base
+// OMPL base motion with FCL collisions). DetectCost = c_a / bel(x_r, x_s) (core::DetectCost), MoveCost = 1 + base
 // distance, pick and place cost 0.
 //
 // The plan achieves the goal under the most-likely determinisation (the detect succeeds and
@@ -19,6 +19,7 @@
 #include "coco/core/belief.h"
 #include "coco/core/camera.h"
 #include "coco/core/config.h"
+#include "coco/core/episode.h"
 #include "coco/core/household.h"
 #include "coco/core/robot.h"
 #include "coco/planner/collision.h"
@@ -71,23 +72,10 @@ struct PlannerConfig {
   void Read(core::ConfigReader& r);
 };
 
-/// Outcome of a solve, OMPL-PlannerStatus style.
-struct PlanStatus {
-  enum Code { kSolved = 1, kNoPlan = 2, kTimeout = 3, kInvalidInput = 4 };
-  PlanStatus(Code c = kNoPlan) : code(c) {}  // NOLINT: implicit like ompl::base::PlannerStatus
-  operator Code() const { return code; }     // NOLINT
-  std::string asString() const;
-  Code code;
-};
-
-struct PlanRequest {
-  core::RobotState robot;        ///< state to plan from (base pose, held object)
-  std::string target_object;     ///< object class to fetch
-  std::string goal_surface;      ///< surface name to place it on
-  core::BeliefState belief;      ///< latest belief (indexed like the known layout)
-  uint64_t seed = 1;             ///< samplers' seed
-  double time_budget_s = 0.0;    ///< wall seconds; <= 0 uses the config default
-};
+/// The request and status types are core's (core/episode.h), the ones on the wire: one type
+/// from executor to planner, no conversion between them.
+using core::PlanRequest;
+using core::PlanStatus;
 
 struct PlanResult {
   PlanStatus status;
@@ -112,7 +100,9 @@ class Planner {
           core::VisibilityModel* visibility);
   ~Planner();
 
-  PlanResult Solve(const PlanRequest& request);
+  /// Plans `request` against `belief` (indexed like the known layout). request.seed seeds the
+  /// samplers; request.time_budget_s <= 0 uses the config default.
+  PlanResult Solve(const PlanRequest& request, const core::BeliefState& belief);
 
   const core::Household& household() const { return known_; }
   const CollisionWorld& collision() const { return *world_; }

@@ -8,12 +8,15 @@
 #include "coco/core/belief.h"
 #include "coco/core/episode.h"
 #include "coco/core/household.h"
+#include "coco/core/llm_query.h"
 #include "coco/core/robot.h"
 #include "coco/transport/bus.h"
 #include "coco_lcm/action_command_t.hpp"
 #include "coco_lcm/action_status_t.hpp"
 #include "coco_lcm/belief_t.hpp"
 #include "coco_lcm/episode_report_t.hpp"
+#include "coco_lcm/llm_reply_t.hpp"
+#include "coco_lcm/llm_request_t.hpp"
 #include "coco_lcm/observation_t.hpp"
 #include "coco_lcm/plan_request_t.hpp"
 #include "coco_lcm/plan_t.hpp"
@@ -53,6 +56,14 @@ core::PlanRequest DecodePlanRequest(const coco_lcm::plan_request_t& msg);
 
 coco_lcm::plan_t EncodePlan(const core::Plan& p, int64_t utime);
 core::Plan DecodePlan(const coco_lcm::plan_t& msg);
+
+/// An LLM question as llm_request_t (`requester` names the asking node).
+coco_lcm::llm_request_t EncodeLlmRequest(const core::LlmQuery& q, int64_t request_id,
+                                         const std::string& requester, int64_t utime);
+/// The question of a (validated) request; the kind is taken as is.
+core::LlmQuery DecodeLlmRequest(const coco_lcm::llm_request_t& msg);
+/// The answer carried by a reply (distribution, options, value).
+core::LlmAnswer DecodeLlmAnswer(const coco_lcm::llm_reply_t& msg);
 
 coco_lcm::episode_report_t EncodeEpisodeReport(const core::EpisodeReport& r, int64_t utime);
 core::EpisodeReport DecodeEpisodeReport(const coco_lcm::episode_report_t& msg);

@@ -1,6 +1,7 @@
-// In-process episodes: the same libraries the nodes run (estimator Session, planner,
-// simulator, episode state machine, LLM gateway), called directly with no LCM. The
-// benchmark runs thousands of these; tests compare one against the multi-process run.
+// The whole stack in one process against the simulator, no LCM: the services the nodes run
+// (estimator::Session, planner::PlanService, executor::EpisodeManager, llm::Gateway::Ask)
+// driven by one event loop, with the simulator in place of the robot. The benchmark runs
+// thousands of these episodes; tests compare one against the multi-process run.
 #pragma once
 
 #include <functional>
@@ -12,7 +13,7 @@
 #include "coco/core/episode.h"
 #include "coco/core/household.h"
 #include "coco/estimator/config.h"
-#include "coco/estimator/semantic_inputs.h"
+#include "coco/core/llm_query.h"
 #include "coco/executor/episode.h"
 #include "coco/llm/config.h"
 #include "coco/planner/planner.h"
@@ -22,7 +23,7 @@ namespace coco::llm {
 class Gateway;
 }
 
-namespace coco::executor {
+namespace coco::stack {
 
 /// Every module's config, read from one file (config/coco.yaml) exactly as the nodes read
 /// their sections.
@@ -33,14 +34,15 @@ struct StackConfig {
   estimator::EstimatorConfig estimator;
   planner::PlannerConfig planner;
   sim::SimConfig sim;
-  ExecutorConfig executor;
+  executor::ExecutorConfig executor;
   llm::LlmConfig llm;
   /// Throws core::ConfigError naming file:line:col and key.
   static StackConfig Load(const std::string& path);
 };
 
 /// Answers the estimator's LLM queries. The default asks an llm::Gateway.
-using AnswerFn = std::function<estimator::LlmAnswer(const estimator::LlmQuery&, std::string* fallback_reason)>;
+using AnswerFn =
+    std::function<core::LlmAnswer(const core::LlmQuery&, std::string* fallback_reason)>;
 AnswerFn GatewayAnswers(llm::Gateway* gateway);
 
 struct InProcessOptions {
@@ -54,6 +56,9 @@ struct InProcessOptions {
   std::vector<double> given_room_prior, given_surface_prior;
   /// Called after every step (plan, action, belief) for narration; may be empty.
   std::function<void(const std::string& event)> on_event;
+  /// Called before the simulator runs each command, with the estimator's belief at that
+  /// moment (e.g. to check what the report says about a look); may be empty.
+  std::function<void(const core::Action& action, const core::BeliefState& belief)> on_command;
 };
 
 struct InProcessResult {
@@ -67,4 +72,4 @@ struct InProcessResult {
 InProcessResult RunInProcess(const core::Household& truth, const StackConfig& cfg,
                              const InProcessOptions& options, const AnswerFn& answers);
 
-}  // namespace coco::executor
+}  // namespace coco::stack

@@ -236,4 +236,11 @@ core::Box ObjectBox(const core::ObjectPlacement& o) {
   return b;
 }
 
+std::function<std::unique_ptr<core::VisibilityModel>(const core::Household&)> Factory(
+    const core::CameraConfig& camera) {
+  return [camera](const core::Household& known) -> std::unique_ptr<core::VisibilityModel> {
+    return std::make_unique<BulletVisibility>(known, camera);
+  };
+}
+
 }  // namespace coco::visibility

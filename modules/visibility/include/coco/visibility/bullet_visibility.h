@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -81,6 +82,11 @@ class BulletVisibility : public core::VisibilityModel {
 /// Sample points of an object box: its 8 corners pulled 10% toward the centre, the centre,
 /// and the 6 face centres pulled 10% inward (15 points, map frame).
 std::vector<Eigen::Vector3d> BoxSamplePoints(const core::Box& box, double shrink = 0.9);
+
+/// Builds a BulletVisibility for a known layout: the factory the estimator's Session and the
+/// planner's PlanService take (the nodes and the in-process harness alike).
+std::function<std::unique_ptr<core::VisibilityModel>(const core::Household&)> Factory(
+    const core::CameraConfig& camera);
 
 /// The box of a ground-truth object placement (named after the object).
 core::Box ObjectBox(const core::ObjectPlacement& o);

@@ -11,7 +11,7 @@
 #include <iostream>
 
 #include "coco/core/util.h"
-#include "coco/executor/in_process.h"
+#include "coco/stack/in_process.h"
 #include "coco/executor/narrator.h"
 #include "coco/llm/gateway.h"
 
@@ -27,15 +27,15 @@ int main(int argc, char** argv) {
   COCO_CLI_PARSE(app, argc, argv);
   try {
     coco::core::InitLogging("coco_episode_run", log_level);
-    const auto cfg = coco::executor::StackConfig::Load(config);
+    const auto cfg = coco::stack::StackConfig::Load(config);
     const coco::core::Household truth = coco::core::LoadLayout(layout);
     coco::llm::Gateway gateway(cfg.llm);
-    coco::executor::InProcessOptions opt;
+    coco::stack::InProcessOptions opt;
     opt.method = method;
     opt.replan_limit = replan_limit;
     opt.on_event = [](const std::string& e) { std::cout << "  " << e << std::endl; };
-    const auto result = coco::executor::RunInProcess(truth, cfg, opt,
-                                                     coco::executor::GatewayAnswers(&gateway));
+    const auto result = coco::stack::RunInProcess(truth, cfg, opt,
+                                                     coco::stack::GatewayAnswers(&gateway));
     coco::executor::Narrator narrator(truth.task.target, "", &std::cout);
     narrator.OnFinished(result.report);
     return result.report.success ? 0 : 1;

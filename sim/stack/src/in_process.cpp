@@ -1,4 +1,4 @@
-#include "coco/executor/in_process.h"
+#include "coco/stack/in_process.h"
 
 #include <spdlog/spdlog.h>
 
@@ -8,12 +8,14 @@
 #include <variant>
 
 #include "coco/estimator/session.h"
+#include "coco/executor/episode_manager.h"
 #include "coco/executor/narrator.h"
 #include "coco/llm/gateway.h"
+#include "coco/planner/service.h"
 #include "coco/simulator/simulator.h"
 #include "coco/visibility/bullet_visibility.h"
 
-namespace coco::executor {
+namespace coco::stack {
 
 StackConfig StackConfig::Load(const std::string& path) {
   StackConfig c;
@@ -31,41 +33,19 @@ StackConfig StackConfig::Load(const std::string& path) {
 }
 
 AnswerFn GatewayAnswers(llm::Gateway* gateway) {
-  return [gateway](const estimator::LlmQuery& q, std::string* fallback) {
-    using estimator::QueryKind;
-    llm::Reply r;
-    switch (q.kind) {
-      case QueryKind::kPriorRoom:
-        r = gateway->Prior(llm::PriorKind::kRoom, q.object, q.options);
-        break;
-      case QueryKind::kPriorSurface:
-        r = gateway->Prior(llm::PriorKind::kSurface, q.object, q.options);
-        break;
-      case QueryKind::kSimilarity:
-        r = gateway->Similarity(q.object, q.other_object);
-        break;
-      case QueryKind::kToggle:
-        r = gateway->Toggle(q.object);
-        break;
-      case QueryKind::kLgbu:
-        r = gateway->Lgbu(q.object, q.options, q.context);
-        break;
-    }
+  return [gateway](const core::LlmQuery& q, std::string* fallback) {
+    const llm::Reply r = gateway->Ask(q);
     if (!r.ok() && fallback) {
-      *fallback = std::string(estimator::ToString(q.kind)) + " " + q.object +
+      *fallback = std::string(core::ToString(q.kind)) + " " + q.object +
                   (q.other_object.empty() ? "" : "/" + q.other_object) + ": " + r.reason;
     }
-    estimator::LlmAnswer a;
-    a.distribution = r.distribution;
-    a.options = r.options;
-    a.value = r.value;
-    return a;
+    return llm::Gateway::ToAnswer(r);
   };
 }
 
 namespace {
 
-// The wire carries particles as float (coco_lcm::particle_t); round the same way so an
+// The wire carries particles as float (coco_lcm::particle_t); round the same way so the
 // in-process planner sees exactly what the coco_planner node would decode.
 void QuantizeLikeWire(core::BeliefState* b) {
   for (auto& o : b->objects)
@@ -96,7 +76,8 @@ struct ActionEvent {
 };
 using Event = std::variant<PlanEvent, ActionEvent>;
 
-class QueuePort : public EpisodePort {
+// The executor's port: plan requests and commands queue up as the LCM messages would.
+class QueuePort : public executor::EpisodePort {
  public:
   std::deque<Event> events;
   void RequestPlan(const core::PlanRequest& r) override { events.push_back(PlanEvent{r}); }
@@ -110,7 +91,7 @@ InProcessResult RunInProcess(const core::Household& truth, const StackConfig& cf
                              const InProcessOptions& opt, const AnswerFn& answers) {
   InProcessResult out;
   const core::Household known = truth.KnownLayout();
-  Task task;
+  executor::Task task;
   task.episode_id = opt.episode_id;
   task.target_object = opt.target.empty() ? truth.task.target : opt.target;
   task.goal_surface = opt.goal_surface.empty() ? truth.task.goal_surface : opt.goal_surface;
@@ -120,25 +101,22 @@ InProcessResult RunInProcess(const core::Household& truth, const StackConfig& cf
     throw std::invalid_argument("household '" + truth.name + "' has no task and none was given");
   }
 
-  // The same objects and seeds the nodes build (see each node's main).
+  // The same services, configs and seeds the nodes build (see each node's main).
   estimator::EstimatorConfig est_cfg = cfg.estimator;
   est_cfg.method = opt.method;
-  const uint64_t est_seed = est_cfg.seed ? static_cast<uint64_t>(est_cfg.seed)
-                                         : core::DeriveSeed(cfg.seed, "estimator");
-  estimator::Session session(
-      est_cfg, cfg.camera, est_seed,
-      [&cfg](const core::Household& h) -> std::unique_ptr<core::VisibilityModel> {
-        return std::make_unique<visibility::BulletVisibility>(h, cfg.camera);
-      });
+  estimator::Session session(est_cfg, cfg.camera, estimator::SessionSeed(est_cfg, cfg.seed),
+                             visibility::Factory(cfg.camera));
   session.SetWorld(known);
   session.SetTask({task.target_object}, task.episode_id);
 
   sim::Simulator simulator(truth, cfg.sim, cfg.camera, cfg.robot, core::DeriveSeed(cfg.seed, "sim"));
-  visibility::BulletVisibility planner_vis(known, cfg.camera);
-  planner::Planner planner(known, cfg.planner, cfg.camera, cfg.robot, &planner_vis);
+  planner::PlanService planner(cfg.planner, cfg.camera, cfg.robot, visibility::Factory(cfg.camera));
+  planner.SetWorld(known);
 
   QueuePort port;
-  Episode episode(cfg.executor, &port);
+  executor::EpisodeManager manager(cfg.executor, &port, "");
+  double clock = 0.0;  // simulated time drives the episode's timeouts
+  manager.OnTask(task, clock);
 
   auto answer_pending = [&] {
     // Answer every query the estimator has, as the gateway node would, until none is left.
@@ -147,82 +125,75 @@ InProcessResult RunInProcess(const core::Household& truth, const StackConfig& cf
       if (pending.empty()) return;
       for (const auto& p : pending) {
         std::string fallback;
-        const estimator::LlmAnswer a = answers(p.query, &fallback);
+        const core::LlmAnswer a = answers(p.query, &fallback);
         ++out.llm_queries;
-        if (!fallback.empty()) episode.NoteFallback(fallback);
+        if (!fallback.empty()) manager.OnLlmFallback(fallback);
         session.OnAnswer(p.request_id, p.query.kind, p.query.object, p.query.other_object, a);
       }
     }
     throw std::runtime_error("estimator keeps asking the LLM (100 rounds)");
   };
+  // The estimator's belief as the executor sees it on COCO_BELIEF.
+  auto publish_belief = [&] {
+    session.TakeChanges();
+    manager.OnBelief(session.estimator()->seq(), session.estimator()->last_command_id(),
+                     {task.target_object}, clock);  // the session tracks the task's objects
+  };
   answer_pending();
   if (!session.ready()) throw std::runtime_error("estimator not initialised: " + session.detail());
-  session.TakeChanges();
+  manager.OnRobotState(simulator.state(), clock);
+  publish_belief();  // starts the episode: task, robot state and a belief tracking the target
 
-  double clock = 0.0;  // simulated time drives the episode's timeouts
-  episode.Start(task, simulator.state(), session.estimator()->seq(), clock);
   auto emit = [&](const std::string& e) {
     if (opt.on_event) opt.on_event(e);
   };
-  while (!episode.finished()) {
+  while (!manager.finished()) {
     if (port.events.empty()) throw std::logic_error("in-process episode stalled");
     Event ev = port.events.front();
     port.events.pop_front();
     if (auto* pe = std::get_if<PlanEvent>(&ev)) {
-      planner::PlanRequest pr;
-      pr.robot = pe->request.robot;
-      pr.target_object = pe->request.target_object;
-      pr.goal_surface = pe->request.goal_surface;
-      pr.belief = session.estimator()->Export(est_cfg.summary_particles);
-      QuantizeLikeWire(&pr.belief);
-      pr.seed = pe->request.seed;
-      pr.time_budget_s = pe->request.time_budget_s;
-      const planner::PlanResult res = planner.Solve(pr);
-      core::Plan plan;
-      plan.request_id = pe->request.request_id;
-      plan.status = static_cast<core::PlanStatus>(static_cast<int>(res.status.code));
-      plan.reason = res.reason;
-      plan.actions = res.actions;
-      plan.cost = res.total_cost;
-      plan.planning_time_s = res.planning_time_s;
-      plan.belief_seq = pr.belief.seq;
+      core::BeliefState belief = session.estimator()->Export(est_cfg.summary_particles);
+      QuantizeLikeWire(&belief);
+      planner.SetBelief([b = std::move(belief)](const core::Household&) { return b; });
+      const core::Plan plan = planner.Answer(pe->request);
       std::string steps;
       for (const auto& a : plan.actions) {
         steps += std::string(" ") + core::ToString(a.kind);
         if (a.kind == core::ActionKind::kDetect) steps += "(" + a.surface + ")";
       }
       emit("plan " + std::to_string(plan.request_id) + ": " + core::ToString(plan.status) + steps);
-      episode.OnPlan(plan, clock);
+      manager.OnPlan(plan, clock);
     } else {
       const auto& ae = std::get<ActionEvent>(ev);
+      if (opt.on_command) opt.on_command(ae.action, session.estimator()->Export(1));
       bool repeated = false;
       const sim::ExecutedAction ex = simulator.ExecuteOnce(ae.id, ae.action, &repeated);
       clock = simulator.sim_time_s();
-      episode.OnRobotState(simulator.state());
+      manager.OnRobotState(simulator.state(), clock);
       if (ex.observation) {
         session.OnObservation(*ex.observation);
         answer_pending();  // LGBU round trips and classes seen for the first time
         session.TakeChanges();
-        episode.OnObservation(*ex.observation);
+        manager.OnObservation(*ex.observation);
       }
       emit(std::string(core::ToString(ae.action.kind)) + " " + core::ToString(ex.result.outcome) +
            (ex.result.reason.empty() ? "" : ": " + ex.result.reason));
-      episode.OnActionStatus(ae.id, ex.result, clock);
+      manager.OnActionStatus(ae.id, ex.result, clock);
       if (ex.observation) {
         if (opt.on_event) {
           const core::BeliefState b = session.estimator()->Export(est_cfg.summary_particles);
           if (const core::ObjectBelief* ob = b.Find(task.target_object)) {
             emit("belief " + task.target_object + " (seq " + std::to_string(b.seq) +
-                 "): " + Narrator::TopOfBelief(known, *ob, 3) + VisibilityText(known, *ob));
+                 "): " + executor::Narrator::TopOfBelief(known, *ob, 3) + VisibilityText(known, *ob));
           }
         }
-        episode.OnBelief(session.estimator()->seq(), session.estimator()->last_command_id(), clock);
+        publish_belief();
       }
     }
   }
-  out.report = episode.report();
+  out.report = manager.episode()->report();
   out.sim_time_s = simulator.sim_time_s();
   return out;
 }
 
-}  // namespace coco::executor
+}  // namespace coco::stack

@@ -1,0 +1,91 @@
+#include "coco/planner/service.h"
+
+#include <spdlog/spdlog.h>
+
+#include "coco/core/config.h"
+
+namespace coco::planner {
+
+PlanService::PlanService(PlannerConfig cfg, core::CameraConfig camera, core::RobotConfig robot,
+                         VisibilityFactory visibility)
+    : cfg_(std::move(cfg)), camera_(camera), robot_(robot),
+      make_visibility_(std::move(visibility)) {
+  const Domain d = LoadDomain(cfg_.domain_file);
+  LoadStreams(cfg_.stream_file, &d);
+}
+
+PlanService::~PlanService() = default;
+
+bool PlanService::SetWorld(const core::Household& known) {
+  std::string yaml = core::LayoutToYaml(known);
+  if (planner_ && yaml == known_yaml_) return false;
+  known_ = known;
+  known_yaml_ = std::move(yaml);
+  planner_.reset();  // it points at the old visibility model
+  vis_ = make_visibility_ ? make_visibility_(*known_) : nullptr;
+  planner_ = std::make_unique<Planner>(*known_, cfg_, camera_, robot_, vis_.get());
+  belief_.reset();
+  if (read_belief_) {
+    try {
+      belief_ = read_belief_(*known_);
+    } catch (const std::exception& e) {
+      spdlog::warn("held belief does not match the new world ({}); waiting for a new one",
+                   e.what());
+    }
+  }
+  spdlog::info("world '{}': {} rooms, {} surfaces", known_->name, known_->rooms.size(),
+               known_->surfaces.size());
+  status_ = "world " + known_->name;
+  return true;
+}
+
+void PlanService::SetBelief(BeliefReader read) {
+  read_belief_ = std::move(read);
+  if (known_) belief_ = read_belief_(*known_);
+}
+
+void PlanService::Submit(const core::PlanRequest& request, double now_s) {
+  if (pending_)
+    spdlog::warn("request {} replaces unanswered request {}", request.request_id,
+                 pending_->request_id);
+  pending_ = request;
+  pending_since_ = now_s;
+}
+
+std::optional<core::Plan> PlanService::Poll(double now_s) {
+  if (!pending_) return std::nullopt;
+  const bool fresh = planner_ && belief_ && belief_->seq >= pending_->belief_seq;
+  if (!fresh && now_s - pending_since_ < cfg_.belief_wait_s) return std::nullopt;
+  if (!fresh)
+    spdlog::warn("request {}: belief {} not received within {:.2f} s; planning with {}",
+                 pending_->request_id, pending_->belief_seq, cfg_.belief_wait_s,
+                 belief_ ? std::to_string(belief_->seq) : std::string("none"));
+  const core::PlanRequest req = *pending_;
+  pending_.reset();
+  return Answer(req);
+}
+
+core::Plan PlanService::Answer(const core::PlanRequest& req) {
+  core::Plan out;
+  out.request_id = req.request_id;
+  out.belief_seq = belief_ ? belief_->seq : 0;
+  PlanResult r;
+  if (!planner_) {
+    r.status = PlanStatus::kInvalidInput;
+    r.reason = "no COCO_WORLD received yet";
+  } else {
+    r = planner_->Solve(req, belief_ ? *belief_ : core::BeliefState{});
+  }
+  out.status = r.status;
+  out.reason = r.reason;
+  out.cost = r.total_cost;
+  out.planning_time_s = r.planning_time_s;
+  out.actions = r.actions;
+  spdlog::info("request {}: {} ({} actions, cost {:.2f}, {:.3f} s, belief {}){}{}",
+               req.request_id, core::ToString(r.status), r.actions.size(), r.total_cost,
+               r.planning_time_s, out.belief_seq, r.reason.empty() ? "" : ": ", r.reason);
+  status_ = "last request " + std::to_string(req.request_id) + ": " + core::ToString(r.status);
+  return out;
+}
+
+}  // namespace coco::planner

@@ -1,0 +1,61 @@
+// The detect belief in the episode report is the estimator's bel(x_r, x_s) of the looked-at
+// surface at the time of the look (not 1 / DetectCost, which is off by c_a), through the
+// whole stack in one process on the apartment scenario with real Bullet ray casts.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "coco/core/household.h"
+#include "coco/stack/in_process.h"
+
+namespace coco::stack {
+namespace {
+
+const std::string kSrc = COCO_SOURCE_DIR;
+
+TEST(DetectBelief, ReportEqualsTheEstimatorsBeliefAtTheLook) {
+  StackConfig cfg = StackConfig::Load(kSrc + "/config/coco.yaml");
+  cfg.planner.domain_file = kSrc + "/config/pddl/domain.pddl";
+  cfg.planner.stream_file = kSrc + "/config/pddl/stream.pddl";
+  ASSERT_NE(cfg.planner.detect_cost_scale, 1.0) << "the test needs c_a != 1 to tell the two apart";
+  const core::Household truth = core::LoadLayout(kSrc + "/config/scenarios/hsr_apartment.yaml");
+  const core::Household known = truth.KnownLayout();
+
+  struct Look {
+    std::string surface;
+    double bel, cost;
+  };
+  std::vector<Look> looks;
+  InProcessOptions opt;
+  opt.method = "baseline";  // uniform priors: no LLM question is asked
+  opt.on_command = [&](const core::Action& a, const core::BeliefState& b) {
+    if (a.kind != core::ActionKind::kDetect) return;
+    const core::ObjectBelief* ob = b.Find(a.object);
+    ASSERT_NE(ob, nullptr);
+    looks.push_back({a.surface, ob->SurfaceJoint(known, known.SurfaceIndex(a.surface)), a.cost});
+  };
+  int asked = 0;
+  const AnswerFn answers = [&](const core::LlmQuery&, std::string*) {
+    ++asked;
+    return core::LlmAnswer{};
+  };
+  const InProcessResult r = RunInProcess(truth, cfg, opt, answers);
+
+  EXPECT_EQ(asked, 0);
+  ASSERT_TRUE(r.report.success) << r.report.reason;
+  // The apple is hidden from the doorway: more than one look, so the belief changes between.
+  ASSERT_GE(looks.size(), 2u);
+  ASSERT_EQ(r.report.detects.size(), looks.size());
+  for (size_t i = 0; i < looks.size(); ++i) {
+    SCOPED_TRACE("look " + std::to_string(i + 1) + " at " + looks[i].surface);
+    EXPECT_EQ(r.report.detects[i].surface, looks[i].surface);
+    EXPECT_GT(looks[i].bel, 0.0);
+    EXPECT_NEAR(r.report.detects[i].belief, looks[i].bel, 1e-12);
+    // The planner charged the paper's DetectCost for exactly this belief.
+    EXPECT_NEAR(looks[i].cost, cfg.planner.detect_cost_scale / looks[i].bel, 1e-9);
+  }
+}
+
+}  // namespace
+}  // namespace coco::stack
