@@ -18,7 +18,7 @@ robot:
   drive_over_height_m: 0.03     # boxes this low (carpets) are driven over, not around [m]
 
 llm:
-  # Servers (OpenAI HTTP API). Defaults: modules/llm/server/run_model_servers.sh on loopback.
+  # Servers (OpenAI HTTP API). Defaults: modules/llm/model_servers/run_model_servers.sh on loopback.
   # For a hosted model (e.g. GPT-4o) see docs/llm.md: set the URL, model, api_key_env and
   # prior_mode: mcqa.
   completions_base_url: "http://127.0.0.1:18081/v1"   # /completions, /chat/completions
@@ -204,7 +204,7 @@ planner:
   sample_candidates: 4          # valid base samples per call; the nearest is kept
   belief_wait_s: 0.5            # node: wait this long for a belief newer than the request's
 
-bench:                          # coco_bench on generated households only (docs/benchmark.md)
+bench:                          # coco_bench on generated households only (docs/evaluation.md)
   similarity_transform: calibrated   # their co-location is measured: use the fitted map
   colocation_map: config/colocation/housekeep_name.yaml         # coco_fit_colocation --source name
   annotation_colocation_map: config/colocation/housekeep_annotation.yaml  # human_comodel's

@@ -24,7 +24,7 @@ llm:
   # THE STAND-IN FOR A HOSTED MODEL (a reference, never a default; docs/llm.md): the paper's
   # lettered MCQA through the real OpenAI protocol, answered from the Housekeep annotators'
   # distribution at a quality knob. Start it with
-  #   modules/llm/server/run_model_servers.sh --only standin --standin-quality 1
+  #   modules/llm/model_servers/run_model_servers.sh --only standin --standin-quality 1
   # (and the embedding server: run_model_servers.sh --only embed). The model name carries the
   # quality (annotator-standin-q0.50 asks one server for 0.5), so cached answers never mix.
   completions_base_url: "http://127.0.0.1:18085/v1"   # the stand-in (run_model_servers.sh --only standin)
@@ -210,7 +210,7 @@ planner:
   sample_candidates: 4          # valid base samples per call; the nearest is kept
   belief_wait_s: 0.5            # node: wait this long for a belief newer than the request's
 
-bench:                          # coco_bench on generated households only (docs/benchmark.md)
+bench:                          # coco_bench on generated households only (docs/evaluation.md)
   similarity_transform: calibrated   # their co-location is measured: use the fitted map
   colocation_map: config/colocation/housekeep_name.yaml         # coco_fit_colocation --source name
   annotation_colocation_map: config/colocation/housekeep_annotation.yaml  # human_comodel's

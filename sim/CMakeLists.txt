@@ -4,9 +4,13 @@
 #   coco_generator   household generator (on coco_housekeep's placement model); tool coco_generate
 #   coco_simulator   ground-truth world, robot, time model, detection; node coco_sim
 #   coco_stack       the whole stack in one process against the simulator (benchmark harness)
+#   colocation_fit   coco_fit_colocation: fits the co-location map on generated households
 add_subdirectory(generator)
 add_subdirectory(simulator)
 add_subdirectory(stack)
+if(TARGET coco_llm AND TARGET coco_estimator)
+  add_subdirectory(colocation_fit)
+endif()
 
 # The node: message side in coco_sim_node_lib (links coco_transport; tested over memq://),
 # main() in coco_sim_node.cpp.

@@ -11,10 +11,10 @@ coco_script_test(NAME plots_quality
 coco_script_test(NAME standin_config
   COMMAND ${CMAKE_SOURCE_DIR}/tests/integration/standin_config_test.sh
   LABELS unit TIMEOUT 60)
-# The stand-in for a hosted model (modules/llm/server/standin_server.py): schema, quality,
+# The stand-in for a hosted model (modules/llm/model_servers/standin_server.py): schema, quality,
 # determinism, validation, over HTTP on 127.0.0.1 (standard-library Python only).
 coco_script_test(NAME standin_server
-  COMMAND /usr/bin/python3 -m unittest discover -s ${CMAKE_SOURCE_DIR}/modules/llm/server
+  COMMAND /usr/bin/python3 -m unittest discover -s ${CMAKE_SOURCE_DIR}/modules/llm/model_servers
           -p test_standin_server.py -v
   LABELS unit TIMEOUT 120)
 

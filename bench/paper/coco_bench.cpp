@@ -8,7 +8,7 @@
 //   coco_bench merge results/shard0 results/shard1 --out results/all
 //   coco_bench --scenario config/scenarios/hsr_apartment.yaml --methods baseline,mcqa_comodel
 //
-// See docs/benchmark.md.
+// See docs/evaluation.md.
 #include <CLI/CLI.hpp>
 
 #include "coco/core/cli.h"
@@ -846,7 +846,7 @@ int main(int argc, char** argv) {
                 << ": the model servers at " << cfg.llm.completions_base_url << " and "
                 << cfg.llm.embeddings_base_url
                 << " did not answer and the cache had no reply (start them: "
-                   "modules/llm/server/run_model_servers.sh). Rows written so far are kept; a "
+                   "modules/llm/model_servers/run_model_servers.sh). Rows written so far are kept; a "
                    "rerun resumes.\n";
       return coco::core::kExitFailed;
     }

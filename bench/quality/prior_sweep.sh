@@ -5,7 +5,7 @@
 #
 #   bench/quality/prior_sweep.sh [OUT]      # default build/artifacts/bench/priors
 #
-# Needs the model servers on loopback: modules/llm/server/run_model_servers.sh (Gemma and
+# Needs the model servers on loopback: modules/llm/model_servers/run_model_servers.sh (Gemma and
 # MiniLM) and run_model_servers.sh --only standin (started here if not up). Resumable.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
@@ -17,8 +17,8 @@ P=(--housekeep "$HK" --problems 50 --jobs 2)
 started=()
 up() { curl -sf "http://127.0.0.1:$1/health" >/dev/null; }
 trap 'for p in "${started[@]}"; do kill -TERM "$p" 2>/dev/null || true; done' EXIT
-if ! up 18081 || ! up 18082; then modules/llm/server/run_model_servers.sh --wait-ready & started+=($!); fi
-if ! up 18085; then modules/llm/server/run_model_servers.sh --only standin --wait-ready & started+=($!); fi
+if ! up 18081 || ! up 18082; then modules/llm/model_servers/run_model_servers.sh --wait-ready & started+=($!); fi
+if ! up 18085; then modules/llm/model_servers/run_model_servers.sh --only standin --wait-ready & started+=($!); fi
 for _ in $(seq 1 600); do up 18081 && up 18082 && up 18085 && break; sleep 0.5; done
 "$B" "${P[@]}" --methods baseline,comodel,mcqa,mcqa_comodel,oracle,human_prior,human_answers --out "$O/main"
 "$B" "${P[@]}" --config config/standin.yaml --methods mcqa,mcqa_comodel --variant standin_q1 --out "$O/standin"

@@ -5,7 +5,7 @@ Runs MCQA and MCQA with Co-Model on one layout (6r12s x 50 households by default
 of known quality, against Baseline on the same households, and writes one row per (prior,
 method, calibration) to <out>/quality_curve.csv:
 
-  * the stand-in for a hosted model (modules/llm/server/standin_server.py, a REFERENCE) at
+  * the stand-in for a hosted model (modules/llm/model_servers/standin_server.py, a REFERENCE) at
     several quality levels, through the gateway's real lettered-MCQA path;
   * every local candidate: Gemma-3-270M (the offline default), SmolLM2-135M, the train-split
     base rate alone, and Gemma x base rate (the earlier product prior);
@@ -73,7 +73,7 @@ class Servers:
         if all(up(p) for p in ports):
             log(f"{name}: already up on {ports}")
             return
-        cmd = [os.path.join(ROOT, "modules/llm/server/run_model_servers.sh")] + args + ["--wait-ready"]
+        cmd = [os.path.join(ROOT, "modules/llm/model_servers/run_model_servers.sh")] + args + ["--wait-ready"]
         log(f"starting {name}: {' '.join(cmd)}")
         p = subprocess.Popen(cmd, cwd=ROOT, stdout=sys.stderr, stderr=sys.stderr,
                              start_new_session=True)

@@ -9,7 +9,7 @@
 #   COCO_SWEEP_OUT   the output root (on a file system every node sees)
 #   COCO_BENCH_ARGS  the sweep's coco_bench arguments (--housekeep ... --methods ... --problems ...)
 #   COCO_CONFIG      the stack config (default config/coco.yaml)
-#   COCO_SERVERS     where the models are: "node" (start modules/llm/server/run_model_servers.sh
+#   COCO_SERVERS     where the models are: "node" (start modules/llm/model_servers/run_model_servers.sh
 #                    on this node on ports of this task's own), "standin" (the same for the
 #                    stand-in only), or "url" (use the config's URLs: a shared server)
 #   COCO_MAX_FALLBACKS  coco_bench --max-fallbacks (default 0: a task whose server does not
@@ -32,13 +32,13 @@ case "${COCO_SERVERS:-node}" in
     sed -e "s#^  completions_base_url: .*#  completions_base_url: \"http://127.0.0.1:$LLM_PORT/v1\"#" \
         -e "s#^  embeddings_base_url: .*#  embeddings_base_url: \"http://127.0.0.1:$EMBED_PORT/v1\"#" \
         -e "s#^  cache_path: .*#  cache_path: \"$OUT/cache/shard_$I.sqlite\"#" "$CONFIG" >"$CFG"
-    modules/llm/server/run_model_servers.sh --llm-port $LLM_PORT --embed-port $EMBED_PORT --wait-ready \
+    modules/llm/model_servers/run_model_servers.sh --llm-port $LLM_PORT --embed-port $EMBED_PORT --wait-ready \
       >"$OUT/logs/servers_$I.log" 2>&1 &
     servers=$! ;;
   standin)
     sed -e "s#^  completions_base_url: .*#  completions_base_url: \"http://127.0.0.1:$STANDIN_PORT/v1\"#" \
         -e "s#^  cache_path: .*#  cache_path: \"$OUT/cache/shard_$I.sqlite\"#" "$CONFIG" >"$CFG"
-    modules/llm/server/run_model_servers.sh --only standin --standin-port $STANDIN_PORT --wait-ready \
+    modules/llm/model_servers/run_model_servers.sh --only standin --standin-port $STANDIN_PORT --wait-ready \
       >"$OUT/logs/servers_$I.log" 2>&1 &
     servers=$! ;;
   url)

@@ -9,7 +9,7 @@
 # of its own; standin: the stand-in only (config/standin.yaml); url: the config's URLs (a shared
 # server, e.g. a hosted model: set llm.completions_base_url and api_key_env). Every task runs
 # with --max-fallbacks 0, so a task whose server does not answer fails and the merge does not
-# run (afterok). docs/benchmark.md, "Slurm array job".
+# run (afterok). docs/evaluation.md, "Slurm array job".
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 shards="" out="" servers="node" config="config/coco.yaml" extra=""

@@ -21,7 +21,7 @@ processes:
     required: false
     ready: {after_s: 0.2}
   - name: models
-    command: ${ROOT}/modules/llm/server/run_model_servers.sh --wait-ready
+    command: ${ROOT}/modules/llm/model_servers/run_model_servers.sh --wait-ready
     ready: {log: "run_model_servers: ready", timeout_s: 180}
   - name: gateway
     command: ${BUILD}/bin/coco_llm_gateway --config ${ROOT}/config/coco.yaml

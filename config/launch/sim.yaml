@@ -22,7 +22,7 @@ processes:
   - name: models
     # COCO_MODEL_SERVER_ARGS=--with-standin adds the stand-in for a hosted model (with
     # COCO_CONFIG=config/standin.yaml: the stack on the paper's lettered MCQA, a reference).
-    command: ${ROOT}/modules/llm/server/run_model_servers.sh --wait-ready ${env:COCO_MODEL_SERVER_ARGS:-}
+    command: ${ROOT}/modules/llm/model_servers/run_model_servers.sh --wait-ready ${env:COCO_MODEL_SERVER_ARGS:-}
     ready: {log: "run_model_servers: ready", timeout_s: 180}
   - name: gateway
     command: ${BUILD}/bin/coco_llm_gateway --config ${env:COCO_CONFIG:-config/coco.yaml}

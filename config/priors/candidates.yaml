@@ -1,7 +1,7 @@
 # Prior candidates compared by coco_prior_eval --candidates (docs/priors.md): each row is the
 # configured llm section with these overrides. Model servers: Gemma-3-270M (the offline
 # default, 127.0.0.1:18081), Qwen2.5-Coder-1.5B-Instruct (18083) and SmolLM2-135M (18084), each
-# started with modules/llm/server/run_model_servers.sh --only llm --model FILE --llm-port P.
+# started with modules/llm/model_servers/run_model_servers.sh --only llm --model FILE --llm-port P.
 candidates:
   - name: base rate (train objects, no model)
     llm: {prior_source: base_rate}

@@ -17,7 +17,7 @@ coco_gtest(NAME housekeep_test
   LABELS unit)
 
 # The placement weights as JSON: the table of the stand-in for a hosted model
-# (modules/llm/server/standin_server.py, docs/llm.md).
+# (modules/llm/model_servers/standin_server.py, docs/llm.md).
 coco_executable(NAME coco_annotations
   SOURCES tools/annotations_export.cpp
   DEPS coco_housekeep CLI11::CLI11 nlohmann_json::nlohmann_json)

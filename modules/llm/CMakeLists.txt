@@ -17,7 +17,7 @@ coco_library(NAME coco_llm
 
 # The LCM side of the node, a library so the node test can drive it over memq://.
 coco_library(NAME coco_llm_node
-  SOURCES node/request_server.cpp
+  SOURCES lcm/request_server.cpp
   DEPS coco_llm coco_transport coco_lcmtypes
   PRIVATE_DEPS spdlog::spdlog)
 target_include_directories(coco_llm_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -64,7 +64,7 @@ coco_gtest(NAME llm_real_model_test
   TIMEOUT 600)
 
 # The MCQA prior through the real OpenAI protocol against the stand-in for a hosted model
-# (server/standin_server.py, started by the test on a free port with a synthetic table).
+# (model_servers/standin_server.py, started by the test on a free port with a synthetic table).
 coco_gtest(NAME llm_standin_test
   SOURCES test/standin_test.cpp
   DEPS coco_llm

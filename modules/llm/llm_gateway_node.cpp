@@ -13,7 +13,7 @@
 #include "coco/llm/gateway.h"
 #include "coco/transport/bus.h"
 #include "coco/transport/channels.h"
-#include "node/request_server.h"
+#include "lcm/request_server.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"CoCo-TAMP LLM gateway node"};

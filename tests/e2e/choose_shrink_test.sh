@@ -16,7 +16,7 @@ cleanup() { [[ -n "$pid" ]] && kill "$pid" 2>/dev/null; wait 2>/dev/null || true
 trap cleanup EXIT
 cd "$ROOT"
 "$BUILD/bin/coco_annotations" --housekeep "$HK" --out "$T/annotations.json" 2>/dev/null
-/usr/bin/python3 modules/llm/server/standin_server.py --port $PORT --table "$T/annotations.json" \
+/usr/bin/python3 modules/llm/model_servers/standin_server.py --port $PORT --table "$T/annotations.json" \
   --quality 1 2>"$T/server.log" &
 pid=$!
 for _ in $(seq 1 100); do curl -sf "http://127.0.0.1:$PORT/health" >/dev/null && break; sleep 0.1; done

@@ -92,7 +92,7 @@ for i in 0 1 2; do [[ -s "$T/sweep/shard_$i/episodes.csv" ]] || fail "shard $i w
 
 echo "== one process, the same sweep"
 "$BUILD/bin/coco_annotations" --housekeep "$HK" --out "$T/annotations.json" 2>/dev/null
-/usr/bin/python3 modules/llm/server/standin_server.py --host 127.0.0.1 --port 28292 \
+/usr/bin/python3 modules/llm/model_servers/standin_server.py --host 127.0.0.1 --port 28292 \
   --table "$T/annotations.json" >"$T/standin.log" 2>&1 &
 pids+=($!)
 for _ in $(seq 1 100); do curl -sf http://127.0.0.1:28292/health >/dev/null && break; sleep 0.1; done

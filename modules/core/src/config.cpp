@@ -342,8 +342,8 @@ void ConfigReader::FinishSections(const std::vector<std::string>& known_sections
 
 const std::vector<std::string>& KnownConfigSections() {
   static const std::vector<std::string> kSections = {
-      "seed",    "camera",  "robot",    "estimator", "llm",       "planner",
-      "sim",     "executor", "transport", "render",   "generator", "bench"};
+      "seed", "camera",   "robot",  "estimator", "llm",  "planner",
+      "sim",  "executor", "render", "generator", "bench"};
   return kSections;
 }
 

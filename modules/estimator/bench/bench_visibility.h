@@ -1,4 +1,4 @@
-// The visibility model the estimator benchmark uses: sim/visibility's BulletVisibility when it
+// The visibility model the estimator benchmark uses: modules/visibility's BulletVisibility when it
 // is built in this tree, else the analytic ray caster of the estimator tests. Compiled in the
 // estimator's directory (coco_estimator_bench_support) so the choice follows this module's
 // configuration.

@@ -1,6 +1,6 @@
 // BM_EstimatorUpdate: one Estimator::Update after a detect on an 8-room / 32-surface house,
 // 5 task objects, 1,000 particles per (object, surface), co-location on (a banana is seen,
-// the targets are missed). Visibility: sim/visibility's BulletVisibility when built in this
+// the targets are missed). Visibility: modules/visibility's BulletVisibility when built in this
 // tree, else the analytic ray caster of the estimator tests. The house is generated here
 // (4 x 2 rooms of 5 m x 5 m, 4 tables of 0.7 m per room, a box on each table).
 #include <benchmark/benchmark.h>

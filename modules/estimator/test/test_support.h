@@ -3,7 +3,7 @@
 // FractionVisibility makes v_s exact (the first fraction * n points of each query on a surface
 // are visible), so posteriors can be checked against numbers worked out by hand.
 // AnalyticVisibility is an independent slab-method ray caster (frustum from core::InFrustum,
-// segment vs. oriented boxes), used where sim/visibility's BulletVisibility is not built.
+// segment vs. oriented boxes), used where modules/visibility's BulletVisibility is not built.
 #pragma once
 
 #include <Eigen/Core>

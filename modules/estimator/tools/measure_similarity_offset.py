@@ -2,7 +2,7 @@
 """Where is the raw embedding cosine 'neutral' for co-location? (estimator.sim_offset)
 
 For every pair of Housekeep objects: the raw cosine of the all-MiniLM-L6-v2 embeddings of
-their names (the gateway's embedding model, run in-process with modules/llm/server's loader)
+their names (the gateway's embedding model, run in-process with modules/llm/model_servers's loader)
 and the co-location lift of their human placement distributions, lift = K * sum_x p_i(x) p_j(x)
 over K locations (rooms, receptacle types or room|receptacle pairs; p from the annotators'
 "correct" votes). Prints lift per cosine decile, the correlation, and the mean cosine (the

@@ -1,5 +1,5 @@
 // coco_annotations: the Housekeep placement weights as JSON, the table the stand-in for a
-// hosted model answers from (modules/llm/server/standin_server.py, docs/llm.md).
+// hosted model answers from (modules/llm/model_servers/standin_server.py, docs/llm.md).
 //
 //   coco_annotations --housekeep housekeep_rankings.csv [--normalisation positive] [--out F]
 //

@@ -6,7 +6,7 @@
 
 #include "coco/transport/bus.h"
 #include "fake_server.h"
-#include "node/request_server.h"
+#include "lcm/request_server.h"
 
 namespace coco::llm {
 namespace {

@@ -1,5 +1,5 @@
 // Against the real local model servers from .venv (scripts/setup-llm.sh). Starts
-// modules/llm/server/run_model_servers.sh on spare ports and stops it by its pid at the end.
+// modules/llm/model_servers/run_model_servers.sh on spare ports and stops it by its pid at the end.
 // Skips, saying why, if the venv or the models are not installed.
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -33,7 +33,7 @@ class RealModel : public testing::Test {
       skip_ = "no .venv with models at " + venv + ": run scripts/setup-llm.sh";
       return;
     }
-    const std::string script = root + "/modules/llm/server/run_model_servers.sh";
+    const std::string script = root + "/modules/llm/model_servers/run_model_servers.sh";
     std::vector<std::string> args = {script, "--llm-port", std::to_string(kLlmPort),
                                      "--embed-port", std::to_string(kEmbedPort)};
     std::vector<char*> argv;

@@ -1,5 +1,5 @@
 // The gateway's MCQA prior through the real OpenAI protocol, against the stand-in for a hosted
-// model (modules/llm/server/standin_server.py) on 127.0.0.1: the server is started on a free
+// model (modules/llm/model_servers/standin_server.py) on 127.0.0.1: the server is started on a free
 // port with a synthetic annotation table written to the test's temp dir, and stopped by its
 // pid at the end. Skips, saying why, only if /usr/bin/python3 is missing.
 #include <gtest/gtest.h>
@@ -53,7 +53,7 @@ class Standin : public testing::Test {
     const std::string table = dir_ + "/annotations.json";
     std::ofstream(table) << kTable;
     log_ = dir_ + "/server.log";
-    const std::string script = std::string(COCO_SOURCE_DIR) + "/modules/llm/server/standin_server.py";
+    const std::string script = std::string(COCO_SOURCE_DIR) + "/modules/llm/model_servers/standin_server.py";
     std::vector<std::string> args = {kPython, script, "--host", "127.0.0.1", "--port", "0",
                                      "--table", table, "--verbose"};
     std::vector<char*> argv;

@@ -1,6 +1,6 @@
 // The robot's head camera: model, pose from base + head joints, and the frustum test.
 // The ray-cast occlusion test lives behind VisibilityModel (implemented with Bullet in
-// sim/visibility); everything here is pure geometry.
+// modules/visibility); everything here is pure geometry.
 #pragma once
 
 #include <Eigen/Core>
@@ -69,7 +69,7 @@ double ClampHeight(const CameraConfig& cam, double height_m);
 bool InFrustum(const CameraConfig& cam, const CameraPose& pose, const Eigen::Vector3d& p);
 
 /// Visibility of points: in the frustum, in range, and not occluded by known geometry.
-/// Implementations: sim/visibility (Bullet). The estimator uses it for particles, the
+/// Implementations: modules/visibility (Bullet). The estimator uses it for particles, the
 /// simulator for ground truth.
 class VisibilityModel {
  public:

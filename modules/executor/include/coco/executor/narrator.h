@@ -17,7 +17,7 @@ namespace coco::executor {
 
 class Narrator {
  public:
-  /// Draws the belief of `object` to `png_path` (e.g. with sim/render).
+  /// Draws the belief of `object` to `png_path` (e.g. with modules/render).
   using RenderFn = std::function<void(const core::Household& known, const core::RobotState& robot,
                                       const core::BeliefState& belief, const std::string& object,
                                       const std::string& png_path)>;

@@ -1,7 +1,7 @@
 // Configuration of the LLM gateway (section `llm:` of config/coco.yaml).
 //
 // Two OpenAI-compatible servers: one for completions/chat (llama-server by default, or a hosted
-// model such as GPT-4o) and one for embeddings (modules/llm/server/embed_server.py by default).
+// model such as GPT-4o) and one for embeddings (modules/llm/model_servers/embed_server.py by default).
 // The API key is never in config: `api_key_env` names the environment variable that holds it.
 #pragma once
 

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Tests of standin_server.py over HTTP on 127.0.0.1 (standard library only).
 
-    /usr/bin/python3 -m unittest discover -s modules/llm/server -p test_standin_server.py -v
+    /usr/bin/python3 -m unittest discover -s modules/llm/model_servers -p test_standin_server.py -v
 """
 
 import json

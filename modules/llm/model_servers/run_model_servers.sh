@@ -13,7 +13,7 @@
 # ($BUILD = ${COCO_BUILD_DIR:-<repo>/build}), is (re)written by $BUILD/bin/coco_annotations
 # when missing or older than the CSV (or the tool). It needs no venv (/usr/bin/python3).
 #
-#   modules/llm/server/run_model_servers.sh [--llm-port P] [--embed-port P] [--model FILE]
+#   modules/llm/model_servers/run_model_servers.sh [--llm-port P] [--embed-port P] [--model FILE]
 #                                           [--only llm|embed|standin] [--with-standin] [--wait-ready]
 #                                           [--standin-quality Q] [--standin-port P]
 #                                           [--standin-seed S] [--housekeep CSV]
@@ -91,7 +91,7 @@ if [[ "$ONLY" == "" || "$ONLY" == "llm" ]]; then
 fi
 if [[ "$ONLY" == "" || "$ONLY" == "embed" ]]; then
   echo "run_model_servers: embed_server on 127.0.0.1:$EMBED_PORT"
-  "$PY" "$ROOT/modules/llm/server/embed_server.py" --host 127.0.0.1 --port "$EMBED_PORT" &
+  "$PY" "$ROOT/modules/llm/model_servers/embed_server.py" --host 127.0.0.1 --port "$EMBED_PORT" &
   pids+=($!)
 fi
 STANDIN=0
@@ -107,7 +107,7 @@ if [[ $STANDIN -eq 1 ]]; then
       { echo "run_model_servers: coco_annotations failed for $HOUSEKEEP_CSV" >&2; exit 1; }
   fi
   echo "run_model_servers: standin_server (quality $STANDIN_QUALITY, seed $STANDIN_SEED, a reference) on 127.0.0.1:$STANDIN_PORT"
-  "$PY" "$ROOT/modules/llm/server/standin_server.py" --host 127.0.0.1 --port "$STANDIN_PORT" \
+  "$PY" "$ROOT/modules/llm/model_servers/standin_server.py" --host 127.0.0.1 --port "$STANDIN_PORT" \
     --table "$TABLE" --quality "$STANDIN_QUALITY" --seed "$STANDIN_SEED" &
   pids+=($!)
 fi

@@ -20,7 +20,7 @@
 #include <iostream>
 #include <sstream>
 
-#include "coco/bench/colocation_pairs.h"
+#include "coco/colocation_fit/colocation_pairs.h"
 #include "coco/core/config.h"
 #include "coco/core/util.h"
 #include "coco/estimator/colocation_map.h"

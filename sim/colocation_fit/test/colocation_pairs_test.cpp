@@ -1,6 +1,6 @@
 // The pairs coco_fit_colocation fits on: every pair of a household, right flags, and never a
 // class outside the allowed split (a test object's annotations must not reach the fit).
-#include "coco/bench/colocation_pairs.h"
+#include "coco/colocation_fit/colocation_pairs.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "coco/bench/colocation_pairs.h"
+#include "coco/colocation_fit/colocation_pairs.h"
 
 #include <algorithm>
 #include <cmath>
