@@ -86,7 +86,8 @@ coco_library(NAME coco_ros1_codec
 
 # ---- nodes -------------------------------------------------------------------------------
 coco_executable(NAME coco_ros1_bridge
-  SOURCES coco_ros1_bridge_node.cpp src/bridge.cpp
+  SOURCES coco_ros1_bridge_node.cpp src/bridge.cpp src/master_watchdog.cpp src/hsr_actions.cpp
+          src/detections.cpp
   DEPS coco_ros1_codec coco_transport CLI11::CLI11 spdlog::spdlog)
 
 # The fake HSR is backed by the simulator library (sim/simulator: true household, Bullet
