@@ -14,8 +14,10 @@ namespace coco::core {
 
 /// How a limit reason prints numbers.
 enum class ReasonNumbers {
-  kSignificant,  ///< 3 significant digits, as the simulator: "head_height 1.6 m outside [1, 1.35]"
-  kFixed,        ///< 2 decimals (head angles 3), as the bridge: "head_height 1.60 m outside [1.00, 1.35]"
+  /// 3 significant digits, as the simulator: "head_height 1.6 m outside [1, 1.35]"
+  kSignificant,
+  /// 2 decimals (head angles 3), as the bridge: "head_height 1.60 m outside [1.00, 1.35]"
+  kFixed,
 };
 
 namespace detail {
