@@ -2,6 +2,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include <cctype>
+#include <string>
+
 #include "coco/core/util.h"
 #include "coco/transport/codec.h"
 
@@ -26,8 +29,11 @@ llm_reply_t Skeleton(const llm_request_t& req) {
   return r;
 }
 
-const char* KindName(int8_t k) {
-  return core::ValidQueryKind(k) ? core::ToString(static_cast<core::QueryKind>(k)) : "unknown";
+// Lower case in the log ("prior_room"), as operators and tests grep it.
+std::string KindName(int8_t k) {
+  std::string s = core::ValidQueryKind(k) ? core::ToString(static_cast<core::QueryKind>(k)) : "unknown";
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
 }
 
 int8_t ToLcmStatus(ReplyStatus s) {
@@ -124,6 +130,23 @@ void RequestServer::OnRequest(const llm_request_t& req) {
     out_.push_back(std::move(r));
     return;
   }
+  if (!active_.insert({req.requester, req.request_id}).second) {
+    ++stats_.duplicates;  // a re-send: its answer is on the way
+    return;
+  }
+  if (in_.size() >= kMaxQueued) {
+    active_.erase({req.requester, req.request_id});
+    ++stats_.busy;
+    llm_reply_t r = Skeleton(req);
+    r.status = llm_reply_t::ERROR;
+    r.reason = "gateway busy: " + std::to_string(in_.size()) + " requests queued";
+    r.model = "";
+    r.options = req.options;
+    r.num_options = static_cast<int32_t>(req.options.size());
+    r.distribution.assign(req.options.size(), 0.0);
+    out_.push_back(std::move(r));
+    return;
+  }
   in_.push_back(req);
   cv_.notify_one();
 }
@@ -150,6 +173,7 @@ void RequestServer::Work() {
     std::lock_guard<std::mutex> lock(mu_);
     if (rep.status == llm_reply_t::FALLBACK) ++stats_.fallbacks;
     if (rep.status == llm_reply_t::ERROR) ++stats_.errors;
+    active_.erase({req.requester, req.request_id});
     out_.push_back(std::move(rep));
   }
 }
