@@ -3,6 +3,11 @@
 #   coco_library(NAME coco_x SOURCES ... DEPS ...)      library with include/ as public headers
 #   coco_executable(NAME coco_x_node SOURCES ... DEPS ...)   binary in build/bin
 #   coco_gtest(NAME x_test SOURCES ... DEPS ... LABELS unit)   gtest registered with ctest
+#
+# Libraries, their include/ headers and the binaries are installed (`cmake --install`); the
+# libraries are exported as coco::<name> for find_package(coco) (cmake/cocoConfig.cmake.in).
+# Binaries named *_probe / *_test / *_client are test tools and stay in the build tree.
+include(GNUInstallDirs)
 
 set(COCO_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wno-unused-parameter)
 if(COCO_WERROR)
@@ -16,10 +21,29 @@ endfunction()
 function(coco_library)
   cmake_parse_arguments(A "" "NAME" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
   add_library(${A_NAME} STATIC ${A_SOURCES})
-  target_include_directories(${A_NAME} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_include_directories(${A_NAME} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${A_NAME} PUBLIC ${A_DEPS} PRIVATE ${A_PRIVATE_DEPS})
   set_target_properties(${A_NAME} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   coco_warnings(${A_NAME})
+  if(COCO_NO_EXPORT)  # set for ros1_bridge/: its libraries need ROS (a catkin package of its own)
+    return()
+  endif()
+  install(TARGETS ${A_NAME} EXPORT coco-targets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/include)
+    install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  endif()
+endfunction()
+
+function(coco_install_binary target)
+  get_target_property(out ${target} OUTPUT_NAME)
+  if(NOT out)
+    set(out ${target})
+  endif()
+  if(NOT out MATCHES "(_probe|_test|_client)$")
+    install(TARGETS ${target} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  endif()
 endfunction()
 
 function(coco_executable)
@@ -27,6 +51,7 @@ function(coco_executable)
   add_executable(${A_NAME} ${A_SOURCES})
   target_link_libraries(${A_NAME} PRIVATE ${A_DEPS})
   coco_warnings(${A_NAME})
+  coco_install_binary(${A_NAME})
 endfunction()
 
 # Tests run with the source root as working directory so they can name config/ files.
@@ -79,4 +104,5 @@ function(coco_node)
   set_target_properties(${A_NAME}_node PROPERTIES OUTPUT_NAME ${A_NAME})
   target_link_libraries(${A_NAME}_node PRIVATE ${A_DEPS})
   coco_warnings(${A_NAME}_node)
+  coco_install_binary(${A_NAME}_node)
 endfunction()

@@ -46,8 +46,12 @@ add_custom_target(coco_lcmtypes_gen DEPENDS ${HPP_OUT})
 
 add_library(coco_lcmtypes INTERFACE)
 add_dependencies(coco_lcmtypes coco_lcmtypes_gen)
-target_include_directories(coco_lcmtypes SYSTEM INTERFACE ${CPP_OUT})
+target_include_directories(coco_lcmtypes SYSTEM INTERFACE $<BUILD_INTERFACE:${CPP_OUT}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(coco_lcmtypes INTERFACE PkgConfig::LCM)
+install(TARGETS coco_lcmtypes EXPORT coco-targets)
+install(DIRECTORY ${CPP_OUT}/coco_lcm DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${LCM_ABS} DESTINATION ${CMAKE_INSTALL_DATADIR}/coco/lcmtypes)
 
 # Java jar for lcm-spy (scripts/spy.sh): lcm-gen -j, javac against lcm.jar, jar.
 set(LCM_JAR /usr/share/java/lcm.jar)
@@ -63,6 +67,7 @@ if(Java_JAVAC_EXECUTABLE AND Java_JAR_EXECUTABLE AND EXISTS ${LCM_JAR})
     DEPENDS ${LCM_ABS}
     COMMENT "lcm-gen Java + jar for lcm-spy")
   add_custom_target(coco_lcmtypes_jar ALL DEPENDS ${JAR})
+  install(FILES ${JAR} DESTINATION ${CMAKE_INSTALL_DATADIR}/coco/java)
 else()
   message(WARNING "javac/jar or ${LCM_JAR} missing: no lcm-spy types jar")
 endif()

@@ -17,7 +17,9 @@ endif()
 coco_library(NAME coco_sim_node_lib
   SOURCES node/src/sim_node.cpp
   DEPS coco_simulator coco_transport spdlog::spdlog)
-target_include_directories(coco_sim_node_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node/include)
+target_include_directories(coco_sim_node_lib PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/node/include>)
+install(DIRECTORY node/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 coco_executable(NAME coco_sim SOURCES coco_sim_node.cpp
   DEPS coco_sim_node_lib CLI11::CLI11 spdlog::spdlog)
 coco_gtest(NAME sim_node_test

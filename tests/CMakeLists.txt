@@ -45,3 +45,9 @@ coco_script_test(NAME e2e_model_fault
 
 # libFuzzer targets (only with -DCOCO_FUZZ=ON and clang; scripts/fuzz.sh)
 add_subdirectory(fuzz)
+
+# cmake --install into a temporary prefix, a find_package(coco) consumer built and run
+# against it, an installed binary run on the installed config (docs/install.md).
+coco_script_test(NAME install_find_package
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh
+  LABELS integration TIMEOUT 300)

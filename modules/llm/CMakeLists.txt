@@ -20,7 +20,9 @@ coco_library(NAME coco_llm_node
   SOURCES lcm/request_server.cpp
   DEPS coco_llm coco_transport coco_lcmtypes
   PRIVATE_DEPS spdlog::spdlog)
-target_include_directories(coco_llm_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(coco_llm_node PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/coco/llm>)
+install(FILES lcm/request_server.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/coco/llm/lcm)
 
 coco_executable(NAME coco_llm_gateway
   SOURCES llm_gateway_node.cpp

@@ -1,0 +1,39 @@
+# Install and package the runtime (issue 23): `cmake --install build --prefix P` puts the
+# libraries, headers, binaries, config, LCM types and launch files under P; another project
+# then uses find_package(coco) (cmake/cocoConfig.cmake.in); `cpack -G DEB` in the build
+# folder makes a Debian package of the same tree. docs/install.md.
+include(CMakePackageConfigHelpers)
+
+install(EXPORT coco-targets NAMESPACE coco:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/coco)
+configure_package_config_file(${CMAKE_SOURCE_DIR}/cmake/cocoConfig.cmake.in
+  ${CMAKE_BINARY_DIR}/cocoConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/coco
+  PATH_VARS CMAKE_INSTALL_DATADIR)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/cocoConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/cocoConfig.cmake ${CMAKE_BINARY_DIR}/cocoConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/coco)
+
+# Configuration, scenarios, PDDL, launch files; the supervisor and its library.
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/coco/config)
+install(PROGRAMS ${CMAKE_SOURCE_DIR}/scripts/coco-launch ${CMAKE_SOURCE_DIR}/scripts/spy.sh
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/coco/scripts)
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/scripts/lib/ DESTINATION ${CMAKE_INSTALL_DATADIR}/coco/scripts/lib
+  PATTERN "__pycache__" EXCLUDE)
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/modules/llm/model_servers/
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/coco/model_servers USE_SOURCE_PERMISSIONS
+  PATTERN "__pycache__" EXCLUDE)
+
+# cpack -G DEB (from the build folder): one package with the whole tree; binaries stripped.
+set(CPACK_PACKAGE_NAME coco-tamp)
+set(CPACK_PACKAGE_VENDOR "CoCo-TAMP runtime")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
+  "CoCo-TAMP: LLM common-sense priors, a hierarchical Bayes filter and a belief-space TAMP planner for a household robot")
+set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+set(CPACK_PACKAGING_INSTALL_PREFIX /opt/coco)
+set(CPACK_STRIP_FILES ON)
+set(CPACK_DEBIAN_PACKAGE_MAINTAINER "CoCo-TAMP maintainers <coco-tamp@localhost>")
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)  # runtime library packages from dpkg-shlibdeps
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_GENERATOR DEB)
+include(CPack)
