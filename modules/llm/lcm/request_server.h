@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <deque>
 #include <mutex>
+#include <set>
+#include <utility>
 #include <thread>
 #include <vector>
 
@@ -25,6 +27,8 @@ struct RequestServerStats {
   int64_t fallbacks = 0;
   int64_t errors = 0;
   int64_t queued = 0;     ///< waiting for a worker now
+  int64_t duplicates = 0; ///< re-sent while already queued or being answered: dropped
+  int64_t busy = 0;       ///< refused (ERROR "busy") because kMaxQueued were waiting
 };
 
 /// "" if the request is well formed, else a reason naming the field.
@@ -34,7 +38,11 @@ coco_lcm::llm_reply_t Answer(Gateway* gw, const coco_lcm::llm_request_t& req);
 
 class RequestServer {
  public:
-  /// Subscribes `request_channel`; replies go to `reply_channel`.
+  /// Requests waiting for a worker at most; more are answered ERROR "busy" (re-asked later).
+  static constexpr size_t kMaxQueued = 1024;
+  /// Subscribes `request_channel`; replies go to `reply_channel`. A request is queued once:
+  /// a re-send of one (same requester and id) still queued or being answered is dropped, so
+  /// a requester that re-asks faster than the model answers cannot grow the queue.
   RequestServer(Gateway* gw, transport::Bus* bus, int workers, std::string request_channel,
                 std::string reply_channel);
   ~RequestServer();
@@ -55,6 +63,7 @@ class RequestServer {
   mutable std::mutex mu_;
   std::condition_variable cv_;
   std::deque<coco_lcm::llm_request_t> in_;
+  std::set<std::pair<std::string, int64_t>> active_;  // (requester, id) queued or in a worker
   std::deque<coco_lcm::llm_reply_t> out_;
   bool stop_ = false;
   std::vector<std::thread> workers_;

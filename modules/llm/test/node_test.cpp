@@ -80,6 +80,50 @@ TEST(Node, AnswersPriorsAndRejectsMalformedRequests) {
   EXPECT_EQ(server.stats().received, 3);
 }
 
+// Found by the soak (scripts/soak.sh): the estimator re-asks every pending question each
+// node_resend_period_s; with a slow model every re-send was queued again and the queue (and
+// the gateway's memory) grew without bound. A re-send of a queued request is dropped now.
+TEST(Node, ResentRequestIsQueuedOnce) {
+  test::FakeServer srv([](const test::FakeRequest&) {
+    return test::FakeResponse{200, test::ContentFormReply({{" kitchen", -1.0}, {" bath", -3.0}}), "", 0.3};
+  });
+  LlmConfig c;
+  c.completions_base_url = c.embeddings_base_url = srv.base_url();
+  c.cache_path = "";
+  c.prior_source = "model";
+  c.prior_examples = 0;
+  Gateway gw(c);
+  transport::Bus bus("memq://");
+  RequestServer server(&gw, &bus, 1, "REQ", "REP");
+  std::vector<llm_reply_t> replies;
+  bus.Subscribe<llm_reply_t>("REP", [&](const llm_reply_t& m) { replies.push_back(m); });
+  for (int i = 0; i < 20; ++i) {
+    bus.Publish("REQ", Request(7, llm_request_t::PRIOR_ROOM, "toaster", {"kitchen", "bathroom"}));
+    bus.Drain();
+  }
+  for (int i = 0; i < 500 && replies.empty(); ++i) {
+    server.Pump();
+    bus.Drain();
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  server.Pump();
+  bus.Drain();
+  EXPECT_EQ(replies.size(), 1u);
+  EXPECT_EQ(server.stats().duplicates, 19);
+  EXPECT_EQ(server.stats().queued, 0);
+  // Answered: asking again is a new question (e.g. after a lost reply), not a duplicate.
+  bus.Publish("REQ", Request(7, llm_request_t::PRIOR_ROOM, "toaster", {"kitchen", "bathroom"}));
+  bus.Drain();
+  for (int i = 0; i < 500 && replies.size() < 2; ++i) {
+    server.Pump();
+    bus.Drain();
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  EXPECT_EQ(replies.size(), 2u);
+  EXPECT_EQ(server.stats().duplicates, 19);
+}
+
 TEST(Node, ValidateNamesFields) {
   llm_request_t r = Request(1, llm_request_t::PRIOR_SURFACE, "cup", {"a in b"});
   EXPECT_EQ(ValidateRequest(r), "");
