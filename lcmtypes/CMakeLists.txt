@@ -21,6 +21,7 @@ set(COCO_LCM_FILES
   episode_report_t.lcm
   task_t.lcm
   heartbeat_t.lcm
+  sim_scenario_t.lcm
 )
 set(GEN_DIR ${CMAKE_BINARY_DIR}/lcmtypes)
 set(CPP_OUT ${GEN_DIR}/include)

@@ -1,6 +1,7 @@
 // coco_sim: the headless simulator as a process. Publishes what a real robot would publish
 // (never ground truth): COCO_WORLD (the known layout, periodically for late joiners),
 // COCO_ROBOT_STATE, COCO_ACTION_STATUS and COCO_OBSERVATION; executes COCO_ACTION_CMD.
+// Simulation control: COCO_SIM_SCENARIO loads another household without a restart.
 //
 //   coco_sim --config config/coco.yaml --layout config/scenarios/hsr_apartment.yaml
 //            [--lcm-url URL]
@@ -10,6 +11,7 @@
 #include <spdlog/spdlog.h>
 
 #include <iostream>
+#include <memory>
 
 #include "coco/core/config.h"
 #include "coco/core/util.h"
@@ -41,6 +43,12 @@ int Run(const std::string& config_path, const std::string& layout_path, const st
   transport::Heartbeat heartbeat(&bus, &loop, "coco_sim");
   sim::SimNode node(&simulator, &bus, camera);
   node.set_realtime_factor(cfg.realtime_factor);
+  // New households on COCO_SIM_SCENARIO (soak tests): same config; the seed is derived from
+  // the household's name so a household behaves the same whenever it is loaded.
+  node.EnableScenarios([&](const core::Household& h) {
+    return std::make_unique<sim::Simulator>(h, cfg, camera, robot,
+                                            core::DeriveSeed(seed, "sim:" + h.name));
+  });
   loop.AddTimer(cfg.world_period_s, [&] { node.PublishWorld(); });
   loop.AddTimer(cfg.robot_state_period_s, [&] { node.PublishRobotState(); });
   node.PublishWorld();

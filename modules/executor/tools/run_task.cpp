@@ -3,6 +3,8 @@
 // a top-down PNG of the belief per step, and one final line
 //   episode: success=1 replans=N detects=M planning_s=X execution_s=Y
 // Exit code: 0 success, 1 episode failed, 2 bad usage, 3 timeout (coco/core/cli.h).
+// --load-layout (simulator only): first asks coco_sim to load --layout's household
+// (COCO_SIM_SCENARIO) and waits for its answer, so a running stack gets a new household.
 #include <CLI/CLI.hpp>
 
 #include "coco/core/cli.h"
@@ -38,7 +40,14 @@ int main(int argc, char** argv) {
   app.add_option("--timeout-s", timeout_s, "give up after this wall time [s]");
   app.add_option("--artifacts", artifacts, "directory for per-step belief PNGs (\"\" = none)");
   app.add_option("--lcm-url", url, "LCM URL (default: $LCM_DEFAULT_URL)");
+  bool load_layout = false;
+  app.add_flag("--load-layout", load_layout,
+               "simulator only: have coco_sim load --layout's household before the task");
   COCO_CLI_PARSE(app, argc, argv);
+  if (load_layout && layout.empty()) {
+    std::cerr << "coco_run_task: --load-layout: needs --layout (--help lists the options)" << std::endl;
+    return 2;
+  }
   if (!layout.empty()) {
     try {
       const coco::core::Household h = coco::core::LoadLayout(layout);
@@ -109,8 +118,33 @@ int main(int argc, char** argv) {
     task.goal_surface = goal;
     task.replan_limit = replan_limit;
     const double start = coco::core::MonotonicSeconds();
+    // The household first (if asked): the task goes out only once coco_sim has loaded it and
+    // published its COCO_WORLD, so every node sees the new world before the task.
+    bool household_ready = !load_layout;
+    coco::transport::SimScenario scenario;
+    scenario.request_id = coco::core::NowUtime();
+    scenario.layout_path = std::filesystem::absolute(layout).string();
+    if (load_layout) {
+      bus.Subscribe<coco_lcm::sim_scenario_t>(kSimScenarioStatus, [&](const coco_lcm::sim_scenario_t& m) {
+        const coco::transport::SimScenario a = DecodeSimScenario(m);
+        if (a.request_id != scenario.request_id || household_ready || exit_code != 3) return;
+        if (a.status != coco::transport::SimScenario::Status::kLoaded) {
+          std::cout << "episode: household not loaded: " << a.reason << std::endl;
+          exit_code = 1;
+          loop.Stop();
+          return;
+        }
+        household_ready = true;
+        std::cout << "household " << a.layout_name << " loaded (" << scenario.layout_path << ")"
+                  << std::endl;
+        task.utime = coco::core::NowUtime();
+        bus.Publish(kTask, task);
+      });
+    }
     auto send = [&] {
-      if (!acknowledged) {
+      if (!household_ready) {
+        bus.Publish(kSimScenario, EncodeSimScenario(scenario, coco::core::NowUtime()));
+      } else if (!acknowledged) {
         task.utime = coco::core::NowUtime();
         bus.Publish(kTask, task);
       }

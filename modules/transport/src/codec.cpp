@@ -563,4 +563,30 @@ core::EpisodeReport DecodeEpisodeReport(const coco_lcm::episode_report_t& m) {
   return r;
 }
 
+coco_lcm::sim_scenario_t EncodeSimScenario(const SimScenario& s, int64_t utime) {
+  coco_lcm::sim_scenario_t m;
+  m.utime = utime;
+  m.request_id = s.request_id;
+  m.layout_path = s.layout_path;
+  m.status = static_cast<int8_t>(s.status);
+  m.layout_name = s.layout_name;
+  m.reason = s.reason;
+  return m;
+}
+
+SimScenario DecodeSimScenario(const coco_lcm::sim_scenario_t& m) {
+  if (m.request_id <= 0) throw InvalidMessage("field request_id must be > 0");
+  if (m.status < coco_lcm::sim_scenario_t::REQUEST || m.status > coco_lcm::sim_scenario_t::FAILED)
+    throw InvalidMessage("field status: unknown value " + std::to_string(m.status));
+  SimScenario s;
+  s.request_id = m.request_id;
+  s.layout_path = m.layout_path;
+  s.status = static_cast<SimScenario::Status>(m.status);
+  s.layout_name = m.layout_name;
+  s.reason = m.reason;
+  if (s.status == SimScenario::Status::kRequest && s.layout_path.empty())
+    throw InvalidMessage("field layout_path: empty in a request");
+  return s;
+}
+
 }  // namespace coco::transport

@@ -191,5 +191,31 @@ TEST(Codec, PlanAndReportRoundTrip) {
   EXPECT_THROW(DecodePlanRequest(qm), InvalidMessage);
 }
 
+TEST(Codec, SimScenarioRoundTripAndValidation) {
+  SimScenario req;
+  req.request_id = 3;
+  req.layout_path = "households/h001.yaml";
+  const SimScenario back = DecodeSimScenario(EncodeSimScenario(req, 5));
+  EXPECT_EQ(back.request_id, 3);
+  EXPECT_EQ(back.layout_path, "households/h001.yaml");
+  EXPECT_EQ(back.status, SimScenario::Status::kRequest);
+  SimScenario ans;
+  ans.request_id = 3;
+  ans.status = SimScenario::Status::kFailed;
+  ans.reason = "cannot read households/h001.yaml";
+  const SimScenario a2 = DecodeSimScenario(EncodeSimScenario(ans, 6));
+  EXPECT_EQ(a2.status, SimScenario::Status::kFailed);
+  EXPECT_EQ(a2.reason, ans.reason);
+  coco_lcm::sim_scenario_t bad = EncodeSimScenario(req, 5);
+  bad.request_id = 0;
+  EXPECT_THROW(DecodeSimScenario(bad), InvalidMessage);
+  bad = EncodeSimScenario(req, 5);
+  bad.status = 9;
+  EXPECT_THROW(DecodeSimScenario(bad), InvalidMessage);
+  bad = EncodeSimScenario(req, 5);
+  bad.layout_path = "";
+  EXPECT_THROW(DecodeSimScenario(bad), InvalidMessage);
+}
+
 }  // namespace
 }  // namespace coco::transport

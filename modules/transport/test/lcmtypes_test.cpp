@@ -23,6 +23,7 @@
 #include "coco_lcm/robot_state_t.hpp"
 #include "coco_lcm/room_t.hpp"
 #include "coco_lcm/surface_t.hpp"
+#include "coco_lcm/sim_scenario_t.hpp"
 #include "coco_lcm/task_t.hpp"
 #include "coco_lcm/world_layout_t.hpp"
 
@@ -265,6 +266,13 @@ TEST(LcmTypes, LlmEpisodeTaskHeartbeat) {
   hb.pid = 123;
   hb.status = "ok";
   CheckRoundTrip(hb);
+  coco_lcm::sim_scenario_t sc;
+  sc.utime = 1;
+  sc.request_id = 7;
+  sc.layout_path = "build/state/soak/households/h000.yaml";
+  sc.status = coco_lcm::sim_scenario_t::LOADED;
+  sc.layout_name = "h000";
+  CheckRoundTrip(sc);
 }
 
 // Regressions found by tests/fuzz/fuzz_lcm_decode: lcmtypes/harden_decode.sh rejects these.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <spdlog/spdlog.h>
 #include <thread>
 
 #include "coco/core/util.h"
@@ -20,6 +21,50 @@ void SimNode::PublishWorld() {
 void SimNode::PublishRobotState() {
   bus_->Publish(transport::kRobotState,
                 transport::EncodeRobotState(sim_->state(), core::NowUtime()));
+}
+
+void SimNode::EnableScenarios(SimulatorFactory make) {
+  make_ = std::move(make);
+  bus_->Subscribe<coco_lcm::sim_scenario_t>(
+      transport::kSimScenario, [this](const coco_lcm::sim_scenario_t& m) {
+        const transport::SimScenario s = transport::DecodeSimScenario(m);  // throws naming the field
+        if (s.status != transport::SimScenario::Status::kRequest) return;
+        OnScenario(s);
+      });
+}
+
+void SimNode::OnScenario(const transport::SimScenario& request) {
+  if (last_answer_ && last_answer_->request_id == request.request_id) {  // a re-sent request
+    bus_->Publish(transport::kSimScenarioStatus,
+                  transport::EncodeSimScenario(*last_answer_, core::NowUtime()));
+    return;
+  }
+  transport::SimScenario answer;
+  answer.request_id = request.request_id;
+  answer.layout_path = request.layout_path;
+  try {
+    const core::Household truth = core::LoadLayout(request.layout_path);
+    std::unique_ptr<Simulator> next = make_(truth);
+    owned_ = std::move(next);  // the old simulator goes only once the new one exists
+    sim_ = owned_.get();
+    known_ = sim_->KnownLayout();
+    ++scenarios_loaded_;
+    answer.status = transport::SimScenario::Status::kLoaded;
+    answer.layout_name = truth.name;
+    spdlog::info("scenario {}: loaded '{}' from {} ({} rooms, {} surfaces, {} objects)",
+                 request.request_id, truth.name, request.layout_path, truth.rooms.size(),
+                 truth.surfaces.size(), truth.objects.size());
+    PublishWorld();
+    PublishRobotState();
+  } catch (const std::exception& e) {
+    answer.status = transport::SimScenario::Status::kFailed;
+    answer.reason = e.what();
+    spdlog::warn("scenario {}: cannot load {}: {} (household unchanged)", request.request_id,
+                 request.layout_path, e.what());
+  }
+  last_answer_ = answer;
+  bus_->Publish(transport::kSimScenarioStatus,
+                transport::EncodeSimScenario(answer, core::NowUtime()));
 }
 
 std::optional<transport::ActionDone> SimNode::Run(int64_t id, const core::Action& action) {

@@ -122,5 +122,46 @@ TEST_F(SimNodeTest, NonPositiveIdIsRejected) {
   EXPECT_EQ(statuses_[0].outcome, core::ActionOutcome::kRejected);
 }
 
+TEST_F(SimNodeTest, ScenarioLoadsAnotherHouseholdWithoutRestart) {
+  std::vector<transport::SimScenario> answers;
+  bus_.Subscribe<coco_lcm::sim_scenario_t>(
+      transport::kSimScenarioStatus, [&](const coco_lcm::sim_scenario_t& m) {
+        answers.push_back(transport::DecodeSimScenario(m));
+      });
+  int built = 0;
+  node_.EnableScenarios([&](const core::Household& h) {
+    ++built;
+    return std::make_unique<Simulator>(h, SimConfig{}, core::CameraConfig{}, core::RobotConfig{}, 2);
+  });
+  core::Household other = sim_.truth();
+  other.name = "other_household";
+  const std::string path = ::testing::TempDir() + "/sim_node_other_household.yaml";
+  core::SaveLayout(other, path);
+  auto request = [&](int64_t id, const std::string& file) {
+    transport::SimScenario r;
+    r.request_id = id;
+    r.layout_path = file;
+    bus_.Publish(transport::kSimScenario, transport::EncodeSimScenario(r, core::NowUtime()));
+    bus_.Drain();
+  };
+  request(1, path);
+  ASSERT_EQ(answers.size(), 1u);
+  EXPECT_EQ(answers[0].status, transport::SimScenario::Status::kLoaded) << answers[0].reason;
+  EXPECT_EQ(answers[0].layout_name, "other_household");
+  ASSERT_FALSE(worlds_.empty());  // the new world went out before the answer
+  EXPECT_EQ(worlds_.back().name, "other_household");
+  EXPECT_EQ(node_.scenarios_loaded(), 1);
+  request(1, path);  // re-sent: answered again, not reloaded
+  EXPECT_EQ(answers.size(), 2u);
+  EXPECT_EQ(built, 1);
+  request(2, path + ".missing");  // a bad file: FAILED, household kept
+  ASSERT_EQ(answers.size(), 3u);
+  EXPECT_EQ(answers[2].status, transport::SimScenario::Status::kFailed);
+  EXPECT_NE(answers[2].reason.find(".missing"), std::string::npos) << answers[2].reason;
+  node_.PublishWorld();
+  bus_.Drain();
+  EXPECT_EQ(worlds_.back().name, "other_household");
+}
+
 }  // namespace
 }  // namespace coco::sim

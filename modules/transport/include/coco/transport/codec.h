@@ -21,6 +21,7 @@
 #include "coco_lcm/plan_request_t.hpp"
 #include "coco_lcm/plan_t.hpp"
 #include "coco_lcm/robot_state_t.hpp"
+#include "coco_lcm/sim_scenario_t.hpp"
 #include "coco_lcm/world_layout_t.hpp"
 
 namespace coco::transport {
@@ -67,5 +68,18 @@ core::LlmAnswer DecodeLlmAnswer(const coco_lcm::llm_reply_t& msg);
 
 coco_lcm::episode_report_t EncodeEpisodeReport(const core::EpisodeReport& r, int64_t utime);
 core::EpisodeReport DecodeEpisodeReport(const coco_lcm::episode_report_t& msg);
+
+/// Simulation control (COCO_SIM_SCENARIO and its answer): load the household in a layout file.
+struct SimScenario {
+  enum class Status { kRequest = 0, kLoaded = 1, kFailed = 2 };
+  int64_t request_id = 0;   ///< > 0, echoed in the answer
+  std::string layout_path;  ///< request: the layout file (as the simulator's process sees it)
+  Status status = Status::kRequest;
+  std::string layout_name;  ///< answer: the loaded layout's name
+  std::string reason;       ///< answer: why it failed
+};
+coco_lcm::sim_scenario_t EncodeSimScenario(const SimScenario& s, int64_t utime);
+/// Throws InvalidMessage for request_id <= 0, an unknown status, or a request without a path.
+SimScenario DecodeSimScenario(const coco_lcm::sim_scenario_t& msg);
 
 }  // namespace coco::transport

@@ -4,12 +4,16 @@
 // from the node's main() so it is tested over memq://.
 #pragma once
 
+#include <functional>
+#include <memory>
 #include <optional>
+#include <string>
 
 #include "coco/core/camera.h"
 #include "coco/simulator/simulator.h"
 #include "coco/transport/action_server.h"
 #include "coco/transport/bus.h"
+#include "coco/transport/codec.h"
 
 namespace coco::sim {
 
@@ -24,6 +28,17 @@ class SimNode : public transport::ActionBackend {
   void PublishWorld();
   void PublishRobotState() override;
 
+  /// Builds a simulator for a household's ground truth (the node's config and seed).
+  using SimulatorFactory = std::function<std::unique_ptr<Simulator>(const core::Household&)>;
+  /// Simulation control: subscribes COCO_SIM_SCENARIO. A request loads the layout file it
+  /// names, replaces the simulator (robot at the layout's start; the next command ids are
+  /// new to it), publishes COCO_WORLD and COCO_ROBOT_STATE of the new household, then the
+  /// answer on COCO_SIM_SCENARIO_STATUS (LOADED, or FAILED with the reason and the old
+  /// household kept). A repeated request id is answered again without reloading.
+  void EnableScenarios(SimulatorFactory make);
+  /// Households loaded through COCO_SIM_SCENARIO since start.
+  int64_t scenarios_loaded() const { return scenarios_loaded_; }
+
   int64_t commands_handled() const { return server_.handled(); }
   /// Wall seconds per simulated second before publishing a result (SimConfig::realtime_factor).
   void set_realtime_factor(double f) { realtime_factor_ = f; }
@@ -31,7 +46,13 @@ class SimNode : public transport::ActionBackend {
  private:
   std::optional<transport::ActionDone> Run(int64_t id, const core::Action& action) override;
 
+  void OnScenario(const transport::SimScenario& request);
+
   Simulator* sim_;
+  std::unique_ptr<Simulator> owned_;  // the simulator of the last loaded scenario
+  SimulatorFactory make_;
+  std::optional<transport::SimScenario> last_answer_;
+  int64_t scenarios_loaded_ = 0;
   transport::Bus* bus_;
   core::Household known_;
   double realtime_factor_ = 0.0;
