@@ -17,3 +17,5 @@ coco_gtest(NAME action_server_test
 # handy for checking a network namespace by hand).
 coco_executable(NAME coco_ping SOURCES tools/coco_ping.cpp DEPS coco_transport CLI11::CLI11)
 coco_executable(NAME coco_garbage SOURCES tools/coco_garbage.cpp DEPS coco_transport CLI11::CLI11)
+# A misbehaving publisher for load tests (scripts/soak.sh --flood): one channel, bounded in time.
+coco_executable(NAME coco_flood SOURCES tools/coco_flood.cpp DEPS coco_transport CLI11::CLI11)

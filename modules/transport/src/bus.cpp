@@ -61,7 +61,31 @@ void Bus::SubscribeRaw(const std::string& channel, std::function<void(const void
 
 void Bus::NoteError(const std::string& channel, const std::string& what) {
   stats_.last_error = "channel " + channel + ": " + what;
-  spdlog::warn("{}", stats_.last_error);
+  ErrorLog& e = error_log_[channel];
+  const double now = core::MonotonicSeconds();
+  if (now - e.last_log_s < kErrorLogPeriodS) {
+    ++e.suppressed;  // a flood: counted, summed up once per period
+    return;
+  }
+  if (e.suppressed > 0) {
+    spdlog::warn("channel {}: flood of bad messages: {} more in {:.1f} s not logged one by one; "
+                 "latest: {}", channel, e.suppressed, now - e.last_log_s, what);
+  } else {
+    spdlog::warn("{}", stats_.last_error);
+  }
+  e.last_log_s = now;
+  e.suppressed = 0;
+}
+
+void Bus::FlushErrorLog() {
+  const double now = core::MonotonicSeconds();
+  for (auto& [channel, e] : error_log_) {
+    if (e.suppressed == 0 || now - e.last_log_s < kErrorLogPeriodS) continue;
+    spdlog::warn("channel {}: flood of bad messages: {} more in {:.1f} s not logged one by one",
+                 channel, e.suppressed, now - e.last_log_s);
+    e.last_log_s = now;
+    e.suppressed = 0;
+  }
 }
 
 int Bus::Handle(int timeout_ms) { return lcm_.handleTimeout(timeout_ms); }
@@ -152,6 +176,7 @@ void Heartbeat::set_status(std::string status, std::string detail) {
 }
 
 void Heartbeat::Publish() {
+  bus_->FlushErrorLog();
   coco_lcm::heartbeat_t hb;
   hb.utime = core::NowUtime();
   hb.process = process_;

@@ -1,6 +1,11 @@
 #include "coco/transport/bus.h"
 
 #include <gtest/gtest.h>
+#include <spdlog/sinks/ringbuffer_sink.h>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <thread>
 
 #include "coco_lcm/heartbeat_t.hpp"
 #include "coco_lcm/task_t.hpp"
@@ -38,6 +43,34 @@ TEST(Bus, GarbageIsCountedWithChannelNotThrown) {
   EXPECT_EQ(handled, 0);
   EXPECT_EQ(bus.stats().decode_errors, 2);
   EXPECT_NE(bus.stats().last_error.find("channel COCO_TASK"), std::string::npos);
+}
+
+// A flood of bad messages (coco_flood) is counted one by one but logged at most once per
+// kErrorLogPeriodS per channel, plus one summary line, so a faulty publisher cannot grow a
+// node's log (or its CPU time spent logging) without bound.
+TEST(Bus, FloodOfBadMessagesIsLoggedInBoundedLines) {
+  auto sink = std::make_shared<spdlog::sinks::ringbuffer_sink_mt>(1000);
+  auto previous = spdlog::default_logger();
+  spdlog::set_default_logger(std::make_shared<spdlog::logger>("flood_test", sink));
+  Bus bus("memq://");
+  bus.Subscribe<coco_lcm::task_t>("COCO_TASK", [&](const coco_lcm::task_t&) {});
+  const char junk[] = "junk";
+  for (int i = 0; i < 500; ++i) {
+    bus.PublishRaw("COCO_TASK", junk, sizeof(junk));
+    bus.Drain();
+  }
+  EXPECT_EQ(bus.stats().decode_errors, 500);
+  EXPECT_EQ(sink->last_formatted().size(), 1u);  // the first one, in full
+  bus.FlushErrorLog();  // within the period: nothing yet
+  EXPECT_EQ(sink->last_formatted().size(), 1u);
+  std::this_thread::sleep_for(std::chrono::duration<double>(Bus::kErrorLogPeriodS + 0.05));
+  bus.FlushErrorLog();  // the heartbeat's call: one line sums up the rest
+  const auto lines = sink->last_formatted();
+  spdlog::set_default_logger(previous);
+  ASSERT_EQ(lines.size(), 2u);
+  EXPECT_NE(lines[0].find("channel COCO_TASK: cannot decode"), std::string::npos) << lines[0];
+  EXPECT_NE(lines[1].find("COCO_TASK: flood of bad messages: 499 more"), std::string::npos)
+      << lines[1];
 }
 
 TEST(Bus, HandlerExceptionIsCountedAsInvalid) {

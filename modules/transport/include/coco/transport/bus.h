@@ -2,7 +2,12 @@
 //
 // Nodes use this; libraries never do. A message that fails to decode, or whose handler
 // throws (e.g. a validation error), is logged with its channel and counted; nothing is
-// thrown into LCM's C code.
+// thrown into LCM's C code. Under a flood of bad messages the log stays bounded: per
+// channel at most one line per kErrorLogPeriodS, the rest summed up in one line.
+//
+// Queues: LCM 1.3.1 keeps at most 30 received messages per subscription (its default
+// capacity); when a subscription is full a new message of that channel is dropped by LCM's
+// receive thread before it is decoded. Bus sets no other capacity and queues nothing itself.
 #pragma once
 
 #include <lcm/lcm-cpp.hpp>
@@ -10,6 +15,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -52,6 +58,11 @@ class Bus {
     lcm_.publish(channel, data, static_cast<unsigned int>(size));
   }
 
+  /// Subscribes to raw bytes (fault-injection tools only; nodes use typed Subscribe).
+  void SubscribeBytes(const std::string& channel, std::function<void(const void*, int)> fn) {
+    SubscribeRaw(channel, std::move(fn));
+  }
+
   /// Subscribes a typed handler. Decoding is done here; the handler gets a valid Msg.
   template <class Msg>
   void Subscribe(const std::string& channel, std::function<void(const Msg&)> handler) {
@@ -80,6 +91,9 @@ class Bus {
   /// Handles every message already queued (memq tests).
   void Drain();
   int fileno();
+  /// Logs the bad messages not yet logged one by one (the heartbeat calls this every period).
+  void FlushErrorLog();
+  static constexpr double kErrorLogPeriodS = 1.0;
   const std::string& url() const { return url_; }
   const BusStats& stats() const { return stats_; }
 
@@ -92,6 +106,11 @@ class Bus {
   lcm::LCM lcm_;
   std::vector<std::unique_ptr<RawSub>> subs_;
   BusStats stats_;
+  struct ErrorLog {
+    double last_log_s = -1e18;  // monotonic [s]
+    int64_t suppressed = 0;     // errors since then, not logged one by one
+  };
+  std::map<std::string, ErrorLog> error_log_;  // per subscribed channel
 };
 
 /// One event loop per process: the LCM file descriptor, periodic timers and SIGINT/SIGTERM.
