@@ -29,6 +29,10 @@ coco_script_test(NAME malformed_messages
   COMMAND ${CMAKE_SOURCE_DIR}/tests/integration/malformed_messages_test.sh LABELS integration TIMEOUT 180)
 coco_script_test(NAME e2e_fault_injection
   COMMAND ${CMAKE_SOURCE_DIR}/tests/e2e/fault_injection_test.sh 6 LABELS e2e TIMEOUT 1500)
+# The short soak: a few tasks over households loaded by the running simulator, two floods
+# (scripts/soak.sh; the long run is in docs/reliability.md).
+coco_script_test(NAME e2e_soak
+  COMMAND ${CMAKE_SOURCE_DIR}/tests/e2e/soak_test.sh 6 LABELS e2e TIMEOUT 300)
 # The shrink of a prior calibration chosen on val episodes, against the stand-in server.
 coco_script_test(NAME e2e_choose_shrink
   COMMAND ${CMAKE_SOURCE_DIR}/tests/e2e/choose_shrink_test.sh LABELS e2e TIMEOUT 300)

@@ -12,6 +12,10 @@
     coco_plots.py colocation CSV --out PREFIX [--title T]
         the fitted co-location curves (coco_fit_colocation --csv): sim' against the raw
         similarity at surface and room level, with each bin's estimate.
+    coco_plots.py soak DIR --out PREFIX
+        the soak test (scripts/soak.sh's DIR/samples.csv, tasks.csv, disk.csv): RSS and open
+        file descriptors of every process, belief-update and plan latency (p99 per task) and
+        disk use, all against the number of tasks done; flood tasks marked.
 
 Run it with the project's virtual environment (.venv/bin/python; matplotlib is installed by
 scripts/setup.sh). One fixed colour and marker per method in every figure (variants of a
@@ -262,6 +266,43 @@ def quality(args):
         print(line)
 
 
+def soak(args):
+    samples = read_csv(os.path.join(args.dir, "samples.csv"))
+    tasks = read_csv(os.path.join(args.dir, "tasks.csv"))
+    disk = read_csv(os.path.join(args.dir, "disk.csv"))
+    fig, axes = plt.subplots(2, 2, figsize=(12, 8))
+    procs = sorted({r["process"] for r in samples})
+    for name in procs:
+        rows = [r for r in samples if r["process"] == name]
+        x = [int(r["tasks_done"]) for r in rows]
+        axes[0][0].plot(x, [int(r["rss_kb"]) / 1024.0 for r in rows], label=name)
+        axes[0][1].plot(x, [int(r["fds"]) for r in rows], label=name)
+    axes[0][0].set(title="resident memory", xlabel="tasks done", ylabel="RSS [MiB]", yscale="log")
+    axes[0][1].set(title="open file descriptors", xlabel="tasks done", ylabel="fds")
+    axes[0][0].legend(fontsize=7)
+    ax = axes[1][0]
+    for key, label, colour in (("belief_p99_ms", "belief update (observation -> belief)", "#009E73"),
+                               ("plan_p99_ms", "plan (request -> plan)", "#0072B2")):
+        pts = [(int(r["task"]), float(r[key])) for r in tasks if r.get(key)]
+        ax.plot([p[0] for p in pts], [p[1] for p in pts], ".", color=colour, label=label)
+    flood = [int(r["task"]) for r in tasks if r.get("flood")]
+    for t in flood:
+        ax.axvspan(t - 0.5, t + 0.5, color="#D55E00", alpha=0.15, lw=0)
+    ax.set(title="latency, p99 per task (shaded: during a flood)", xlabel="task", ylabel="ms", yscale="log")
+    ax.legend(fontsize=7)
+    ax = axes[1][1]
+    x = [int(r["tasks_done"]) for r in disk]
+    for key in ("cache_bytes", "snapshot_bytes", "lcmlog_bytes", "launch_log_bytes"):
+        ax.plot(x, [int(r[key]) / 1e6 for r in disk], label=key.replace("_bytes", ""))
+    ax.set(title="disk", xlabel="tasks done", ylabel="MB")
+    ax.set_ylim(bottom=0)
+    ax.legend(fontsize=7)
+    for a in axes.flat:
+        a.set_xlim(left=0)
+    fig.tight_layout()
+    save(fig, args.out)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     sub = ap.add_subparsers(dest="cmd", required=True)
@@ -279,6 +320,10 @@ def main():
     q.add_argument("csv")
     q.add_argument("--out", required=True, help="output prefix (PREFIX.png/.svg/.pdf)")
     q.set_defaults(func=quality)
+    so = sub.add_parser("soak", help="the soak test's memory, fds, latency and disk")
+    so.add_argument("dir")
+    so.add_argument("--out", required=True, help="output prefix (PREFIX.png/.svg/.pdf)")
+    so.set_defaults(func=soak)
     ap.add_argument("--quiet", action="store_true", help="do not list the files written")
     args = ap.parse_args()
     global QUIET

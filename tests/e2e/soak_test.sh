@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# The short soak (ctest e2e_soak): scripts/soak.sh with a few tasks over three generated
+# households loaded by the running simulator, and two floods of a few seconds (coco_flood on
+# COCO_OBSERVATION, the estimator's input, and COCO_PLAN_REQUEST, the planner's) while tasks
+# run. Passes when every task succeeds (those during a flood too), nothing restarted, the
+# summary line is printed, CSVs are written, and the nodes logged the flood in bounded lines.
+#   tests/e2e/soak_test.sh [TASKS]        (default 6)
+set -uo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+BUILD="${COCO_BUILD_DIR:-$ROOT/build}"
+N="${1:-6}"
+STATE="$BUILD/state/soak-ctest"
+OUT="$BUILD/artifacts/e2e/soak"
+fail() { echo "FAIL: $*"; [ -f "$OUT/launch.log" ] && tail -n 40 "$OUT/launch.log"; exit 1; }
+start=$(date +%s)
+line="$(COCO_BUILD_DIR="$BUILD" "$ROOT/scripts/soak.sh" --tasks "$N" --households 3 \
+  --targets-per-household 2 --flood COCO_OBSERVATION,COCO_PLAN_REQUEST --flood-s 4 \
+  --flood-after 1 --sample-period-s 2 --task-timeout-s 120 --state "$STATE" --out "$OUT")"
+code=$?
+cat "$OUT/summary.txt" 2>/dev/null | sed 's/^/  /'
+echo "$line"
+[ "$code" = 0 ] || fail "soak.sh exited $code"
+[[ "$line" =~ ^soak:\ tasks=$N\ success=$N\ restarts=0\ rss_growth_pct=[-0-9.]+\ fd_growth=-?[0-9]+\ p99_belief_ms=[0-9.]+$ ]] ||
+  fail "unexpected summary line '$line'"
+for f in tasks samples rates disk latency; do
+  [ -s "$OUT/$f.csv" ] || fail "$OUT/$f.csv missing"
+done
+for ch in COCO_OBSERVATION COCO_PLAN_REQUEST; do
+  grep -qE "^flood $ch: [1-9][0-9]* task\(s\) during it, ([0-9]+) succeeded" "$OUT/summary.txt" ||
+    fail "no task ran during the $ch flood"
+  n=$(grep -oE "^flood $ch: [0-9]+ task" "$OUT/summary.txt" | grep -oE '[0-9]+ task' | grep -oE '[0-9]+')
+  grep -qE "^flood $ch: $n task\(s\) during it, $n succeeded" "$OUT/summary.txt" || fail "a task failed during the $ch flood"
+  grep -q "FLOOD start: channel $ch" "$OUT/launch.log" || fail "no FLOOD line for $ch"
+  grep -qE "channel $ch: flood of bad messages: [0-9]+ more" "$OUT/launch.log" ||
+    fail "no node logged the $ch flood in a summary line"
+done
+echo "soak_test: $N tasks in $(( $(date +%s) - start )) s"
+echo "PASS"
