@@ -4,7 +4,9 @@ coco_library(NAME coco_executor
   SOURCES src/episode.cpp src/episode_manager.cpp src/narrator.cpp
   DEPS coco_core PRIVATE_DEPS nlohmann_json::nlohmann_json spdlog::spdlog)
 
-coco_gtest(NAME executor_test SOURCES test/episode_test.cpp test/narrator_test.cpp DEPS coco_executor)
+coco_gtest(NAME executor_test
+  SOURCES test/episode_test.cpp test/episode_manager_test.cpp test/narrator_test.cpp
+  DEPS coco_executor)
 
 coco_node(NAME coco_executor SOURCES executor_node.cpp
   DEPS coco_executor coco_transport CLI11::CLI11 spdlog::spdlog)

@@ -26,7 +26,13 @@ void EpisodeManager::OnTask(const Task& t, double now_s) {
     return;
   }
   if (pending_ && task_.episode_id == t.episode_id) return;  // repeated while waiting to start
-  if (t.episode_id != task_.episode_id) early_fallbacks_.clear();
+  if (t.episode_id != task_.episode_id) {
+    early_fallbacks_.clear();
+    // The estimator resets its belief (and its seq) for a new episode: waiting for a seq of
+    // the previous episode would hold every plan request for planner.belief_wait_s.
+    belief_seq_ = 0;
+    tracked_.clear();
+  }
   task_ = t;
   episode_.reset();
   pending_ = true;
