@@ -95,16 +95,36 @@ def make_tasks(args, households):
     return tasks
 
 
-def write_config(src, dst, cache_path, overrides):
-    """config/coco.yaml with the soak's cache; line edits keep the comments and positions."""
-    text = open(src).read()
-    text, n = re.subn(r'(?m)^(  cache_path: ).*$', r'\g<1>"%s"' % cache_path, text)
+def set_key(text, section, key, value, src):
+    """Sets `section.key` (two-space indented under a top-level `section:`) in place."""
+    m = re.search(r'(?m)^%s:.*$' % re.escape(section), text)
+    if not m:
+        raise SystemExit("soak: no section %s in %s" % (section, src))
+    end = re.search(r'(?m)^\S', text[m.end():])
+    stop = m.end() + (end.start() if end else len(text) - m.end())
+    block, n = re.subn(r'(?m)^(  %s: )[^#\n]*' % re.escape(key), r'\g<1>%s  ' % value,
+                       text[m.end():stop])
     if n != 1:
-        raise SystemExit("soak: cannot find llm.cache_path in %s" % src)
-    for key, value in overrides:
-        text, n = re.subn(r'(?m)^(  %s: )[^#\n]*' % re.escape(key), r'\g<1>%s  ' % value, text)
-        if n != 1:
-            raise SystemExit("soak: cannot set %s in %s" % (key, src))
+        raise SystemExit("soak: cannot set %s.%s in %s" % (section, key, src))
+    return text[:m.end()] + block + text[stop:]
+
+
+def write_config(src, dst, cache_path, overrides):
+    """config/coco.yaml with the soak's cache, configured for generated households the way
+    coco_bench configures them (its `bench:` section: the prior calibration, co-location map,
+    c_a and room masses fitted for that world, docs/priors.md); line edits keep the comments."""
+    text = open(src).read()
+    text = set_key(text, "llm", "cache_path", '"%s"' % cache_path, src)
+    cfg = load_yaml(src)
+    bench, llm = cfg["bench"], cfg["llm"]
+    world = [("llm", "prior_source", bench["prior_source"]),
+             ("llm", "prior_calibration", llm["bench_prior_calibration"]),
+             ("estimator", "similarity_transform", bench["similarity_transform"]),
+             ("estimator", "colocation_map", bench["colocation_map"]),
+             ("estimator", "prior_room_from_surfaces", "true" if bench["prior_room_from_surfaces"] else "false"),
+             ("planner", "detect_cost_scale", bench["detect_cost_scale"])]
+    for section, key, value in world + list(overrides):
+        text = set_key(text, section, key, value, src)
     with open(dst, "w") as f:
         f.write(text)
 
