@@ -43,6 +43,7 @@ function(coco_install_binary target)
   endif()
   if(NOT out MATCHES "(_probe|_test|_client)$")
     install(TARGETS ${target} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+    set_property(GLOBAL APPEND PROPERTY COCO_RUNTIME_TARGETS ${target})  # target coco_runtime
   endif()
 endfunction()
 

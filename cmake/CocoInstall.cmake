@@ -4,6 +4,13 @@
 # folder makes a Debian package of the same tree. docs/install.md.
 include(CMakePackageConfigHelpers)
 
+# `cmake --build build --target coco_runtime`: every installed binary (the nodes and tools)
+# and the lcm-spy jar, without the test executables (scripts/setup.sh builds this; the test
+# command builds the rest).
+get_property(coco_runtime_targets GLOBAL PROPERTY COCO_RUNTIME_TARGETS)
+add_custom_target(coco_runtime DEPENDS ${coco_runtime_targets}
+  $<$<TARGET_EXISTS:coco_lcmtypes_jar>:coco_lcmtypes_jar>)
+
 install(EXPORT coco-targets NAMESPACE coco:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/coco)
 configure_package_config_file(${CMAKE_SOURCE_DIR}/cmake/cocoConfig.cmake.in
   ${CMAKE_BINARY_DIR}/cocoConfig.cmake

@@ -66,9 +66,13 @@ check_llama() {
   bin="$("$PY" -c 'import llama_cpp_bin; print(llama_cpp_bin.get_binary_path())')" || return 1
   "$bin" --version
 }
+# Only llama-server (and what it links) is built: the package builds every llama.cpp target,
+# scripts/lib/llama/server_only.cmake leaves the other 40 out (docs/benchmarks.md, issue 27).
+# Not part of the recorded flags: the server binary is the same either way.
+LLAMA_SERVER_ONLY="-DCMAKE_PROJECT_INCLUDE=$ROOT/scripts/lib/llama/server_only.cmake"
 do_llama() {
   mkdir -p "$MODELS"
-  CMAKE_ARGS="$LLAMA_CMAKE_ARGS" LLAMA_CPP_BUILD_JOBS="${LLAMA_CPP_BUILD_JOBS:-2}" \
+  CMAKE_ARGS="$LLAMA_CMAKE_ARGS $LLAMA_SERVER_ONLY" LLAMA_CPP_BUILD_JOBS="${LLAMA_CPP_BUILD_JOBS:-2}" \
     CMAKE_BUILD_PARALLEL_LEVEL="${LLAMA_CPP_BUILD_JOBS:-2}" \
     "${PIP[@]}" install -v --no-cache-dir --force-reinstall --no-deps \
     "llama-cpp-bin==$LLAMA_CPP_BIN_VERSION"

@@ -65,5 +65,14 @@ if [ ! -f "$BUILD/build.ninja" ]; then
   run_step "cmake configure into $BUILD" cmake -S "$ROOT" -B "$BUILD" -G Ninja \
     -DCMAKE_BUILD_TYPE=RelWithDebInfo
 fi
-run_step "build (ninja -j$JOBS) into $BUILD/bin" cmake --build "$BUILD" -- -j"$JOBS"
+# The runtime only (every node and tool, target coco_runtime): the test command
+# (scripts/test.sh) builds the test executables, so a newcomer's first demo waits for
+# about 60 % of the compile units, not all of them (docs/benchmarks.md, issue 27).
+# COCO_BUILD_ALL=1 builds everything here.
+if [ "${COCO_BUILD_ALL:-0}" = 1 ]; then
+  run_step "build everything (ninja -j$JOBS) into $BUILD" cmake --build "$BUILD" -- -j"$JOBS"
+else
+  run_step "build the runtime (ninja -j$JOBS coco_runtime) into $BUILD/bin" \
+    cmake --build "$BUILD" --target coco_runtime -- -j"$JOBS"
+fi
 step "done: binaries in $BUILD/bin"
