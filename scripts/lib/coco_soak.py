@@ -79,12 +79,20 @@ def make_tasks(args, households):
     for path in households:
         h = load_yaml(path)
         surfaces = [s["name"] for s in h["surfaces"]]
-        objs = [o for o in h["objects"] if o["name"] != h["task"]["target"]]
+        # Targets are object classes (what a look reports), one object per class, not the
+        # task's: an instance name like peppermint_2 is never detected (coco_run_task now
+        # refuses it; the first 300-task run lost 6 tasks to it).
+        seen = {h["task"]["target"]}
+        objs = []
+        for o in h["objects"]:
+            if o["class"] not in seen:
+                seen.add(o["class"])
+                objs.append(o)
         rng.shuffle(objs)
         targets = [(h["task"]["target"], h["task"]["goal_surface"])]
         for o in objs[:max(0, args.targets_per_household - 1)]:
             goal = rng.choice([s for s in surfaces if s != o["surface"]])
-            targets.append((o["name"], goal))
+            targets.append((o["class"], goal))
         per.append(targets)
     tasks = []
     for i in range(args.tasks):

@@ -53,6 +53,21 @@ int main(int argc, char** argv) {
       const coco::core::Household h = coco::core::LoadLayout(layout);
       if (target.empty()) target = h.task.target;
       if (goal.empty()) goal = h.task.goal_surface;
+      // The robot fetches an object class (what the detector reports), not an instance name:
+      // a target no look can report would search until the replan limit.
+      const auto& cls = h.object_classes;
+      if (!cls.empty() && !target.empty() && std::find(cls.begin(), cls.end(), target) == cls.end()) {
+        std::string all;
+        for (const auto& c : cls) all += (all.empty() ? "" : ", ") + c;
+        std::cerr << "coco_run_task: --target: '" << target << "' is not an object class of "
+                  << layout << " (object_classes: " << all << ")" << std::endl;
+        return 2;
+      }
+      if (!goal.empty() && h.SurfaceIndex(goal) < 0) {
+        std::cerr << "coco_run_task: --goal: '" << goal << "' is not a surface of " << layout
+                  << std::endl;
+        return 2;
+      }
     } catch (const std::exception& e) {
       std::cerr << "coco_run_task: " << e.what() << std::endl;
       return coco::core::ExitCodeFor(e);
