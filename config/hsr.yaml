@@ -42,6 +42,13 @@ gripper:
   open_position: 1.2             # [rad]
   closed_position: -0.1          # [rad]
   move_time_s: 1.0
+  # Pick: after the close step the hand joint (joint_states) tells whether something is held.
+  # Closed on nothing the hand reaches its closed limit; at or below empty_threshold (between
+  # closed and open) the pick FAILS "grasp missed: ... at -0.100 rad" and the executor replans.
+  # Measure on the robot: close on nothing and on the thinnest object; put it in between.
+  grasp_check: true
+  empty_threshold: -0.05         # [rad]
+  grasp_check_wait_s: 1.0        # wait for a joint_states with the hand joint after closing
 
 perception:
   topic: /coco/detections        # coco_ros_msgs/DetectionArray (ros1_bridge/msg/)
@@ -110,6 +117,25 @@ boxes:
     umbrella: umbrella
     vase: vase
 
+# coco_rviz: the belief, particles, detections and plan as RViz topics, all in frames.map and
+# latched (docs/hsr.md, "RViz"; config/rviz/coco.rviz shows them).
+rviz:
+  belief_topic: /coco/rviz/belief          # MarkerArray: bar + label per surface, particles, found
+  detections_topic: /coco/rviz/detections  # MarkerArray: the last observation's detections
+  plan_topic: /coco/rviz/plan              # nav_msgs/Path: the current plan's move_base waypoints
+  plan_markers_topic: /coco/rviz/plan_markers  # MarkerArray: the next detect's view, the robot
+  world_topic: /coco/rviz/world            # MarkerArray: rooms, surfaces, walls, obstacles
+  period_s: 0.5                  # a changed topic is republished at most this often
+  world_period_s: 5.0            # the layout at most this often
+  object: ""                     # drawn object; "" = the plan requests' target (else the first)
+  bar_max_height_m: 0.6          # bar height at probability 1 (+ bar_min_height_m)
+  bar_min_height_m: 0.01
+  bar_diameter_m: 0.2
+  text_height_m: 0.18
+  particle_size_m: 0.03
+  detection_size_m: 0.1
+  view_range_m: 1.5              # depth of the drawn camera frustums; 0 = camera.max_range_m
+
 # Only coco_fake_hsr reads this (the stand-in robot of tests/ros/).
 fake_hsr:
   base_speed_mps: 2.0            # 0 = jump to the goal
@@ -120,3 +146,6 @@ fake_hsr:
   confidence: 0.9
   noise_m: 0.0                   # Gaussian position noise per axis (seeded)
   seed: 1
+  held_hand_position: 0.35       # [rad] where a closing hand stops on an object
+  miss_grasps: 0                 # the next N closes hold nothing (also --miss-grasps, and a
+                                 # std_msgs/Int32 on /coco_fake_hsr/miss_grasps at run time)

@@ -7,6 +7,7 @@
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
 #include <spdlog/spdlog.h>
+#include <std_msgs/Int32.h>
 #include <tf2_ros/transform_broadcaster.h>
 #include <trajectory_msgs/JointTrajectory.h>
 
@@ -31,6 +32,8 @@ void FakeHsrConfig::Read(core::ConfigReader& r) {
   r.Get("confidence", &confidence, core::Range::Unit());
   r.Get("noise_m", &noise_m, core::Range::NonNegative());
   r.Get("seed", &seed, core::Range::NonNegative());
+  r.Get("held_hand_position", &held_hand_position);
+  r.Get("miss_grasps", &miss_grasps, core::Range::NonNegative());
 }
 
 using MoveBaseServer = actionlib::SimpleActionServer<move_base_msgs::MoveBaseAction>;
@@ -40,7 +43,7 @@ struct FakeHsr::Impl {
   ros::NodeHandle nh;
   MoveBaseServer server;
   ros::Publisher joints_pub, pose_pub, detections_pub;
-  ros::Subscriber head_sub, arm_sub, gripper_sub;
+  ros::Subscriber head_sub, arm_sub, gripper_sub, miss_sub;
   tf2_ros::TransformBroadcaster tf;
   sim::Simulator sim;  // the true household + Bullet ground-truth visibility
   core::Rng rng;
@@ -53,6 +56,8 @@ struct FakeHsr::Impl {
   bool goal_active = false;
   core::Pose2 goal;
   double last_step_s = 0.0, next_detection_s = 0.0;
+  int64_t misses_left = 0;  // the next closes of the gripper that hold nothing
+  int64_t grasps = 0;       // closes of the gripper so far
 
   explicit Impl(FakeHsrOptions opts)
       : o(std::move(opts)),
@@ -75,6 +80,14 @@ struct FakeHsr::Impl {
                                  TrajCb([this](const Traj::ConstPtr& m) { OnJoints(*m, "arm"); }));
     gripper_sub = nh.subscribe<Traj>(
         c.gripper.topic, 10, TrajCb([this](const Traj::ConstPtr& m) { OnJoints(*m, "gripper"); }));
+    misses_left = o.fake.miss_grasps;
+    miss_sub = ros::NodeHandle("~").subscribe<std_msgs::Int32>(
+        "miss_grasps", 1,
+        boost::function<void(const std_msgs::Int32::ConstPtr&)>(
+            [this](const std_msgs::Int32::ConstPtr& m) {
+              misses_left = std::max<int64_t>(0, m->data);
+              spdlog::info("the next {} grasp(s) will miss", misses_left);
+            }));
     server.registerGoalCallback([this] { OnGoal(); });
     server.registerPreemptCallback([this] { OnPreempt(); });
     server.start();
@@ -145,11 +158,36 @@ struct FakeHsr::Impl {
     if (m.points.empty()) return;
     const auto& pt = m.points.back();
     std::string text;
+    const GripperConfig& g = o.hsr.gripper;
     for (size_t i = 0; i < m.joint_names.size() && i < pt.positions.size(); ++i) {
-      joints[m.joint_names[i]] = pt.positions[i];
-      text += " " + m.joint_names[i] + "=" + std::to_string(pt.positions[i]);
+      double pos = pt.positions[i];
+      text += " " + m.joint_names[i] + "=" + std::to_string(pos);
+      if (m.joint_names[i] == g.joint) pos = GripperReaches(pos, &text);
+      joints[m.joint_names[i]] = pos;
     }
     spdlog::info("{} command{}", what, text);
+  }
+
+  // Where the hand stops for a commanded position: closing (towards closed_position) stops
+  // on the object at held_hand_position, unless this grasp is told to miss.
+  double GripperReaches(double commanded, std::string* text) {
+    const GripperConfig& g = o.hsr.gripper;
+    const double dir = g.closed_position < g.open_position ? -1.0 : 1.0;  // closing direction
+    const auto it = joints.find(g.joint);
+    const double now_pos = it == joints.end() ? g.open_position : it->second;
+    if ((commanded - now_pos) * dir <= 0.0) return commanded;  // opening or not moving
+    ++grasps;
+    if (misses_left > 0) {
+      --misses_left;
+      *text += " (grasp " + std::to_string(grasps) + ": missed on purpose, closed on nothing; " +
+               std::to_string(misses_left) + " more to miss)";
+      return commanded;
+    }
+    const double held = (commanded - o.fake.held_hand_position) * dir > 0.0
+                            ? o.fake.held_hand_position : commanded;
+    *text += " (grasp " + std::to_string(grasps) + ": stops on the object at " +
+             std::to_string(held) + ")";
+    return held;
   }
 
   void Step() {

@@ -11,7 +11,9 @@
 //            camera optical frame
 //
 // Topic names come from the same config/hsr.yaml as the bridge's; its fake_hsr section
-// holds the fake's own knobs. The fake does not simulate grasping (objects stay put).
+// holds the fake's own knobs. The fake does not simulate grasping (objects stay put), but the
+// hand joint tells a grasp from a miss as on the HSR, and it can be told to miss
+// (fake_hsr.miss_grasps, --miss-grasps, or a std_msgs/Int32 on /coco_fake_hsr/miss_grasps).
 #pragma once
 
 #include <memory>
@@ -34,6 +36,12 @@ struct FakeHsrConfig {
   double confidence = 0.9;            ///< reported detector score [0,1]
   double noise_m = 0.0;               ///< Gaussian position noise per axis [m]
   int64_t seed = 1;                   ///< noise seed
+  /// Grasps: a gripper command towards gripper.closed_position stops at held_hand_position
+  /// (fingers on an object), except for the next miss_grasps closes, which reach the
+  /// commanded closed position (closed on nothing). Also set at run time by a
+  /// std_msgs/Int32 on ~miss_grasps (/coco_fake_hsr/miss_grasps) or --miss-grasps.
+  double held_hand_position = 0.35;   ///< [rad], between closed and open
+  int64_t miss_grasps = 0;
   void Read(core::ConfigReader& r);
 };
 

@@ -2,7 +2,7 @@
 // (fake_hsr.h). For tests and for trying the bridge without a robot.
 //
 //   coco_fake_hsr --scenario config/scenarios/hsr_apartment.yaml
-//       [--hsr-config config/hsr.yaml] [--config config/coco.yaml]
+//       [--hsr-config config/hsr.yaml] [--config config/coco.yaml] [--miss-grasps N]
 #include <CLI/CLI.hpp>
 
 #include "coco/core/cli.h"
@@ -28,6 +28,10 @@ int main(int argc, char** argv) {
   app.add_option("--hsr-config", hsr_path,
                  "ROS names (config/hsr.yaml, incl. its fake_hsr section)");
   app.add_option("--config", coco_path, "module config (camera, robot, sim sections)");
+  int64_t miss_grasps = -1;
+  app.add_option("--miss-grasps", miss_grasps,
+                 "the next N gripper closes hold nothing (overrides fake_hsr.miss_grasps)")
+      ->check(CLI::NonNegativeNumber);
   COCO_CLI_PARSE(app, argc, argv);
   try {
     coco::core::InitLogging("coco_fake_hsr");
@@ -37,6 +41,7 @@ int main(int argc, char** argv) {
       coco::core::ConfigReader hsr_root = coco::core::ConfigReader::FromFile(hsr_path);
       coco::core::ReadSection(hsr_root, "fake_hsr", &o.fake);
     }
+    if (miss_grasps >= 0) o.fake.miss_grasps = miss_grasps;
     coco::core::ConfigReader root = coco::core::ConfigReader::FromFile(coco_path);
     root.FinishSections(coco::core::KnownConfigSections());
     coco::core::ReadSection(root, "camera", &o.camera);

@@ -93,6 +93,8 @@ void Bridge::Connect() {
             }
             for (size_t j = 0; j < opts_.hsr.arm.joints.size(); ++j)
               JointPosition(*m, opts_.hsr.arm.joints[j], &s.arm_joints[j]);
+            if (JointPosition(*m, opts_.hsr.gripper.joint, &s.hand_position))
+              s.hand_received_s = core::MonotonicSeconds();
           }));
   r.detections_sub = r.nh.subscribe<coco_ros_msgs::DetectionArray>(
       c.perception.topic, 20,

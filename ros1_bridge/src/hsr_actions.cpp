@@ -43,6 +43,12 @@ struct HsrActions::Active {
   std::vector<Step> steps;
   size_t step_index = 0;
   double step_end_s = 0.0;
+  // pick: the gripper close step, checked against the hand joint once it has waited
+  // (gripper.grasp_check); -1 = no check. A miss still runs the remaining steps (the arm back
+  // to the carry pose), then the pick FAILS with grasp_miss.
+  int grasp_step = -1;
+  bool grasp_checked = false;
+  std::string grasp_miss;
   // A command waiting for the topic's first subscriber: messages published before a
   // subscriber has connected are lost (e.g. right after connecting to a master).
   struct Send {
@@ -158,10 +164,11 @@ std::string HsrActions::Start(int64_t id, const core::Action& a) {
       if (pick) {
         act->steps = {grip(c.gripper.open_position), arm(c.arm.pick_pose),
                       grip(c.gripper.closed_position), arm(c.arm.carry_pose)};
+        if (c.gripper.grasp_check) act->grasp_step = 2;
       } else {
         act->steps = {arm(c.arm.place_pose), grip(c.gripper.open_position), arm(c.arm.carry_pose)};
       }
-      double total = 0.0;
+      double total = act->grasp_step >= 0 ? c.gripper.grasp_check_wait_s : 0.0;
       for (const auto& s : act->steps) total += s.wait_s;
       act->phase = Active::Phase::kSteps;
       act->deadline_s =
@@ -302,7 +309,31 @@ void HsrActions::Advance() {
     }
     case Active::Phase::kSteps:
       if (now >= a.step_end_s) {
-        if (++a.step_index >= a.steps.size()) return Finish(core::ActionOutcome::kSucceeded, "");
+        if (static_cast<int>(a.step_index) == a.grasp_step && !a.grasp_checked) {
+          // The hand joint as measured after the close step has waited (a message that
+          // arrived before then may show the hand still closing).
+          const MeasuredState& m = *measured_;
+          if (m.hand_received_s < a.step_end_s) {
+            if (now - a.step_end_s <= c.gripper.grasp_check_wait_s && now <= a.deadline_s) return;
+            a.grasp_miss = "cannot check the grasp: no " + c.gripper.joint + " on " +
+                           c.frames.joint_states_topic + " within " +
+                           Fmt(c.gripper.grasp_check_wait_s) + " s after closing";
+          } else {
+            a.grasp_miss = GraspMissReason(c.gripper, m.hand_position);
+          }
+          a.grasp_checked = true;
+          if (a.grasp_miss.empty()) {
+            spdlog::info("command {}: holding '{}' ({} at {:.3f} rad)", a.id, a.action.object,
+                         c.gripper.joint, m.hand_position);
+          } else {
+            spdlog::warn("command {}: {}; arm back to the carry pose, then FAILED", a.id,
+                         a.grasp_miss);
+          }
+        }
+        if (++a.step_index >= a.steps.size()) {
+          if (!a.grasp_miss.empty()) return Finish(core::ActionOutcome::kFailed, a.grasp_miss);
+          return Finish(core::ActionOutcome::kSucceeded, "");
+        }
         a.send = Active::Send{a.steps[a.step_index].pub, a.steps[a.step_index].traj, now};
       } else if (now > a.deadline_s) {
         return Finish(core::ActionOutcome::kFailed, "arm/gripper timed out");

@@ -78,6 +78,14 @@ void GripperConfig::Read(core::ConfigReader& r) {
   r.Get("open_position", &open_position);
   r.Get("closed_position", &closed_position);
   r.Get("move_time_s", &move_time_s, Range::Positive());
+  if (open_position == closed_position)
+    r.Fail("closed_position", "must differ from gripper.open_position");
+  r.Get("grasp_check", &grasp_check);
+  r.Get("empty_threshold", &empty_threshold);
+  if (grasp_check && (empty_threshold - closed_position) * (open_position - empty_threshold) <= 0)
+    r.Fail("empty_threshold", "must lie strictly between gripper.closed_position and "
+                              "gripper.open_position");
+  r.Get("grasp_check_wait_s", &grasp_check_wait_s, Range::NonNegative());
 }
 
 void PerceptionConfig::Read(core::ConfigReader& r) {
@@ -134,6 +142,24 @@ void BoxesConfig::Read(core::ConfigReader& r) {
   }
 }
 
+void RvizConfig::Read(core::ConfigReader& r) {
+  GetName(r, "belief_topic", &belief_topic);
+  GetName(r, "detections_topic", &detections_topic);
+  GetName(r, "plan_topic", &plan_topic);
+  GetName(r, "plan_markers_topic", &plan_markers_topic);
+  GetName(r, "world_topic", &world_topic);
+  r.Get("period_s", &period_s, Range::Positive());
+  r.Get("world_period_s", &world_period_s, Range::Positive());
+  r.Get("object", &object);  // "" = the plan requests' target
+  r.Get("bar_max_height_m", &bar_max_height_m, Range::Positive());
+  r.Get("bar_min_height_m", &bar_min_height_m, Range::Positive());
+  r.Get("bar_diameter_m", &bar_diameter_m, Range::Positive());
+  r.Get("text_height_m", &text_height_m, Range::Positive());
+  r.Get("particle_size_m", &particle_size_m, Range::Positive());
+  r.Get("detection_size_m", &detection_size_m, Range::Positive());
+  r.Get("view_range_m", &view_range_m, Range::NonNegative());
+}
+
 void HsrConfig::Read(core::ConfigReader& r) {
   source = r.source();
   core::ReadSection(r, "frames", &frames);
@@ -148,6 +174,7 @@ void HsrConfig::Read(core::ConfigReader& r) {
   core::ReadSection(r, "perception", &perception);
   core::ReadSection(r, "bridge", &bridge);
   core::ReadSection(r, "boxes", &boxes);
+  core::ReadSection(r, "rviz", &rviz);
   r.Ignore("fake_hsr");  // read by coco_fake_hsr (fake_hsr/fake_hsr.h)
 }
 

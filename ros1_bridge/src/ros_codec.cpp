@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 namespace coco::ros1_bridge {
@@ -124,6 +125,17 @@ trajectory_msgs::JointTrajectory ArmTrajectory(const ArmConfig& cfg,
 
 trajectory_msgs::JointTrajectory GripperTrajectory(const GripperConfig& cfg, double position) {
   return OnePointTrajectory({cfg.joint}, {position}, cfg.move_time_s);
+}
+
+std::string GraspMissReason(const GripperConfig& cfg, double position) {
+  const bool closes_down = cfg.closed_position < cfg.open_position;
+  const bool empty = closes_down ? position <= cfg.empty_threshold : position >= cfg.empty_threshold;
+  if (!empty) return "";
+  char buf[192];
+  std::snprintf(buf, sizeof(buf),
+                "grasp missed: %s at %.3f rad after closing (at or %s %.3f rad: nothing held)",
+                cfg.joint.c_str(), position, closes_down ? "below" : "above", cfg.empty_threshold);
+  return buf;
 }
 
 bool JointPosition(const sensor_msgs::JointState& js, const std::string& joint, double* position) {

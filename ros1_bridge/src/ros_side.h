@@ -38,6 +38,8 @@ struct MeasuredState {
   bool head_valid = false;
   bool lift_valid = false;         ///< head_height_m came from the lift joint
   std::vector<double> arm_joints;  ///< last arm joint positions (order of hsr.arm.joints)
+  double hand_position = 0.0;      ///< last hsr.gripper.joint position [rad]
+  double hand_received_s = -1.0;   ///< monotonic time it arrived (-1: never) [s]
 };
 
 }  // namespace coco::ros1_bridge

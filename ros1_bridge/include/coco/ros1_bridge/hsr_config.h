@@ -74,6 +74,14 @@ struct GripperConfig {
   double open_position = 1.2;     ///< hand_motor_joint open [rad]
   double closed_position = -0.1;  ///< hand_motor_joint closed [rad]
   double move_time_s = 1.0;       ///< [s]
+  /// Pick: after the close step, read `joint` from joint_states. A hand closed on nothing
+  /// reaches its closed limit, so a position at or beyond empty_threshold (on the closed side,
+  /// i.e. <= it when closed_position < open_position) means nothing is held: the pick FAILS
+  /// with the measured position (after the arm is back in the carry pose).
+  bool grasp_check = true;
+  double empty_threshold = -0.05;  ///< strictly between closed_position and open_position [rad]
+  /// Wait this long after the close step for a joint_states message carrying `joint` [s].
+  double grasp_check_wait_s = 1.0;
   void Read(core::ConfigReader& r);
 };
 
@@ -146,6 +154,36 @@ struct BoxesConfig {
   void Read(core::ConfigReader& r);
 };
 
+/// coco_rviz: the belief, the target's particles, the last detections and the current plan as
+/// RViz topics (docs/hsr.md, "RViz"). Every marker is in frames.map. All topics are latched;
+/// a topic is republished when its input changed, at most once per period_s.
+struct RvizConfig {
+  /// visualization_msgs/MarkerArray: per surface a bar (height and colour by bel(x_r, x_s)) and
+  /// a text label with the percentage; the target's particles (POINTS); where it was found.
+  std::string belief_topic = "/coco/rviz/belief";
+  /// MarkerArray: the last observation's detections (sphere + class label each).
+  std::string detections_topic = "/coco/rviz/detections";
+  /// nav_msgs/Path: the move_base waypoints of the current plan, in order.
+  std::string plan_topic = "/coco/rviz/plan";
+  /// MarkerArray: the next detect's view (camera frustum, line of sight, label) and the robot.
+  std::string plan_markers_topic = "/coco/rviz/plan_markers";
+  /// MarkerArray: the known layout (room outlines and names, surfaces, walls, obstacles).
+  std::string world_topic = "/coco/rviz/world";
+  double period_s = 0.5;         ///< a changed topic is republished at most this often [s]
+  double world_period_s = 5.0;   ///< the layout at most this often (it rarely changes) [s]
+  /// Object whose belief is drawn; "" = the target of the executor's plan requests, else the
+  /// belief's first object.
+  std::string object;
+  double bar_max_height_m = 0.6;  ///< bar height at probability 1 (plus bar_min_height_m) [m]
+  double bar_min_height_m = 0.01; ///< so that a zero-probability bar stays visible [m]
+  double bar_diameter_m = 0.2;    ///< [m]
+  double text_height_m = 0.18;    ///< height of an upper-case letter of the labels [m]
+  double particle_size_m = 0.03;  ///< [m]
+  double detection_size_m = 0.1;  ///< [m]
+  double view_range_m = 1.5;      ///< depth of the drawn camera frustums; 0 = camera.max_range_m [m]
+  void Read(core::ConfigReader& r);
+};
+
 struct HsrConfig {
   std::string source;  ///< file it was read from ("" for defaults)
   FramesConfig frames;
@@ -156,6 +194,7 @@ struct HsrConfig {
   PerceptionConfig perception;
   BridgeConfig bridge;
   BoxesConfig boxes;
+  RvizConfig rviz;
   void Read(core::ConfigReader& r);
 };
 

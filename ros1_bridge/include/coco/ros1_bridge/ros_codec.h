@@ -57,6 +57,13 @@ trajectory_msgs::JointTrajectory ArmTrajectory(const ArmConfig& cfg,
                                                const std::vector<double>& pose);
 trajectory_msgs::JointTrajectory GripperTrajectory(const GripperConfig& cfg, double position);
 
+/// Pick, after the close step: whether the hand holds something, from the hand joint's measured
+/// position. A hand closed on nothing reaches its closed limit: a position at or beyond
+/// cfg.empty_threshold on the closed side is a miss. "" if something is held, else the reason
+/// with the measured position, e.g. "grasp missed: hand_motor_joint at -0.100 rad after
+/// closing (at or below -0.050 rad: nothing held)".
+std::string GraspMissReason(const GripperConfig& cfg, double position);
+
 /// Position of `joint` in a joint state (joint_states may carry a subset of joints).
 bool JointPosition(const sensor_msgs::JointState& js, const std::string& joint, double* position);
 /// Head pan/tilt from a joint state; false if either joint is absent (values left unchanged).
