@@ -12,7 +12,8 @@
 # ROS headers' warnings do not trip -Werror.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ROS REQUIRED IMPORTED_TARGET roscpp std_msgs geometry_msgs actionlib
-                  actionlib_msgs move_base_msgs sensor_msgs trajectory_msgs nav_msgs tf2_ros)
+                  actionlib_msgs move_base_msgs sensor_msgs trajectory_msgs nav_msgs tf2_ros
+                  visualization_msgs)
 
 # ---- project ROS messages (package coco_ros_msgs) ------------------------------------------
 find_program(COCO_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
@@ -106,7 +107,7 @@ coco_executable(NAME coco_hsr_lcm_client
 
 # ---- tests -------------------------------------------------------------------------------
 coco_gtest(NAME ros1_bridge_test
-  SOURCES test/ros_codec_test.cpp test/hsr_config_test.cpp
+  SOURCES test/ros_codec_test.cpp test/hsr_config_test.cpp test/grasp_test.cpp
   DEPS coco_ros1_codec
   LABELS unit)
 
@@ -122,7 +123,14 @@ if(TARGET coco_fake_hsr)
   coco_script_test(NAME hsr_stack
     COMMAND ${CMAKE_SOURCE_DIR}/tests/ros/hsr_stack_test.sh
     LABELS ros TIMEOUT 900)
+  # The same task with the fake HSR missing the first grasp: the pick FAILS with the measured
+  # hand position, the executor replans, and the task still succeeds.
+  coco_script_test(NAME hsr_grasp_miss
+    COMMAND ${CMAKE_SOURCE_DIR}/tests/ros/hsr_grasp_miss_test.sh
+    LABELS ros TIMEOUT 300)
 endif()
 
 # darknet_ros boxes + registered depth -> coco_ros_msgs/DetectionArray (boxes/CMakeLists.txt).
 add_subdirectory(boxes)
+# coco_rviz: the belief, particles, detections and plan as RViz topics (rviz/CMakeLists.txt).
+add_subdirectory(rviz)
