@@ -21,6 +21,9 @@ endfunction()
 function(coco_library)
   cmake_parse_arguments(A "" "NAME" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
   add_library(${A_NAME} STATIC ${A_SOURCES})
+  # The name find_package(coco) gives it, so that code built both in this tree and against an
+  # installed runtime (ros1_bridge/) links one name.
+  add_library(coco::${A_NAME} ALIAS ${A_NAME})
   target_include_directories(${A_NAME} PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

@@ -1,109 +1,121 @@
-# ROS 1 bridge for the Toyota HSR (issue: ROS bridge). The only directory with ROS headers.
+# ROS 1 side of CoCo-TAMP (issue: ROS bridge): the catkin package coco_ros1_bridge
+# (package.xml). The only directory with ROS headers.
 #
-#   coco_ros_msgs      generated C++ headers of msg/*.msg (gencpp, no catkin)
 #   coco_ros1_codec    pure conversions ROS msg <-> core types + config/hsr.yaml loader
 #                      (ROS message headers only; tests need no master)
 #   coco_ros1_bridge   the node: ROS HSR <-> the same LCM channels as coco_sim
 #   coco_fake_hsr      a roscpp stand-in for the HSR (move_base server, head/arm, detections
 #                      from ground truth) for the integration test
 #   coco_hsr_lcm_client  test tool: sends action commands over LCM, prints statuses/observations
+#   boxes/             the perception adapter coco_boxes_to_detections
+#   launch/            roslaunch files: hsr.launch (the robot), fake_hsr.launch (the fake HSR)
 #
-# ROS is found via pkg-config (docs/stack-notes.md); imported targets give SYSTEM includes, so
-# ROS headers' warnings do not trip -Werror.
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(ROS REQUIRED IMPORTED_TARGET roscpp std_msgs geometry_msgs actionlib
-                  actionlib_msgs move_base_msgs sensor_msgs trajectory_msgs nav_msgs tf2_ros
-                  visualization_msgs)
+# Its messages are two catkin message packages of their own (genmsg): msg/coco_ros_msgs
+# (Detection, DetectionArray) and msg/darknet_ros_msgs (vendored).
+#
+# One file, two ways to build it (docs/hsr.md, "Build"):
+#   - from the top-level build (add_subdirectory, COCO_BUILD_ROS=ON): the runtime's targets
+#     exist (coco::coco_<name> are ALIASes, cmake/CocoHelpers.cmake). catkin runs inside the
+#     top-level project: this file configures the two message packages first (in a workspace
+#     catkin_make orders them), the devel space is <build>/devel (generated headers and Python
+#     modules), binaries go to <build>/bin as everywhere else, and the tests are registered.
+#   - as a catkin package in a workspace (catkin_make / catkin build), next to the two message
+#     packages: the runtime is an installed one, find_package(coco) (docs/install.md); binaries
+#     in devel/lib/coco_ros1_bridge, found by roslaunch; no tests (cmake/CocoRosHelpers.cmake).
+# Either way targets link coco::coco_<name> and coco_ros: catkin's include dirs (SYSTEM, so ROS
+# headers' warnings do not trip -Werror) and libraries of COCO_ROS_COMPONENTS plus the message
+# packages. A new ROS dependency goes into COCO_ROS_COMPONENTS and package.xml.
+cmake_minimum_required(VERSION 3.16)
+project(coco_ros1_bridge LANGUAGES CXX)
 
-# ---- project ROS messages (package coco_ros_msgs) ------------------------------------------
-find_program(COCO_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
-set(GENCPP /usr/lib/gencpp/gen_cpp.py)
-set(GENCPP_TEMPLATES /usr/share/gencpp)
-if(NOT COCO_PYTHON3 OR NOT EXISTS ${GENCPP})
-  message(FATAL_ERROR "ros1_bridge needs /usr/bin/python3 and ${GENCPP} (Debian package "
-                      "ros-message-generation / python3-gencpp); "
-                      "or configure with -DCOCO_BUILD_ROS=OFF")
-endif()
-set(MSG_DIR ${CMAKE_CURRENT_SOURCE_DIR}/msg)
-set(MSG_OUT ${CMAKE_CURRENT_BINARY_DIR}/msg_gen/include)
-set(MSG_FILES Detection DetectionArray)
-set(MSG_HEADERS)
-foreach(m ${MSG_FILES})
-  list(APPEND MSG_HEADERS ${MSG_OUT}/coco_ros_msgs/${m}.h)
-endforeach()
-set(MSG_SRCS)
-foreach(m ${MSG_FILES})
-  list(APPEND MSG_SRCS ${MSG_DIR}/${m}.msg)
-endforeach()
-set(GENCPP_CMDS)
-foreach(m ${MSG_FILES})
-  list(APPEND GENCPP_CMDS
-    COMMAND ${COCO_PYTHON3} ${GENCPP} ${MSG_DIR}/${m}.msg -p coco_ros_msgs
-            -Icoco_ros_msgs:${MSG_DIR} -Istd_msgs:/usr/share/std_msgs/msg
-            -Igeometry_msgs:/usr/share/geometry_msgs/msg
-            -o ${MSG_OUT}/coco_ros_msgs -e ${GENCPP_TEMPLATES})
-endforeach()
-add_custom_command(
-  OUTPUT ${MSG_HEADERS}
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${MSG_OUT}/coco_ros_msgs
-  ${GENCPP_CMDS}
-  DEPENDS ${MSG_SRCS} ${GENCPP}
-  COMMENT "gencpp coco_ros_msgs (Detection, DetectionArray)")
-add_custom_target(coco_ros_msgs_gen DEPENDS ${MSG_HEADERS})
-add_library(coco_ros_msgs INTERFACE)
-add_dependencies(coco_ros_msgs coco_ros_msgs_gen)
-target_include_directories(coco_ros_msgs SYSTEM INTERFACE ${MSG_OUT})
-target_link_libraries(coco_ros_msgs INTERFACE PkgConfig::ROS)
+set(COCO_ROS_COMPONENTS roscpp std_msgs geometry_msgs actionlib actionlib_msgs move_base_msgs
+    sensor_msgs trajectory_msgs nav_msgs tf2_ros cv_bridge message_filters visualization_msgs)
 
-# Python modules of the same messages (for rospy adapters and `rostopic echo`):
-#   PYTHONPATH=<build>/ros1_bridge/msg_gen/python
-set(GENPY /usr/lib/genpy/genmsg_py.py)
-if(EXISTS ${GENPY})
-  set(PY_OUT ${CMAKE_CURRENT_BINARY_DIR}/msg_gen/python/coco_ros_msgs)
-  set(PY_FILES ${PY_OUT}/__init__.py ${PY_OUT}/msg/__init__.py)
-  set(GENPY_CMDS)
-  foreach(m ${MSG_FILES})
-    list(APPEND PY_FILES ${PY_OUT}/msg/_${m}.py)
-    list(APPEND GENPY_CMDS
-      COMMAND ${COCO_PYTHON3} ${GENPY} -p coco_ros_msgs -Icoco_ros_msgs:${MSG_DIR}
-              -Istd_msgs:/usr/share/std_msgs/msg -Igeometry_msgs:/usr/share/geometry_msgs/msg
-              -o ${PY_OUT}/msg ${MSG_DIR}/${m}.msg)
-  endforeach()
-  add_custom_command(
-    OUTPUT ${PY_FILES}
-    COMMAND ${CMAKE_COMMAND} -E make_directory ${PY_OUT}/msg
-    ${GENPY_CMDS}
-    COMMAND ${COCO_PYTHON3} ${GENPY} --initpy -p coco_ros_msgs -o ${PY_OUT}/msg
-    COMMAND ${CMAKE_COMMAND} -E touch ${PY_OUT}/__init__.py
-    DEPENDS ${MSG_SRCS} ${GENPY}
-    COMMENT "genpy coco_ros_msgs")
-  add_custom_target(coco_ros_msgs_py ALL DEPENDS ${PY_FILES})
+if(TARGET coco_core)
+  set(COCO_ROS_IN_TREE ON)
+  # catkin's defaults that would leak into the runtime's build and install: shared libraries
+  # (its own default when BUILD_SHARED_LIBS is undefined) and setup files in the install prefix.
+  set(BUILD_SHARED_LIBS OFF)
+  set(CATKIN_INSTALL_INTO_PREFIX_ROOT OFF)
+  # catkin and genmsg run Python: the first python3 on PATH that has catkin_pkg and genmsg (a
+  # pyenv shim may come first). catkin_make passes its own interpreter in a workspace.
+  if(NOT PYTHON_EXECUTABLE)
+    function(coco_python_has_catkin result candidate)
+      execute_process(COMMAND ${candidate} -c "import catkin_pkg, genmsg"
+                      RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
+      if(NOT rc EQUAL 0)
+        set(${result} FALSE PARENT_SCOPE)
+      endif()
+    endfunction()
+    if(CMAKE_VERSION VERSION_GREATER_EQUAL 3.25)
+      find_program(PYTHON_EXECUTABLE NAMES python3 VALIDATOR coco_python_has_catkin
+                   DOC "python3 with catkin_pkg and genmsg")
+    else()
+      find_program(PYTHON_EXECUTABLE NAMES python3 DOC "python3 with catkin_pkg and genmsg")
+    endif()
+    if(NOT PYTHON_EXECUTABLE)
+      message(FATAL_ERROR "ros1_bridge: no python3 on PATH can import catkin_pkg and genmsg "
+                          "(Debian: python3-catkin-pkg python3-genmsg); pass "
+                          "-DPYTHON_EXECUTABLE=..., or configure with -DCOCO_BUILD_ROS=OFF")
+    endif()
+  endif()
+  find_package(catkin REQUIRED)
+  add_subdirectory(msg/coco_ros_msgs)
+  add_subdirectory(msg/darknet_ros_msgs)
+else()
+  set(COCO_ROS_IN_TREE OFF)
+  set(CMAKE_CXX_STANDARD 17)  # ROS 1 message headers do not compile as C++20
+  set(CMAKE_CXX_STANDARD_REQUIRED ON)
+  set(CMAKE_CXX_EXTENSIONS OFF)
+  find_package(coco 0.1 REQUIRED)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/CocoRosHelpers.cmake)
 endif()
+
+find_package(catkin REQUIRED COMPONENTS ${COCO_ROS_COMPONENTS} coco_ros_msgs darknet_ros_msgs)
+# In the top-level build the bridge's own package config is not needed (nothing finds it
+# there) and catkin_package() would move the binaries out of <build>/bin: only in a workspace.
+if(NOT COCO_ROS_IN_TREE)
+  # COCO_DATA_DIR (the runtime's share/coco: config/, scenarios) for the launch files, set by
+  # the workspace's setup.sh.
+  configure_file(env-hooks/50.coco_data_dir.sh.in
+                 ${CMAKE_CURRENT_BINARY_DIR}/env-hooks/50.coco_data_dir.sh @ONLY)
+  catkin_add_env_hooks(50.coco_data_dir SHELLS sh
+                       DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/env-hooks)
+  catkin_package(CATKIN_DEPENDS ${COCO_ROS_COMPONENTS} coco_ros_msgs darknet_ros_msgs)
+  install(DIRECTORY launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+endif()
+
+add_library(coco_ros INTERFACE)
+target_include_directories(coco_ros SYSTEM INTERFACE ${catkin_INCLUDE_DIRS})
+target_link_libraries(coco_ros INTERFACE ${catkin_LIBRARIES})
+if(catkin_EXPORTED_TARGETS AND NOT CMAKE_VERSION VERSION_LESS 3.19)
+  add_dependencies(coco_ros ${catkin_EXPORTED_TARGETS})  # generated message headers first
+endif()  # (older CMake: CocoRosHelpers.cmake adds them to each target)
 
 # ---- libraries ---------------------------------------------------------------------------
 coco_library(NAME coco_ros1_codec
   SOURCES src/hsr_config.cpp src/ros_codec.cpp
-  DEPS coco_core coco_ros_msgs PkgConfig::ROS)
+  DEPS coco::coco_core coco_ros)
 
 # ---- nodes -------------------------------------------------------------------------------
 coco_executable(NAME coco_ros1_bridge
   SOURCES coco_ros1_bridge_node.cpp src/bridge.cpp src/master_watchdog.cpp src/hsr_actions.cpp
           src/detections.cpp
-  DEPS coco_ros1_codec coco_transport CLI11::CLI11 spdlog::spdlog)
+  DEPS coco_ros1_codec coco::coco_transport CLI11::CLI11 spdlog::spdlog)
 
 # The fake HSR is backed by the simulator library (sim/simulator: true household, Bullet
 # ground-truth visibility, base collisions).
-if(TARGET coco_simulator)
+if(TARGET coco::coco_simulator)
   coco_executable(NAME coco_fake_hsr
     SOURCES fake_hsr/fake_hsr_node.cpp fake_hsr/fake_hsr.cpp
-    DEPS coco_ros1_codec coco_simulator CLI11::CLI11 spdlog::spdlog)
+    DEPS coco_ros1_codec coco::coco_simulator CLI11::CLI11 spdlog::spdlog)
 else()
   message(STATUS "ros1_bridge: no coco_simulator (sim in COCO_SKIP?): coco_fake_hsr not built")
 endif()
 
 coco_executable(NAME coco_hsr_lcm_client
   SOURCES test/hsr_lcm_client.cpp
-  DEPS coco_transport CLI11::CLI11 spdlog::spdlog)
+  DEPS coco::coco_transport CLI11::CLI11 spdlog::spdlog)
 
 # ---- tests -------------------------------------------------------------------------------
 coco_gtest(NAME ros1_bridge_test
@@ -128,6 +140,20 @@ if(TARGET coco_fake_hsr)
   coco_script_test(NAME hsr_grasp_miss
     COMMAND ${CMAKE_SOURCE_DIR}/tests/ros/hsr_grasp_miss_test.sh
     LABELS ros TIMEOUT 300)
+endif()
+
+# ros1_bridge as catkin packages: a fresh workspace built with catkin_make against the runtime
+# installed from this build (needs the whole build), then the stack with its ROS side started by
+# roslaunch (fake_hsr.launch) under a real roscore.
+if(COCO_ROS_IN_TREE AND TARGET coco_fake_hsr)
+  coco_script_test(NAME hsr_catkin
+    COMMAND ${CMAKE_SOURCE_DIR}/tests/ros/catkin_package_test.sh
+    LABELS ros TIMEOUT 900)
+  coco_script_test(NAME hsr_roslaunch
+    COMMAND ${CMAKE_SOURCE_DIR}/tests/ros/roslaunch_stack_test.sh
+    LABELS ros TIMEOUT 600)
+  set_tests_properties(hsr_catkin PROPERTIES FIXTURES_SETUP ros_catkin_ws)
+  set_tests_properties(hsr_roslaunch PROPERTIES FIXTURES_REQUIRED ros_catkin_ws)
 endif()
 
 # darknet_ros boxes + registered depth -> coco_ros_msgs/DetectionArray (boxes/CMakeLists.txt).

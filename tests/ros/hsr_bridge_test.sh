@@ -165,7 +165,7 @@ check "camera = base + 0.05 m ahead at 1.0 m (torso down)" has det1 "camera=6\.0
 check "camera looks at the table (measured head)" obs_near det1 yaw=0.0 pitch=-0.214
 
 check "perception topic readable with rostopic (genpy messages)" bash -c \
-  "PYTHONPATH='$COCO_BUILD_DIR/ros1_bridge/msg_gen/python':\${PYTHONPATH:-} timeout 15 rostopic echo -n 1 /coco/detections >'$LOG/det_echo.out' 2>&1 && grep -q 'class_label: \"banana\"' '$LOG/det_echo.out'"
+  "PYTHONPATH='$COCO_BUILD_DIR/devel/lib/python3/dist-packages':\${PYTHONPATH:-} timeout 15 rostopic echo -n 1 /coco/detections >'$LOG/det_echo.out' 2>&1 && grep -q 'class_label: \"banana\"' '$LOG/det_echo.out'"
 
 # 6. From the far side of the table the apple is visible, at its true position.
 check "move to the far side" client move2 move-base --id 4 --to 8.4,2.0,3.14159 --timeout 30

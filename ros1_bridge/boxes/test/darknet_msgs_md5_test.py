@@ -11,8 +11,10 @@ vendored .msg files (ros1_bridge/msg/darknet_ros_msgs) must give upstream's md5s
 all four equal the known upstream values (BoundingBoxes' also appears in third-party code
 generated from the same definition).
 
-  /usr/bin/python3 darknet_msgs_md5_test.py --msg-dir ros1_bridge/msg/darknet_ros_msgs \
-      --gen-dir build/ros1_bridge/msg_gen/include/darknet_ros_msgs
+  python3 darknet_msgs_md5_test.py --msg-dir ros1_bridge/msg/darknet_ros_msgs/msg \
+      --gen-dir build/devel/include/darknet_ros_msgs --std-msgs-dir DIR
+
+(DIR: std_msgs' msg folder, from its catkin package; ctest passes it.)
 """
 import argparse
 import hashlib
@@ -60,11 +62,11 @@ def ros_md5(text, local):
     return hashlib.md5("\n".join(lines).encode()).hexdigest()
 
 
-def genmsg_md5(msg_dir, name):
+def genmsg_md5(msg_dir, std_msgs_dir, name):
     import genmsg
     import genmsg.msg_loader as loader
     ctx = loader.MsgContext.create_default()
-    search = {"darknet_ros_msgs": [msg_dir], "std_msgs": ["/usr/share/std_msgs/msg"]}
+    search = {"darknet_ros_msgs": [msg_dir], "std_msgs": [std_msgs_dir]}
     spec = loader.load_msg_by_type(ctx, "darknet_ros_msgs/" + name, search)
     loader.load_depends(ctx, spec, search)
     return genmsg.compute_md5(ctx, spec)
@@ -86,6 +88,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--msg-dir", required=True)
     ap.add_argument("--gen-dir", required=True)
+    ap.add_argument("--std-msgs-dir", required=True, help="std_msgs' msg folder")
     args = ap.parse_args()
     fails = 0
 
@@ -102,7 +105,7 @@ def main():
               "" if vendored == UPSTREAM[name] else repr(vendored))
         by_rule = ros_md5(UPSTREAM[name], UPSTREAM)
         check(f"{name} md5 of the upstream text (hashlib)", by_rule == want, by_rule)
-        by_genmsg = genmsg_md5(args.msg_dir, name)
+        by_genmsg = genmsg_md5(args.msg_dir, args.std_msgs_dir, name)
         check(f"{name} md5 of the vendored file (genmsg)", by_genmsg == want, by_genmsg)
         try:
             in_header = header_md5(args.gen_dir, name)

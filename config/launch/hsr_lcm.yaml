@@ -1,0 +1,39 @@
+# The LCM side of the stack on a Toyota HSR when the ROS side runs from roslaunch
+# (ros1_bridge/launch/hsr.launch or fake_hsr.launch, docs/hsr.md "roslaunch"): the processes of
+# config/launch/hsr.yaml without the bridge and the rosbag recorder, which roslaunch starts.
+# Start roslaunch first (the bridge then publishes the world and robot state on LCM):
+#   roslaunch coco_ros1_bridge hsr.launch &        # LCM: in the same network namespace
+#   scripts/coco-launch config/launch/hsr_lcm.yaml
+# Keep the entries in step with config/launch/hsr.yaml.
+name: hsr_lcm
+env:
+  LCM_DEFAULT_URL: "udpm://239.255.76.67:7667?ttl=0"
+grace_s: 5.0
+defaults:
+  restart: on-failure
+  max_restarts: 5
+  backoff: {initial_s: 0.5, max_s: 5.0, reset_after_s: 30.0}
+  required: true
+processes:
+  - name: logger
+    command: lcm-logger --force ${env:COCO_LCM_LOG:-build/state/hsr/run.lcmlog}
+    required: false
+    ready: {after_s: 0.2}
+  - name: models
+    command: ${ROOT}/modules/llm/model_servers/run_model_servers.sh --wait-ready
+    ready: {log: "run_model_servers: ready", timeout_s: 180}
+  - name: gateway
+    command: ${BUILD}/bin/coco_llm_gateway --config ${ROOT}/config/coco.yaml
+    ready: {heartbeat: true, timeout_s: 30}
+  - name: estimator
+    command: ${BUILD}/bin/coco_estimator --config ${ROOT}/config/coco.yaml --method ${env:COCO_METHOD:-mcqa_comodel} --snapshot ${env:COCO_STATE:-build/state/hsr}/estimator.snapshot
+    ready: {heartbeat: true, timeout_s: 30}
+  - name: planner
+    command: ${BUILD}/bin/coco_planner --config ${ROOT}/config/coco.yaml
+    ready: {heartbeat: true, timeout_s: 30}
+  - name: executor
+    command: ${BUILD}/bin/coco_executor --config ${ROOT}/config/coco.yaml --state ${env:COCO_STATE:-build/state/hsr}/executor.json
+    ready: {heartbeat: true, timeout_s: 30}
+  - name: task
+    command: ${BUILD}/bin/coco_run_task --layout ${env:COCO_SCENARIO:-config/scenarios/hsr_apartment.yaml} --artifacts ${env:COCO_ARTIFACTS:-build/artifacts/hsr} --timeout-s 1800
+    oneshot: true
