@@ -260,7 +260,19 @@ core::ActionResult Simulator::Pick(const core::Action& a) {
   const double d = cfg_.time.pick_s;
   if (!state_.held_object.empty())
     return Fail("pick: hand is not empty (holding '" + state_.held_object + "')");
-  const int i = FindObject(a.object);
+  // The task names a class; with several objects of it (pillow, pillow_2), pick the one on
+  // the looked-at surface, nearest to where the detect saw it (a.target), else any of them.
+  int i = -1;
+  if (!a.surface.empty()) {
+    double best = 0.0;
+    for (size_t k = 0; k < truth_.objects.size(); ++k) {
+      const core::ObjectPlacement& c = truth_.objects[k];
+      if (c.surface != a.surface || (c.name != a.object && c.cls != a.object)) continue;
+      const double dd = (c.position - a.target).squaredNorm();
+      if (i < 0 || dd < best) i = static_cast<int>(k), best = dd;
+    }
+  }
+  if (i < 0) i = FindObject(a.object);
   if (i < 0) return Fail("pick: no object '" + a.object + "' in the world");
   const core::ObjectPlacement& o = truth_.objects[i];
   if (!a.surface.empty() && o.surface != a.surface)

@@ -331,6 +331,26 @@ TEST(Simulator, PickAndPlacePreconditions) {
   EXPECT_TRUE(sim.state().held_object.empty());
 }
 
+TEST(Simulator, PickTakesTheObjectOfTheClassOnTheNamedSurface) {
+  // Two apples: "apple" on the table, "apple_2" on the counter. A pick of class apple on the
+  // counter takes apple_2 (the soak's pillow / pillow_2 household failed 101 picks before).
+  std::string text = kLayout;
+  text += "  - {name: apple_2, class: apple, surface: counter, position: [5.4, 0.5, 0.94]}\n";
+  auto r = core::ConfigReader::FromString(text, "simtest2.yaml");
+  Simulator sim(core::ParseLayout(r), Exact(), core::CameraConfig{}, core::RobotConfig{}, 7);
+  ASSERT_EQ(sim.Execute(Move({{1, 2, 0}, {1, 0.9, 0}, {4.7, 0.9, 0}})).result.outcome,
+            ActionOutcome::kSucceeded);
+  Action p;
+  p.kind = ActionKind::kPick;
+  p.object = "apple";
+  p.surface = "counter";
+  p.target = {5.4, 0.5, 0.94};
+  const auto res = sim.Execute(p);
+  ASSERT_EQ(res.result.outcome, ActionOutcome::kSucceeded) << res.result.reason;
+  EXPECT_EQ(sim.state().held_object, "apple_2");
+  EXPECT_EQ(sim.truth().objects[sim.truth().ObjectIndex("apple")].surface, "table");
+}
+
 TEST(Simulator, ResentCommandsAreAnsweredWithoutActingAgain) {
   Simulator sim(Layout(), Exact(), core::CameraConfig{}, core::RobotConfig{}, 7);
   bool repeated = true;
