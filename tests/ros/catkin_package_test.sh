@@ -66,9 +66,11 @@ CATKIN_PY="$(head -n 1 "$(command -v catkin_make)" | sed -E 's/^#! *//; s/ .*//'
 [[ "$CATKIN_PY" == */env ]] && CATKIN_PY="$(command -v python3)"
 launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+# No build type (-O0, no -g) keeps the test short: catkin_make took 196 s here against 830 s
+# with RelWithDebInfo (2 loaded cores); the runtime's libraries from the prefix are optimised.
 t0=$SECONDS
 catkin_make -C "$WS" -j2 -DCMAKE_PREFIX_PATH="$PREFIX" -DPYTHON_EXECUTABLE="$CATKIN_PY" \
-  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCOCO_WERROR=ON "${launcher[@]}" >"$WORK/catkin_make.log" 2>&1
+  -DCMAKE_BUILD_TYPE= -DCOCO_WERROR=ON "${launcher[@]}" >"$WORK/catkin_make.log" 2>&1
 rc=$?
 echo "     (catkin_make: $((SECONDS - t0)) s)"
 if [[ $rc != 0 ]]; then
