@@ -569,7 +569,10 @@ class Driver:
         last = [x["ms"] for x in lat_rows if x["kind"] == "belief" and x["task"] >= n - k]
         firstp = [x["ms"] for x in lat_rows if x["kind"] == "plan" and x["task"] < k]
         lastp = [x["ms"] for x in lat_rows if x["kind"] == "plan" and x["task"] >= n - k]
-        max_growth = max(growth.values()) if growth else float("nan")
+        # The stack's processes; the recording (lcm-logger, a tool a robot may run without) is
+        # reported on its own line: its RSS follows its write backlog during floods.
+        stack = {k: v for k, v in growth.items() if k != "logger"}
+        max_growth = max(stack.values()) if stack else float("nan")
         max_fd = max(fd_growth.values()) if fd_growth else 0
         summary = ("soak: tasks=%d success=%d restarts=%d rss_growth_pct=%.1f fd_growth=%d p99_belief_ms=%.1f"
                    % (n, ok, restarts, max_growth, max_fd, p99(lat_b)))

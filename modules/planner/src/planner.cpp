@@ -46,6 +46,7 @@ void PlannerConfig::Read(core::ConfigReader& r) {
   r.Get("sample_candidates", &sample_candidates, core::Range::Between(1, 1000));
   r.Get("grid_paths", &grid_paths);
   r.Get("belief_wait_s", &belief_wait_s, core::Range::NonNegative());
+  r.Get("world_wait_s", &world_wait_s, core::Range::NonNegative());
   if (vis_max_dist_m <= vis_min_dist_m) r.Fail("vis_max_dist_m", "must exceed vis_min_dist_m");
 }
 

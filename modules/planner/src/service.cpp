@@ -54,9 +54,16 @@ void PlanService::Submit(const core::PlanRequest& request, double now_s) {
 
 std::optional<core::Plan> PlanService::Poll(double now_s) {
   if (!pending_) return std::nullopt;
-  const bool fresh = planner_ && belief_ && belief_->seq >= pending_->belief_seq;
-  if (!fresh && now_s - pending_since_ < cfg_.belief_wait_s) return std::nullopt;
-  if (!fresh)
+  // A goal surface the held layout lacks means the request is for a world not received yet.
+  const bool world_ok = planner_ && known_->SurfaceIndex(pending_->goal_surface) >= 0;
+  const bool fresh = world_ok && belief_ && belief_->seq >= pending_->belief_seq;
+  const double waited = now_s - pending_since_;
+  if (!world_ok && waited < cfg_.world_wait_s) return std::nullopt;
+  if (!fresh && waited < cfg_.belief_wait_s) return std::nullopt;
+  if (!world_ok)
+    spdlog::warn("request {}: no world with goal surface '{}' within {:.2f} s", pending_->request_id,
+                 pending_->goal_surface, cfg_.world_wait_s);
+  else if (!fresh)
     spdlog::warn("request {}: belief {} not received within {:.2f} s; planning with {}",
                  pending_->request_id, pending_->belief_seq, cfg_.belief_wait_s,
                  belief_ ? std::to_string(belief_->seq) : std::string("none"));

@@ -2,6 +2,7 @@
 // which surface the first detect targets under different beliefs, the shapes of the plans
 // for found / held objects, and an independent FCL check of every base path.
 #include "coco/planner/planner.h"
+#include "coco/planner/service.h"
 
 #include "coco/core/util.h"
 
@@ -239,6 +240,49 @@ TEST_F(ApartmentTest, UniformOverRoomsTradesBeliefAgainstMotion) {
   EXPECT_LT(p.total_cost, 10.66);
   ExpectConsistent(h, cam, robot, req, p);
   ExpectPathsCollisionFree(h, robot, p);
+}
+
+TEST(PlanService, WaitsForAWorldWithTheGoalSurfaceThenForTheBelief) {
+  // The soak lost a task when the new household's COCO_WORLD was lost in a flood: the
+  // requests for the new goal surface were answered at once against the old layout and the
+  // executor gave up after 5 of them (in 25 ms). Now such a request waits world_wait_s.
+  const core::Household h = Apartment();
+  PlannerConfig cfg = Config();
+  cfg.belief_wait_s = 0.5;
+  cfg.world_wait_s = 3.0;
+  PlanService s(cfg, core::CameraConfig{}, core::RobotConfig{}, nullptr);
+  core::PlanRequest req = Request(h, Belief(h, {0.5, 0.5}, {0.5, 0.5, 1.0}));
+  req.request_id = 1;
+  req.belief_seq = 0;
+  s.Submit(req, 0.0);
+  EXPECT_FALSE(s.Poll(1.0).has_value());  // no world yet: beyond belief_wait_s, within world_wait_s
+  const auto none = s.Poll(3.0);
+  ASSERT_TRUE(none.has_value());
+  EXPECT_EQ(none->status, PlanStatus::kInvalidInput);
+
+  const core::BeliefState b = [&] {
+    core::BeliefState x;
+    x.objects.push_back(Belief(h, {0.5, 0.5}, {0.5, 0.5, 1.0}));
+    return x;
+  }();
+  ASSERT_TRUE(s.SetWorld(h));
+  s.SetBelief([b](const core::Household&) { return b; });
+  req.request_id = 2;
+  req.goal_surface = "garage_shelf";  // a surface of the next household, not of this one
+  s.Submit(req, 10.0);
+  EXPECT_FALSE(s.Poll(11.0).has_value());
+  const auto late = s.Poll(13.0);
+  ASSERT_TRUE(late.has_value());
+  EXPECT_EQ(late->status, PlanStatus::kInvalidInput);
+  EXPECT_NE(late->reason.find("garage_shelf"), std::string::npos) << late->reason;
+
+  req.request_id = 3;
+  req.goal_surface = "coffee_table";
+  s.Submit(req, 20.0);
+  const auto ok = s.Poll(20.0);  // world and belief both there: at once
+  ASSERT_TRUE(ok.has_value());
+  EXPECT_EQ(ok->status, PlanStatus::kSolved) << ok->reason;
+  EXPECT_EQ(ok->request_id, 3);
 }
 
 TEST_F(ApartmentTest, DetectCarriesTheBeliefItWasChargedFor) {
@@ -552,6 +596,7 @@ TEST(PlannerConfig, RepositoryConfigEqualsDefaults) {
   EXPECT_EQ(c.grid_paths, d.grid_paths);
   EXPECT_EQ(c.sample_candidates, d.sample_candidates);
   EXPECT_EQ(c.belief_wait_s, d.belief_wait_s);
+  EXPECT_EQ(c.world_wait_s, d.world_wait_s);
 }
 
 TEST(PlannerConfig, BadValuesNameTheKey) {

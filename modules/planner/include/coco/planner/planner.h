@@ -69,6 +69,10 @@ struct PlannerConfig {
   bool grid_paths = true;           ///< try a shortcut geodesic-grid path before OMPL
   int sample_candidates = 4;        ///< valid base samples drawn per call; the best is kept
   double belief_wait_s = 0.5;       ///< node: wait this long for a newer belief [s]
+  /// node: a request whose goal surface is not in the held layout (or with no layout yet)
+  /// waits this long for a world that has it: the new household's COCO_WORLD can be late
+  /// (lost in a flood, re-published every sim.world_period_s) [s]
+  double world_wait_s = 3.0;
   void Read(core::ConfigReader& r);
 };
 

@@ -40,7 +40,9 @@ class PlanService {
   /// Queues `request` (replacing an unanswered one) at monotonic time `now_s`.
   void Submit(const core::PlanRequest& request, double now_s);
   /// The queued request's plan once a belief at least as recent as request.belief_seq is held,
-  /// or once planner.belief_wait_s has passed (then with the latest belief, logged).
+  /// or once planner.belief_wait_s has passed (then with the latest belief, logged). A request
+  /// whose goal surface is not in the held layout waits up to planner.world_wait_s for a world
+  /// that has it, then is answered (kInvalidInput naming the surface).
   std::optional<core::Plan> Poll(double now_s);
   /// Plans `request` now against the belief held (status kInvalidInput without a world).
   core::Plan Answer(const core::PlanRequest& request);
