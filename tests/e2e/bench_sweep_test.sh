@@ -92,7 +92,9 @@ for title, metric in [("Table II", lambda r: float(r["planning_s"]) + float(r["e
             got = re.match(r"(-?[\d.]+) ± (-?[\d.]+|n/a)( \*)?$", cell)
             assert got, f"{title} {l} {m}: cell '{cell}'"
             assert abs(float(got.group(1)) - mu) <= 0.051, f"{title} {l} {m}: mean {got.group(1)} != {mu:.2f}"
-            assert abs(float(got.group(2)) - hw) <= 0.051, f"{title} {l} {m}: CI {got.group(2)} != {hw:.2f}"
+            # Printed to 0.1; the t quantiles above have 6 digits, the tool's are exact (Boost):
+            # a wide interval (LGBU's, ~1400 s) may differ by a few thousandths at a rounding edge.
+            assert abs(float(got.group(2)) - hw) <= 0.051 + 1e-5 * abs(hw), f"{title} {l} {m}: CI {got.group(2)} != {hw:.2f}"
             assert (got.group(3) is not None) == (mu - hw > 0 and abs(mu) >= 0.05), f"{title} {l} {m}: '*' wrong in '{cell}'"
     print(f"{title}: all {len(names)} methods x {len(layouts)} layouts match the CSV")
 assert "Reduction in cumulative time against Baseline" in text
