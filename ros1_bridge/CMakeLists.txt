@@ -94,7 +94,7 @@ endif()  # (older CMake: CocoRosHelpers.cmake adds them to each target)
 
 # ---- libraries ---------------------------------------------------------------------------
 coco_library(NAME coco_ros1_codec
-  SOURCES src/hsr_config.cpp src/ros_codec.cpp
+  SOURCES src/hsr_config.cpp src/ros_codec.cpp src/ros_master.cpp
   DEPS coco::coco_core coco_ros)
 
 # ---- nodes -------------------------------------------------------------------------------

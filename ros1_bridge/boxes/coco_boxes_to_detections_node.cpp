@@ -18,14 +18,11 @@
 
 #include "coco/core/util.h"
 #include "coco/ros1_bridge/boxes.h"
+#include "coco/ros1_bridge/ros_master.h"
 #include "src/boxes_node.h"
 
 namespace {
-std::atomic<bool> g_stop{false};
-void OnSignal(int) {
-  g_stop = true;
-  ros::requestShutdown();
-}
+void OnSignal(int) { ros::requestShutdown(); }
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -49,15 +46,9 @@ int main(int argc, char** argv) {
       }
       return 0;
     }
-    std::signal(SIGINT, OnSignal);
+    if (!coco::ros1_bridge::WaitForRosMaster()) return 0;  // a signal before the master
+    std::signal(SIGINT, OnSignal);  // from now on a signal stops ros::spin
     std::signal(SIGTERM, OnSignal);
-    bool said = false;
-    while (!g_stop && !ros::master::check()) {
-      if (!said) spdlog::warn("waiting for the ROS master at {}", ros::master::getURI());
-      said = true;
-      std::this_thread::sleep_for(std::chrono::milliseconds(500));
-    }
-    if (g_stop) return 0;
     coco::ros1_bridge::BoxesNode node(std::move(cfg));
     spdlog::info("ready (ROS master {})", ros::master::getURI());
     ros::spin();

@@ -17,8 +17,8 @@ else()
 endif()
 
 coco_library(NAME coco_rviz_markers
-  SOURCES src/rviz_markers.cpp
-  DEPS coco_ros1_codec)
+  SOURCES src/rviz_markers.cpp src/rviz_view.cpp
+  DEPS coco_ros1_codec spdlog::spdlog)
 
 coco_executable(NAME coco_rviz
   SOURCES coco_rviz_node.cpp
