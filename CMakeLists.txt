@@ -22,6 +22,9 @@ option(COCO_WERROR "Treat warnings in project code as errors" ON)
 option(COCO_BUILD_ROS "Build the ROS 1 bridge (needs the Debian ROS packages)" ON)
 option(COCO_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 set(COCO_SANITIZE "" CACHE STRING "Sanitizers, e.g. address,undefined")
+# OFF for the quickest rebuild after editing one file (a unity batch recompiles up to 8), and
+# in the sanitizer build, which so checks that every file compiles on its own.
+option(COCO_UNITY_BUILD "Compile libraries and tests as unity batches (a third less build time)" ON)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)

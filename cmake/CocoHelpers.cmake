@@ -18,6 +18,20 @@ function(coco_warnings target)
   target_compile_options(${target} PRIVATE ${COCO_WARNINGS})
 endfunction()
 
+# Unity build of the multi-file targets (libraries, gtests and executables; COCO_UNITY_BUILD in the
+# top-level CMakeLists.txt): their files share the headers' inline code (spdlog/fmt, yaml-cpp,
+# Eigen, OMPL, roscpp), which GCC otherwise generates once per file. Measured in
+# docs/benchmarks.md (issue 27): a third less compile time for these targets; precompiled
+# headers were slower (the cost is code generation, not parsing).
+function(coco_unity target)
+  get_target_property(sources ${target} SOURCES)
+  list(FILTER sources INCLUDE REGEX "\\.(cpp|cc|cxx)$")
+  list(LENGTH sources n)
+  if(COCO_UNITY_BUILD AND n GREATER 1)  # one file gains nothing
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+  endif()
+endfunction()
+
 function(coco_library)
   cmake_parse_arguments(A "" "NAME" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
   add_library(${A_NAME} STATIC ${A_SOURCES})
@@ -30,6 +44,7 @@ function(coco_library)
   target_link_libraries(${A_NAME} PUBLIC ${A_DEPS} PRIVATE ${A_PRIVATE_DEPS})
   set_target_properties(${A_NAME} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   coco_warnings(${A_NAME})
+  coco_unity(${A_NAME})
   if(COCO_NO_EXPORT)  # set for ros1_bridge/: its libraries need ROS (a catkin package of its own)
     return()
   endif()
@@ -55,6 +70,7 @@ function(coco_executable)
   add_executable(${A_NAME} ${A_SOURCES})
   target_link_libraries(${A_NAME} PRIVATE ${A_DEPS})
   coco_warnings(${A_NAME})
+  coco_unity(${A_NAME})
   coco_install_binary(${A_NAME})
 endfunction()
 
@@ -73,6 +89,7 @@ function(coco_gtest)
   target_compile_definitions(${A_NAME} PRIVATE
     COCO_SOURCE_DIR="${CMAKE_SOURCE_DIR}" COCO_BINARY_DIR="${CMAKE_BINARY_DIR}")
   coco_warnings(${A_NAME})
+  coco_unity(${A_NAME})
   gtest_discover_tests(${A_NAME}
     WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
     PROPERTIES LABELS "${A_LABELS}" TIMEOUT ${A_TIMEOUT}
@@ -108,5 +125,6 @@ function(coco_node)
   set_target_properties(${A_NAME}_node PROPERTIES OUTPUT_NAME ${A_NAME})
   target_link_libraries(${A_NAME}_node PRIVATE ${A_DEPS})
   coco_warnings(${A_NAME}_node)
+  coco_unity(${A_NAME}_node)
   coco_install_binary(${A_NAME}_node)
 endfunction()

@@ -57,7 +57,8 @@ if [ ! -f "$B/build.ninja" ]; then
   if [ -z "${CXX:-}" ] && command -v clang++ >/dev/null; then export CC=clang CXX=clang++; fi
   cmake -S "$ROOT" -B "$B" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" \
-    -DCOCO_SANITIZE=address,undefined -DCOCO_WERROR=OFF -DCOCO_BUILD_ROS=OFF >/dev/null
+    -DCOCO_SANITIZE=address,undefined -DCOCO_WERROR=OFF -DCOCO_BUILD_ROS=OFF \
+    -DCOCO_UNITY_BUILD=OFF >/dev/null  # file by file: each compiles on its own (issue 27)
 fi
 grep -q "^COCO_SANITIZE:STRING=.*address" "$B/CMakeCache.txt" ||
   { echo "sanitize.sh: $B is not a sanitizer build (COCO_SANITIZE); use another --build-dir" >&2; exit 2; }

@@ -4,18 +4,12 @@
 
 #include "coco/ros1_bridge/hsr_config.h"
 #include "coco/ros1_bridge/ros_codec.h"
+#include "hsr_config_error.h"
 
 namespace coco::ros1_bridge {
 namespace {
 
-std::string ErrorOf(const std::string& text) {
-  try {
-    ParseHsrConfig(text, "hsr.yaml");
-  } catch (const core::ConfigError& e) {
-    return e.what();
-  }
-  return "no error";
-}
+using test::ErrorOf;
 
 TEST(Grasp, HandAtTheClosedLimitHoldsNothing) {
   const GripperConfig g;  // closed -0.1, open 1.2, empty at or below -0.05

@@ -1,20 +1,14 @@
 // config/hsr.yaml loader: defaults, the repository file, and errors that name file:line:col
 // and the key.
 #include "coco/ros1_bridge/hsr_config.h"
+#include "hsr_config_error.h"
 
 #include <gtest/gtest.h>
 
 namespace coco::ros1_bridge {
 namespace {
 
-std::string ErrorOf(const std::string& text) {
-  try {
-    ParseHsrConfig(text, "hsr.yaml");
-  } catch (const core::ConfigError& e) {
-    return e.what();
-  }
-  return "no error";
-}
+using test::ErrorOf;
 
 TEST(HsrConfig, EmptyFileGivesTheStockHsrNames) {
   const HsrConfig c = ParseHsrConfig("{}", "hsr.yaml");

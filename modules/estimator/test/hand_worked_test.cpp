@@ -10,8 +10,11 @@
 namespace coco::estimator {
 namespace {
 
-constexpr int kCoffee = 0, kBench = 1, kTable = 2;
-constexpr int kLiving = 0, kKitchen = 1;
+using test::kBench;
+using test::kCoffee;
+using test::kTable;
+using test::kKitchen;
+using test::kLiving;
 constexpr double kTol = 1e-9;
 
 struct Fixture {

@@ -14,7 +14,9 @@
 namespace coco::estimator {
 namespace {
 
-constexpr int kCoffee = 0, kBench = 1, kTable = 2;
+using test::kBench;
+using test::kCoffee;
+using test::kTable;
 
 core::Household HouseWithCerealBox() {
   core::Household h = test::TwoRoomHouse();

@@ -11,7 +11,8 @@
 namespace coco::estimator {
 namespace {
 
-constexpr int kKitchen = 1, kTable = 2;
+using test::kKitchen;
+using test::kTable;
 
 core::Household Scene() {
   core::Household h = test::TwoRoomHouse();

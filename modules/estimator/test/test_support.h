@@ -34,6 +34,10 @@ inline core::Surface MakeSurface(const std::string& name, const std::string& roo
 
 /// The 2-room / 3-surface house of Sec. IV-B: living_room (coffee_table, bench), kitchen
 /// (table).
+// The room and surface indices of TwoRoomHouse() (the order of h.rooms and h.surfaces).
+constexpr int kLiving = 0, kKitchen = 1;
+constexpr int kCoffee = 0, kBench = 1, kTable = 2;
+
 inline core::Household TwoRoomHouse() {
   core::Household h;
   h.name = "hsr_apartment_test";

@@ -1,6 +1,7 @@
 // executor::EpisodeManager: when an episode starts, repeated tasks, fallbacks that arrive
 // before the start, a new task after a finished one, persistence and resume.
 #include "coco/executor/episode_manager.h"
+#include "recording_port.h"
 
 #include <gtest/gtest.h>
 
@@ -11,14 +12,7 @@
 namespace coco::executor {
 namespace {
 
-struct RecordingPort : EpisodePort {
-  std::vector<core::PlanRequest> requests;
-  std::vector<std::pair<int64_t, core::Action>> actions;
-  std::vector<core::EpisodeReport> reports;
-  void RequestPlan(const core::PlanRequest& r) override { requests.push_back(r); }
-  void SendAction(int64_t id, const core::Action& a) override { actions.push_back({id, a}); }
-  void Report(const core::EpisodeReport& r) override { reports.push_back(r); }
-};
+using test::RecordingPort;
 
 Task MakeTask(const std::string& id) { return {id, "apple", "table", "baseline", 0}; }
 

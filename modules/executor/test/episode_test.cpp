@@ -1,4 +1,5 @@
 #include "coco/executor/episode.h"
+#include "recording_port.h"
 
 #include <gtest/gtest.h>
 
@@ -7,14 +8,7 @@
 namespace coco::executor {
 namespace {
 
-struct RecordingPort : EpisodePort {
-  std::vector<core::PlanRequest> requests;
-  std::vector<std::pair<int64_t, core::Action>> actions;
-  std::vector<core::EpisodeReport> reports;
-  void RequestPlan(const core::PlanRequest& r) override { requests.push_back(r); }
-  void SendAction(int64_t id, const core::Action& a) override { actions.push_back({id, a}); }
-  void Report(const core::EpisodeReport& r) override { reports.push_back(r); }
-};
+using test::RecordingPort;
 
 core::Action Move(double x) {
   core::Action a;
