@@ -15,10 +15,11 @@ export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$ROOT}" CCACHE_NOHASHDIR="${CCACHE_NOHA
 
 step() { printf '\n==> [setup] %s\n' "$*"; }
 fail() { printf '\n!!! [setup] step failed: %s\n' "$*" >&2; exit 1; }
-run_step() {  # run_step "description" command...
-  local what="$1"; shift
+run_step() {  # run_step "description" command...: runs it, prints how long it took
+  local what="$1" t0=$SECONDS; shift
   step "$what"
   "$@" || fail "$what"
+  printf '==> [setup] done in %d s: %s\n' $(( SECONDS - t0 )) "$what"
 }
 
 # 1. Debian packages -----------------------------------------------------------------------
@@ -75,4 +76,4 @@ else
   run_step "build the runtime (ninja -j$JOBS coco_runtime) into $BUILD/bin" \
     cmake --build "$BUILD" --target coco_runtime -- -j"$JOBS"
 fi
-step "done: binaries in $BUILD/bin"
+step "done in $SECONDS s: binaries in $BUILD/bin"
