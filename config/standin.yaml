@@ -119,8 +119,8 @@ executor:
   replan_limit: 100             # the episode fails after this many replans (the paper: 100)
   no_plan_limit: 5              # ... or after this many planner failures in a row ("stuck")
   plan_budget_s: 5.0            # planner wall-time budget per call [s]
-  plan_timeout_s: 60.0          # re-send a plan request after this wall time [s]
-  action_timeout_s: 120.0       # re-send an unanswered command after this wall time [s]
+  plan_timeout_s: 15.0          # no plan yet: ask again after this wall time (3 x plan_budget_s) [s]
+  action_timeout_s: 10.0        # no final status yet: re-send the command id this often [s]
   belief_timeout_s: 20.0        # after a detect, wait at most this for the belief [s]
   seed: 1                       # base seed of plan requests (seed + plan index)
 

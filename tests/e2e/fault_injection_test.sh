@@ -19,7 +19,7 @@ cd "$ROOT"
 # Slow the episode down (simulated seconds still count; wall time is what the kill needs) and
 # make the executor re-ask quickly after a lost plan or status.
 sed -e 's/^  realtime_factor: .*/  realtime_factor: 0.05/' \
-    -e 's/^  plan_timeout_s: .*/  plan_timeout_s: 5.0/' \
+    -e 's/^  plan_timeout_s: .*/  plan_timeout_s: 6.0/' \
     -e 's/^  action_timeout_s: .*/  action_timeout_s: 6.0/' \
     -e 's/^  belief_timeout_s: .*/  belief_timeout_s: 6.0/' config/coco.yaml >"$OUT/fault.yaml"
 grep -q "realtime_factor: 0.05" "$OUT/fault.yaml" || { echo "FAIL: could not write the test config"; exit 1; }

@@ -13,6 +13,8 @@ void ExecutorConfig::Read(core::ConfigReader& r) {
   r.Get("replan_limit", &replan_limit, core::Range::NonNegative());
   r.Get("plan_budget_s", &plan_budget_s, core::Range::Positive());
   r.Get("plan_timeout_s", &plan_timeout_s, core::Range::Positive());
+  // Asking again before the planner can answer would drop every answer as stale.
+  if (plan_timeout_s <= plan_budget_s) r.Fail("plan_timeout_s", "must exceed plan_budget_s");
   r.Get("action_timeout_s", &action_timeout_s, core::Range::Positive());
   r.Get("belief_timeout_s", &belief_timeout_s, core::Range::Positive());
   r.Get("no_plan_limit", &no_plan_limit, core::Range::NonNegative());

@@ -3,7 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
 #include <vector>
+
+#include "coco/core/config.h"
 
 namespace coco::executor {
 namespace {
@@ -185,6 +188,25 @@ TEST(Episode, NoPlanCountsAsReplanAndTimeoutsResend) {
   ep.Tick(30);
   ASSERT_EQ(port.actions.size(), 2u);
   EXPECT_EQ(port.actions[0].first, port.actions[1].first);  // same id re-sent
+}
+
+TEST(ExecutorConfig, PlanTimeoutMustExceedThePlannerBudget) {
+  // Asking again within the budget would make every answer stale: a config error that
+  // names the key. The repository's config passes.
+  auto bad = core::ConfigReader::FromString(
+      "executor:\n  plan_budget_s: 5.0\n  plan_timeout_s: 5.0\n", "e.yaml");
+  ExecutorConfig c;
+  try {
+    core::ReadSection(bad, "executor", &c);
+    FAIL() << "plan_timeout_s == plan_budget_s was accepted";
+  } catch (const core::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("executor.plan_timeout_s"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("must exceed plan_budget_s"), std::string::npos) << e.what();
+  }
+  auto repo = core::ConfigReader::FromFile(std::string(COCO_SOURCE_DIR) + "/config/coco.yaml");
+  core::ReadSection(repo, "executor", &c);
+  EXPECT_GT(c.plan_timeout_s, c.plan_budget_s);
+  EXPECT_DOUBLE_EQ(c.action_timeout_s, ExecutorConfig{}.action_timeout_s);
 }
 
 TEST(Episode, RepeatedNoPlanStopsAsStuck) {

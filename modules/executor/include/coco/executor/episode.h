@@ -21,8 +21,10 @@ namespace coco::executor {
 struct ExecutorConfig {
   int replan_limit = 100;          ///< give up after this many replans (the paper: 100)
   double plan_budget_s = 5.0;      ///< planner wall-time budget per call [s]
-  double plan_timeout_s = 60.0;    ///< re-send a plan request after this wall time [s]
-  double action_timeout_s = 120.0; ///< re-send an unanswered command after this wall time [s]
+  double plan_timeout_s = 15.0;    ///< no plan yet: ask again after this wall time [s]
+  /// No final status yet: re-send the command id this often [s]. Safe at any period: the
+  /// robot side ignores the id it is running and replays a finished one (ActionServer).
+  double action_timeout_s = 10.0;
   double belief_timeout_s = 20.0;  ///< after a detect, wait at most this for the belief [s]
   /// Give up ("stuck") after this many planner failures in a row with no new evidence in
   /// between: replanning on an unchanged belief rarely finds what the last calls did not,
