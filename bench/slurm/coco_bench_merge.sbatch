@@ -9,14 +9,15 @@
 set -euo pipefail
 : "${COCO_REPO:?}" "${COCO_SWEEP_OUT:?}"
 cd "$COCO_REPO"
+BIN="${COCO_BUILD_DIR:-$COCO_REPO/build}/bin"
 OUT="$COCO_SWEEP_OUT"
 shopt -s nullglob
 shards=("$OUT"/shard_*)
 (( ${#shards[@]} > 0 )) || { echo "coco_bench_merge: no shard_* in $OUT" >&2; exit 1; }
-build/bin/coco_bench merge "${shards[@]}" --out "$OUT/merged"
+"$BIN"/coco_bench merge "${shards[@]}" --out "$OUT/merged"
 for db in "$OUT"/cache/shard_*.sqlite; do
-  build/bin/coco_llm_cache --db "$db" export "$OUT/cache/export.jsonl"
-  build/bin/coco_llm_cache --db "$OUT/cache/merged.sqlite" import "$OUT/cache/export.jsonl"
+  "$BIN"/coco_llm_cache --db "$db" export "$OUT/cache/export.jsonl"
+  "$BIN"/coco_llm_cache --db "$OUT/cache/merged.sqlite" import "$OUT/cache/export.jsonl"
 done
 rm -f "$OUT/cache/export.jsonl"
 echo "coco_bench_merge: $OUT/merged/summary.md; cache $OUT/cache/merged.sqlite"

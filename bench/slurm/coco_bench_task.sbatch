@@ -5,7 +5,8 @@
 # One array task of a coco_bench sweep: shard $SLURM_ARRAY_TASK_ID of $SLURM_ARRAY_TASK_COUNT,
 # into $COCO_SWEEP_OUT/shard_<i>, with an LLM cache of its own ($COCO_SWEEP_OUT/cache/shard_<i>.sqlite;
 # the merge job joins them). Submitted by bench/slurm/submit.sh, which sets:
-#   COCO_REPO        the repository (with build/bin and .venv)
+#   COCO_REPO        the repository (with .venv)
+#   COCO_BUILD_DIR   its build directory (default $COCO_REPO/build)
 #   COCO_SWEEP_OUT   the output root (on a file system every node sees)
 #   COCO_BENCH_ARGS  the sweep's coco_bench arguments (--housekeep ... --methods ... --problems ...)
 #   COCO_CONFIG      the stack config (default config/coco.yaml)
@@ -20,6 +21,7 @@ I="${SLURM_ARRAY_TASK_ID:?not an array task}"
 N="${SLURM_ARRAY_TASK_COUNT:?}"
 CONFIG="${COCO_CONFIG:-config/coco.yaml}"
 cd "$COCO_REPO"
+BIN="${COCO_BUILD_DIR:-$COCO_REPO/build}/bin"
 OUT="$COCO_SWEEP_OUT"
 mkdir -p "$OUT/cache" "$OUT/configs" "$OUT/logs"
 CFG="$OUT/configs/shard_$I.yaml"
@@ -56,5 +58,5 @@ if [[ -n "$servers" ]]; then  # wait (bounded) until the servers this task start
   done
 fi
 # shellcheck disable=SC2086
-build/bin/coco_bench $COCO_BENCH_ARGS --config "$CFG" --shard "$I/$N" \
+"$BIN"/coco_bench $COCO_BENCH_ARGS --config "$CFG" --shard "$I/$N" \
   --max-fallbacks "${COCO_MAX_FALLBACKS:-0}" --out "$OUT/shard_$I"

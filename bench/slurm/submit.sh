@@ -9,7 +9,8 @@
 # of its own; standin: the stand-in only (config/standin.yaml); url: the config's URLs (a shared
 # server, e.g. a hosted model: set llm.completions_base_url and api_key_env). Every task runs
 # with --max-fallbacks 0, so a task whose server does not answer fails and the merge does not
-# run (afterok). docs/evaluation.md, "Slurm array job".
+# run (afterok). The binaries are COCO_BUILD_DIR's (default <repo>/build). docs/evaluation.md,
+# "Slurm array job".
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 shards="" out="" servers="node" config="config/coco.yaml" extra=""
@@ -29,8 +30,11 @@ done
 [[ $# -gt 0 ]] || { echo "submit.sh: give the coco_bench arguments after --" >&2; exit 2; }
 mkdir -p "$out/logs"
 out="$(cd "$out" && pwd)"
-export COCO_REPO="$ROOT" COCO_SWEEP_OUT="$out" COCO_BENCH_ARGS="$*" COCO_CONFIG="$config" \
-       COCO_SERVERS="$servers"
+BUILD="$(cd "${COCO_BUILD_DIR:-$ROOT/build}" 2>/dev/null && pwd)" ||
+  { echo "submit.sh: no build directory ${COCO_BUILD_DIR:-$ROOT/build} (COCO_BUILD_DIR)" >&2; exit 2; }
+[[ -x "$BUILD/bin/coco_bench" ]] || { echo "submit.sh: $BUILD/bin/coco_bench missing: build it first" >&2; exit 2; }
+export COCO_REPO="$ROOT" COCO_BUILD_DIR="$BUILD" COCO_SWEEP_OUT="$out" COCO_BENCH_ARGS="$*" \
+       COCO_CONFIG="$config" COCO_SERVERS="$servers"
 # shellcheck disable=SC2086
 array=$(sbatch --parsable --export=ALL --array=0-$((shards - 1)) $extra \
   --output="$out/logs/task_%a.log" "$ROOT/bench/slurm/coco_bench_task.sbatch")
