@@ -51,8 +51,17 @@ REPO_IN="/work/$NAME"  # as on the development machines: /work/<checkout> beside
 LOGS="$ROOTFS.logs"
 
 MOUNTS=()
+in_root_pids() {  # the processes running inside the new machine
+  local p
+  for p in /proc/[0-9]*; do
+    [ "$(readlink "$p/root" 2>/dev/null)" = "$ROOTFS" ] && echo "${p#/proc/}"
+  done
+}
 cleanup() {
-  local m
+  local m pids
+  pids="$(in_root_pids)"
+  # shellcheck disable=SC2086
+  [ -z "$pids" ] || { log "stopping what still runs inside: $(echo $pids | wc -w) processes"; kill -9 $pids 2>/dev/null || true; sleep 0.5; }
   for ((i = ${#MOUNTS[@]} - 1; i >= 0; i--)); do
     m="${MOUNTS[i]}"
     umount "$m" 2>/dev/null || umount -l "$m" 2>/dev/null || log "could not unmount $m"

@@ -26,7 +26,7 @@ echo "== sweep"
 t0=$(date +%s.%N)
 "$BIN" "${ARGS[@]}" --out "$OUT/run" 2>"$OUT/run.log" || { tail -20 "$OUT/run.log"; fail "sweep failed"; }
 t1=$(date +%s.%N)
-echo "sweep wall time: $(echo "$t1 - $t0" | bc) s"
+echo "sweep wall time: $(awk -v a="$t0" -v b="$t1" 'BEGIN { print b - a }') s"
 CSV="$OUT/run/episodes.csv"
 head -1 "$CSV" | grep -qx 'layout,household_seed,method,success,replans,planning_s,execution_s,detects,base_distance,fallbacks' \
   || fail "bad header: $(head -1 "$CSV")"
