@@ -54,10 +54,11 @@ MOUNTS=()
 in_root_pids() {  # the processes running inside the new machine
   local p
   for p in /proc/[0-9]*; do
-    [ "$(readlink "$p/root" 2>/dev/null)" = "$ROOTFS" ] && echo "${p#/proc/}"
+    if [ "$(readlink "$p/root" 2>/dev/null)" = "$ROOTFS" ]; then echo "${p#/proc/}"; fi
   done
 }
 cleanup() {
+  set +e  # unmount everything, whatever fails on the way
   local m pids
   pids="$(in_root_pids)"
   # shellcheck disable=SC2086
@@ -70,6 +71,7 @@ cleanup() {
   if [ "$KEEP" != 1 ] && [ -d "$ROOTFS" ]; then rm -rf --one-file-system "$ROOTFS"; fi
 }
 trap cleanup EXIT
+trap 'exit 130' INT TERM  # so that the EXIT trap unmounts on Ctrl-C and kill too
 bind() {  # bind SRC DST [ro]
   mkdir -p "$2"
   mount --bind "$1" "$2"
@@ -82,7 +84,9 @@ row() { printf '%s\t%s\t%s\n' "$1" "$2" "$3"; }
 timed() {  # timed NAME LOGFILE command...: one stdout row; the command's output to LOGFILE
   local name="$1" logf="$2" t0=$SECONDS rc=0; shift 2
   log "$name (log: $logf)"
-  "$@" >"$logf" 2>&1 || rc=$?
+  # In the background: `wait` returns on Ctrl-C / kill, so the EXIT trap can clean up.
+  "$@" >"$logf" 2>&1 &
+  wait $! || rc=$?
   if [ $rc = 0 ]; then row "$name" $(( SECONDS - t0 )) ok; else row "$name" $(( SECONDS - t0 )) "failed (exit $rc)"; fi
   return $rc
 }
@@ -130,7 +134,7 @@ timed clone "$LOGS/clone.log" "${IN[@]}" bash -c \
   "git clone -q --no-hardlinks /mnt/source.git $REPO_IN && git -C $REPO_IN checkout -q $COMMIT" || fail_tail "$LOGS/clone.log"
 timed setup "$LOGS/setup.log" "${IN[@]}" bash -c "cd $REPO_IN && scripts/setup.sh" || fail_tail "$LOGS/setup.log"
 # setup.sh's own steps (it prints `==> [setup] done in N s: what`; setup-llm its sub-steps)
-sed -n -E 's/^==> \[setup\] done in ([0-9]+) s: (.*)$/  setup: \2\t\1\tok/p' "$LOGS/setup.log" | cut -c1-160
+sed -n -E 's/^==> \[setup\] done in ([0-9]+) s: (.{0,60}).*$/  setup: \2\t\1\tok/p' "$LOGS/setup.log"
 sed -n -E 's/^setup-llm: \[([a-z-]+)\] done in ([0-9]+) s$/  setup-llm: \1\t\2\tok/p' "$LOGS/setup.log"
 timed demo "$LOGS/demo.log" "${IN[@]}" bash -c "cd $REPO_IN && scripts/demo.sh" || fail_tail "$LOGS/demo.log"
 log "demo: $(tail -n 1 "$LOGS/demo.log")"

@@ -76,4 +76,4 @@ else
   run_step "build the runtime (ninja -j$JOBS coco_runtime) into $BUILD/bin" \
     cmake --build "$BUILD" --target coco_runtime -- -j"$JOBS"
 fi
-step "done in $SECONDS s: binaries in $BUILD/bin"
+step "all done in $SECONDS s; binaries in $BUILD/bin"
