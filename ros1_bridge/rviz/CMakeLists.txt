@@ -9,12 +9,8 @@
 #
 # ROS dependencies: visualization_msgs, nav_msgs (with the others in ../CMakeLists.txt). The
 # runtime's libraries come through coco_ros1_codec (coco_core, the ROS headers); the transport
-# is coco::coco_transport where that name exists (catkin build), else coco_transport.
-if(TARGET coco::coco_transport)
-  set(COCO_RVIZ_TRANSPORT coco::coco_transport)
-else()
-  set(COCO_RVIZ_TRANSPORT coco_transport)
-endif()
+# is coco::coco_transport in both builds (an ALIAS in the tree, find_package(coco) in catkin).
+set(COCO_RVIZ_TRANSPORT coco::coco_transport)
 
 coco_library(NAME coco_rviz_markers
   SOURCES src/rviz_markers.cpp src/rviz_view.cpp
