@@ -2,7 +2,8 @@
 # image -> coco_ros_msgs/DetectionArray in the map frame for coco_ros1_bridge.
 #
 #   coco_boxes                 the logic (boxes.h): median depth, back-projection, classes,
-#                              validation, pairing; message structs only, no master
+#                              validation, pairing; BoxesPipeline (boxes_pipeline.h): what the
+#                              node does between subscriptions and publisher; no master
 #   coco_boxes_to_detections   the node
 #   coco_boxes_scene           test tool: a synthetic RGB-D scene + the check of the detections
 #
@@ -12,7 +13,7 @@
 
 # ---- library, node, tools ----------------------------------------------------------------
 coco_library(NAME coco_boxes
-  SOURCES src/boxes.cpp
+  SOURCES src/boxes.cpp src/boxes_pipeline.cpp
   DEPS coco_ros1_codec coco_ros ${OpenCV_LIBS})
 
 coco_executable(NAME coco_boxes_to_detections

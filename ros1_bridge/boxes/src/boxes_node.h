@@ -1,5 +1,6 @@
 // The ROS side of coco_boxes_to_detections: subscriptions, depth <-> camera_info sync, tf and
-// the publisher. The conversion itself is in coco/ros1_bridge/boxes.h.
+// the publisher. Pairing, conversion, counts and logs are BoxesPipeline's
+// (coco/ros1_bridge/boxes_pipeline.h).
 //
 //   in : darknet_ros_msgs/BoundingBoxes (boxes.boxes_topic), darknet_ros_msgs/ObjectCount
 //        (boxes.object_count_topic), sensor_msgs/Image + CameraInfo (boxes.depth_topic,
@@ -20,7 +21,7 @@
 
 #include <string>
 
-#include "coco/ros1_bridge/boxes.h"
+#include "coco/ros1_bridge/boxes_pipeline.h"
 #include "darknet_ros_msgs/ObjectCount.h"
 
 namespace coco::ros1_bridge {
@@ -30,7 +31,7 @@ class BoxesNode {
   /// ros::init must have been called and the master must be up.
   explicit BoxesNode(HsrConfig cfg);
   /// The counts line (also logged every boxes.stats_period_s).
-  std::string Summary() const { return stats_.Summary(); }
+  std::string Summary() const { return pipeline_.stats().Summary(); }
 
  private:
   using DepthPolicy =
@@ -38,13 +39,7 @@ class BoxesNode {
 
   void OnDepth(const sensor_msgs::ImageConstPtr& depth,
                const sensor_msgs::CameraInfoConstPtr& info);
-  void OnBoxes(const darknet_ros_msgs::BoundingBoxesConstPtr& boxes);
-  void OnCount(const darknet_ros_msgs::ObjectCountConstPtr& count);
-  void Drain();
-  void Process(const BoxesSync::Pair& pair);
-  void Publish(const coco_ros_msgs::DetectionArray& array);
-  /// Logs a warning at most once per boxes.log_throttle_s per `key`.
-  void Warn(const std::string& key, const std::string& message);
+  void Publish(const BoxesPipeline::Arrays& arrays);
 
   HsrConfig cfg_;
   ros::NodeHandle nh_;
@@ -55,9 +50,7 @@ class BoxesNode {
   message_filters::Synchronizer<DepthPolicy> depth_sync_;
   tf2_ros::Buffer tf_;
   tf2_ros::TransformListener tf_listener_;  // own thread: lookups may wait
-  BoxesSync sync_;
-  BoxesStats stats_;
-  LogThrottle throttle_;
+  BoxesPipeline pipeline_;
   ros::WallTimer poll_timer_, stats_timer_;
 };
 

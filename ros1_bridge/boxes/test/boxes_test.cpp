@@ -1,6 +1,7 @@
 // coco_boxes_to_detections' logic, checked against numbers worked out by hand. No ROS master:
 // messages are plain structs, depth images are built in memory.
 #include "coco/ros1_bridge/boxes.h"
+#include "coco/ros1_bridge/boxes_pipeline.h"
 
 #include <gtest/gtest.h>
 
@@ -569,6 +570,50 @@ TEST(BoxesConfigTest, ClassesReplaceTheTableAndBadValuesNameTheKey) {
             std::string::npos);
   EXPECT_NE(ConfigError("boxes:\n  depth_topic: \"\"\n").find("must not be empty"),
             std::string::npos);
+}
+
+
+// The node's work without a master: boxes wait for their frame, pair, convert to the map and
+// count; without tf they are dropped and counted; an ObjectCount of 0 is one empty array.
+TEST_F(BoxesScene, ThePipelinePairsConvertsAndCountsWithoutAMaster) {
+  HsrConfig cfg;
+  bool tf_known = true;
+  BoxesPipeline p(cfg, [&](const std::string& frame_id, const ros::Time&) {
+    if (!tf_known) throw std::runtime_error("no transform to " + frame_id);
+    return CameraLookingAlongX();
+  });
+  const auto info = Info(640, 480, 500, 500, 319.5, 239.5);
+  auto boxes = boost::make_shared<darknet_ros_msgs::BoundingBoxes>();
+  boxes->image_header.stamp = image_->header.stamp;
+  boxes->bounding_boxes = {Box("apple", 0.87, 300, 200, 339, 239)};
+  EXPECT_TRUE(p.OnBoxes(boxes, 0.0).empty());  // its frame has not come yet
+  auto out = p.OnDepth(image_, info, 0.01);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].header.frame_id, cfg.frames.map);
+  ASSERT_EQ(out[0].detections.size(), 1u);
+  EXPECT_NEAR(out[0].detections[0].pose.pose.position.x, 2.5, kEps);  // as ConvertBox above
+  EXPECT_NEAR(out[0].detections[0].pose.pose.position.z, 3.06, kEps);
+
+  tf_known = false;
+  auto later = boost::make_shared<sensor_msgs::Image>(*image_);
+  later->header.stamp = ros::Time(101, 0);
+  auto boxes2 = boost::make_shared<darknet_ros_msgs::BoundingBoxes>(*boxes);
+  boxes2->image_header.stamp = later->header.stamp;
+  EXPECT_TRUE(p.OnDepth(later, info, 0.02).empty());
+  EXPECT_TRUE(p.OnBoxes(boxes2, 0.03).empty());  // paired, but no tf: dropped
+  EXPECT_TRUE(p.OnDepth(image_, info, 0.04).empty());  // older than the newest frame
+
+  darknet_ros_msgs::ObjectCount none, three;
+  none.header.stamp = ros::Time(102, 0);
+  three.count = 3;
+  EXPECT_TRUE(p.OnCount(three, ros::Time(103, 0)).empty());
+  out = p.OnCount(none, ros::Time(103, 0));
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].header.stamp, ros::Time(102, 0));
+  EXPECT_TRUE(out[0].detections.empty());
+  EXPECT_EQ(p.stats().Summary(),
+            "2 depth frames, 2 box sets -> 2 arrays (1 detections, 1 empty from ObjectCount); "
+            "dropped: depth_out_of_order=1 no_tf=1; unknown classes: none");
 }
 
 }  // namespace
