@@ -25,24 +25,14 @@
 #      again, within 2 cm;
 #   7. nothing is left running (trap).
 set -u
-if [[ -z "${COCO_IN_NETNS:-}" ]]; then
-  exec unshare -n bash -c 'ip link set lo up && ip route add 224.0.0.0/4 dev lo &&
-    COCO_IN_NETNS=1 exec "$0" "$@"' "$0" "$@"
-fi
-cd "${COCO_SOURCE_DIR:-$(dirname "$0")/../..}" || exit 1
-: "${COCO_BUILD_DIR:=build}"
-if ! COCO_BUILD_DIR_ABS="$(cd "$COCO_BUILD_DIR" 2>/dev/null && pwd)"; then
-  echo "build directory '$COCO_BUILD_DIR' not found (set COCO_BUILD_DIR)"
-  exit 1
-fi
-COCO_BUILD_DIR="$COCO_BUILD_DIR_ABS"
+source "$(dirname "$0")/ros_stack.sh"
+ros_test_enter "$0" "$@"
 for b in coco_boxes_to_detections coco_boxes_scene; do
   if [[ ! -x "$COCO_BUILD_DIR/bin/$b" ]]; then
     echo "missing $COCO_BUILD_DIR/bin/$b: ninja -C $COCO_BUILD_DIR $b"
     exit 1
   fi
 done
-source tests/ros/ros_stack.sh
 ros_stack_init "$COCO_BUILD_DIR/ros_test/hsr_boxes"
 LOG="$ROS_STACK_DIR"
 NODE="$COCO_BUILD_DIR/bin/coco_boxes_to_detections"

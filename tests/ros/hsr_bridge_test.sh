@@ -34,25 +34,14 @@
 # tests/ros/ros_stack.sh and call ros_stack_init, ros_start_roscore, ros_start_fake_hsr,
 # ros_start_bridge, ros_start_proc inside the namespace, as below.
 set -u
-if [[ -z "${COCO_IN_NETNS:-}" ]]; then
-  exec unshare -n bash -c 'ip link set lo up && ip route add 224.0.0.0/4 dev lo &&
-    COCO_IN_NETNS=1 exec "$0" "$@"' "$0" "$@"
-fi
-
-cd "${COCO_SOURCE_DIR:-$(dirname "$0")/../..}" || exit 1
-: "${COCO_BUILD_DIR:=build}"
-if ! COCO_BUILD_DIR_ABS="$(cd "$COCO_BUILD_DIR" 2>/dev/null && pwd)"; then
-  echo "build directory '$COCO_BUILD_DIR' not found (set COCO_BUILD_DIR)"
-  exit 1
-fi
-COCO_BUILD_DIR="$COCO_BUILD_DIR_ABS"
+source "$(dirname "$0")/ros_stack.sh"
+ros_test_enter "$0" "$@"
 for b in coco_ros1_bridge coco_fake_hsr coco_hsr_lcm_client; do
   if [[ ! -x "$COCO_BUILD_DIR/bin/$b" ]]; then
     echo "missing $COCO_BUILD_DIR/bin/$b: ninja -C $COCO_BUILD_DIR $b (needs sim and ros1_bridge)"
     exit 1
   fi
 done
-source tests/ros/ros_stack.sh
 ros_stack_init "$COCO_BUILD_DIR/ros_test/hsr_bridge"
 LOG="$ROS_STACK_DIR"
 SCENARIO=config/scenarios/hsr_apartment.yaml

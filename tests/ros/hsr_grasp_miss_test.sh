@@ -9,14 +9,8 @@
 #     still succeeded (episode line success=1, replans >= 1);
 #   - everything is stopped at the end (ros_stack.sh).
 set -u
-if [[ -z "${COCO_IN_NETNS:-}" ]]; then
-  exec unshare -n bash -c 'ip link set lo up && ip route add 224.0.0.0/4 dev lo &&
-    COCO_IN_NETNS=1 exec "$0" "$@"' "$0" "$@"
-fi
-cd "${COCO_SOURCE_DIR:-$(dirname "$0")/../..}" || exit 1
-: "${COCO_BUILD_DIR:=build}"
-COCO_BUILD_DIR="$(cd "$COCO_BUILD_DIR" && pwd)" || exit 1
-source tests/ros/ros_stack.sh
+source "$(dirname "$0")/ros_stack.sh"
+ros_test_enter "$0" "$@"
 ros_stack_init "$COCO_BUILD_DIR/ros_test/hsr_grasp_miss"
 LOG="$ROS_STACK_DIR"
 SCENARIO=config/scenarios/hsr_apartment.yaml

@@ -1,8 +1,9 @@
-# Shell functions that start a ROS 1 test stack: roscore, the fake HSR and the bridge.
-# Source it from a test that already runs inside a private network namespace
-# (see hsr_bridge_test.sh), so ROS and LCM traffic stays on loopback.
+# Shell functions that start a ROS 1 test stack: roscore, the fake HSR and the bridge, inside
+# a private network namespace, so ROS and LCM traffic stays on loopback.
 #
-#   source tests/ros/ros_stack.sh
+#   source "$(dirname "$0")/ros_stack.sh"
+#   ros_test_enter "$0" "$@"                    # into the namespace, the source root, and an
+#                                               # absolute COCO_BUILD_DIR
 #   ros_stack_init "$COCO_BUILD_DIR/ros_test"   # env, log dir, trap that stops everything
 #   ros_start_roscore                           # waits until the master answers
 #   ros_start_fake_hsr config/scenarios/hsr_apartment.yaml
@@ -14,9 +15,28 @@
 # trap on EXIT), and ros_stack_stop fails if one of them outlives SIGTERM + SIGKILL.
 
 : "${COCO_BUILD_DIR:=build}"
-: "${COCO_SOURCE_DIR:=$(pwd)}"
+: "${COCO_SOURCE_DIR:=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)}"
 ROS_STACK_PIDS=()
 ROS_STACK_NAMES=()
+
+# ros_test_enter SCRIPT ARGS...: the start of every ros test. Runs SCRIPT again inside a
+# private network namespace with loopback multicast (once: COCO_IN_NETNS), then goes to the
+# source root and makes COCO_BUILD_DIR absolute (or fails naming it).
+ros_test_enter() {
+  local script="$1"
+  shift
+  if [[ -z "${COCO_IN_NETNS:-}" ]]; then
+    exec unshare -n bash -c 'ip link set lo up && ip route add 224.0.0.0/4 dev lo &&
+      COCO_IN_NETNS=1 exec "$0" "$@"' "$script" "$@"
+  fi
+  cd "$COCO_SOURCE_DIR" || exit 1
+  local abs
+  if ! abs="$(cd "$COCO_BUILD_DIR" 2>/dev/null && pwd)"; then
+    echo "build directory '$COCO_BUILD_DIR' not found (set COCO_BUILD_DIR)"
+    exit 1
+  fi
+  COCO_BUILD_DIR="$abs"
+}
 
 ros_stack_init() {
   ROS_STACK_DIR="$1"

@@ -10,19 +10,13 @@
 #
 #   COCO_BUILD_DIR=build tests/ros/roslaunch_stack_test.sh     # after catkin_package_test.sh
 set -u
-if [[ -z "${COCO_IN_NETNS:-}" ]]; then
-  exec unshare -n bash -c 'ip link set lo up && ip route add 224.0.0.0/4 dev lo &&
-    COCO_IN_NETNS=1 exec "$0" "$@"' "$0" "$@"
-fi
-cd "${COCO_SOURCE_DIR:-$(dirname "$0")/../..}" || exit 1
-: "${COCO_BUILD_DIR:=build}"
-COCO_BUILD_DIR="$(cd "$COCO_BUILD_DIR" && pwd)" || exit 1
+source "$(dirname "$0")/ros_stack.sh"
+ros_test_enter "$0" "$@"
 WS="$COCO_BUILD_DIR/ros_test/catkin/ws"
 if [[ ! -f "$WS/devel/setup.bash" ]]; then
   echo "FAIL no catkin workspace at $WS (run tests/ros/catkin_package_test.sh first)"; exit 1
 fi
 unset CMAKE_PREFIX_PATH ROS_PACKAGE_PATH PYTHONPATH COCO_DATA_DIR
-source tests/ros/ros_stack.sh
 ros_stack_init "$COCO_BUILD_DIR/ros_test/hsr_roslaunch"
 LOG="$ROS_STACK_DIR"
 set +u  # catkin's setup scripts read unset variables
