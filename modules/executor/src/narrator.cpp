@@ -31,7 +31,10 @@ std::string Describe(const core::Action& a) {
       break;
     case core::ActionKind::kDetect:
       os << " " << a.object << " @ " << a.surface << " (" << a.room << ")";
-      if (a.cost > 0) os << " bel=" << Fixed(1.0 / a.cost, 3);
+      // The belief DetectCost was charged for (the planner's c_a / bel, clipped): the
+      // belief itself, not 1 / cost, which is bel / c_a and wrong again under the clip.
+      if (a.belief > 0) os << " bel=" << Fixed(a.belief, 3);
+      if (a.cost > 0) os << " cost=" << Fixed(a.cost, 1);
       if (a.head_height_m > 0.0) os << " head " << Fixed(a.head_height_m, 2) << " m";
       break;
     case core::ActionKind::kPick:

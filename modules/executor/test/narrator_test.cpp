@@ -44,5 +44,37 @@ surfaces:
   EXPECT_NE(out.str().find("belief apple (seq 3): table/kitchen 0.600"), std::string::npos) << out.str();
 }
 
+
+// A detect line shows the belief the plan charged DetectCost for: with c_a = 8 and
+// bel(x_r, x_s) = 0.25 the cost is 32 and the line says bel=0.250 (1 / cost would be 0.031);
+// under the clip (bel 0.001, cost min(1000, 8000) = 1000) still bel=0.001.
+TEST(Narrator, DetectLinePrintsTheChargedBelief) {
+  core::Plan plan;
+  plan.request_id = 7;
+  plan.status = core::PlanStatus::kSolved;
+  core::Action d;
+  d.kind = core::ActionKind::kDetect;
+  d.object = "apple";
+  d.surface = "table";
+  d.room = "kitchen";
+  d.belief = 0.25;
+  d.cost = 8.0 / 0.25;
+  core::Action clipped = d;
+  clipped.surface = "bench";
+  clipped.belief = 0.001;
+  clipped.cost = 1000.0;
+  plan.actions = {d, clipped};
+  std::ostringstream out;
+  Narrator n("apple", "", &out);
+  n.OnPlan(plan);
+  n.OnCommand(1, d);
+  const std::string text = out.str();
+  EXPECT_NE(text.find("detect apple @ table (kitchen) bel=0.250 cost=32.0"), std::string::npos)
+      << text;
+  EXPECT_NE(text.find("detect apple @ bench (kitchen) bel=0.001 cost=1000.0"), std::string::npos)
+      << text;
+  EXPECT_EQ(text.find("bel=0.031"), std::string::npos) << text;
+}
+
 }  // namespace
 }  // namespace coco::executor
