@@ -8,6 +8,10 @@ coco_script_test(NAME lcm_spy
 coco_script_test(NAME plots_quality
   COMMAND ${CMAKE_SOURCE_DIR}/tests/integration/plots_quality_test.sh
   LABELS unit TIMEOUT 120)
+# scripts/test.sh fails on a skipped test unless COCO_ALLOW_SKIPS=1 (a tiny project of its own).
+coco_script_test(NAME test_sh_skips
+  COMMAND ${CMAKE_SOURCE_DIR}/tests/integration/test_sh_skips_test.sh
+  LABELS unit TIMEOUT 60)
 coco_script_test(NAME standin_config
   COMMAND ${CMAKE_SOURCE_DIR}/tests/integration/standin_config_test.sh
   LABELS unit TIMEOUT 60)
