@@ -126,12 +126,30 @@ PriorCalibration ParsePriorCalibration(const std::string& yaml_text, const std::
   return c;
 }
 
-PriorCalibration LoadPriorCalibration(const std::string& path) {
+bool IsFitSplit(const std::string& split) { return split == "train" || split == "val"; }
+
+PriorCalibration LoadPriorCalibration(const std::string& path, const std::string& expected_model) {
   core::ConfigReader r = core::ConfigReader::FromFile(path);
   PriorCalibration c;
   c.Read(r);
   r.Finish();
+  if (expected_model.empty()) return c;
+  core::ConfigReader f = r.Section("fit");
+  if (!IsFitSplit(c.fit.split))
+    f.Fail("split", "the calibration was fitted on '" + c.fit.split +
+                        "'; a calibration is fitted on train or val data only, never on the "
+                        "objects that are reported (test, or all, which holds them)");
+  if (c.fit.model != expected_model)
+    f.Fail("model", "the calibration was fitted for '" + c.fit.model + "', but the config asks " +
+                        "'" + expected_model + "' (llm.model, llm.prior_mode, llm.prior_examples): " +
+                        "fit one for this model (coco_bench --fit-calibration, coco_prior_eval " +
+                        "--fit-calibration) or point llm.prior_calibration at its file");
   return c;
+}
+
+std::string CalibrationModelTag(const std::string& model, const std::string& prior_mode,
+                                int prior_examples) {
+  return model + " (" + prior_mode + ", examples " + std::to_string(prior_examples) + ")";
 }
 
 std::string PriorCalibrationToYaml(const PriorCalibration& c) {

@@ -99,7 +99,8 @@ Gateway::Gateway(LlmConfig cfg) : cfg_(std::move(cfg)) {
                                   cfg_.prior_data_split, cfg_.prior_data_normalisation);
   if (cfg_.prior_source == "calibrated")
     calibration_ = std::make_unique<const PriorCalibration>(
-        LoadPriorCalibration(cfg_.prior_calibration));
+        LoadPriorCalibration(cfg_.prior_calibration,
+                             CalibrationModelTag(cfg_.model, cfg_.prior_mode, cfg_.prior_examples)));
 }
 
 Gateway::~Gateway() = default;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <random>
 
 #include "coco/core/config.h"
@@ -186,6 +187,54 @@ TEST(Calibration, FileRoundTripsAndBadFilesNameFileLineAndKey) {
                                      "uniform_weight: 1.5}\n" + good_surface, "b.yaml"),
                core::ConfigError);
   EXPECT_THROW(ParsePriorCalibration(good_surface, "b.yaml"), core::ConfigError);  // no room
+}
+
+
+// Loading a calibration checks what it was fitted on against the config that uses it: a
+// file fitted on test (or all, which holds test) or for another model is an error naming the
+// file and the key; the committed files pass for their own models.
+TEST(Calibration, LoadingChecksTheSplitAndTheModel) {
+  const std::string dir = ::testing::TempDir();
+  auto write = [&](const std::string& name, const std::string& split, const std::string& model) {
+    const std::string path = dir + "/" + name;
+    std::ofstream(path) << "room: {model_exponent: 1, base_rate_exponent: 0, uniform_weight: 0}\n"
+                           "surface: {model_exponent: 1, base_rate_exponent: 0, uniform_weight: 0}\n"
+                           "fit:\n  world: benchmark\n  split: \"" << split << "\"\n  model: \""
+                        << model << "\"\n";
+    return path;
+  };
+  const std::string tag = CalibrationModelTag("gemma-3-270m-q4_k_m", "cloze", 4);
+  EXPECT_EQ(tag, "gemma-3-270m-q4_k_m (cloze, examples 4)");
+  EXPECT_NO_THROW(LoadPriorCalibration(write("ok.yaml", "val", tag), tag));
+  EXPECT_NO_THROW(LoadPriorCalibration(write("train.yaml", "train", tag), tag));
+  for (const std::string split : {"test", "all"}) {
+    const std::string path = write(split + ".yaml", split, tag);
+    try {
+      LoadPriorCalibration(path, tag);
+      FAIL() << "a calibration fitted on " << split << " was accepted";
+    } catch (const core::ConfigError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find(path + ":"), std::string::npos) << m;
+      EXPECT_NE(m.find("key 'fit.split'"), std::string::npos) << m;
+    }
+    EXPECT_NO_THROW(LoadPriorCalibration(path));  // reading it as a file is fine
+  }
+  const std::string other = write("other.yaml", "val", tag);
+  try {
+    LoadPriorCalibration(other, CalibrationModelTag("annotator-standin-q1.00", "mcqa", 0));
+    FAIL() << "a calibration of another model was accepted";
+  } catch (const core::ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("key 'fit.model'"), std::string::npos) << m;
+    EXPECT_NE(m.find("annotator-standin-q1.00 (mcqa, examples 0)"), std::string::npos) << m;
+  }
+  // The repository's files, each for the model of the config that names it.
+  EXPECT_NO_THROW(LoadPriorCalibration("config/priors/gemma_bench.yaml", tag));
+  EXPECT_NO_THROW(LoadPriorCalibration("config/priors/gemma_housekeep.yaml", tag));
+  const std::string standin = CalibrationModelTag("annotator-standin-q1.00", "mcqa", 0);
+  EXPECT_NO_THROW(LoadPriorCalibration("config/priors/standin_q1_bench.yaml", standin));
+  EXPECT_NO_THROW(LoadPriorCalibration("config/priors/standin_q1_housekeep.yaml", standin));
+  EXPECT_THROW(LoadPriorCalibration("config/priors/gemma_bench.yaml", standin), core::ConfigError);
 }
 
 }  // namespace

@@ -183,7 +183,7 @@ std::string FitCalibration(Gateway& model_gw, const PriorData& data, const std::
   CalibrationProvenance prov;
   prov.world = "housekeep";
   prov.split = split;
-  prov.model = mc.model + " (" + mc.prior_mode + ", examples " + std::to_string(mc.prior_examples) + ")";
+  prov.model = CalibrationModelTag(mc.model, mc.prior_mode, mc.prior_examples);
   prov.command = command;
   coco::core::WriteFileAtomic(out, PriorCalibrationToYaml(FromFits(fr, fs, prov)));
   std::ostringstream o;
@@ -294,8 +294,9 @@ int main(int argc, char** argv) {
     }
 
     if (!fit_calibration.empty()) {
-      if (split == "test")
-        throw std::invalid_argument("--fit-calibration: fit on --split val, never on test");
+      if (!IsFitSplit(split))
+        throw std::invalid_argument("--fit-calibration: --split " + split + ": fit on val (or "
+                                    "train) objects, never on test or all (which holds test)");
       LlmConfig mc = cfg;
       mc.prior_source = "model";
       Gateway gw(mc);

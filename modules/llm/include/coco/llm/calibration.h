@@ -71,8 +71,17 @@ struct PriorCalibration {
                             const std::vector<double>& base, double floor) const;
 };
 
-/// Reads a calibration file. Throws core::ConfigError naming file:line:col and the key.
-PriorCalibration LoadPriorCalibration(const std::string& path);
+/// Reads a calibration file. Throws core::ConfigError naming file:line:col and the key. With
+/// `expected_model` (CalibrationModelTag of the config that will use it), also checks that
+/// the file was fitted on train or val data (fit.split) for that model (fit.model).
+PriorCalibration LoadPriorCalibration(const std::string& path,
+                                      const std::string& expected_model = "");
+/// The splits a calibration may be fitted on: train and val (never test, nor all, which
+/// holds the test objects).
+bool IsFitSplit(const std::string& split);
+/// What fit.model says of the model a calibration is fitted for: "MODEL (MODE, examples N)".
+std::string CalibrationModelTag(const std::string& model, const std::string& prior_mode,
+                                int prior_examples);
 PriorCalibration ParsePriorCalibration(const std::string& yaml_text, const std::string& source);
 /// The file text (round-trips through ParsePriorCalibration).
 std::string PriorCalibrationToYaml(const PriorCalibration& c);
