@@ -79,7 +79,7 @@ llm:
     plant, houseplant, rug, curtain, towel, battery, remote_control, charger, phone, book, cup,
     mug, water_bottle, shoe, coat_hanger, mirror]
   # LGBU (Appendix C): the context prompt, answered like the priors (cloze here, mcqa: GPT-4o).
-  lgbu_mode: mcqa   # the paper (the stand-in answers LGBU uniformly)
+  lgbu_mode: mcqa   # the paper (the stand-in answers LGBU from the annotators and the observation)
   lgbu_orders: 1               # cyclic option orders averaged (lgbu_mode mcqa)
   cache_path: "build/llm_cache.sqlite"   # SQLite response cache ("" = off)
   node_workers: 1

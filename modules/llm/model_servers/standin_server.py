@@ -32,8 +32,30 @@ Answers (the last user message):
     Next-token distribution: 0.99 * d on the letters "A", "B", ... and 0.01 spread over three
     filler tokens (" The", "I", "("; "The" instead of "I" when "I" is an option letter), as a
     real model leaks mass; logprob = ln(max(p, 1e-12)).
-  - any other lettered prompt (lines "(A) ...", e.g. LGBU): uniform letters. The stand-in knows
-    nothing about observations, so LGBU through it is uninformative by construction.
+  - LGBU (prompts.cpp LgbuUserPrompt: "- Current belief about <object>: <belief>", then
+    "- observation_location:", "- visibility:", "- result:", "- co_detected:" lines and the
+    "(A) option" lines): the exact Bayes update of the stated belief by the stated observation,
+    with the annotators' common sense weighted in where the belief is uncertain. Parsed:
+      belief_i: the "<option>: <p>" pairs of the belief line, matched to the options by text
+        (case, spaces and underscores ignored, so per option, not per letter: any cyclic order
+        gets the same per-option answer); an option missing from the belief gets the mean of
+        the options' given values, uniform if none parse; floored at 1e-3, normalised;
+      observation_location: an option's text, else ("nowhere" or no option) no observation;
+      visibility v: a number in [0, 1]; result: "found" | "not found" (either malformed or a
+        line missing: 400 invalid_request_error naming the field; co_detected is not used).
+    Likelihood (the paper's visibility-aware model, eq. 6, p_fn = p_fp = 0.01,
+    v_eff = max(v, 1e-3)): the observed option: found (1 - p_fn) v_eff, not found
+    (1 - v) + v p_fn; every other option: found p_fp v_eff, not found 1 - v p_fp; no
+    observation: 1 for every option.
+    u = H(belief) / ln(n) (normalised entropy over the n options; n = 1: u = 0).
+    Answer d = normalise(lik_i * belief_i * h'_i ** u), h' = the MCQA answer above for the
+    same object and options at the same quality (confusion, tau and the 1e-3 offset included,
+    deterministic from the same sha256(seed, object)). Q = 0 gives uniform letters. Emitted
+    exactly like the MCQA answer (0.99 d on the letters, 0.01 on the fillers).
+    This is still a reference, not a model: the annotators plus exact Bayes arithmetic, an
+    upper reference for what a model's LGBU answer could be, not a model's result. (For
+    0 < Q < 1 the quality knob degrades only h'; the Bayes arithmetic stays exact.)
+  - any other lettered prompt (lines "(A) ..."): uniform letters.
   - anything else: content "unknown", logprob 0.
 """
 
@@ -58,11 +80,17 @@ from json_http import JsonHandler  # noqa: E402
 BASE_MODEL = "annotator-standin"
 MODEL_RE = re.compile(r"^annotator-standin(?:-q([0-9]+(?:\.[0-9]*)?|\.[0-9]+))?$")
 MCQA_RE = re.compile(r"Predict the location of (.+?)\.\s*\n")
+LGBU_RE = re.compile(r"^[ \t]*-[ \t]*Current belief about (.+?):[ \t]*(.*?)[ \t\r]*$", re.M)
+BELIEF_PAIR_RE = re.compile(r"([^,:]+?)\s*:\s*([0-9]*\.?[0-9]+(?:[eE][-+]?[0-9]+)?)")
+NUMBER_RE = re.compile(r"^\+?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][-+]?[0-9]+)?$")
 OPTION_RE = re.compile(r"^\(([A-Z])\) (.*\S)\s*$")
 MAX_TOP_LOGPROBS = 20  # OpenAI's limit
 LETTER_MASS = 0.99
 FILLERS = (" The", "I", "(")
 OFFSET = 1e-3
+P_FN = P_FP = 0.01       # the paper's false negative / false positive rates (Sec. III)
+MIN_VISIBILITY = 1e-3    # v_eff = max(v, this) in the "found" cases
+BELIEF_FLOOR = 1e-3      # belief values below this are raised to it before use
 LOGPROB_FLOOR = 1e-12
 ROLES = ("system", "developer", "user", "assistant", "tool", "function")
 
@@ -195,7 +223,8 @@ def mcqa_answer(ann, obj, options, quality, seed):
 
 
 def parse_prompt(text):
-    """("mcqa", object, [options]) | ("lettered", None, [options]) | ("other", None, [])."""
+    """("mcqa", object, [options]) | ("lgbu", object, [options]) | ("lettered", None, [options])
+    | ("other", None, [])."""
     options = []
     for line in text.splitlines():
         m = OPTION_RE.match(line.strip())
@@ -210,6 +239,9 @@ def parse_prompt(text):
         if len(words) > 1 and words[0].lower() in ("a", "an", "the"):
             words = words[1:]
         return "mcqa", snake(" ".join(words)), options
+    lgbu = LGBU_RE.findall(text)
+    if lgbu and lgbu[-1][0].strip():  # the last belief line, as parse_lgbu reads it
+        return "lgbu", snake(lgbu[-1][0]), options
     return "lettered", None, options
 
 
@@ -224,6 +256,100 @@ def token_distribution(d):
 
 def entry(token, logprob):
     return {"token": token, "logprob": logprob, "bytes": list(token.encode("utf-8"))}
+
+
+# ------------------------------------------------------------------------------ the LGBU answer
+
+def option_key(text):
+    """An option's text compared case- and underscore-insensitively ("Living room" ==
+    "living_room" == "living room")."""
+    return " ".join(text.replace("_", " ").lower().split())
+
+
+def lgbu_field(text, name, param):
+    """The value of the (last) context line "- NAME: value"; a 400 naming the field when
+    missing."""
+    found = re.findall(r"^[ \t]*-[ \t]*%s:[ \t]*(.*?)[ \t\r]*$" % re.escape(name), text, re.M)
+    if not found:
+        raise ApiError(400, "Invalid LGBU prompt in '%s': the line '- %s: ...' is missing."
+                       % (param, name), param, "invalid_value")
+    return found[-1]
+
+
+def parse_lgbu(text, options, param):
+    """The observation of an LGBU user message (prompts.cpp LgbuUserPrompt): (belief over the
+    options, index of the observed option or None, visibility, found). Malformed fields are a
+    400 naming the field (param = the message's content)."""
+    belief_text = LGBU_RE.findall(text)[-1][1]
+    pairs = {}
+    for b in BELIEF_PAIR_RE.finditer(belief_text):
+        value = float(b.group(2))
+        if math.isfinite(value):
+            pairs.setdefault(option_key(b.group(1)), value)
+    keys = [option_key(o) for o in options]
+    given = [pairs[k] for k in keys if k in pairs]
+    if given:
+        fill = sum(given) / len(given)
+        belief = [pairs.get(k, fill) for k in keys]
+    else:
+        belief = [1.0] * len(options)
+    belief = normalise([max(b, BELIEF_FLOOR) for b in belief])
+
+    location = option_key(lgbu_field(text, "observation_location", param))
+    observed = keys.index(location) if location in keys and location != "nowhere" else None
+
+    raw = lgbu_field(text, "visibility", param)
+    v = float(raw) if NUMBER_RE.match(raw) else float("nan")
+    if not (math.isfinite(v) and 0.0 <= v <= 1.0):
+        raise ApiError(400, "Invalid LGBU prompt in '%s': 'visibility' must be a number in "
+                       "[0, 1], got '%s'." % (param, raw), param, "invalid_value")
+
+    raw = lgbu_field(text, "result", param)
+    result = " ".join(raw.lower().split())
+    if result not in ("found", "not found"):
+        raise ApiError(400, "Invalid LGBU prompt in '%s': 'result' must be 'found' or "
+                       "'not found', got '%s'." % (param, raw), param, "invalid_value")
+    return belief, observed, v, result == "found"
+
+
+def observation_likelihood(n, observed, v, found):
+    """P(z | x = option i, v) for the n options, the paper's visibility-aware model (eq. 6)
+    with p_fn = p_fp = 0.01; 1 everywhere when the observed location is no option."""
+    if observed is None:
+        return [1.0] * n
+    v_eff = max(v, MIN_VISIBILITY)
+    if found:
+        at, other = (1.0 - P_FN) * v_eff, P_FP * v_eff
+    else:
+        at, other = (1.0 - v) + v * P_FN, 1.0 - v * P_FP
+    return [at if i == observed else other for i in range(n)]
+
+
+def normalised_entropy(p):
+    """H(p) / ln(n) in [0, 1]; 0 for a single option."""
+    if len(p) < 2:
+        return 0.0
+    h = -sum(x * math.log(x) for x in p if x > 0.0)
+    return min(1.0, max(0.0, h / math.log(len(p))))
+
+
+def lgbu_answer(ann, obj, options, text, quality, seed, param):
+    """d over the options for an LGBU prompt, and a dict for the log.
+
+    d = normalise(lik_i * belief_i * h'_i ** u): the exact Bayes update of the stated belief
+    by the stated observation, with the annotators' h' (the MCQA answer for this object and
+    these options at this quality: confusion, tau and offset included) weighted by the
+    belief's normalised entropy u. Q = 0: uniform."""
+    belief, observed, v, found = parse_lgbu(text, options, param)
+    n = len(options)
+    if quality <= 0.0:
+        return [1.0 / n] * n, {"u": float("nan"), "used": obj, "tau": 0.0,
+                               "observed": observed, "v": v, "found": found}
+    lik = observation_likelihood(n, observed, v, found)
+    u = normalised_entropy(belief)
+    h, used, tau, _ = mcqa_answer(ann, obj, options, quality, seed)
+    d = normalise([lik[i] * belief[i] * h[i] ** u for i in range(n)])
+    return d, {"u": u, "used": used, "tau": tau, "observed": observed, "v": v, "found": found}
 
 
 # ------------------------------------------------------------------------------ the request
@@ -282,7 +408,7 @@ def validate(req, default_quality):
                        "Invalid 'messages': expected a non-empty array of messages.",
                        "messages", "missing_required_parameter" if msgs is None else
                        "invalid_type")
-    texts, user = [], None
+    texts, user, user_index = [], None, len(msgs) - 1
     for i, m in enumerate(msgs):
         if not isinstance(m, dict) or not isinstance(m.get("role"), str):
             raise ApiError(400, "Invalid 'messages[%d]': expected an object with 'role'." % i,
@@ -297,7 +423,7 @@ def validate(req, default_quality):
         t = message_text(m["content"])
         texts.append(t)
         if m["role"] == "user":
-            user = t
+            user, user_index = t, i
     logprobs = req.get("logprobs")
     if logprobs is not None and not isinstance(logprobs, bool):
         raise ApiError(400, "Invalid type for 'logprobs': expected a boolean.", "logprobs",
@@ -340,7 +466,8 @@ def validate(req, default_quality):
     quality = model_quality(req["model"], default_quality)  # after the parameter checks
     return quality, (user if user is not None else texts[-1]), "\n".join(texts), {
         "logprobs": logprobs is True, "top": top or 0, "max_tokens": max_tokens,
-        "temperature": float(temperature), "seed": seed}
+        "temperature": float(temperature), "seed": seed,
+        "prompt_param": "messages[%d].content" % user_index}
 
 
 def complete(req, ann, default_quality, seed, fingerprint, log):
@@ -348,6 +475,9 @@ def complete(req, ann, default_quality, seed, fingerprint, log):
     kind, obj, options = parse_prompt(user)
     if kind == "mcqa":
         d, used, tau, okind = mcqa_answer(ann, obj, options, quality, seed)
+        dist = token_distribution(d)
+    elif kind == "lgbu":
+        d, info = lgbu_answer(ann, obj, options, user, quality, seed, par["prompt_param"])
         dist = token_distribution(d)
     elif kind == "lettered":
         dist = token_distribution([1.0 / len(options)] * len(options))
@@ -366,6 +496,14 @@ def complete(req, ann, default_quality, seed, fingerprint, log):
             log("object=%s kind=%s quality=%.2f top=%s%s tau=%.3f" % (
                 obj, okind, quality, ranked[0][0],
                 "" if used == obj else " confused_with=" + used, tau))
+        elif kind == "lgbu":
+            log("prompt=lgbu object=%s quality=%.2f observed=%s v=%.2f result=%s u=%.3f top=%s%s"
+                " tau=%.3f" % (
+                    obj, quality, "none" if info["observed"] is None else
+                    chr(ord("A") + info["observed"]), info["v"],
+                    "found" if info["found"] else "not_found", info["u"], ranked[0][0],
+                    "" if info["used"] == obj else " confused_with=" + info["used"],
+                    info["tau"]))
         else:
             log("prompt=%s quality=%.2f top=%s" % (kind, quality, ranked[0][0]))
     logprobs = None

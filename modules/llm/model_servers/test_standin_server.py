@@ -41,6 +41,41 @@ def mcqa(obj_with_article, options):
             % (obj_with_article, lines))
 
 
+LGBU_SYSTEM = ("You will receive:\n"
+               "- Current belief about where an object might be located.\n"
+               "- observation_location: the location that was just inspected.\n"
+               "- visibility: how much of the location was visible. 0 means not visible at "
+               "all, 1 means fully visible.\n"
+               "- result: whether the object was found there.\n"
+               "- co_detected: other objects found at the same location.\n"
+               "Based on this information and common sense, predict where the object is most "
+               "likely to be now. Choose the most likely location from the given options.")
+
+
+def lgbu(obj, belief, location, visibility, result, options, co_detected="none"):
+    """The gateway's LGBU user message (prompts.cpp LgbuUserPrompt); visibility is a string
+    (the gateway prints "%.2f")."""
+    lines = "".join("(%s) %s\n" % (chr(ord("A") + i), o) for i, o in enumerate(options))
+    return ("- Current belief about %s: %s\n- observation_location: %s\n- visibility: %s\n"
+            "- result: %s\n- co_detected: %s\nGiven this information, where is %s most "
+            "likely to be?\n%sReturn the letter that represents the location:"
+            % (obj, belief, location, visibility, result, co_detected, obj, lines))
+
+
+def lgbu_body(model, prompt, **kw):
+    """What the gateway's lettered LGBU path sends: the system prompt, then the user prompt."""
+    b = body(model, prompt, **kw)
+    b["messages"] = [{"role": "system", "content": LGBU_SYSTEM}] + b["messages"]
+    return b
+
+
+def letter_mass(reply, n):
+    """The raw probabilities of the letters A.. (not renormalised)."""
+    top = reply["choices"][0]["logprobs"]["content"][0]["top_logprobs"]
+    lp = {t["token"]: t["logprob"] for t in top}
+    return [math.exp(lp.get(chr(ord("A") + i), -math.inf)) for i in range(n)]
+
+
 def body(model, prompt, **kw):
     b = {"model": model, "messages": [{"role": "user", "content": prompt}], "max_tokens": 1,
          "temperature": 0.0, "logprobs": True, "top_logprobs": 20, "seed": 1}
@@ -216,6 +251,151 @@ class StandinServer(unittest.TestCase):
         self.assertEqual(c["message"]["content"], "unknown")
         self.assertEqual(c["logprobs"]["content"][0]["top_logprobs"],
                          [{"token": "unknown", "logprob": 0.0, "bytes": list(b"unknown")}])
+
+    # ---------------------------------------------------------------- LGBU
+
+    def lgbu_probs(self, model, prompt, n):
+        code, r = self.chat(lgbu_body(model, prompt))
+        self.assertEqual(code, 200, r)
+        return letter_probs(r, n)
+
+    def test_lgbu_worked_example(self):
+        # Apple, two rooms, quality 1 (tau = 1, never confused), seed irrelevant at Q = 1.
+        #   h  (TABLE: kitchen 0.6, living_room 0.2) = [0.75, 0.25];
+        #   h' = normalise(h + 0.001) = [0.751, 0.251] / 1.002.
+        #   Likelihood, v = 0.8, not found, p_fn = p_fp = 0.01:
+        #     kitchen (observed):  (1 - 0.8) + 0.8 * 0.01 = 0.208
+        #     living room:         1 - 0.8 * 0.01        = 0.992
+        #   belief [0.5, 0.5]: u = ln 2 / ln 2 = 1, so h'^u = h'.
+        #   d proportional to [0.208 * 0.5 * 0.751, 0.992 * 0.5 * 0.251] / 1.002
+        #     proportional to [0.156208, 0.248992] (sum 0.4052)
+        #     = [0.385508391, 0.614491609]
+        #   Letters carry 0.99 of the mass: A = 0.381653307, B = 0.608346693.
+        prompt = lgbu("apple", "kitchen: 0.50, living room: 0.50", "kitchen", "0.80",
+                      "not found", ["Kitchen", "Living room"], "banana, mug")
+        code, r = self.chat(lgbu_body("annotator-standin-q1.00", prompt))
+        self.assertEqual(code, 200, r)
+        got = letter_mass(r, 2)
+        self.assertAlmostEqual(got[0], 0.99 * 0.156208 / 0.4052, delta=1e-6)
+        self.assertAlmostEqual(got[1], 0.99 * 0.248992 / 0.4052, delta=1e-6)
+        self.assertAlmostEqual(got[0], 0.381653307, delta=1e-6)
+        self.assertAlmostEqual(got[1], 0.608346693, delta=1e-6)
+        self.assertEqual(r["choices"][0]["message"]["content"], "B")
+        # The same schema as the MCQA answer: 2 letters + 3 fillers, total mass 1.
+        top = r["choices"][0]["logprobs"]["content"][0]["top_logprobs"]
+        self.assertEqual(len(top), 5)
+        self.assertAlmostEqual(sum(math.exp(t["logprob"]) for t in top), 1.0, places=9)
+
+    def test_lgbu_found_at_the_inspected_surface(self):
+        # The kitchen's surfaces (the table is not in TABLE: the mean of the apple's
+        # receptacle weights, 0.433); found on the table, the annotators' second choice.
+        opts = ["Counter in kitchen", "Sink in kitchen", "Table in kitchen"]
+        belief = "counter in kitchen: 0.33, sink in kitchen: 0.33, table in kitchen: 0.33"
+        for vis in ("0.73", "0.05", "0.00"):  # v = 0: v_eff = 0.001, the same ratio 99
+            p = self.lgbu_probs("annotator-standin", lgbu(
+                "apple", belief, "table in kitchen", vis, "found", opts), 3)
+            self.assertGreaterEqual(p[2], 0.95, vis)
+        # Found on the sink, which both the belief (0.30) and the annotators (0.1) disfavour:
+        # the likelihood ratio of a detection is (1 - p_fn) / p_fp = 99, so the answer is the
+        # sink, but the annotators weigh in (u = H(0.7, 0.3) / ln 2 = 0.881291):
+        #   sink / counter = (0.99 * 0.3) / (0.01 * 0.7) * (0.101 / 0.901) ** 0.881291
+        #                  = 42.428571 * 0.145381 = 6.16831  ->  p(sink) = 0.86050
+        prompt = lgbu("apple", "counter in kitchen: 0.70, sink in kitchen: 0.30",
+                      "sink in kitchen", "0.73", "found", opts[:2])
+        p = self.lgbu_probs("annotator-standin", prompt, 2)
+        self.assertAlmostEqual(p[1], 0.86050, delta=1e-4)
+
+    def test_lgbu_peaked_belief_follows_bayes_not_the_annotators(self):
+        # The belief is sure of the bathroom, which the annotators rule out for an apple
+        # (weight 0); a miss in the kitchen (v = 0.5) does not change that.
+        opts = ["Kitchen", "Living room", "Bathroom"]
+        belief = [0.01, 0.01, 0.98]
+        prompt = lgbu("apple", "kitchen: 0.01, living room: 0.01, bathroom: 0.98", "kitchen",
+                      "0.50", "not found", opts)
+        p = self.lgbu_probs("annotator-standin", prompt, 3)
+        lik = [(1 - 0.5) + 0.5 * 0.01, 1 - 0.5 * 0.01, 1 - 0.5 * 0.01]
+        bayes = [l * b for l, b in zip(lik, belief)]
+        bayes = [x / sum(bayes) for x in bayes]
+        u = -sum(b * math.log(b) for b in belief) / math.log(3)
+        self.assertLess(u, 0.11)
+        self.assertEqual(p.index(max(p)), 2)
+        self.assertGreater(p[2], 0.95)
+        for got, want in zip(p, bayes):
+            self.assertAlmostEqual(got, want, delta=0.02)
+        # The annotators alone (MCQA) put the bathroom near 0.
+        _, r = self.chat(body("annotator-standin", mcqa("an apple", opts)))
+        self.assertLess(letter_probs(r, 3)[2], 0.01)
+
+    def test_lgbu_no_observation_is_the_mcqa_answer(self):
+        # Uniform belief (u = 1; the bathroom is missing from the belief and gets the mean of
+        # the given values) and no observation ("nowhere", likelihood 1): d = h', the MCQA
+        # answer for the same object and options, at every quality (confusion and tau too).
+        opts = ["Kitchen", "Living room", "Bathroom"]
+        prompt = lgbu("toaster", "kitchen: 0.33, living room: 0.33", "nowhere", "0.00",
+                      "not found", opts)
+        for model in ("annotator-standin", "annotator-standin-q0.50", "annotator-standin-q0.20"):
+            p = self.lgbu_probs(model, prompt, 3)
+            _, r = self.chat(body(model, mcqa("a toaster", opts)))
+            for got, want in zip(p, letter_probs(r, 3)):
+                self.assertAlmostEqual(got, want, delta=1e-9, msg=model)
+        # An observed location that is no option is no observation either.
+        p = self.lgbu_probs("annotator-standin", lgbu(
+            "toaster", "kitchen: 0.33, living room: 0.33, bathroom: 0.33", "garage", "0.90",
+            "not found", opts), 3)
+        _, r = self.chat(body("annotator-standin", mcqa("a toaster", opts)))
+        for got, want in zip(p, letter_probs(r, 3)):
+            self.assertAlmostEqual(got, want, delta=1e-9)
+
+    def test_lgbu_quality_zero_is_uniform(self):
+        for result in ("found", "not found"):
+            prompt = lgbu("apple", "kitchen: 0.10, living room: 0.20, bathroom: 0.70",
+                          "bathroom", "0.90", result, ["Kitchen", "Living room", "Bathroom"])
+            code, r = self.chat(lgbu_body("annotator-standin-q0.00", prompt))
+            self.assertEqual(code, 200, r)
+            got = letter_mass(r, 3)
+            for x in got:
+                self.assertAlmostEqual(x, 0.99 / 3, places=12)
+
+    def test_lgbu_option_order_invariance(self):
+        opts = ["Kitchen", "Living room", "Bathroom"]
+        belief = "kitchen: 0.20, living room: 0.50, bathroom: 0.30"
+        for model in ("annotator-standin", "annotator-standin-q0.50"):
+            for loc, vis, res in (("living room", "0.60", "not found"),
+                                  ("bathroom", "0.40", "found")):
+                per_option = None
+                for k in range(3):
+                    shown = opts[k:] + opts[:k]
+                    p = self.lgbu_probs(model, lgbu("apple", belief, loc, vis, res, shown), 3)
+                    this = {o: x for o, x in zip(shown, p)}
+                    if per_option is None:
+                        per_option = this
+                    for o in opts:
+                        self.assertAlmostEqual(this[o], per_option[o], delta=1e-9,
+                                               msg="%s %s order %d" % (model, o, k))
+
+    def test_lgbu_malformed(self):
+        opts = ["Kitchen", "Living room"]
+        good = dict(obj="apple", belief="kitchen: 0.50, living room: 0.50", location="kitchen",
+                    visibility="0.80", result="not found", options=opts)
+        for field, value in (("visibility", "abc"), ("visibility", "1.50"),
+                             ("visibility", "nan"), ("result", "maybe")):
+            prompt = lgbu(**dict(good, **{field: value}))
+            code, r = self.chat(lgbu_body("annotator-standin", prompt))
+            self.assertEqual(code, 400, (field, value, r))
+            self.assertEqual(set(r["error"]), {"message", "type", "param", "code"})
+            self.assertEqual(r["error"]["type"], "invalid_request_error")
+            self.assertEqual(r["error"]["param"], "messages[1].content")
+            self.assertIn("'%s'" % field, r["error"]["message"])
+            self.assertIn(value, r["error"]["message"])
+        # A missing line names the field too.
+        prompt = lgbu(**good).replace("- visibility: 0.80\n", "")
+        code, r = self.chat(lgbu_body("annotator-standin", prompt))
+        self.assertEqual(code, 400, r)
+        self.assertIn("visibility", r["error"]["message"])
+        # The server is still up and answers the good prompt.
+        self.assertEqual(self.request("/health"), (200, {"status": "ok"}))
+        code, _ = self.chat(lgbu_body("annotator-standin", lgbu(**good)))
+        self.assertEqual(code, 200)
 
     def test_validation(self):
         prompt = mcqa("an apple", ["Kitchen", "Bathroom"])
