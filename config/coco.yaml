@@ -108,6 +108,17 @@ estimator:
   seed: 0                       # 0 = derive from the top-level seed
   node_resend_period_s: 2.0     # coco_estimator: re-ask unanswered LLM queries [s]
   node_publish_period_s: 1.0    # coco_estimator: re-publish the belief [s]
+  node_memory_period_s: 2.0     # coco_estimator: publish the household memory (COCO_MEMORY) [s]
+  memory:                       # the household memory: what earlier tasks saw (docs/estimator.md)
+    enabled: true               # a robot lives in one home; false: every task from its prior
+    cell_m: 0.25                # memory cells on surface tops, at most this side [m]
+    max_cells_per_surface: 32
+    max_entries: 1024           # beyond: the oldest is folded into the next look at its surface
+    move_rate_prior_per_h: 0.1  # prior median of how often people move an object [1/h] ...
+    move_rate_prior_log10_sd: 1.0   # ... and its spread (log10); learned from surprises
+    move_rate_min_per_h: 0.0001 # the grid the rate is learned on [1/h]
+    move_rate_max_per_h: 100.0
+    move_rate_grid: 25
 
 executor:
   replan_limit: 100             # the episode fails after this many replans (the paper: 100)

@@ -22,6 +22,9 @@ set(COCO_LCM_FILES
   task_t.lcm
   heartbeat_t.lcm
   sim_scenario_t.lcm
+  remembered_object_t.lcm
+  memory_t.lcm
+  memory_command_t.lcm
 )
 set(GEN_DIR ${CMAKE_BINARY_DIR}/lcmtypes)
 set(CPP_OUT ${GEN_DIR}/include)

@@ -12,6 +12,7 @@ coco_library(NAME coco_estimator
     src/estimator.cpp
     src/snapshot.cpp
     src/session.cpp
+    src/memory.cpp
     src/colocation_map.cpp
   DEPS coco_core Eigen3::Eigen spdlog::spdlog nlohmann_json::nlohmann_json)
 
@@ -28,6 +29,7 @@ coco_gtest(NAME estimator_test
     test/session_test.cpp
     test/scenario_test.cpp
     test/colocation_map_test.cpp
+    test/memory_test.cpp
   DEPS ${est_test_deps})
 
 coco_gtest(NAME estimator_snapshot_test
@@ -43,8 +45,15 @@ coco_microbench_add(SOURCES bench/estimator_bench.cpp
 
 if(EXISTS ${CMAKE_SOURCE_DIR}/modules/transport/include/coco/transport/codec.h
    AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/estimator_node.cpp)
+  # The LCM side of the node (lcm/estimator_server.h), a library so tests can drive it.
+  coco_library(NAME coco_estimator_lcm
+    SOURCES lcm/estimator_server.cpp
+    DEPS coco_estimator coco_transport
+    PRIVATE_DEPS spdlog::spdlog)
+  target_include_directories(coco_estimator_lcm PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
   coco_executable(NAME coco_estimator_node SOURCES estimator_node.cpp
-    DEPS coco_estimator coco_transport coco_visibility CLI11::CLI11 spdlog::spdlog)
+    DEPS coco_estimator_lcm coco_visibility CLI11::CLI11 spdlog::spdlog)
   set_target_properties(coco_estimator_node PROPERTIES OUTPUT_NAME coco_estimator)
 
   # Restart of the real process on udpm inside a private network namespace.

@@ -12,6 +12,10 @@
     coco_plots.py colocation CSV --out PREFIX [--title T]
         the fitted co-location curves (coco_fit_colocation --csv): sim' against the raw
         similarity at surface and room level, with each bin's estimate.
+    coco_plots.py living DIR [--out-dir D]
+        living in a home (coco_bench --tasks-per-household K's DIR/living.csv): time against
+        task index per layout, each method with and without the household memory and the
+        Oracle's line: living_time_<layout> (.png, .svg, .pdf).
     coco_plots.py soak DIR --out PREFIX
         the soak test (scripts/soak.sh's DIR/samples.csv, tasks.csv, disk.csv): RSS and open
         file descriptors of every process, belief-update and plan latency (p99 per task) and
@@ -190,6 +194,44 @@ def bench(args):
                     int(r["n"]), r["reference"] == "1") for r in rows], nonnegative=True)
 
 
+def living(args):
+    """Time against task index per layout: each method with memory (solid) and without
+    (dashed), the Oracle's line, mean and 95 % CI over households (living.csv)."""
+    rows = [r for r in read_csv(os.path.join(args.dir, "living.csv")) if r["tasks"].isdigit()]
+    out = args.out_dir or args.dir
+    layouts = []
+    for r in rows:
+        if r["layout"] not in layouts:
+            layouts.append(r["layout"])
+    for l in layouts:
+        fig, ax = plt.subplots(figsize=(7.5, 4.5), constrained_layout=True)
+        methods = []
+        for r in rows:
+            if r["layout"] == l and r["method"] not in methods:
+                methods.append(r["method"])
+        for m in methods:
+            colour, marker, _ = style(m, [])
+            for mem, ls in (("0", "--"), ("1", "-")):
+                pts = sorted((int(r["tasks"]), fnum(r["time_mean_s"]), fnum(r["time_ci_s"]))
+                             for r in rows if r["layout"] == l and r["method"] == m and r["memory"] == mem)
+                if not pts or (m == "oracle" and mem == "1"):
+                    continue
+                x = [p[0] for p in pts]
+                y = [p[1] for p in pts]
+                ci = [0.0 if math.isnan(p[2]) else p[2] for p in pts]
+                label = name_of(m) + ("" if m == "oracle" else (" with memory" if mem == "1" else " without memory"))
+                ax.plot(x, y, ls, color=colour, marker=marker, ms=5, label=label)
+                ax.fill_between(x, [a - b for a, b in zip(y, ci)], [a + b for a, b in zip(y, ci)],
+                                color=colour, alpha=0.12 if mem == "1" else 0.06, lw=0)
+        ax.set(title=f"Living in a home, {l}: time per task (mean, 95% CI over households)",
+               xlabel="task in the household's sequence", ylabel="planning + execution time [s]")
+        ax.set_ylim(bottom=0)
+        ax.xaxis.set_major_locator(matplotlib.ticker.MaxNLocator(integer=True))
+        ax.legend(fontsize=8)
+        save(fig, os.path.join(out, f"living_time_{l}"))
+        plt.close(fig)
+
+
 def colocation(args):
     rows = read_csv(args.csv)
     fig, ax = plt.subplots(figsize=(7.5, 4.5), constrained_layout=True)
@@ -320,6 +362,10 @@ def main():
     q.add_argument("csv")
     q.add_argument("--out", required=True, help="output prefix (PREFIX.png/.svg/.pdf)")
     q.set_defaults(func=quality)
+    lv = sub.add_parser("living", help="time per task index with and without the household memory")
+    lv.add_argument("dir", help="a coco_bench --tasks-per-household output folder (its living.csv)")
+    lv.add_argument("--out-dir", default=None, help="where the figures go (default DIR)")
+    lv.set_defaults(func=living)
     so = sub.add_parser("soak", help="the soak test's memory, fds, latency and disk")
     so.add_argument("dir")
     so.add_argument("--out", required=True, help="output prefix (PREFIX.png/.svg/.pdf)")

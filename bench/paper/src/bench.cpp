@@ -12,20 +12,31 @@
 
 namespace coco::bench {
 
+namespace {
+// The header of the first versions (before the llm, task and memory columns).
+const char* kHeaderV1 =
+    "layout,household_seed,method,success,replans,planning_s,execution_s,detects,"
+    "base_distance,fallbacks";
+constexpr size_t kFieldsV1 = 10, kFields = 16;
+}  // namespace
+
 const std::string& CsvHeader() {
-  static const std::string h =
-      "layout,household_seed,method,success,replans,planning_s,execution_s,detects,"
-      "base_distance,fallbacks";
+  static const std::string h = std::string(kHeaderV1) +
+                               ",llm,task_index,memory,target,target_known,moves_before_found";
   return h;
 }
 
 std::string ToCsvLine(const EpisodeRow& r) {
+  for (const std::string* f : {&r.layout, &r.method, &r.llm, &r.target})
+    if (f->find_first_of(",\n\r") != std::string::npos)
+      throw std::invalid_argument("episodes.csv: field '" + *f + "' holds a comma or a newline");
   char buf[512];
-  std::snprintf(buf, sizeof(buf), "%s,%llu,%s,%d,%d,%.6f,%.6f,%d,%.4f,%d", r.layout.c_str(),
+  std::snprintf(buf, sizeof(buf), "%s,%llu,%s,%d,%d,%.6f,%.6f,%d,%.4f,%d,", r.layout.c_str(),
                 static_cast<unsigned long long>(r.household_seed), r.method.c_str(),
                 r.success ? 1 : 0, r.replans, r.planning_s, r.execution_s, r.detects,
                 r.base_distance, r.fallbacks);
-  return buf;
+  return buf + r.llm + "," + std::to_string(r.task_index) + "," + (r.memory ? "1" : "0") + "," +
+         r.target + "," + (r.target_known ? "1" : "0") + "," + std::to_string(r.moves_before_found);
 }
 
 namespace {
@@ -47,22 +58,27 @@ std::vector<EpisodeRow> ReadEpisodes(const std::string& path) {
   if (!in) return rows;  // absent: nothing done yet
   std::string line;
   int n = 0;
+  size_t fields = kFields;
   while (std::getline(in, line)) {
     ++n;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty()) continue;
     if (n == 1) {
-      if (line != CsvHeader())
+      if (line == kHeaderV1) {
+        fields = kFieldsV1;
+      } else if (line != CsvHeader()) {
         throw std::runtime_error(path + ":1: header is '" + line + "', expected '" + CsvHeader() +
                                  "'");
+      }
       continue;
     }
     const auto f = SplitComma(line);
     // A row cut short by a killed run (no newline yet) is dropped: it is re-run on resume.
-    if (f.size() != 10) {
+    if (f.size() != fields) {
       if (in.peek() == EOF) break;
       throw std::runtime_error(path + ":" + std::to_string(n) + ": " + std::to_string(f.size()) +
-                               " fields, expected 10 (" + CsvHeader() + ")");
+                               " fields, expected " + std::to_string(fields) + " (" +
+                               (fields == kFields ? CsvHeader() : std::string(kHeaderV1)) + ")");
     }
     try {
       EpisodeRow r;
@@ -76,6 +92,14 @@ std::vector<EpisodeRow> ReadEpisodes(const std::string& path) {
       r.detects = std::stoi(f[7]);
       r.base_distance = std::stod(f[8]);
       r.fallbacks = std::stoi(f[9]);
+      if (fields == kFields) {
+        r.llm = f[10];
+        r.task_index = std::stoi(f[11]);
+        r.memory = std::stoi(f[12]) != 0;
+        r.target = f[13];
+        r.target_known = std::stoi(f[14]) != 0;
+        r.moves_before_found = std::stoi(f[15]);
+      }
       rows.push_back(r);
     } catch (const std::exception& e) {
       throw std::runtime_error(path + ":" + std::to_string(n) + ": bad number (" + e.what() + ")");
@@ -98,6 +122,10 @@ EpisodeWriter::EpisodeWriter(const std::string& path) {
         content.resize(keep);
       }
       need_header = content.empty();
+      const std::string first = content.substr(0, content.find('\n'));
+      if (!need_header && first != CsvHeader())
+        throw std::runtime_error(path + ":1: header is '" + first + "' (an earlier version's?), "
+                                 "expected '" + CsvHeader() + "': write to a new --out folder");
     }
   }
   out_.open(path, std::ios::app);
@@ -153,6 +181,17 @@ std::string DisplayName(const std::string& method) {
   const auto it = kNames.find(base);
   const std::string name = it == kNames.end() ? base : it->second;
   return at == std::string::npos ? name : name + " [" + method.substr(at + 1) + "]";
+}
+
+bool IsStandinLlm(const std::string& llm) {
+  return llm.rfind("annotator-standin", 0) == 0;
+}
+
+std::set<std::string> ReferenceLabels(const std::vector<EpisodeRow>& rows) {
+  std::set<std::string> refs;
+  for (const auto& r : rows)
+    if (IsReference(r.method) || IsStandinLlm(r.llm)) refs.insert(r.method);
+  return refs;
 }
 
 bool IsReference(const std::string& method) {
@@ -220,20 +259,21 @@ void LayoutHeader(const std::vector<std::string>& layouts, std::ostringstream* o
 }
 
 // A method's name in the tables: references say so.
-std::string TableName(const std::string& m) {
-  return DisplayName(m) + (IsReference(m) ? " (reference)" : "");
+std::string TableName(const std::string& m, const std::set<std::string>& refs) {
+  return DisplayName(m) + (refs.count(m) || IsReference(m) ? " (reference)" : "");
 }
 
 // Per layout the paired difference of each method to Baseline, marked "slower" when Baseline
 // is significantly faster (mean - CI > 0) and "faster" when the method is (mean + CI < 0), if
 // the mean shows at the table's precision.
 std::string VersusBaselineTable(const Samples& s, const std::vector<std::string>& layouts,
-                                const std::vector<std::string>& methods, int digits) {
+                                const std::vector<std::string>& methods,
+                                const std::set<std::string>& refs, int digits) {
   std::ostringstream o;
   LayoutHeader(layouts, &o);
   for (const auto& m : methods) {
     if (m == "baseline") continue;
-    o << "| " << TableName(m) << " |";
+    o << "| " << TableName(m, refs) << " |";
     for (const auto& l : layouts) {
       const auto lit = s.find(l);
       if (lit == s.end() || !lit->second.count(m) || !lit->second.count("baseline")) {
@@ -254,14 +294,19 @@ std::string VersusBaselineTable(const Samples& s, const std::vector<std::string>
 }
 
 std::string PairedTable(const Samples& s, const std::vector<std::string>& layouts,
-                        const std::vector<std::string>& methods, int digits) {
+                        const std::vector<std::string>& methods,
+                        const std::set<std::string>& refs, int digits) {
   std::ostringstream o;
   LayoutHeader(layouts, &o);
-  // The best method is chosen among the paper's methods; references (Oracle) get a row with
-  // their (negative) difference to it, unless only references ran.
-  std::vector<std::string> candidates;
-  for (const auto& m : methods)
-    if (!IsReference(m)) candidates.push_back(m);
+  // The best method is chosen among the paper's six methods as they are (no @variant:
+  // docs/evaluation.md); references (Oracle, stand-in rows) get a row with their (negative)
+  // difference to it. Only variants ran: among the non-reference labels; only references: all.
+  std::vector<std::string> candidates, labelled;
+  for (const auto& m : methods) {
+    if (refs.count(m) || IsReference(m)) continue;
+    (m.find('@') == std::string::npos ? candidates : labelled).push_back(m);
+  }
+  if (candidates.empty()) candidates = labelled;
   if (candidates.empty()) candidates = methods;
   std::map<std::string, std::string> best;
   for (const auto& l : layouts) {
@@ -269,7 +314,7 @@ std::string PairedTable(const Samples& s, const std::vector<std::string>& layout
     best[l] = it == s.end() ? "" : BestMethod(it->second, candidates);
   }
   for (const auto& m : methods) {
-    o << "| **" << TableName(m) << "** |";
+    o << "| **" << TableName(m, refs) << "** |";
     for (const auto& l : layouts) {
       const auto lit = s.find(l);
       if (lit == s.end() || !lit->second.count(m) || best[l].empty()) {
@@ -295,11 +340,12 @@ std::string PairedTable(const Samples& s, const std::vector<std::string>& layout
 }
 
 std::string MeansTable(const Samples& s, const std::vector<std::string>& layouts,
-                       const std::vector<std::string>& methods, int digits) {
+                       const std::vector<std::string>& methods,
+                       const std::set<std::string>& refs, int digits) {
   std::ostringstream o;
   LayoutHeader(layouts, &o);
   for (const auto& m : methods) {
-    o << "| " << TableName(m) << " |";
+    o << "| " << TableName(m, refs) << " |";
     for (const auto& l : layouts) {
       const auto lit = s.find(l);
       if (lit == s.end() || !lit->second.count(m)) {
@@ -324,6 +370,7 @@ std::string SummaryMarkdown(const std::vector<EpisodeRow>& rows,
                             const std::vector<std::string>& methods, bool adversarial) {
   const Samples time = Collect(rows, Metric::kTime);
   const Samples replans = Collect(rows, Metric::kReplans);
+  const std::set<std::string> refs = ReferenceLabels(rows);
   std::ostringstream o;
   o << "# CoCo-TAMP benchmark summary\n\n";
   o << rows.size() << " episodes" << (adversarial ? " (adversarial placements)" : "")
@@ -331,9 +378,9 @@ std::string SummaryMarkdown(const std::vector<EpisodeRow>& rows,
        "the best method (lowest mean among the paper's six; Oracle is a reference) of that layout, over the households both ran; 0 marks "
        "the best method; * marks mean - CI > 0 (the best method is statistically superior) for a mean that shows at the table's precision. Time = planning_s (wall) + execution_s (simulated).\n\n";
   o << "## Table II: cumulative planning and execution time [s] relative to the best method\n\n"
-    << PairedTable(time, layouts, methods, 1) << "\n";
+    << PairedTable(time, layouts, methods, refs, 1) << "\n";
   o << "## Table III: number of replans relative to the best method\n\n"
-    << PairedTable(replans, layouts, methods, 1) << "\n";
+    << PairedTable(replans, layouts, methods, refs, 1) << "\n";
 
   o << "## Reduction in cumulative time against Baseline\n\n";
   o << "Per layout 1 - mean(method) / mean(Baseline), averaged over the layouts that ran both.\n\n";
@@ -353,16 +400,16 @@ std::string SummaryMarkdown(const std::vector<EpisodeRow>& rows,
       sum += 1.0 - MeanWithCi(a).mean / mb;
       ++n;
     }
-    o << "| " << TableName(m) << " | " << (n ? Fmt(100.0 * sum / n, 1) : "n/a") << " | " << n
+    o << "| " << TableName(m, refs) << " | " << (n ? Fmt(100.0 * sum / n, 1) : "n/a") << " | " << n
       << " |\n";
   }
   o << "\n## Cumulative time [s] against Baseline, paired per household\n\n"
     << "Mean ± 95% CI of (method - Baseline); slower / faster: the CI excludes 0.\n\n"
-    << VersusBaselineTable(time, layouts, methods, 1) << "\n";
+    << VersusBaselineTable(time, layouts, methods, refs, 1) << "\n";
   o << "## Mean cumulative time [s] (mean ± 95% CI of the mean)\n\n"
-    << MeansTable(time, layouts, methods, 1) << "\n";
+    << MeansTable(time, layouts, methods, refs, 1) << "\n";
   o << "## Mean replans (mean ± 95% CI of the mean)\n\n"
-    << MeansTable(replans, layouts, methods, 2) << "\n";
+    << MeansTable(replans, layouts, methods, refs, 2) << "\n";
 
   o << "## Success and LLM fallbacks\n\n| layout | method | episodes | success | fallback replies |\n"
        "|---|---|---|---|---|\n";
@@ -375,7 +422,7 @@ std::string SummaryMarkdown(const std::vector<EpisodeRow>& rows,
           ok += r.success ? 1 : 0;
           fb += r.fallbacks;
         }
-      if (n) o << "| " << l << " | " << TableName(m) << " | " << n << " | " << ok << " | " << fb
+      if (n) o << "| " << l << " | " << TableName(m, refs) << " | " << n << " | " << ok << " | " << fb
                << " |\n";
     }
   return o.str();
@@ -404,6 +451,7 @@ std::string SummaryCsv(const std::vector<EpisodeRow>& rows_in,
   rows.insert(rows.end(), pooled.begin(), pooled.end());
   std::vector<std::string> layouts = layouts_in;
   layouts.push_back("all");
+  const std::set<std::string> refs = ReferenceLabels(rows_in);
   const Samples time = Collect(rows, Metric::kTime);
   const Samples replans = Collect(rows, Metric::kReplans);
   std::ostringstream o;
@@ -430,7 +478,7 @@ std::string SummaryCsv(const std::vector<EpisodeRow>& rows_in,
       for (const auto& kv : tl->second.at(m)) t.push_back(kv.second);
       for (const auto& kv : replans.at(l).at(m)) rp.push_back(kv.second);
       const MeanCi ct = MeanWithCi(t), cr = MeanWithCi(rp);
-      o << l << "," << m << "," << DisplayName(m) << "," << (IsReference(m) ? 1 : 0) << ","
+      o << l << "," << m << "," << DisplayName(m) << "," << (refs.count(m) || IsReference(m) ? 1 : 0) << ","
         << ct.n << "," << ok << "," << fb << "," << num(ct.mean) << "," << num(ct.half_width) << ","
         << num(cr.mean) << "," << num(cr.half_width) << ",";
       if (m != "baseline" && tl->second.count("baseline")) {

@@ -155,5 +155,83 @@ TEST(BenchSummary, CsvHasTheNumbersBehindTheTables) {
   EXPECT_NE(md.find("| MCQA [standin_q1] (reference) | -4.0 ± 5.0 |"), std::string::npos) << md;
 }
 
+
+// A row answered by the stand-in is a reference by the model that answered it, whatever its
+// label: plain "mcqa" rows of a stand-in run are never the best method and are marked.
+TEST(BenchSummary, AStandinRowIsAReferenceByItsModelNotItsLabel) {
+  // Baseline 10, 20, 30 s; stand-in "mcqa" 5, 6, 7 s (mean 6: the lowest).
+  std::vector<EpisodeRow> rows;
+  for (uint64_t s = 1; s <= 3; ++s) {
+    EpisodeRow b{"4r8s", s, "baseline", true, 2, 0, 10.0 * s, 1, 0, 0};
+    b.llm = "gemma-3-270m-q4_k_m@http://127.0.0.1:18081/v1";
+    rows.push_back(b);
+    EpisodeRow m{"4r8s", s, "mcqa", true, 1, 0, 4.0 + s, 1, 0, 0};
+    m.llm = "annotator-standin-q1.00@http://127.0.0.1:18085/v1";
+    rows.push_back(m);
+  }
+  EXPECT_TRUE(IsStandinLlm("annotator-standin-q0.50@http://127.0.0.1:18085/v1"));
+  EXPECT_FALSE(IsStandinLlm("gemma-3-270m-q4_k_m@http://127.0.0.1:18081/v1"));
+  EXPECT_EQ(ReferenceLabels(rows), std::set<std::string>{"mcqa"});
+  const std::string md = SummaryMarkdown(rows, {"4r8s"}, {"baseline", "mcqa"}, false);
+  EXPECT_NE(md.find("| **Baseline** | 0 |"), std::string::npos) << md;  // not the stand-in
+  // d = 5-10, 6-20, 7-30 = -5, -14, -23: mean -14.
+  EXPECT_NE(md.find("| **MCQA (reference)** | -14.0 ±"), std::string::npos) << md;
+  const std::string csv = SummaryCsv(rows, {"4r8s"}, {"baseline", "mcqa"});
+  EXPECT_NE(csv.find("4r8s,mcqa,MCQA,1,3,"), std::string::npos) << csv;
+}
+
+// Table II's best method is one of the paper's methods as they are, never a @variant.
+TEST(BenchSummary, BestMethodIsNeverAVariant) {
+  std::vector<EpisodeRow> rows;
+  for (uint64_t s = 1; s <= 3; ++s) {
+    rows.push_back({"4r8s", s, "mcqa", true, 1, 0, 20.0, 1, 0, 0});
+    rows.push_back({"4r8s", s, "mcqa@gemma_raw", true, 1, 0, 10.0, 1, 0, 0});
+  }
+  const std::string md = SummaryMarkdown(rows, {"4r8s"}, {"mcqa", "mcqa@gemma_raw"}, false);
+  EXPECT_NE(md.find("| **MCQA** | 0 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| **MCQA [gemma_raw]** | -10.0 ± 0.0 |"), std::string::npos) << md;
+}
+
+// The columns of living-in-a-home runs round-trip; a file of the first version (10 columns)
+// is read with them at their defaults; appending to it is refused.
+TEST(BenchCsv, NewColumnsRoundTripAndTheOldHeaderIsRead) {
+  const std::string dir = ::testing::TempDir() + "/bench_csv_v2_test";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string path = dir + "/episodes.csv";
+  EpisodeRow a{"6r12s", 7, "mcqa_comodel", true, 3, 0.25, 100.5, 4, 12.5, 0};
+  a.llm = "gemma-3-270m-q4_k_m@http://127.0.0.1:18081/v1";
+  a.task_index = 7;
+  a.memory = true;
+  a.target = "alarm_clock";
+  a.target_known = true;
+  a.moves_before_found = 1;
+  {
+    EpisodeWriter w(path);
+    w.Append(a);
+  }
+  const auto rows = ReadEpisodes(path);
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].llm, a.llm);
+  EXPECT_EQ(rows[0].task_index, 7);
+  EXPECT_TRUE(rows[0].memory);
+  EXPECT_EQ(rows[0].target, "alarm_clock");
+  EXPECT_TRUE(rows[0].target_known);
+  EXPECT_EQ(rows[0].moves_before_found, 1);
+  EXPECT_EQ(ToCsvLine(rows[0]), ToCsvLine(a));
+  const std::string old = dir + "/old.csv";
+  std::ofstream(old) << "layout,household_seed,method,success,replans,planning_s,execution_s,"
+                        "detects,base_distance,fallbacks\n4r8s,5,baseline,1,2,0.5,10,3,4.5,0\n";
+  const auto o = ReadEpisodes(old);
+  ASSERT_EQ(o.size(), 1u);
+  EXPECT_EQ(o[0].replans, 2);
+  EXPECT_EQ(o[0].task_index, 1);
+  EXPECT_FALSE(o[0].memory);
+  EXPECT_THROW(EpisodeWriter{old}, std::runtime_error);
+  EpisodeRow bad = a;
+  bad.target = "a,b";
+  EXPECT_THROW(ToCsvLine(bad), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace coco::bench

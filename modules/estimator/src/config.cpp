@@ -79,6 +79,11 @@ void EstimatorConfig::Read(core::ConfigReader& r) {
   r.Get("seed", &seed, core::Range::NonNegative());
   r.Get("node_resend_period_s", &node_resend_period_s, core::Range::Positive());
   r.Get("node_publish_period_s", &node_publish_period_s, core::Range::Positive());
+  r.Get("node_memory_period_s", &node_memory_period_s, core::Range::Positive());
+  if (auto m = r.OptionalSection("memory")) {
+    memory.Read(*m);
+    m->Finish();
+  }
   if (p_fn + p_fp >= 1.0) r.Fail("p_fp", "p_fn + p_fp must be < 1");
 }
 

@@ -195,6 +195,59 @@ void Estimator::Initialize(const std::vector<std::string>& task_objects,
   inputs_ = inputs;
 }
 
+void Estimator::ApplyMemory(const HouseholdMemory& memory, double now_s) {
+  if (!initialized()) throw std::logic_error("Estimator::ApplyMemory before Initialize");
+  if (memory.empty()) return;
+  const int S = static_cast<int>(known_.surfaces.size());
+  const int R = static_cast<int>(known_.rooms.size());
+  for (auto& o : objects_) {
+    std::vector<double> prior(S);
+    for (int s = 0; s < S; ++s)
+      prior[s] = o.room_prob[known_.RoomOfSurface(s)] * o.surface_given_room[s];
+    const std::vector<double> cells = memory.CellBelief(o.name, prior, now_s);
+    std::vector<double> bs(S, 0.0);
+    for (int s = 0; s < S; ++s)
+      for (int c = 0; c < memory.CellsOf(s); ++c) bs[s] += cells[memory.FirstCell(s) + c];
+    for (int r = 0; r < R; ++r) {
+      double mass = 0.0;
+      for (int s : room_surfaces_[r]) mass += bs[s];
+      o.room_prob[r] = mass;
+      for (int s : room_surfaces_[r])
+        o.surface_given_room[s] = mass > 0.0 ? bs[s] / mass : 1.0 / room_surfaces_[r].size();
+    }
+    NormalizeInPlace(&o.room_prob, "memory room belief");
+    // Particles: where the memory knows more than "somewhere on the surface" (a remembered
+    // sighting, a partly seen top), from its cells; elsewhere the uniform draw stays.
+    for (int s = 0; s < S; ++s) {
+      const auto first = cells.begin() + memory.FirstCell(s);
+      const std::vector<double> w(first, first + memory.CellsOf(s));
+      const auto [lo, hi] = std::minmax_element(w.begin(), w.end());
+      if (*hi > *lo * (1.0 + 1e-9))
+        o.filters[s].InitFromCells(rng_, memory.GridX(s), memory.GridY(s), w);
+    }
+  }
+}
+
+std::map<int, std::vector<double>> Estimator::CellCoverage(const core::CameraPose& camera,
+                                                           const HouseholdMemory& memory) const {
+  std::map<int, std::vector<double>> out;
+  std::vector<uint8_t> mask;
+  for (int s = 0; s < static_cast<int>(known_.surfaces.size()); ++s) {
+    if (!SurfaceInRange(camera, s)) continue;
+    const auto& pts = memory.SamplePoints(s);
+    vis_->Visible(camera, pts, &mask);
+    std::vector<double> v(memory.CellsOf(s), 0.0);
+    bool any = false;
+    for (size_t i = 0; i < pts.size(); ++i)
+      if (mask[i]) {
+        v[i / 4] += 0.25;  // 2 x 2 sample points per cell (HouseholdMemory::SamplePoints)
+        any = true;
+      }
+    if (any) out[s] = std::move(v);
+  }
+  return out;
+}
+
 void Estimator::UpdateSemantics(const SemanticInputs& more) {
   for (const auto& [k, v] : more.similarity) inputs_.similarity[k] = v;
   for (const auto& [k, v] : more.toggle) inputs_.toggle[k] = v;

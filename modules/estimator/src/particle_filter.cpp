@@ -26,6 +26,30 @@ void SurfaceParticleFilter::InitUniform(core::Rng& rng) {
   }
 }
 
+void SurfaceParticleFilter::InitFromCells(core::Rng& rng, int nx, int ny,
+                                          const std::vector<double>& cell_weights) {
+  if (nx < 1 || ny < 1 || cell_weights.size() != static_cast<size_t>(nx) * ny)
+    throw std::invalid_argument("InitFromCells: " + std::to_string(cell_weights.size()) +
+                                " weights for a " + std::to_string(nx) + " x " +
+                                std::to_string(ny) + " grid");
+  std::vector<double> cum(cell_weights.size());
+  double sum = 0.0;
+  for (size_t c = 0; c < cell_weights.size(); ++c) cum[c] = sum += std::max(0.0, cell_weights[c]);
+  if (!(sum > 0.0)) return InitUniform(rng);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  positions_.resize(n_);
+  weights_.assign(n_, 1.0 / n_);
+  const double lx = 2.0 * surface_.half.x() / nx, ly = 2.0 * surface_.half.y() / ny;
+  const double z = surface_.half.z() + height_m_;
+  for (int i = 0; i < n_; ++i) {
+    const size_t c = std::min(cum.size() - 1, static_cast<size_t>(std::upper_bound(cum.begin(), cum.end(), u01(rng) * sum) - cum.begin()));
+    const int cx = static_cast<int>(c) % nx, cy = static_cast<int>(c) / nx;
+    const double x = -surface_.half.x() + (cx + u01(rng)) * lx;
+    const double y = -surface_.half.y() + (cy + u01(rng)) * ly;
+    positions_[i] = surface_.ToWorld(Eigen::Vector3d(x, y, z));
+  }
+}
+
 void SurfaceParticleFilter::ApplyDetection(const Eigen::Vector3d& z, double sigma_m) {
   const double inv = 1.0 / (2.0 * sigma_m * sigma_m);
   std::vector<double> logw(positions_.size());

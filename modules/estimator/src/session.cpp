@@ -2,8 +2,11 @@
 
 #include <spdlog/spdlog.h>
 
+#include <cmath>
 #include <filesystem>
 #include <stdexcept>
+
+#include <nlohmann/json.hpp>
 
 #include "coco/core/util.h"
 
@@ -46,23 +49,50 @@ void Session::Reset() {
 
 void Session::SetWorld(const core::Household& known) {
   if (known_ && SameLayout(*known_, known)) return;
-  if (known_) spdlog::info("estimator: new layout '{}': belief reset", known.name);
+  if (known_)
+    spdlog::info("estimator: new layout '{}': belief reset, household memory cleared", known.name);
   Reset();  // the estimator refers to the old visibility model: drop it first
+  memory_.reset();
   known_ = known;
   vis_ = make_visibility_(*known_);
+  if (cfg_.memory.enabled)
+    memory_.emplace(*known_, cfg_.memory, cfg_.p_fn, cfg_.p_fp, cfg_.particle_height_m);
   TryInitialize();
 }
 
 void Session::SetTask(const std::vector<std::string>& task_objects,
-                      const std::string& episode_id) {
+                      const std::string& episode_id, double time_s) {
   if (task_objects.empty()) throw std::invalid_argument("task: no target object");
   if (task_objects == task_objects_ && episode_id == episode_) return;
   if (!task_objects_.empty())
-    spdlog::info("estimator: new task (episode '{}'): belief reset", episode_id);
+    spdlog::info("estimator: new task (episode '{}'): belief reset{}", episode_id,
+                 memory_ && !memory_->empty()
+                     ? ", household memory of " + std::to_string(memory_->size()) + " entries kept"
+                     : "");
   task_objects_ = task_objects;
   episode_ = episode_id;
+  task_time_s_ = time_s;
   Reset();
   TryInitialize();
+}
+
+void Session::OnActionResult(const core::Action& action, const core::ActionResult& result,
+                             double time_s) {
+  if (!memory_ || !known_ || action.kind != core::ActionKind::kPlace ||
+      result.outcome != core::ActionOutcome::kSucceeded)
+    return;
+  const int s = known_->SurfaceIndex(action.surface);
+  if (s < 0 || action.object.empty() || !action.target.allFinite()) return;
+  memory_->RecordPlaced(time_s, episode_, action.object, s, action.target);
+  ++changes_;
+}
+
+void Session::Forget(const std::string& reason) {
+  if (!memory_) return;
+  spdlog::info("estimator: household memory of {} entries forgotten ({})", memory_->size(),
+               reason.empty() ? "asked" : reason);
+  memory_->Clear();
+  ++changes_;
 }
 
 void Session::AddQuery(const LlmQuery& q) {
@@ -72,27 +102,57 @@ void Session::AddQuery(const LlmQuery& q) {
   pending_[next_id_++] = q;
 }
 
+void Session::RestoreSnapshot() {
+  const std::string source = snapshot_source_;
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::from_cbor(std::vector<uint8_t>(snapshot_.begin(), snapshot_.end()));
+  } catch (const std::exception& e) {
+    spdlog::warn("estimator: snapshot {} not restored: not CBOR: {}", source, e.what());
+    return;
+  }
+  nlohmann::json belief = j;  // version 1: the belief alone
+  if (j.is_object() && j.value("format", "") == "coco_estimator_snapshot" &&
+      j.value("version", 0) == 2) {
+    belief = j.value("belief", nlohmann::json());
+    const nlohmann::json mem = j.value("memory", nlohmann::json());
+    if (memory_ && !mem.is_null()) {
+      try {
+        memory_->FromJson(mem);
+        spdlog::info("estimator: restored household memory of {} entries from {}",
+                     memory_->size(), source);
+      } catch (const std::exception& e) {
+        // A corrupt memory costs the memory, never the process or the belief.
+        memory_error_ = "snapshot " + source + ": household memory not restored: " + e.what();
+        spdlog::warn("estimator: {}; starting without memory", memory_error_);
+      }
+      ++changes_;
+    }
+  }
+  if (belief.is_null()) return;
+  auto est = std::make_unique<Estimator>(*known_, cfg_, camera_, vis_.get(), seed_);
+  try {
+    est->RestoreJson(belief);
+    if (!task_objects_.empty() &&
+        (est->task_objects() != task_objects_ || est->tag() != episode_))
+      throw std::invalid_argument("it is of episode '" + est->tag() + "', the task is '" +
+                                  episode_ + "'");
+    est_ = std::move(est);
+    task_objects_ = est_->task_objects();
+    episode_ = est_->tag();
+    inputs_ = est_->semantics();
+    detail_ = "restored belief seq=" + std::to_string(est_->seq()) + " from " + source;
+    spdlog::info("estimator: {}", detail_);
+    ++changes_;
+  } catch (const std::exception& e) {
+    spdlog::warn("estimator: snapshot {} not restored: {}", source, e.what());
+  }
+}
+
 void Session::TryInitialize() {
   if (!known_ || ready()) return;
   if (!snapshot_.empty()) {
-    auto est = std::make_unique<Estimator>(*known_, cfg_, camera_, vis_.get(), seed_);
-    try {
-      est->Restore(snapshot_);
-      if (!task_objects_.empty() &&
-          (est->task_objects() != task_objects_ || est->tag() != episode_))
-        throw std::invalid_argument("it is of episode '" + est->tag() + "', the task is '" +
-                                    episode_ + "'");
-      est_ = std::move(est);
-      task_objects_ = est_->task_objects();
-      episode_ = est_->tag();
-      inputs_ = est_->semantics();
-      detail_ = "restored belief seq=" + std::to_string(est_->seq()) + " from " +
-                snapshot_source_;
-      spdlog::info("estimator: {}", detail_);
-      ++changes_;
-    } catch (const std::exception& e) {
-      spdlog::warn("estimator: snapshot {} not restored: {}", snapshot_source_, e.what());
-    }
+    RestoreSnapshot();
     snapshot_.clear();
     if (ready()) {
       ApplyBuffered();
@@ -119,6 +179,13 @@ void Session::TryInitialize() {
   est_->Initialize(task_objects_, inputs_);
   est_->set_tag(episode_);
   detail_ = "tracking " + std::to_string(task_objects_.size()) + " object(s), method " + m.name;
+  if (memory_ && !memory_->empty()) {
+    // The task's time, or (unknown, or a clock behind the memory's) the newest memory.
+    const double now = std::isfinite(task_time_s_) ? std::max(task_time_s_, memory_->last_time_s())
+                                                   : memory_->last_time_s();
+    est_->ApplyMemory(*memory_, now);
+    detail_ += ", household memory of " + std::to_string(memory_->size()) + " entries";
+  }
   spdlog::info("estimator: {}", detail_);
   ++changes_;
   ApplyBuffered();
@@ -182,6 +249,14 @@ std::optional<UpdateReport> Session::OnObservation(const core::Observation& obs)
     spdlog::info("observation of command {} already applied; ignored", obs.command_id);
   if (rep.status != UpdateStatus::kApplied) return rep;
   ++changes_;
+  if (memory_) {
+    std::vector<HouseholdMemory::Detection> seen;
+    for (const auto& d : obs.detections) {
+      const int s = est_->ResolveSurface(d);
+      if (s >= 0) seen.push_back({d.object_class, s, d.position});
+    }
+    memory_->RecordLook(obs.time_s, episode_, est_->CellCoverage(obs.camera, *memory_), seen);
+  }
   for (const auto& q : rep.lgbu_queries) AddQuery(q);
   if (!rep.unknown_classes.empty()) {
     const MethodSpec& m = est_->method();
@@ -199,13 +274,23 @@ int Session::TakeChanges() {
 }
 
 bool Session::CommitChanges(const std::string& snapshot_path) {
-  if (TakeChanges() == 0 || !ready()) return false;
-  if (!snapshot_path.empty()) {
+  if (TakeChanges() == 0 || !known_) return false;
+  if (!snapshot_path.empty() && (ready() || memory_)) {
     const std::filesystem::path p(snapshot_path);
     if (p.has_parent_path()) std::filesystem::create_directories(p.parent_path());
-    core::WriteFileAtomic(snapshot_path, est_->Snapshot());
+    core::WriteFileAtomic(snapshot_path, Snapshot());
   }
-  return true;
+  return ready();
+}
+
+std::string Session::Snapshot() const {
+  nlohmann::json j;
+  j["format"] = "coco_estimator_snapshot";
+  j["version"] = 2;
+  j["belief"] = ready() ? est_->SnapshotJson() : nlohmann::json();
+  j["memory"] = memory_ ? memory_->ToJson() : nlohmann::json();
+  const std::vector<uint8_t> bytes = nlohmann::json::to_cbor(j);
+  return std::string(bytes.begin(), bytes.end());
 }
 
 uint64_t SessionSeed(const EstimatorConfig& cfg, uint64_t base_seed) {

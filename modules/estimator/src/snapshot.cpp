@@ -40,6 +40,21 @@ Eigen::Vector3d Vec3(const nlohmann::json& j) {
 }  // namespace
 
 std::string Estimator::Snapshot() const {
+  const std::vector<uint8_t> bytes = nlohmann::json::to_cbor(SnapshotJson());
+  return std::string(bytes.begin(), bytes.end());
+}
+
+void Estimator::Restore(const std::string& snapshot) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::from_cbor(std::vector<uint8_t>(snapshot.begin(), snapshot.end()));
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(std::string("snapshot: not CBOR: ") + e.what());
+  }
+  RestoreJson(j);
+}
+
+nlohmann::json Estimator::SnapshotJson() const {
   nlohmann::json j;
   j["format"] = kFormat;
   j["version"] = kVersion;
@@ -96,17 +111,10 @@ std::string Estimator::Snapshot() const {
     objs.push_back(jo);
   }
   j["objects"] = objs;
-  const std::vector<uint8_t> bytes = nlohmann::json::to_cbor(j);
-  return std::string(bytes.begin(), bytes.end());
+  return j;
 }
 
-void Estimator::Restore(const std::string& snapshot) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::from_cbor(std::vector<uint8_t>(snapshot.begin(), snapshot.end()));
-  } catch (const std::exception& e) {
-    throw std::invalid_argument(std::string("snapshot: not CBOR: ") + e.what());
-  }
+void Estimator::RestoreJson(const nlohmann::json& j) {
   try {
     if (j.at("format") != kFormat || j.at("version") != kVersion)
       throw std::invalid_argument("snapshot: not a coco_estimator_snapshot version 1");

@@ -111,8 +111,11 @@ void EpisodeManager::MaybeStart(double now_s) {
 }
 
 void EpisodeManager::Save() {
-  if (!episode_ || state_path_.empty()) return;
+  if (!episode_) return;
+  // Command ids run on across tasks with or without persistence: a robot (or the simulator)
+  // never runs an id twice, so a reused one would be answered with an old result.
   next_command_id_ = episode_->next_command_id();
+  if (state_path_.empty()) return;
   try {
     core::WriteFileAtomic(state_path_, episode_->Snapshot());
   } catch (const std::exception& e) {

@@ -95,6 +95,25 @@ TEST(EpisodeManager, ANewTaskWaitsForTheNewEpisodesBeliefNotTheOldSeq) {
   EXPECT_EQ(port.requests.back().belief_seq, 1);
 }
 
+TEST(EpisodeManager, CommandIdsRunOnAcrossTasksWithoutPersistence) {
+  // A robot (and the simulator's ExecuteOnce) answers a command id it has run with the old
+  // result: the second task must not start again at id 1 (it did without a state path).
+  RecordingPort port;
+  EpisodeManager m(ExecutorConfig{}, &port, "");
+  m.OnTask(MakeTask("e1"), 0);
+  m.OnRobotState(core::RobotState{}, 0);
+  m.OnBelief(1, 0, {"apple"}, 0);
+  m.OnPlan(PlaceOnly(port.requests.back().request_id), 0);
+  ASSERT_EQ(port.actions.size(), 1u);
+  const int64_t first = port.actions.back().first;
+  m.OnActionStatus(first, {core::ActionOutcome::kSucceeded, "", 1.0}, 1);
+  m.OnTask(MakeTask("e2"), 2);
+  m.OnBelief(1, 0, {"apple"}, 2);
+  m.OnPlan(PlaceOnly(port.requests.back().request_id), 2);
+  ASSERT_EQ(port.actions.size(), 2u);
+  EXPECT_GT(port.actions.back().first, first);
+}
+
 TEST(EpisodeManager, ResumesThePersistedEpisodeAfterARestart) {
   const std::string path = ::testing::TempDir() + "/episode_manager_test.json";
   std::remove(path.c_str());

@@ -269,6 +269,7 @@ core::Observation DecodeObservation(const coco_lcm::observation_t& m) {
   CheckCount(m.num_detections, m.detections.size(), "detections");
   core::Observation o;
   o.command_id = m.command_id;
+  o.time_s = static_cast<double>(m.utime) * 1e-6;
   for (int i = 0; i < 3; ++i) CheckFinite(m.base[i], "base");
   o.robot.base = {m.base[0], m.base[1], m.base[2]};
   o.robot.head_pan = m.head_pan;
@@ -507,6 +508,67 @@ core::LlmAnswer DecodeLlmAnswer(const coco_lcm::llm_reply_t& msg) {
   a.options = msg.options;
   a.value = msg.value;
   return a;
+}
+
+coco_lcm::memory_t EncodeMemory(const core::MemorySummary& s, int64_t utime) {
+  coco_lcm::memory_t m;
+  m.utime = utime;
+  m.layout = s.layout;
+  m.entries = s.entries;
+  m.bytes = s.bytes;
+  m.move_rate_per_h = s.move_rate_per_h;
+  m.move_rate_lo_per_h = s.move_rate_lo_per_h;
+  m.move_rate_hi_per_h = s.move_rate_hi_per_h;
+  for (const auto& o : s.objects) {
+    coco_lcm::remembered_object_t r;
+    r.object_class = o.cls;
+    r.surface = o.surface;
+    for (int i = 0; i < 3; ++i) r.position[i] = o.position[i];
+    r.last_seen_s = o.last_seen_s;
+    r.p_there = o.p_there;
+    m.objects.push_back(r);
+  }
+  m.num_objects = static_cast<int32_t>(m.objects.size());
+  return m;
+}
+
+core::MemorySummary DecodeMemory(const coco_lcm::memory_t& m) {
+  CheckCount(m.num_objects, m.objects.size(), "objects");
+  if (m.entries < 0) throw InvalidMessage("field entries is negative");
+  core::MemorySummary s;
+  s.layout = m.layout;
+  s.entries = m.entries;
+  s.bytes = m.bytes;
+  CheckFinite(m.move_rate_per_h, "move_rate_per_h");
+  CheckFinite(m.move_rate_lo_per_h, "move_rate_lo_per_h");
+  CheckFinite(m.move_rate_hi_per_h, "move_rate_hi_per_h");
+  s.move_rate_per_h = m.move_rate_per_h;
+  s.move_rate_lo_per_h = m.move_rate_lo_per_h;
+  s.move_rate_hi_per_h = m.move_rate_hi_per_h;
+  for (size_t i = 0; i < m.objects.size(); ++i) {
+    const auto& r = m.objects[i];
+    const std::string f = "objects[" + std::to_string(i) + "]";
+    core::MemorySummary::Object o;
+    o.cls = r.object_class;
+    if (o.cls.empty()) throw InvalidMessage("field " + f + ".object_class is empty");
+    o.surface = r.surface;
+    for (int k = 0; k < 3; ++k) {
+      CheckFinite(r.position[k], f + ".position");
+      o.position[k] = r.position[k];
+    }
+    CheckFinite(r.last_seen_s, f + ".last_seen_s");
+    o.last_seen_s = r.last_seen_s;
+    if (!(r.p_there >= 0.0 && r.p_there <= 1.0))
+      throw InvalidMessage("field " + f + ".p_there is outside [0,1]");
+    o.p_there = r.p_there;
+    s.objects.push_back(o);
+  }
+  return s;
+}
+
+void CheckMemoryCommand(const coco_lcm::memory_command_t& m) {
+  if (m.command != coco_lcm::memory_command_t::FORGET)
+    throw InvalidMessage("field command " + std::to_string(m.command) + " is not FORGET (1)");
 }
 
 coco_lcm::episode_report_t EncodeEpisodeReport(const core::EpisodeReport& r, int64_t utime) {

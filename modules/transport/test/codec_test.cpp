@@ -112,6 +112,49 @@ TEST(Codec, ObservationRoundTrip) {
   EXPECT_THROW(DecodeObservation(m), InvalidMessage);
 }
 
+TEST(Codec, MemoryRoundTripAndValidation) {
+  core::MemorySummary s;
+  s.layout = "apartment";
+  s.entries = 12;
+  s.bytes = 4096;
+  s.move_rate_per_h = 0.12;
+  s.move_rate_lo_per_h = 0.05;
+  s.move_rate_hi_per_h = 0.3;
+  s.objects.push_back({"mug", "table", {7.5, 2.5, 0.74}, 3600.0, 0.83});
+  const core::MemorySummary back = DecodeMemory(EncodeMemory(s, 1));
+  ASSERT_EQ(back.objects.size(), 1u);
+  EXPECT_EQ(back.objects[0].cls, "mug");
+  EXPECT_EQ(back.objects[0].position, s.objects[0].position);
+  EXPECT_DOUBLE_EQ(back.objects[0].p_there, 0.83);
+  EXPECT_EQ(back.entries, 12);
+  EXPECT_DOUBLE_EQ(back.move_rate_hi_per_h, 0.3);
+  auto m = EncodeMemory(s, 1);
+  m.objects[0].p_there = 1.5;
+  try {
+    DecodeMemory(m);
+    FAIL();
+  } catch (const InvalidMessage& e) {
+    EXPECT_STREQ(e.what(), "field objects[0].p_there is outside [0,1]");
+  }
+  m = EncodeMemory(s, 1);
+  m.num_objects = 2;
+  EXPECT_THROW(DecodeMemory(m), InvalidMessage);
+  coco_lcm::memory_command_t c;
+  c.command = coco_lcm::memory_command_t::FORGET;
+  EXPECT_NO_THROW(CheckMemoryCommand(c));
+  c.command = 7;
+  EXPECT_THROW(CheckMemoryCommand(c), InvalidMessage);
+}
+
+// The capture time travels as the message's utime (the household memory orders its looks by
+// it).
+TEST(Codec, ObservationTimeIsItsUtime) {
+  core::Observation o;
+  o.camera.position = {1, 2, 1.1};
+  EXPECT_DOUBLE_EQ(DecodeObservation(EncodeObservation(o, core::CameraConfig{}, 1'700'000'000'250'000)).time_s,
+                   1'700'000'000.25);
+}
+
 TEST(Codec, BeliefRoundTrip) {
   const core::Household h = Tiny();
   core::BeliefState b;

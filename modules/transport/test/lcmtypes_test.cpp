@@ -15,6 +15,8 @@
 #include "coco_lcm/heartbeat_t.hpp"
 #include "coco_lcm/llm_reply_t.hpp"
 #include "coco_lcm/llm_request_t.hpp"
+#include "coco_lcm/memory_command_t.hpp"
+#include "coco_lcm/memory_t.hpp"
 #include "coco_lcm/object_belief_t.hpp"
 #include "coco_lcm/observation_t.hpp"
 #include "coco_lcm/particle_t.hpp"
@@ -218,6 +220,26 @@ TEST(LcmTypes, BeliefAndPlans) {
   pl.num_actions = 2;
   pl.actions = {Command(), Command()};
   CheckRoundTrip(pl);
+}
+
+TEST(LcmTypes, Memory) {
+  coco_lcm::memory_t m;
+  m.utime = 1;
+  m.layout = "apartment";
+  m.entries = 3;
+  m.bytes = 100;
+  m.move_rate_per_h = 0.1;
+  m.num_objects = 1;
+  m.objects.resize(1);
+  m.objects[0].object_class = "mug";
+  m.objects[0].surface = "table";
+  m.objects[0].p_there = 0.5;
+  CheckRoundTrip(m);
+  coco_lcm::memory_command_t c;
+  c.utime = 1;
+  c.command = coco_lcm::memory_command_t::FORGET;
+  c.reason = "test";
+  CheckRoundTrip(c);
 }
 
 TEST(LcmTypes, LlmEpisodeTaskHeartbeat) {

@@ -300,7 +300,8 @@ void AddWall(core::Household* h, const Eigen::Vector2d& a, const Eigen::Vector2d
   h->walls.push_back(WallBox(mid + 0.5 * c.doorway_m * dir, b, c, base + "b"));
 }
 
-// Attempt to build one household; returns false if the target cannot be placed.
+}  // namespace
+
 // An object of class `cls` named `name` at a uniform point of surface `si`'s top within
 // object_reach_depth_m of its front edge, clear of its occluders and of the objects already
 // placed (100 tries, then the last point).
@@ -342,6 +343,8 @@ void PlaceOnSurface(const std::string& name, const std::string& cls, int si,
   }
   h->objects.push_back(o);
 }
+
+namespace {
 
 // per_object mode: one instance of each configured class. Returns the target ("" = this
 // attempt cannot place it).

@@ -144,7 +144,23 @@ ExecutedAction Simulator::Execute(const core::Action& a) {
     default: out.result = Fail("unknown action kind " + std::to_string(static_cast<int>(a.kind)));
   }
   sim_time_s_ += out.result.duration_s;
+  if (out.observation) out.observation->time_s = sim_time_s_;
   return out;
+}
+
+void Simulator::AdvanceClock(double dt_s) {
+  if (!(dt_s >= 0.0) || !std::isfinite(dt_s))
+    throw std::invalid_argument("Simulator::AdvanceClock: dt " + std::to_string(dt_s) + " s");
+  sim_time_s_ += dt_s;
+}
+
+void Simulator::SetObjects(std::vector<core::ObjectPlacement> objects) {
+  for (const auto& o : objects)
+    if (truth_.SurfaceIndex(o.surface) < 0 && o.name != state_.held_object)
+      throw std::invalid_argument("Simulator::SetObjects: '" + o.name + "' on unknown surface '" +
+                                  o.surface + "'");
+  truth_.objects = std::move(objects);
+  RebuildVisibility();
 }
 
 ExecutedAction Simulator::ExecuteOnce(int64_t id, const core::Action& a, bool* repeated) {

@@ -87,10 +87,53 @@ class QueuePort : public executor::EpisodePort {
 
 }  // namespace
 
-InProcessResult RunInProcess(const core::Household& truth, const StackConfig& cfg,
-                             const InProcessOptions& opt, const AnswerFn& answers) {
+struct HouseholdRun::Impl {
+  Impl(const core::Household& t, const StackConfig& c, const std::string& m)
+      : cfg(c),
+        known(t.KnownLayout()),
+        est_cfg([&] {
+          estimator::EstimatorConfig e = c.estimator;
+          e.method = m;
+          return e;
+        }()),
+        session(est_cfg, c.camera, estimator::SessionSeed(est_cfg, c.seed),
+                visibility::Factory(c.camera)),
+        simulator(t, c.sim, c.camera, c.robot, core::DeriveSeed(c.seed, "sim")),
+        planner(c.planner, c.camera, c.robot, visibility::Factory(c.camera)),
+        manager(c.executor, &port, "") {
+    // The same services, configs and seeds the nodes build (see each node's main).
+    session.SetWorld(known);
+    planner.SetWorld(known);
+  }
+  StackConfig cfg;
+  core::Household known;
+  estimator::EstimatorConfig est_cfg;
+  estimator::Session session;
+  sim::Simulator simulator;
+  planner::PlanService planner;
+  // One executor for the household's life, as the node keeps one: its command ids run on
+  // across tasks (the simulator, like the robot, never runs an id twice).
+  QueuePort port;
+  executor::EpisodeManager manager;
+};
+
+HouseholdRun::HouseholdRun(const core::Household& truth, const StackConfig& cfg,
+                           const std::string& method)
+    : impl_(std::make_unique<Impl>(truth, cfg, method)) {}
+HouseholdRun::~HouseholdRun() = default;
+sim::Simulator& HouseholdRun::simulator() { return impl_->simulator; }
+const estimator::Session& HouseholdRun::session() const { return impl_->session; }
+
+InProcessResult HouseholdRun::RunTask(const InProcessOptions& opt, const AnswerFn& answers) {
   InProcessResult out;
-  const core::Household known = truth.KnownLayout();
+  estimator::Session& session = impl_->session;
+  sim::Simulator& simulator = impl_->simulator;
+  planner::PlanService& planner = impl_->planner;
+  const core::Household& known = impl_->known;
+  const core::Household& truth = simulator.truth();
+  if (opt.method != impl_->est_cfg.method)
+    throw std::invalid_argument("HouseholdRun: task method '" + opt.method + "', the run's is '" +
+                                impl_->est_cfg.method + "'");
   executor::Task task;
   task.episode_id = opt.episode_id;
   task.target_object = opt.target.empty() ? truth.task.target : opt.target;
@@ -100,23 +143,17 @@ InProcessResult RunInProcess(const core::Household& truth, const StackConfig& cf
   if (task.target_object.empty() || task.goal_surface.empty()) {
     throw std::invalid_argument("household '" + truth.name + "' has no task and none was given");
   }
+  double clock = simulator.sim_time_s();  // simulated time drives the episode's timeouts
+  session.SetTask({task.target_object}, task.episode_id, clock);
 
-  // The same services, configs and seeds the nodes build (see each node's main).
-  estimator::EstimatorConfig est_cfg = cfg.estimator;
-  est_cfg.method = opt.method;
-  estimator::Session session(est_cfg, cfg.camera, estimator::SessionSeed(est_cfg, cfg.seed),
-                             visibility::Factory(cfg.camera));
-  session.SetWorld(known);
-  session.SetTask({task.target_object}, task.episode_id);
-
-  sim::Simulator simulator(truth, cfg.sim, cfg.camera, cfg.robot, core::DeriveSeed(cfg.seed, "sim"));
-  planner::PlanService planner(cfg.planner, cfg.camera, cfg.robot, visibility::Factory(cfg.camera));
-  planner.SetWorld(known);
-
-  QueuePort port;
-  executor::EpisodeManager manager(cfg.executor, &port, "");
-  double clock = 0.0;  // simulated time drives the episode's timeouts
+  QueuePort& port = impl_->port;
+  executor::EpisodeManager& manager = impl_->manager;
+  port.events.clear();
   manager.OnTask(task, clock);
+  auto finished = [&] {  // this task's episode, not the previous one
+    return manager.episode() && manager.episode()->report().episode_id == task.episode_id &&
+           manager.finished();
+  };
 
   auto answer_pending = [&] {
     // Answer every query the estimator has, as the gateway node would, until none is left.
@@ -147,12 +184,13 @@ InProcessResult RunInProcess(const core::Household& truth, const StackConfig& cf
   auto emit = [&](const std::string& e) {
     if (opt.on_event) opt.on_event(e);
   };
-  while (!manager.finished()) {
+  bool target_seen = false;
+  while (!finished()) {
     if (port.events.empty()) throw std::logic_error("in-process episode stalled");
     Event ev = port.events.front();
     port.events.pop_front();
     if (auto* pe = std::get_if<PlanEvent>(&ev)) {
-      core::BeliefState belief = session.estimator()->Export(est_cfg.summary_particles);
+      core::BeliefState belief = session.estimator()->Export(impl_->est_cfg.summary_particles);
       QuantizeLikeWire(&belief);
       planner.SetBelief([b = std::move(belief)](const core::Household&) { return b; });
       const core::Plan plan = planner.Answer(pe->request);
@@ -169,19 +207,26 @@ InProcessResult RunInProcess(const core::Household& truth, const StackConfig& cf
       bool repeated = false;
       const sim::ExecutedAction ex = simulator.ExecuteOnce(ae.id, ae.action, &repeated);
       clock = simulator.sim_time_s();
+      if (!repeated && ae.action.kind == core::ActionKind::kMoveBase && !target_seen)
+        ++out.moves_before_found;
       manager.OnRobotState(simulator.state(), clock);
       if (ex.observation) {
+        for (const auto& d : ex.observation->detections) {
+          out.seen_classes.insert(d.object_class);
+          target_seen = target_seen || d.object_class == task.target_object;
+        }
         session.OnObservation(*ex.observation);
         answer_pending();  // LGBU round trips and classes seen for the first time
         session.TakeChanges();
         manager.OnObservation(*ex.observation);
       }
+      session.OnActionResult(ae.action, ex.result, clock);
       emit(std::string(core::ToString(ae.action.kind)) + " " + core::ToString(ex.result.outcome) +
            (ex.result.reason.empty() ? "" : ": " + ex.result.reason));
       manager.OnActionStatus(ae.id, ex.result, clock);
       if (ex.observation) {
         if (opt.on_event) {
-          const core::BeliefState b = session.estimator()->Export(est_cfg.summary_particles);
+          const core::BeliefState b = session.estimator()->Export(impl_->est_cfg.summary_particles);
           if (const core::ObjectBelief* ob = b.Find(task.target_object)) {
             emit("belief " + task.target_object + " (seq " + std::to_string(b.seq) +
                  "): " + executor::Narrator::TopOfBelief(known, *ob, 3) + VisibilityText(known, *ob));
@@ -194,6 +239,12 @@ InProcessResult RunInProcess(const core::Household& truth, const StackConfig& cf
   out.report = manager.episode()->report();
   out.sim_time_s = simulator.sim_time_s();
   return out;
+}
+
+InProcessResult RunInProcess(const core::Household& truth, const StackConfig& cfg,
+                             const InProcessOptions& opt, const AnswerFn& answers) {
+  HouseholdRun run(truth, cfg, opt.method);
+  return run.RunTask(opt, answers);
 }
 
 }  // namespace coco::stack

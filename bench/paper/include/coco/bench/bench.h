@@ -19,7 +19,7 @@ namespace coco::bench {
 struct EpisodeRow {
   std::string layout;          ///< e.g. "6r12s"
   uint64_t household_seed = 0; ///< DeriveSeed(base seed, layout + ":" + index)
-  std::string method;          ///< estimator method name (or "oracle")
+  std::string method;          ///< estimator method name (or "oracle"), @variant if labelled
   bool success = false;
   int replans = 0;
   double planning_s = 0.0;     ///< cumulative planner wall time [s]
@@ -27,20 +27,37 @@ struct EpisodeRow {
   int detects = 0;             ///< detect actions executed
   double base_distance = 0.0;  ///< cumulative base path length [m]
   int fallbacks = 0;           ///< LLM replies that were fallbacks (server down, no cache)
+  /// The language model that answered: "MODEL@COMPLETIONS_URL" (llm.model and
+  /// llm.completions_base_url). A stand-in model (IsStandinLlm) makes the row a reference
+  /// whatever its label.
+  std::string llm = {};
+  int task_index = 1;          ///< 1..K: the task's place in its household's sequence
+  bool memory = false;         ///< the estimator's household memory was on
+  std::string target = {};     ///< the task object (class)
+  /// The target was seen (or put down by the robot) in an earlier task of this household
+  /// and nobody moved it since (living-in-a-home runs; 0 for single tasks).
+  bool target_known = false;
+  int moves_before_found = 0;  ///< move_base actions before the first detect that saw the target
   double time_s() const { return planning_s + execution_s; }
 };
 
 /// The header line of episodes.csv (no newline).
 const std::string& CsvHeader();
 std::string ToCsvLine(const EpisodeRow& r);
-/// Throws std::runtime_error naming path:line for a malformed row or a wrong header.
+/// Throws std::runtime_error naming path:line for a malformed row or a wrong header. Files
+/// with the 10-column header of earlier versions are read with the new fields at their
+/// defaults.
 std::vector<EpisodeRow> ReadEpisodes(const std::string& path);
 
-using EpisodeKey = std::tuple<std::string, uint64_t, std::string>;  // layout, seed, method
-inline EpisodeKey KeyOf(const EpisodeRow& r) { return {r.layout, r.household_seed, r.method}; }
+/// layout, seed, method, task index, memory.
+using EpisodeKey = std::tuple<std::string, uint64_t, std::string, int, bool>;
+inline EpisodeKey KeyOf(const EpisodeRow& r) {
+  return {r.layout, r.household_seed, r.method, r.task_index, r.memory};
+}
 
 /// Appends rows to episodes.csv (creating it with the header), one flushed line per row,
-/// from any thread.
+/// from any thread. Throws std::runtime_error if the file has another header (an earlier
+/// version's: start a new --out folder).
 class EpisodeWriter {
  public:
   explicit EpisodeWriter(const std::string& path);
@@ -63,8 +80,16 @@ struct MeanCi {
 /// Mean and 95% t-interval of the mean of `x`.
 MeanCi MeanWithCi(const std::vector<double>& x);
 
-/// Reference methods (oracle, human_prior): never the "best method" of Tables II-III.
+/// A model name (or a row's "MODEL@URL") of the stand-in for a hosted model
+/// (modules/llm/model_servers/standin_server.py answers only "annotator-standin*" names).
+bool IsStandinLlm(const std::string& llm);
+/// Reference labels by name: the references (oracle, human_prior, human_comodel,
+/// human_answers) and @standin* variants.
 bool IsReference(const std::string& method);
+/// The reference labels of a set of rows: by name (IsReference) or because a row of the
+/// label was answered by the stand-in (IsStandinLlm). References are never the "best method"
+/// of Tables II-III and are marked "(reference)" wherever they appear.
+std::set<std::string> ReferenceLabels(const std::vector<EpisodeRow>& rows);
 
 /// Display names of the paper ("MCQA with Co-Model", ...).
 std::string DisplayName(const std::string& method);
@@ -104,5 +129,21 @@ std::string SummaryCsv(const std::vector<EpisodeRow>& rows, const std::vector<st
 /// Fig. 4), those of them that ran. Metrics: time_s, replans.
 std::string PairedCsv(const std::vector<EpisodeRow>& rows, const std::vector<std::string>& layouts,
                       const std::vector<std::string>& methods);
+
+/// Rows of a living-in-a-home run (a task index > 1 or the memory on).
+bool IsLiving(const std::vector<EpisodeRow>& rows);
+/// The first of the "late" tasks of a K-task sequence: 6 for K >= 10 (tasks 6-10), else K/2+1.
+int LateFrom(int tasks);
+/// living.csv: per (layout, method, memory) one row per task index, one for the late tasks and
+/// one for all tasks (household means): n, successes, mean time and CI, replans, detects,
+/// moves before the target was seen, and for memory 1 the paired difference to memory 0 (mean,
+/// CI), the reduction 1 - on/off, and the Oracle's mean time over the same tasks.
+std::string LivingCsv(const std::vector<EpisodeRow>& rows, const std::vector<std::string>& layouts,
+                      const std::vector<std::string>& methods);
+/// living.md: the late tasks' comparison per layout and method, mean time per task index, and
+/// how often a target the robot already knew was found with one drive and at most one detect.
+std::string LivingMarkdown(const std::vector<EpisodeRow>& rows,
+                           const std::vector<std::string>& layouts,
+                           const std::vector<std::string>& methods);
 
 }  // namespace coco::bench

@@ -50,4 +50,21 @@ struct BeliefState {
   }
 };
 
+/// What the estimator's household memory publishes (COCO_MEMORY): the objects it has seen,
+/// how sure it still is of each, and the move rate it has learned.
+struct MemorySummary {
+  struct Object {
+    std::string cls;       ///< object class
+    std::string surface;   ///< surface it was last seen on
+    Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< where [m], map
+    double last_seen_s = 0.0;  ///< when, on the robot's clock [s]
+    double p_there = 0.0;      ///< P(still on that surface now) [0,1]
+  };
+  std::string layout;           ///< the household it belongs to
+  int entries = 0;              ///< looks and placements kept
+  int64_t bytes = 0;            ///< approximate size kept [bytes]
+  double move_rate_per_h = 0.0, move_rate_lo_per_h = 0.0, move_rate_hi_per_h = 0.0;  ///< [1/h]
+  std::vector<Object> objects;
+};
+
 }  // namespace coco::core

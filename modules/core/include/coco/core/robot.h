@@ -78,6 +78,9 @@ struct Detection {
 /// What one detect action saw.
 struct Observation {
   int64_t command_id = 0;
+  /// Capture time [s] on the robot's clock (over LCM the message's utime; in-process the
+  /// simulator's clock). The household memory orders and ages its looks by it.
+  double time_s = 0.0;
   RobotState robot;            ///< robot state at capture
   CameraPose camera;           ///< camera pose at capture
   std::string looked_at_surface;

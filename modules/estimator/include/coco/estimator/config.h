@@ -8,6 +8,7 @@
 
 #include "coco/core/camera.h"
 #include "coco/core/config.h"
+#include "coco/estimator/memory.h"
 
 namespace coco::estimator {
 
@@ -74,10 +75,14 @@ struct EstimatorConfig {
   double detect_cost_max = 1.0e6;       ///< DetectCost clip
   double detected_object_half_m = 0.04; ///< half extent of a detected object's occluder box [m]
   int64_t seed = 0;                     ///< 0 = derive from the top-level seed
+  /// The household memory (section estimator.memory): what earlier tasks saw, as evidence
+  /// at the start of a new task (coco/estimator/memory.h, docs/estimator.md).
+  MemoryConfig memory;
 
   // Node (coco_estimator) only.
   double node_resend_period_s = 2.0;    ///< re-ask unanswered LLM queries this often [s]
   double node_publish_period_s = 1.0;   ///< re-publish the belief this often [s]
+  double node_memory_period_s = 2.0;    ///< publish the household memory (COCO_MEMORY) [s]
 
   void Read(core::ConfigReader& r);
 };

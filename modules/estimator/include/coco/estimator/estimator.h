@@ -8,6 +8,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <nlohmann/json_fwd.hpp>
 
 #include <cstdint>
 #include <map>
@@ -23,6 +24,7 @@
 #include "coco/core/util.h"
 #include "coco/estimator/colocation_map.h"
 #include "coco/estimator/config.h"
+#include "coco/estimator/memory.h"
 #include "coco/estimator/particle_filter.h"
 #include "coco/estimator/semantic_inputs.h"
 
@@ -74,6 +76,20 @@ class Estimator {
   bool initialized() const { return !objects_.empty(); }
   const std::vector<std::string>& task_objects() const { return task_names_; }
 
+  /// The household memory as evidence for the new task (call right after Initialize): per
+  /// task object, its prior over surfaces and the memory give the belief over the memory's
+  /// cells at `now_s` (HouseholdMemory::CellBelief); bel(x_r), bel(x_s | x_r) become its
+  /// marginals, and the particles of every surface where the memory says more than
+  /// "somewhere on it" are drawn from its cells. An empty memory changes nothing.
+  void ApplyMemory(const HouseholdMemory& memory, double now_s);
+  /// The visible fraction of each memory cell of every surface in range from `camera`
+  /// (the memory's sample points, ray cast with the current occluders), for RecordLook.
+  std::map<int, std::vector<double>> CellCoverage(const core::CameraPose& camera,
+                                                  const HouseholdMemory& memory) const;
+  /// The surface a detection rests on (its surface, else the surface under its position;
+  /// -1 if none).
+  int ResolveSurface(const core::Detection& d) const;
+
   /// Adds similarities / toggles (e.g. for classes first seen during the episode).
   void UpdateSemantics(const SemanticInputs& more);
   const SemanticInputs& semantics() const { return inputs_; }
@@ -120,6 +136,9 @@ class Estimator {
   /// Replaces the state with a snapshot. Throws std::invalid_argument if it is malformed or
   /// was taken for another household, method or particle count.
   void Restore(const std::string& snapshot);
+  /// The same as a JSON value (the node's snapshot file nests it beside the memory).
+  nlohmann::json SnapshotJson() const;
+  void RestoreJson(const nlohmann::json& j);
 
  private:
   struct ObjectState {
@@ -151,7 +170,6 @@ class Estimator {
 
   ObjectState& Obj(const std::string& name);
   const ObjectState& Obj(const std::string& name) const;
-  int ResolveSurface(const core::Detection& d) const;
   bool SurfaceInRange(const core::CameraPose& cam, int s) const;
   void UpdateDiscrete(ObjectState& o, int det_surface, const std::vector<CoDetection>& co);
   void UpdatePose(ObjectState& o, int det_surface, const Eigen::Vector3d& det_pos,

@@ -22,6 +22,10 @@ class SurfaceParticleFilter {
 
   /// N particles uniform on the top face, weights 1/N.
   void InitUniform(core::Rng& rng);
+  /// N particles from a piecewise-uniform distribution over an nx x ny grid of equal cells of
+  /// the top face (cell j * nx + i spans the i-th x and j-th y interval of the box frame),
+  /// `cell_weights` unnormalised; weights 1/N. (The household memory's belief.)
+  void InitFromCells(core::Rng& rng, int nx, int ny, const std::vector<double>& cell_weights);
 
   /// Eq. 13: w_i = exp(-d_i^2 / (2 sigma^2)), computed in the log domain so that a detection
   /// far from every particle still ranks them by distance instead of underflowing to 0.

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -33,10 +34,26 @@ class Session {
   /// A snapshot to restore once the world (and so the household) is known.
   void SetPendingSnapshot(std::string bytes, std::string source);
 
-  /// The known layout. A different layout (by rooms/surfaces) resets the belief.
+  /// The known layout. A different layout (by rooms/surfaces) resets the belief and clears
+  /// the household memory (a new home).
   void SetWorld(const core::Household& known);
-  /// The task objects of an episode. A different episode or object list resets the belief.
-  void SetTask(const std::vector<std::string>& task_objects, const std::string& episode_id);
+  /// The task objects of an episode, given at `time_s` (the robot's clock; NaN = unknown:
+  /// the newest thing remembered). A different episode or object list resets the belief; the
+  /// household memory stays and is evidence for the new task (estimator.memory).
+  void SetTask(const std::vector<std::string>& task_objects, const std::string& episode_id,
+               double time_s = std::numeric_limits<double>::quiet_NaN());
+  /// An action's final result: a successful place tells the memory where the robot put the
+  /// object (it knows that without looking).
+  void OnActionResult(const core::Action& action, const core::ActionResult& result,
+                      double time_s);
+  /// Forgets the household memory on purpose (coco_run_task --forget); the belief of the
+  /// running task stays.
+  void Forget(const std::string& reason);
+  /// The household memory (null when estimator.memory.enabled is false or no world yet).
+  const HouseholdMemory* memory() const { return memory_ ? &*memory_ : nullptr; }
+  /// Why the snapshot's memory was not restored ("" if it was, or there was none): names the
+  /// file and the field.
+  const std::string& memory_error() const { return memory_error_; }
 
   struct Outgoing {
     int64_t request_id = 0;
@@ -59,17 +76,22 @@ class Session {
   /// Human-readable state for heartbeats ("restored belief seq=N from PATH", "waiting for
   /// 12 LLM answers", ...).
   const std::string& detail() const { return detail_; }
-  /// Belief changes since the last call (the node publishes + snapshots when > 0).
+  /// Belief or memory changes since the last call (the node publishes + snapshots when > 0).
   int TakeChanges();
-  /// TakeChanges(), and if the belief changed and is ready, writes its snapshot to
-  /// `snapshot_path` atomically (creating the folder; "" = none). True: publish the belief.
+  /// TakeChanges(), and if something changed, writes the snapshot (belief and memory) to
+  /// `snapshot_path` atomically (creating the folder; "" = none). True: the belief is ready
+  /// and changed (publish it).
   bool CommitChanges(const std::string& snapshot_path);
+  /// The node's snapshot: CBOR of {format, version 2, belief (Estimator::SnapshotJson or
+  /// null), memory (HouseholdMemory::ToJson or null)} (docs/estimator.md).
+  std::string Snapshot() const;
 
  private:
   void TryInitialize();
   void Reset();
   void AddQuery(const LlmQuery& q);
   void ApplyBuffered();
+  void RestoreSnapshot();
 
   EstimatorConfig cfg_;
   core::CameraConfig camera_;
@@ -84,7 +106,9 @@ class Session {
   SemanticInputs inputs_;
   std::map<int64_t, LlmQuery> pending_;  // request id -> query
   std::vector<core::Observation> buffered_;
-  std::string snapshot_, snapshot_source_;
+  std::optional<HouseholdMemory> memory_;
+  double task_time_s_ = std::numeric_limits<double>::quiet_NaN();
+  std::string snapshot_, snapshot_source_, memory_error_;
   std::string detail_ = "waiting for world and task";
   int changes_ = 0;
 };

@@ -16,6 +16,9 @@ inline constexpr const char* kLlmReply = "COCO_LLM_REPLY";
 inline constexpr const char* kTask = "COCO_TASK";
 inline constexpr const char* kEpisodeReport = "COCO_EPISODE_REPORT";
 inline constexpr const char* kHeartbeat = "COCO_HEARTBEAT";
+// The estimator's household memory (what earlier tasks saw) and commands to it (forget).
+inline constexpr const char* kMemory = "COCO_MEMORY";
+inline constexpr const char* kMemoryCommand = "COCO_MEMORY_CMD";
 // Simulation control (coco_sim only): load a household; the answer.
 inline constexpr const char* kSimScenario = "COCO_SIM_SCENARIO";
 inline constexpr const char* kSimScenarioStatus = "COCO_SIM_SCENARIO_STATUS";

@@ -17,6 +17,8 @@
 #include "coco_lcm/episode_report_t.hpp"
 #include "coco_lcm/llm_reply_t.hpp"
 #include "coco_lcm/llm_request_t.hpp"
+#include "coco_lcm/memory_command_t.hpp"
+#include "coco_lcm/memory_t.hpp"
 #include "coco_lcm/observation_t.hpp"
 #include "coco_lcm/plan_request_t.hpp"
 #include "coco_lcm/plan_t.hpp"
@@ -65,6 +67,12 @@ coco_lcm::llm_request_t EncodeLlmRequest(const core::LlmQuery& q, int64_t reques
 core::LlmQuery DecodeLlmRequest(const coco_lcm::llm_request_t& msg);
 /// The answer carried by a reply (distribution, options, value).
 core::LlmAnswer DecodeLlmAnswer(const coco_lcm::llm_reply_t& msg);
+
+/// The household memory's summary (COCO_MEMORY).
+coco_lcm::memory_t EncodeMemory(const core::MemorySummary& m, int64_t utime);
+core::MemorySummary DecodeMemory(const coco_lcm::memory_t& msg);
+/// A memory command (COCO_MEMORY_CMD): throws InvalidMessage for an unknown command.
+void CheckMemoryCommand(const coco_lcm::memory_command_t& msg);
 
 coco_lcm::episode_report_t EncodeEpisodeReport(const core::EpisodeReport& r, int64_t utime);
 core::EpisodeReport DecodeEpisodeReport(const coco_lcm::episode_report_t& msg);

@@ -122,6 +122,13 @@ std::string PlaceObjects(const PlacementModel& model, const ObjectSplits* splits
                          const GeneratorConfig& cfg, bool adversarial, core::Rng& rng,
                          core::Household* h);
 
+/// Puts object `name` of class `cls` on surface `si` of `h` as Generate() places objects: a
+/// uniform point of the top within object_reach_depth_m of the front edge, clear of the
+/// surface's occluders and of the objects already in h (100 tries, then the last point);
+/// appended to h->objects. (People moving things between tasks: coco_bench.)
+void PlaceOnSurface(const std::string& name, const std::string& cls, int si,
+                    const GeneratorConfig& cfg, core::Rng& rng, core::Household* h);
+
 /// per_object mode: the surface-sampling distribution Generate() uses for an object in
 /// household h (placement distribution, or uniform if adversarial). Sums to 1 (or all 0).
 std::vector<double> ObjectSurfaceDistribution(const PlacementModel& model,

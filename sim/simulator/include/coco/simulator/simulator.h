@@ -62,6 +62,11 @@ class Simulator {
   /// What a robot is told: layout without object placements.
   core::Household KnownLayout() const { return truth_.KnownLayout(); }
   double sim_time_s() const { return sim_time_s_; }
+  /// Time passes with the robot idle (between tasks: people live in the house) [s].
+  void AdvanceClock(double dt_s);
+  /// People moved things: the household's objects are now these (same layout). Throws
+  /// std::invalid_argument for an object on an unknown surface.
+  void SetObjects(std::vector<core::ObjectPlacement> objects);
   core::CameraPose CameraPose() const;
 
   /// True iff the base disc at p touches a wall/surface/obstacle footprint; `what` names it.

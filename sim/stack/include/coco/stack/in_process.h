@@ -6,6 +6,7 @@
 
 #include <functional>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,12 @@
 
 namespace coco::llm {
 class Gateway;
+}
+namespace coco::estimator {
+class Session;
+}
+namespace coco::sim {
+class Simulator;
 }
 
 namespace coco::stack {
@@ -65,11 +72,40 @@ struct InProcessResult {
   core::EpisodeReport report;
   int64_t llm_queries = 0;  ///< queries the estimator asked
   double sim_time_s = 0.0;  ///< simulator clock at the end [s]
+  /// move_base actions executed before the first look that saw the target (all of them if
+  /// it was never seen).
+  int moves_before_found = 0;
+  /// Every class some look of the episode detected.
+  std::set<std::string> seen_classes;
 };
 
 /// Runs one fetch episode on `truth` (a household with object placements). Deterministic
 /// for a given config seed, household and LLM answers.
 InProcessResult RunInProcess(const core::Household& truth, const StackConfig& cfg,
                              const InProcessOptions& options, const AnswerFn& answers);
+
+/// One household, task after task, as a robot lives in it: one estimator session (its
+/// household memory when estimator.memory.enabled), planner and simulator for the whole
+/// sequence; each task starts where the last one ended. Between tasks the caller lets time
+/// pass and people move things through simulator(). RunInProcess is one task of this.
+class HouseholdRun {
+ public:
+  /// `method`: the estimator method (options.method of every task must equal it).
+  HouseholdRun(const core::Household& truth, const StackConfig& cfg, const std::string& method);
+  ~HouseholdRun();
+  HouseholdRun(const HouseholdRun&) = delete;
+  HouseholdRun& operator=(const HouseholdRun&) = delete;
+
+  /// Runs one fetch task to its end (success or failure). `answers` answers this task's LLM
+  /// queries (references answer from the current truth: simulator().truth()).
+  InProcessResult RunTask(const InProcessOptions& options, const AnswerFn& answers);
+
+  sim::Simulator& simulator();
+  const estimator::Session& session() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace coco::stack

@@ -1,0 +1,117 @@
+#include "estimator_server.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <limits>
+
+#include "coco/core/util.h"
+#include "coco/transport/channels.h"
+#include "coco/transport/codec.h"
+#include "coco_lcm/task_t.hpp"
+
+namespace coco::estimator {
+
+namespace {
+/// A place command is remembered until its status comes, at most this many of them.
+constexpr size_t kMaxPlaces = 64;
+}  // namespace
+
+EstimatorServer::EstimatorServer(Session* session, const EstimatorConfig& cfg,
+                                 std::string snapshot_path, transport::Bus* bus,
+                                 transport::Loop* loop, transport::Heartbeat* heartbeat)
+    : session_(session),
+      cfg_(cfg),
+      snapshot_path_(std::move(snapshot_path)),
+      bus_(bus),
+      heartbeat_(heartbeat) {
+  using namespace transport;
+  bus->Subscribe<coco_lcm::world_layout_t>(kWorld, [this](const coco_lcm::world_layout_t& m) {
+    session_->SetWorld(DecodeWorld(m));
+    After();
+  });
+  bus->Subscribe<coco_lcm::task_t>(kTask, [this](const coco_lcm::task_t& m) {
+    if (m.target_object.empty()) throw InvalidMessage("task_t.target_object: empty");
+    session_->SetTask({m.target_object}, m.episode_id,
+                      m.utime > 0 ? static_cast<double>(m.utime) * 1e-6
+                                  : std::numeric_limits<double>::quiet_NaN());
+    After();
+  });
+  bus->Subscribe<coco_lcm::observation_t>(kObservation, [this](const coco_lcm::observation_t& m) {
+    const core::Observation obs = DecodeObservation(m);  // throws naming the field
+    last_time_s_ = std::max(last_time_s_, obs.time_s);
+    session_->OnObservation(obs);
+    After();
+  });
+  bus->Subscribe<coco_lcm::action_command_t>(kActionCommand, [this](const coco_lcm::action_command_t& m) {
+    if (m.kind != coco_lcm::action_command_t::PLACE) return;
+    if (places_.size() >= kMaxPlaces) places_.erase(places_.begin());
+    places_[m.command_id] = DecodeAction(m);
+  });
+  bus->Subscribe<coco_lcm::action_status_t>(kActionStatus, [this](const coco_lcm::action_status_t& m) {
+    const auto it = places_.find(m.command_id);
+    if (it == places_.end()) return;
+    const core::ActionResult r = DecodeActionStatus(m);
+    if (r.outcome == core::ActionOutcome::kRunning) return;
+    last_time_s_ = std::max(last_time_s_, static_cast<double>(m.utime) * 1e-6);
+    session_->OnActionResult(it->second, r, static_cast<double>(m.utime) * 1e-6);
+    places_.erase(it);
+    After();
+  });
+  bus->Subscribe<coco_lcm::memory_command_t>(kMemoryCommand, [this](const coco_lcm::memory_command_t& m) {
+    CheckMemoryCommand(m);  // throws naming the field
+    session_->Forget(m.reason);
+    After();
+  });
+  bus->Subscribe<coco_lcm::llm_reply_t>(kLlmReply, [this](const coco_lcm::llm_reply_t& m) {
+    if (m.status == coco_lcm::llm_reply_t::ERROR) {
+      spdlog::warn("LLM request {} failed ({}); it will be re-asked", m.request_id, m.reason);
+      return;
+    }
+    if (m.kind < 1 || m.kind > 5) return;  // not a kind this node asks (embeddings)
+    session_->OnAnswer(m.request_id, static_cast<QueryKind>(m.kind), m.object, m.other_object,
+                       DecodeLlmAnswer(m));
+    After();
+  });
+  loop->AddTimer(cfg_.node_resend_period_s, [this] { SendPending(); });
+  loop->AddTimer(cfg_.node_publish_period_s, [this] { PublishBelief(); });
+  loop->AddTimer(cfg_.node_memory_period_s, [this] { PublishMemory(); });
+  heartbeat_->set_status("ok", session_->detail());
+}
+
+void EstimatorServer::After() {
+  if (session_->CommitChanges(snapshot_path_)) PublishBelief();
+  SendPending();
+  std::string detail = session_->detail();
+  if (const HouseholdMemory* m = session_->memory())
+    detail += "; memory " + std::to_string(m->size()) + " entries, " +
+              std::to_string(m->ApproxBytes()) + " bytes";
+  heartbeat_->set_status(session_->ready() ? "ok" : "waiting", detail);
+}
+
+void EstimatorServer::PublishBelief() {  // the summary the in-process harness hands the planner
+  if (!session_->ready()) return;
+  bus_->Publish(transport::kBelief,
+                transport::EncodeBelief(session_->estimator()->Export(cfg_.summary_particles),
+                                        *session_->household(), core::NowUtime(), 1 << 20));
+}
+
+core::MemorySummary EstimatorServer::MemorySummary() const {
+  const HouseholdMemory* m = session_->memory();
+  if (!m) return {};
+  return m->Summary(std::max(last_time_s_, m->last_time_s()));
+}
+
+void EstimatorServer::PublishMemory() {
+  if (!session_->memory()) return;
+  bus_->Publish(transport::kMemory, transport::EncodeMemory(MemorySummary(), core::NowUtime()));
+}
+
+void EstimatorServer::SendPending() {
+  for (const auto& o : session_->Pending())
+    bus_->Publish(transport::kLlmRequest,
+                  transport::EncodeLlmRequest(o.query, o.request_id, "coco_estimator",
+                                              core::NowUtime()));
+}
+
+}  // namespace coco::estimator

@@ -1,0 +1,275 @@
+// The household memory: posteriors worked by hand, the move rate learned from surprises, and
+// the memory inside the node's snapshot (exact round trip; a corrupt one costs the memory,
+// not the process).
+#include "coco/estimator/memory.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include <nlohmann/json.hpp>
+
+#include "coco/estimator/session.h"
+#include "test_support.h"
+
+namespace coco::estimator {
+namespace {
+
+// Two one-cell surfaces in one room (0.2 m squares: cell_m 0.25 gives one cell each).
+core::Household TwoSmallSurfaces() {
+  core::Household h;
+  h.name = "two_small";
+  core::Room r{"kitchen", "kitchen", {}};
+  r.bounds.min = {0, 0};
+  r.bounds.max = {5, 5};
+  h.rooms = {r};
+  h.surfaces = {test::MakeSurface("a", "kitchen", 1.0, 1.0, 0.1, 0.1),
+                test::MakeSurface("b", "kitchen", 3.0, 1.0, 0.1, 0.1)};
+  return h;
+}
+
+TEST(HouseholdMemory, CellsCoverEverySurface) {
+  const core::Household h = test::TwoRoomHouse();  // 0.7 m x 0.7 m tops
+  HouseholdMemory m(h, MemoryConfig{}, 0.01, 0.01, 0.04);
+  for (int s = 0; s < 3; ++s) {
+    EXPECT_EQ(m.GridX(s), 3);  // ceil(0.7 / 0.25)
+    EXPECT_EQ(m.GridY(s), 3);
+    EXPECT_EQ(m.FirstCell(s), 9 * s);
+    EXPECT_EQ(m.SamplePoints(s).size(), 36u);  // 2 x 2 per cell
+  }
+  EXPECT_EQ(m.num_cells(), 27);
+  // The corner cell of the table holds a point near its corner; the centre the centre.
+  EXPECT_EQ(m.CellAt(2, {7.5 - 0.34, 2.5 - 0.34, 0.74}), 18);
+  EXPECT_EQ(m.CellAt(2, {7.5, 2.5, 0.74}), 18 + 4);
+  EXPECT_EQ(m.CellAt(2, {100, 100, 0}), 18 + 8);  // clamped onto the top
+}
+
+// One remembered miss and one transition step, by hand. Prior (0.5, 0.5); a look at surface a
+// with v = 0.8 that did not see the mug (eq. 6): here (1 - v) + v p_fn = 0.208, elsewhere
+// 1 - v p_fp = 0.992, so alpha(a) = 0.5 * 0.208 / (0.5 * 0.208 + 0.5 * 0.992) = 0.173333.
+// One hour later at a rate of ln 2 per hour the mug stayed with s = 0.5, else moved to a cell
+// of the prior: alpha(a) = 0.5 * 0.173333 + 0.5 * 0.5 = 0.336667, alpha(b) = 0.663333.
+TEST(HouseholdMemory, OneMissThenOneTransitionByHand) {
+  HouseholdMemory m(TwoSmallSurfaces(), MemoryConfig{}, 0.01, 0.01, 0.04);
+  ASSERT_EQ(m.num_cells(), 2);
+  m.RecordLook(0.0, "task1", {{0, {0.8}}}, {});
+  ASSERT_EQ(m.size(), 1u);
+  double ll = 0.0;
+  const auto at0 = m.CellBeliefAtRate("mug", {0.5, 0.5}, 0.0, std::log(2.0), &ll);
+  EXPECT_NEAR(at0[0], 0.208 / 1.2, 1e-12);
+  EXPECT_NEAR(at0[1], 0.992 / 1.2, 1e-12);
+  // log of the normaliser relative to "elsewhere": 0.5 (0.208 / 0.992) + 0.5.
+  EXPECT_NEAR(ll, std::log(0.5 * 0.208 / 0.992 + 0.5), 1e-12);
+  const auto at1h = m.CellBeliefAtRate("mug", {0.5, 0.5}, 3600.0, std::log(2.0));
+  EXPECT_NEAR(at1h[0], 0.336667, 1e-6);
+  EXPECT_NEAR(at1h[1], 0.663333, 1e-6);
+  // Rate 0 (nothing ever moves): the miss counts in full, whenever it was.
+  const auto frozen = m.CellBeliefAtRate("mug", {0.5, 0.5}, 1e9, 0.0);
+  EXPECT_NEAR(frozen[0], 0.173333, 1e-6);
+  // A second look at the same cells in the same task is no new evidence (same entry).
+  m.RecordLook(10.0, "task1", {{0, {0.5}}}, {});
+  EXPECT_EQ(m.size(), 1u);
+  EXPECT_NEAR(m.CellBeliefAtRate("mug", {0.5, 0.5}, 10.0, 0.0)[0], 0.173333, 1e-6);
+}
+
+// A detection, then the robot's own placement: seen on a is (1 - p_fn) / p_fp = 99 times
+// likelier there; put on b by the robot, it is on b (a known move, no likelihood).
+TEST(HouseholdMemory, ADetectionAndThePlacementByHand) {
+  HouseholdMemory m(TwoSmallSurfaces(), MemoryConfig{}, 0.01, 0.01, 0.04);
+  m.RecordLook(0.0, "t1", {{0, {1.0}}}, {{"mug", 0, {1.0, 1.0, 0.74}}});
+  const auto b = m.CellBeliefAtRate("mug", {0.5, 0.5}, 0.0, 0.1);
+  EXPECT_NEAR(b[0], 0.99, 1e-12);
+  m.RecordPlaced(5.0, "t1", "mug", 1, {3.0, 1.0, 0.74});
+  const auto c = m.CellBeliefAtRate("mug", {0.5, 0.5}, 5.0, 0.1);
+  EXPECT_NEAR(c[1], 1.0 - 1e-6 * 0.5, 1e-9);
+  // The placement is not a surprise about people: the likelihoods of every rate are equal.
+  double l1 = 0, l2 = 0;
+  m.CellBeliefAtRate("mug", {0.5, 0.5}, 5.0, 0.001, &l1);
+  m.CellBeliefAtRate("mug", {0.5, 0.5}, 5.0, 50.0, &l2);
+  EXPECT_NEAR(l1, l2, 1e-9);
+}
+
+// The move rate, learned from surprises: 20 objects on 8 one-cell surfaces, a full look at
+// every surface every hour, each object moved between looks with probability
+// 1 - exp(-lambda* 1 h) to a uniform surface. With a few hundred moves the posterior mean is
+// within 15 % of lambda* (its sampling error is about 5 %).
+TEST(HouseholdMemory, TheMoveRateConvergesToTheTrueRate) {
+  core::Household h;
+  h.name = "grid";
+  core::Room r{"hall", "hall", {}};
+  r.bounds.min = {0, 0};
+  r.bounds.max = {20, 5};
+  h.rooms = {r};
+  const int S = 8, N = 20;
+  for (int s = 0; s < S; ++s)
+    h.surfaces.push_back(test::MakeSurface("s" + std::to_string(s), "hall", 1.0 + 2.0 * s, 1.0, 0.1, 0.1));
+  for (const double truth : {0.05, 0.3, 1.5}) {
+    MemoryConfig cfg;
+    cfg.move_rate_grid = 121;  // 20 points per decade
+    cfg.max_entries = 100000;
+    HouseholdMemory m(h, cfg, 0.01, 0.01, 0.04);
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    std::vector<int> where(N);
+    for (int k = 0; k < N; ++k) where[k] = k % S;
+    const int periods = truth < 0.1 ? 400 : 160;  // a few hundred moves each
+    for (int t = 0; t < periods; ++t) {
+      if (t > 0)
+        for (int k = 0; k < N; ++k)
+          if (u(rng) < 1.0 - std::exp(-truth)) where[k] = static_cast<int>(u(rng) * S);
+      std::map<int, std::vector<double>> cov;
+      std::vector<HouseholdMemory::Detection> seen;
+      for (int s = 0; s < S; ++s) cov[s] = {1.0};
+      for (int k = 0; k < N; ++k)
+        seen.push_back({"obj" + std::to_string(k), where[k], h.surfaces[where[k]].box.center});
+      m.RecordLook(3600.0 * t, "task" + std::to_string(t), cov, seen);
+    }
+    const MoveRateEstimate e = m.MoveRate();
+    std::printf("true %.3f: mean %.3f [%.3f, %.3f]\n", truth, e.mean_per_h, e.lo_per_h, e.hi_per_h);
+    EXPECT_NEAR(e.mean_per_h, truth, 0.15 * truth) << "true rate " << truth;
+    // The 90 % interval holds it, to one grid step (quantiles are grid points).
+    EXPECT_LE(e.lo_per_h, truth * std::pow(10.0, 0.05));
+    EXPECT_GE(e.hi_per_h, truth / std::pow(10.0, 0.05));
+  }
+}
+
+// The prior alone (no surprises yet) is the configured log-normal: its median at the grid
+// point nearest move_rate_prior_per_h.
+TEST(HouseholdMemory, WithoutSurprisesTheRateIsThePrior) {
+  MemoryConfig cfg;
+  HouseholdMemory m(TwoSmallSurfaces(), cfg, 0.01, 0.01, 0.04);
+  const auto& w = m.RatePosterior();
+  const auto& g = m.RateGrid();
+  size_t best = 0;
+  for (size_t i = 0; i < w.size(); ++i)
+    if (w[i] > w[best]) best = i;
+  EXPECT_NEAR(std::log10(g[best]), std::log10(cfg.move_rate_prior_per_h), 0.126);
+}
+
+TEST(HouseholdMemory, BoundedByFoldingTheOldestIntoTheNextLookThere) {
+  MemoryConfig cfg;
+  cfg.max_entries = 4;
+  HouseholdMemory m(TwoSmallSurfaces(), cfg, 0.01, 0.01, 0.04);
+  for (int t = 0; t < 50; ++t)
+    m.RecordLook(60.0 * t, "task" + std::to_string(t), {{t % 2, {0.3}}},
+                 t == 0 ? std::vector<HouseholdMemory::Detection>{{"mug", 0, {1.0, 1.0, 0.74}}}
+                        : std::vector<HouseholdMemory::Detection>{});
+  EXPECT_EQ(m.size(), 4u);
+  // The mug's old sighting survives the folds (no later look saw its cell well)...
+  auto has_mug = [&] {
+    for (const auto& e : m.entries())
+      for (const auto& s : e.seen)
+        if (s.cls == "mug") return true;
+    return false;
+  };
+  EXPECT_TRUE(has_mug());
+  // ... until a newer look sees its cell well and not the mug: folded, that look wins.
+  for (int t = 50; t < 60; ++t) m.RecordLook(60.0 * t, "task" + std::to_string(t), {{0, {0.9}}}, {});
+  EXPECT_EQ(m.size(), 4u);
+  EXPECT_FALSE(has_mug());
+}
+
+Session::VisibilityFactory Analytic(const core::CameraConfig& cam) {
+  return [cam](const core::Household& h) {
+    return std::make_unique<test::AnalyticVisibility>(h, cam);
+  };
+}
+
+void AnswerAll(Session* s) {
+  for (const auto& o : s->Pending()) {
+    LlmAnswer a;
+    a.distribution.assign(o.query.options.size(), 1.0 / o.query.options.size());
+    s->OnAnswer(o.request_id, o.query.kind, o.query.object, o.query.other_object, a);
+  }
+}
+
+core::Observation LookAtTable(int64_t id, double t, bool banana) {
+  core::Observation obs;
+  obs.command_id = id;
+  obs.time_s = t;
+  obs.camera.position = {6.0, 2.5, 1.1};
+  obs.looked_at_surface = "table";
+  if (banana) {
+    core::Detection d;
+    d.object_class = "banana";
+    d.surface = "table";
+    d.position = {7.5, 2.5, 0.74};
+    obs.detections.push_back(d);
+  }
+  return obs;
+}
+
+// Two tasks in one home: the memory of the first is evidence for the second; the node's
+// snapshot holds both and round-trips bit-exactly through a restarted session.
+TEST(SessionMemory, TheSecondTaskStartsFromWhatTheFirstSawAndTheSnapshotRoundTrips) {
+  core::CameraConfig cam;
+  EstimatorConfig cfg;
+  cfg.method = "baseline";
+  cfg.num_particles = 100;
+  Session s(cfg, cam, 5, Analytic(cam), 100);
+  s.SetWorld(test::TwoRoomHouse());
+  s.SetTask({"apple"}, "ep1", 0.0);
+  AnswerAll(&s);
+  ASSERT_TRUE(s.ready());
+  s.OnObservation(LookAtTable(1, 10.0, true));
+  ASSERT_NE(s.memory(), nullptr);
+  EXPECT_EQ(s.memory()->size(), 1u);
+  // The banana's task, an hour later: the kitchen table holds most of its belief.
+  s.SetTask({"banana"}, "ep2", 3610.0);
+  AnswerAll(&s);
+  ASSERT_TRUE(s.ready());
+  const auto b = s.estimator()->Export().objects.at(0);
+  EXPECT_GT(b.room_prob[test::kKitchen], 0.8);
+  const std::string snap = s.Snapshot();
+  Session r(cfg, cam, 5, Analytic(cam), 100);
+  r.SetPendingSnapshot(snap, "state/estimator.snapshot");
+  r.SetWorld(test::TwoRoomHouse());
+  ASSERT_TRUE(r.ready());
+  ASSERT_NE(r.memory(), nullptr);
+  EXPECT_EQ(r.memory()->size(), 1u);
+  EXPECT_EQ(r.Snapshot(), snap);  // bit-exact: doubles as bytes
+  EXPECT_TRUE(r.memory_error().empty());
+  // A new world (another layout) clears the memory; Forget does on purpose.
+  r.Forget("test");
+  EXPECT_TRUE(r.memory()->empty());
+}
+
+// A corrupt memory in a snapshot is an error naming the file and the field; the estimator
+// keeps its belief and starts without memory.
+TEST(SessionMemory, ACorruptMemoryIsNamedAndTheEstimatorStartsWithoutIt) {
+  core::CameraConfig cam;
+  EstimatorConfig cfg;
+  cfg.method = "baseline";
+  cfg.num_particles = 100;
+  Session s(cfg, cam, 5, Analytic(cam), 100);
+  s.SetWorld(test::TwoRoomHouse());
+  s.SetTask({"apple"}, "ep1", 0.0);
+  AnswerAll(&s);
+  s.OnObservation(LookAtTable(1, 10.0, true));
+  const std::string snap = s.Snapshot();
+  nlohmann::json j = nlohmann::json::from_cbor(std::vector<uint8_t>(snap.begin(), snap.end()));
+  j["memory"]["entries"][0]["coverage"] = nlohmann::json::binary({1, 2, 3});
+  const std::vector<uint8_t> bad = nlohmann::json::to_cbor(j);
+  Session r(cfg, cam, 5, Analytic(cam), 100);
+  r.SetPendingSnapshot(std::string(bad.begin(), bad.end()), "state/estimator.snapshot");
+  r.SetWorld(test::TwoRoomHouse());
+  EXPECT_TRUE(r.ready());  // the belief came back
+  ASSERT_NE(r.memory(), nullptr);
+  EXPECT_TRUE(r.memory()->empty());
+  EXPECT_NE(r.memory_error().find("state/estimator.snapshot"), std::string::npos) << r.memory_error();
+  EXPECT_NE(r.memory_error().find("memory.entries[0].coverage"), std::string::npos)
+      << r.memory_error();
+  HouseholdMemory m(test::TwoRoomHouse(), MemoryConfig{}, 0.01, 0.01, 0.04);
+  try {
+    m.FromJson(j["memory"]);
+    FAIL() << "a corrupt memory was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("memory.entries[0].coverage: 3 bytes"), std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace coco::estimator
