@@ -125,6 +125,7 @@ rviz:
   plan_topic: /coco/rviz/plan              # nav_msgs/Path: the current plan's move_base waypoints
   plan_markers_topic: /coco/rviz/plan_markers  # MarkerArray: the next detect's view, the robot
   world_topic: /coco/rviz/world            # MarkerArray: rooms, surfaces, walls, obstacles
+  memory_topic: /coco/rviz/memory          # MarkerArray: remembered objects, opacity = P(still there)
   period_s: 0.5                  # a changed topic is republished at most this often
   world_period_s: 5.0            # the layout at most this often
   object: ""                     # drawn object; "" = the plan requests' target (else the first)

@@ -12,6 +12,7 @@
 # timestamps), and the disk use. Load mode (--flood): coco_flood floods one channel at a time
 # while tasks run. The last line on stdout:
 #   soak: tasks=N success=S restarts=R rss_growth_pct=X fd_growth=F p99_belief_ms=B
+#         memory_entries=E memory_kb=K   (the household memory's largest size in the run)
 # CSVs (tasks, samples, rates, disk, latency) and soak.png in BUILD/artifacts/soak/.
 # `scripts/soak.sh --help` lists every option. Exit 0 only if every task succeeded.
 set -euo pipefail

@@ -2,9 +2,9 @@
 //
 //   coco_rviz [--hsr-config FILE] [--config FILE] [--lcm-url URL] [name:=new]
 //   LCM in : COCO_WORLD, COCO_BELIEF, COCO_PLAN_REQUEST (the target), COCO_PLAN,
-//            COCO_OBSERVATION, COCO_ROBOT_STATE
+//            COCO_OBSERVATION, COCO_ROBOT_STATE, COCO_MEMORY
 //   ROS out: rviz.belief_topic, rviz.detections_topic, rviz.plan_markers_topic,
-//            rviz.world_topic (visualization_msgs/MarkerArray) and rviz.plan_topic
+//            rviz.world_topic, rviz.memory_topic (visualization_msgs/MarkerArray) and rviz.plan_topic
 //            (nav_msgs/Path), all latched, in frames.map (rviz_markers.h says what is drawn)
 //
 // What is republished when: rviz_view.h. Nothing goes back to LCM. It waits for the ROS master
@@ -46,6 +46,7 @@ void Wire(const HsrConfig& hsr, RvizView* view, ros::NodeHandle* nh, transport::
   bus->Subscribe<L::observation_t>(kObservation, [=](const auto& o) {
     view->OnObservation(DecodeObservation(o));
   });
+  bus->Subscribe<L::memory_t>(kMemory, [=](const auto& m) { view->OnMemory(DecodeMemory(m)); });
   bus->Subscribe<L::robot_state_t>(kRobotState,
                                    [=](const auto& m) { view->OnRobotState(DecodeRobotState(m)); });
   loop->AddTimer(c.period_s, [=] { out->Publish(view->Tick(ros::Time::now())); });

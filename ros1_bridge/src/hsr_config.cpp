@@ -148,6 +148,7 @@ void RvizConfig::Read(core::ConfigReader& r) {
   GetName(r, "plan_topic", &plan_topic);
   GetName(r, "plan_markers_topic", &plan_markers_topic);
   GetName(r, "world_topic", &world_topic);
+  GetName(r, "memory_topic", &memory_topic);
   r.Get("period_s", &period_s, Range::Positive());
   r.Get("world_period_s", &world_period_s, Range::Positive());
   r.Get("object", &object);  // "" = the plan requests' target

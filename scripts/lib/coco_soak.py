@@ -247,6 +247,7 @@ class LcmLogReader:
         self.belief = {}   # command_id -> first belief utime with that last_command_id
         self.preq = {}     # request_id -> first plan request utime
         self.plan = {}     # request_id -> first plan utime
+        self.memory = (0, 0, 0)  # the newest COCO_MEMORY: (utime, entries, bytes)
         self.lock = threading.Lock()
 
     def _open(self):
@@ -315,6 +316,13 @@ class LcmLogReader:
             (cid,) = struct.unpack_from(">q", d, 28 + slen)
             if cid > 0:
                 self.belief.setdefault(cid, ut)
+        elif ch == "COCO_MEMORY":  # memory_t: utime, layout (string), entries, bytes
+            fp, ut, slen = struct.unpack_from(">qqi", d, 0)
+            if not self._fp(ch, fp) or slen < 0 or slen > 4096:
+                return
+            entries, nbytes = struct.unpack_from(">iq", d, 20 + slen)
+            if ut >= self.memory[0]:
+                self.memory = (ut, entries, nbytes)
         elif ch in ("COCO_PLAN_REQUEST", "COCO_PLAN"):
             fp, ut, rid = struct.unpack_from(">qqq", d, 0)
             if self._fp(ch, fp) and rid > 0:
@@ -464,6 +472,9 @@ class Driver:
                "replans": m.group(2) if m else "", "detects": m.group(3) if m else "",
                "planning_s": m.group(4) if m else "", "wall_s": round(end - start, 3),
                "start_us": int(start * 1e6), "end_us": int(end * 1e6), "flood": self.flooding}
+        self.reader.poll()
+        with self.reader.lock:
+            row["memory_entries"], row["memory_bytes"] = self.reader.memory[1], self.reader.memory[2]
         if not row["success"]:
             log("task %d FAILED (exit %d): %s" % (t["index"], r.returncode, r.stdout.strip()[-400:]))
         return row
@@ -574,8 +585,11 @@ class Driver:
         stack = {k: v for k, v in growth.items() if k != "logger"}
         max_growth = max(stack.values()) if stack else float("nan")
         max_fd = max(fd_growth.values()) if fd_growth else 0
+        mem = [r.get("memory_entries", 0) for r in rows]
+        mem_kb = max([r.get("memory_bytes", 0) for r in rows] or [0]) / 1024.0
         summary = ("soak: tasks=%d success=%d restarts=%d rss_growth_pct=%.1f fd_growth=%d p99_belief_ms=%.1f"
-                   % (n, ok, restarts, max_growth, max_fd, p99(lat_b)))
+                   " memory_entries=%d memory_kb=%.1f"
+                   % (n, ok, restarts, max_growth, max_fd, p99(lat_b), max(mem or [0]), mem_kb))
         d0 = self.disk[0] if self.disk else {}
         d1 = self.disk[-1] if self.disk else {}
         extra = ["latency: belief p99 first %d tasks %.1f ms, last %d tasks %.1f ms (%d updates); plan p99 %.1f ms "
@@ -585,6 +599,9 @@ class Driver:
                                       for key in ["cache_bytes", "snapshot_bytes", "lcmlog_bytes",
                                                   "launch_log_bytes"])]
         extra += ["process: " + p for p in sorted(per)]
+        extra.append("memory: the estimator's household memory, entries after each task: max %d in the "
+                     "first %d tasks, %d in the last %d (each household starts it afresh)" % (
+                         max(mem[:k] or [0]), k, max(mem[-k:] or [0]), k))
         for fr in flood_rows:
             during = [r for r in rows if r["flood"] == fr["channel"]]
             extra.append("flood %s: %d task(s) during it, %d succeeded; %s" % (

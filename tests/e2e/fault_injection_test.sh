@@ -2,7 +2,7 @@
 # e2e fault injection: N seeded episodes of the sim launch set; in each, one process is
 # killed with SIGKILL mid-episode, cycling through estimator, planner, executor, gateway,
 # sim and the model servers. The supervisor restarts it; the estimator restores its belief
-# from its snapshot; the executor resumes (re-sends its in-flight command) or replans; every
+# from its snapshot (required in the episode that killed it); the executor resumes (re-sends its in-flight command) or replans; every
 # episode must still end in success.
 #
 #   tests/e2e/fault_injection_test.sh [N]      (default 20; CI runs 6: one per process)
@@ -53,7 +53,14 @@ for ((i = 0; i < N; i++)); do
   line="$(grep -oE 'episode: success=[0-9]+ replans=[0-9]+ detects=[0-9]+' "$d/launch.log" | tail -n 1)"
   r=$(grep -c "restored belief" "$d/launch.log")
   [ "$r" -gt 0 ] && restored=$((restored + 1))
-  if [ "$code" = 0 ] && [[ "$line" == *"success=1"* ]] && [[ "$killed" == killed* ]]; then ok=$((ok + 1)); st=ok; else st=FAIL; fi
+  # A killed estimator must come back from its snapshot in this episode, not from its prior
+  # (an episode can still succeed after a restart from the prior, by searching again).
+  restore_ok=1
+  if [ "$v" = estimator ] && [[ "$killed" == killed* ]] && [ "$r" = 0 ]; then
+    restore_ok=0; killed="$killed, but its belief was NOT restored from the snapshot"
+  fi
+  if [ "$code" = 0 ] && [[ "$line" == *"success=1"* ]] && [[ "$killed" == killed* ]] &&
+     [ "$restore_ok" = 1 ]; then ok=$((ok + 1)); st=ok; else st=FAIL; fi
   echo "episode $i ($m): $killed; ${line:-no episode line}; exit $code; $st"
 done
 echo "fault_episodes: $N succeeded: $ok belief_restored: $restored"

@@ -82,6 +82,11 @@ EstimatorServer::EstimatorServer(Session* session, const EstimatorConfig& cfg,
 void EstimatorServer::After() {
   if (session_->CommitChanges(snapshot_path_)) PublishBelief();
   SendPending();
+  if (const HouseholdMemory* m = session_->memory()) {
+    // A changed memory goes out at once (and every node_memory_period_s anyway).
+    const std::pair<size_t, double> now{m->size(), m->last_time_s()};
+    if (now != published_memory_) PublishMemory();
+  }
   std::string detail = session_->detail();
   if (const HouseholdMemory* m = session_->memory())
     detail += "; memory " + std::to_string(m->size()) + " entries, " +
@@ -103,7 +108,9 @@ core::MemorySummary EstimatorServer::MemorySummary() const {
 }
 
 void EstimatorServer::PublishMemory() {
-  if (!session_->memory()) return;
+  const HouseholdMemory* m = session_->memory();
+  if (!m) return;
+  published_memory_ = {m->size(), m->last_time_s()};
   bus_->Publish(transport::kMemory, transport::EncodeMemory(MemorySummary(), core::NowUtime()));
 }
 

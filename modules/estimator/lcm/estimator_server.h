@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <utility>
 
 #include "coco/estimator/session.h"
 #include "coco/transport/bus.h"
@@ -38,6 +39,7 @@ class EstimatorServer {
   transport::Heartbeat* heartbeat_;
   std::map<int64_t, core::Action> places_;  ///< place commands sent, by id (their status tells)
   double last_time_s_ = 0.0;  ///< the robot's clock: newest observation or status time [s]
+  std::pair<size_t, double> published_memory_{0, -1.0};  ///< (entries, newest time) sent last
 };
 
 }  // namespace coco::estimator

@@ -143,6 +143,30 @@ void Narrator::OnFinished(const core::EpisodeReport& r) {
   *out_ << EpisodeLine(r) << std::endl;
 }
 
+void Narrator::OnMemory(const core::MemorySummary& m) {
+  if (memory_told_) return;
+  memory_told_ = true;
+  *out_ << MemoryLine(m, 3) << std::endl;
+}
+
+std::string Narrator::MemoryLine(const core::MemorySummary& m, int n) {
+  std::vector<const core::MemorySummary::Object*> objs;
+  for (const auto& o : m.objects) objs.push_back(&o);
+  std::stable_sort(objs.begin(), objs.end(), [](auto* a, auto* b) { return a->p_there > b->p_there; });
+  std::ostringstream os;
+  os << "memory: " << m.entries << " entries, " << m.objects.size() << " objects remembered";
+  if (!objs.empty()) {
+    os << " (";
+    for (int i = 0; i < n && i < static_cast<int>(objs.size()); ++i)
+      os << (i ? ", " : "") << objs[i]->cls << " on " << objs[i]->surface << " "
+         << Fixed(objs[i]->p_there, 2);
+    os << (static_cast<int>(objs.size()) > n ? ", ...)" : ")");
+  }
+  os << ", people move an object about " << Fixed(m.move_rate_per_h, 3) << " times an hour ["
+     << Fixed(m.move_rate_lo_per_h, 3) << ", " << Fixed(m.move_rate_hi_per_h, 3) << "]";
+  return os.str();
+}
+
 std::string Narrator::TopOfBelief(const core::Household& h, const core::ObjectBelief& b, int n) {
   std::vector<std::pair<double, int>> joint;
   for (size_t s = 0; s < h.surfaces.size() && s < b.surface_given_room.size(); ++s) {

@@ -2,6 +2,7 @@
 // each plan, each action and its outcome, each detect result and the top of the belief,
 // a top-down PNG of the belief per step, and one final line
 //   episode: success=1 replans=N detects=M planning_s=X execution_s=Y
+// --forget clears the estimator's household memory first (alone: only that).
 // Exit code: 0 success, 1 episode failed, 2 bad usage, 3 timeout (coco/core/cli.h).
 // --load-layout (simulator only): first asks coco_sim to load --layout's household
 // (COCO_SIM_SCENARIO) and waits for its answer, so a running stack gets a new household.
@@ -23,6 +24,8 @@
 #include "coco/transport/bus.h"
 #include "coco/transport/channels.h"
 #include "coco/transport/codec.h"
+#include "coco_lcm/memory_command_t.hpp"
+#include "coco_lcm/memory_t.hpp"
 #include "coco_lcm/task_t.hpp"
 
 int main(int argc, char** argv) {
@@ -43,6 +46,9 @@ int main(int argc, char** argv) {
   bool load_layout = false;
   app.add_flag("--load-layout", load_layout,
                "simulator only: have coco_sim load --layout's household before the task");
+  bool forget = false;
+  app.add_flag("--forget", forget,
+               "clear the estimator's household memory first (alone: only that, no task)");
   COCO_CLI_PARSE(app, argc, argv);
   if (load_layout && layout.empty()) {
     std::cerr << "coco_run_task: --load-layout: needs --layout (--help lists the options)" << std::endl;
@@ -73,6 +79,41 @@ int main(int argc, char** argv) {
       return coco::core::ExitCodeFor(e);
     }
   }
+  const bool task_given = !target.empty() || !goal.empty() || !layout.empty();
+  if (forget && !task_given) {  // only forget: until the estimator says its memory is empty
+    try {
+      coco::core::InitLogging("coco_run_task", "warn");
+      coco::transport::Bus bus(url);
+      coco::transport::Loop loop(&bus);
+      int exit_code = 3;
+      bus.Subscribe<coco_lcm::memory_t>(coco::transport::kMemory, [&](const coco_lcm::memory_t& m) {
+        if (m.entries != 0) return;
+        std::cout << "memory: forgotten (" << m.layout << ": 0 entries)" << std::endl;
+        exit_code = 0;
+        loop.Stop();
+      });
+      const double start = coco::core::MonotonicSeconds();
+      auto send = [&] {
+        coco_lcm::memory_command_t c;
+        c.utime = coco::core::NowUtime();
+        c.command = coco_lcm::memory_command_t::FORGET;
+        c.reason = "coco_run_task --forget";
+        bus.Publish(coco::transport::kMemoryCommand, c);
+        if (coco::core::MonotonicSeconds() - start > std::min(timeout_s, 30.0)) {
+          std::cout << "memory: no estimator answered within " << std::min(timeout_s, 30.0) << " s"
+                    << std::endl;
+          loop.Stop();
+        }
+      };
+      send();
+      loop.AddTimer(1.0, send);
+      loop.Run();
+      return exit_code;
+    } catch (const std::exception& e) {
+      std::cerr << "coco_run_task: " << e.what() << std::endl;
+      return coco::core::ExitCodeFor(e);
+    }
+  }
   if (target.empty() || goal.empty()) {
     std::cerr << "coco_run_task: give --target and --goal, or a --layout with a task" << std::endl;
     return 2;
@@ -90,10 +131,13 @@ int main(int argc, char** argv) {
       narrator.OnWorld(truth->KnownLayout());  // names for beliefs that beat COCO_WORLD here
     }
     coco::render::RenderOptions ropt;
+    std::optional<coco::core::MemorySummary> memory;  // COCO_MEMORY, drawn with the belief
     narrator.set_renderer([&](const coco::core::Household& known, const coco::core::RobotState& robot,
                               const coco::core::BeliefState& belief, const std::string& object,
                               const std::string& path) {
-      coco::render::SavePng(coco::render::Render(truth ? *truth : known, ropt, &robot, &belief, object), path);
+      coco::render::SavePng(coco::render::Render(truth ? *truth : known, ropt, &robot, &belief,
+                                                 object, memory ? &*memory : nullptr),
+                            path);
     });
     int exit_code = 3;  // timeout, unless an episode report comes
     bool acknowledged = false;
@@ -113,6 +157,10 @@ int main(int argc, char** argv) {
     });
     bus.Subscribe<coco_lcm::observation_t>(kObservation, [&](const coco_lcm::observation_t& m) {
       narrator.OnObservation(DecodeObservation(m));
+    });
+    bus.Subscribe<coco_lcm::memory_t>(kMemory, [&](const coco_lcm::memory_t& m) {
+      memory = DecodeMemory(m);
+      if (acknowledged) narrator.OnMemory(*memory);
     });
     bus.Subscribe<coco_lcm::belief_t>(kBelief, [&](const coco_lcm::belief_t& m) {
       if (narrator.world()) narrator.OnBelief(DecodeBelief(m, *narrator.world()));
@@ -168,6 +216,13 @@ int main(int argc, char** argv) {
         loop.Stop();
       }
     };
+    if (forget) {  // before the task: the estimator forgets, then the task starts fresh
+      coco_lcm::memory_command_t c;
+      c.utime = coco::core::NowUtime();
+      c.command = coco_lcm::memory_command_t::FORGET;
+      c.reason = "coco_run_task --forget";
+      for (int i = 0; i < 3; ++i) bus.Publish(kMemoryCommand, c);  // LCM is lossy: more than once
+    }
     send();
     loop.AddTimer(1.0, send);
     std::cout << "task " << episode_id << ": bring the " << target << " to the " << goal << std::endl;

@@ -98,7 +98,8 @@ std::string Num(double v) {
 }  // namespace
 
 cv::Mat Render(const core::Household& h, const RenderOptions& opt, const core::RobotState* robot,
-               const core::BeliefState* belief, const std::string& object) {
+               const core::BeliefState* belief, const std::string& object,
+               const core::MemorySummary* memory) {
   Canvas c(h, opt);
   const core::ObjectBelief* ob = belief ? belief->Find(object) : nullptr;
   if (ob && (ob->room_prob.size() != h.rooms.size() ||
@@ -136,6 +137,16 @@ cv::Mat Render(const core::Household& h, const RenderOptions& opt, const core::R
       b.center = o.position;
       b.half = o.half;
       c.FillBox(b, cv::Scalar(130, 130, 130), cv::Scalar(50, 50, 50));
+    }
+  // Remembered objects: a ring per class where it was last seen, as opaque as the robot is
+  // sure it is still there (magenta: what the robot knows, not ground truth).
+  if (memory)
+    for (const auto& m : memory->objects) {
+      const double a = std::clamp(m.p_there, 0.0, 1.0);
+      cv::Mat overlay = c.img.clone();
+      cv::circle(overlay, c.Px(m.position.head<2>()), std::max(4, static_cast<int>(0.07 * c.ppm())),
+                 cv::Scalar(180, 40, 200), 2, cv::LINE_AA);
+      cv::addWeighted(overlay, 0.15 + 0.85 * a, c.img, 0.85 - 0.85 * a, 0.0, c.img);
     }
   if (ob && ob->found)
     cv::drawMarker(c.img, c.Px(ob->found_position.head<2>()), cv::Scalar(0, 0, 255),
@@ -199,6 +210,10 @@ cv::Mat Render(const core::Household& h, const RenderOptions& opt, const core::R
       for (const auto& o : h.objects)
         c.Text(o.name, c.Px(o.position.head<2>()) + cv::Point(8, 4), cv::Scalar(40, 40, 40), 0.9,
                false, true);
+    if (memory)
+      for (const auto& m : memory->objects)
+        c.Text(m.cls + " " + Num(m.p_there), c.Px(m.position.head<2>()) + cv::Point(8, -8),
+               cv::Scalar(150, 30, 170), 0.8, false, true);
   }
   return c.img;
 }

@@ -227,6 +227,24 @@ MarkerArray DetectionMarkers(const core::Observation& o, const std::string& targ
   return a;
 }
 
+MarkerArray MemoryMarkers(const core::MemorySummary& mem, const RvizConfig& cfg,
+                          const std::string& frame, const ros::Time& stamp) {
+  MarkerArray a = StartArray(frame, stamp);
+  for (size_t i = 0; i < mem.objects.size(); ++i) {
+    const auto& o = mem.objects[i];
+    const double p = std::clamp(o.p_there, 0.0, 1.0);
+    Marker m = Base("remembered", static_cast<int>(i), Marker::SPHERE, frame, stamp);
+    m.pose.position = Pt(o.position);
+    m.scale.x = m.scale.y = m.scale.z = cfg.detection_size_m;
+    m.color = Rgba(0.8, 0.2, 0.85, 0.15 + 0.85 * p);
+    a.markers.push_back(m);
+    a.markers.push_back(Text("remembered_labels", static_cast<int>(i), o.cls + " " + PercentText(p),
+                             o.position + Eigen::Vector3d(0, 0, cfg.detection_size_m + 0.6 * cfg.text_height_m),
+                             0.7 * cfg.text_height_m, frame, stamp));
+  }
+  return a;
+}
+
 nav_msgs::Path PlanPath(const core::Plan& plan, const std::string& frame, const ros::Time& stamp) {
   nav_msgs::Path path;
   path.header.frame_id = frame;

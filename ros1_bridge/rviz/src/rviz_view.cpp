@@ -13,6 +13,7 @@ RvizPublishers::RvizPublishers(ros::NodeHandle* nh, const RvizConfig& c) {
   plan_ = nh->advertise<nav_msgs::Path>(c.plan_topic, 1, true);
   plan_markers_ = nh->advertise<MarkerArray>(c.plan_markers_topic, 1, true);
   world_ = nh->advertise<MarkerArray>(c.world_topic, 1, true);
+  memory_ = nh->advertise<MarkerArray>(c.memory_topic, 1, true);
 }
 
 void RvizPublishers::Publish(const RvizOutputs& o) {
@@ -21,6 +22,7 @@ void RvizPublishers::Publish(const RvizOutputs& o) {
   if (o.plan) plan_.publish(*o.plan);
   if (o.plan_markers) plan_markers_.publish(*o.plan_markers);
   if (o.world) world_.publish(*o.world);
+  if (o.memory) memory_.publish(*o.memory);
 }
 
 RvizView::RvizView(HsrConfig hsr, core::CameraConfig camera)
@@ -66,8 +68,17 @@ void RvizView::OnRobotState(const core::RobotState& robot) {
   plan_markers_dirty_ = true;
 }
 
+void RvizView::OnMemory(const core::MemorySummary& memory) {
+  memory_ = memory;
+  memory_dirty_ = true;
+}
+
 RvizOutputs RvizView::Tick(const ros::Time& now) {
   RvizOutputs out;
+  if (memory_dirty_ && memory_) {
+    memory_dirty_ = false;
+    out.memory = MemoryMarkers(*memory_, hsr_.rviz, hsr_.frames.map, now);
+  }
   const std::string& frame = hsr_.frames.map;
   if (belief_dirty_ && known_ && read_belief_) {
     belief_dirty_ = false;

@@ -271,11 +271,31 @@ TEST(RvizMarkers, WorldHasRoomsAndSurfaces) {
   EXPECT_NEAR(ns["surfaces"][1]->pose.position.z, 0.6, kEps);
 }
 
+// The household memory: a sphere per remembered object, opacity 0.15 + 0.85 p_there (mug
+// 0.8 -> 0.83; book 0 -> 0.15), labels with the percentage.
+TEST(RvizMarkers, MemoryHasASpherePerRememberedObjectAsSureAsTheRobot) {
+  core::MemorySummary m;
+  m.objects.push_back({"mug", "counter", {6.0, 3.0, 0.95}, 100.0, 0.8});
+  m.objects.push_back({"book", "shelf", {6.0, 1.0, 1.25}, 50.0, 0.0});
+  const MarkerArray a = MemoryMarkers(m, RvizConfig{}, "map", ros::Time());
+  ASSERT_FALSE(a.markers.empty());
+  EXPECT_EQ(a.markers.front().action, Marker::DELETEALL);
+  auto ns = ByNs(a);
+  ASSERT_EQ(ns["remembered"].size(), 2u);
+  EXPECT_NEAR(ns["remembered"][0]->color.a, 0.15 + 0.85 * 0.8, 1e-6);
+  EXPECT_NEAR(ns["remembered"][1]->color.a, 0.15, 1e-6);
+  EXPECT_NEAR(ns["remembered"][0]->pose.position.x, 6.0, kEps);
+  ASSERT_EQ(ns["remembered_labels"].size(), 2u);
+  EXPECT_EQ(ns["remembered_labels"][0]->text, "mug 80%");
+  EXPECT_EQ(ns["remembered_labels"][1]->text, "book 0.0%");
+}
+
 TEST(RvizMarkers, ConfigSectionDefaultsAndErrors) {
   const HsrConfig c = LoadHsrConfig(std::string(COCO_SOURCE_DIR) + "/config/hsr.yaml");
   const RvizConfig d;
   EXPECT_EQ(c.rviz.belief_topic, d.belief_topic);
   EXPECT_EQ(c.rviz.plan_topic, d.plan_topic);
+  EXPECT_EQ(c.rviz.memory_topic, d.memory_topic);
   EXPECT_EQ(c.rviz.period_s, d.period_s);
   EXPECT_EQ(c.rviz.bar_max_height_m, d.bar_max_height_m);
   EXPECT_EQ(c.rviz.object, "");

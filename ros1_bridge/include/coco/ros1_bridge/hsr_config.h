@@ -169,6 +169,9 @@ struct RvizConfig {
   std::string plan_markers_topic = "/coco/rviz/plan_markers";
   /// MarkerArray: the known layout (room outlines and names, surfaces, walls, obstacles).
   std::string world_topic = "/coco/rviz/world";
+  /// MarkerArray: the household memory's remembered objects (a sphere each, as opaque as the
+  /// robot is sure it is still there, and a "<class> <percent>" label).
+  std::string memory_topic = "/coco/rviz/memory";
   double period_s = 0.5;         ///< a changed topic is republished at most this often [s]
   double world_period_s = 5.0;   ///< the layout at most this often (it rarely changes) [s]
   /// Object whose belief is drawn; "" = the target of the executor's plan requests, else the

@@ -33,6 +33,11 @@ class Narrator {
   void OnObservation(const core::Observation& o);
   void OnBelief(const core::BeliefState& b);
   void OnFinished(const core::EpisodeReport& r);
+  /// The household memory (COCO_MEMORY): one line the first time, then nothing until the
+  /// episode ends ("memory: 14 objects remembered ...").
+  void OnMemory(const core::MemorySummary& m);
+  /// "memory: N entries, K objects remembered (mug on table 0.93, ...), move rate X / h".
+  static std::string MemoryLine(const core::MemorySummary& m, int n);
 
   const std::optional<core::Household>& world() const { return world_; }
   /// "table/kitchen 0.61 | coffee_table/living_room 0.20 | ..." (top `n` surfaces).
@@ -51,6 +56,7 @@ class Narrator {
   int64_t last_belief_seq_ = -1;
   int step_ = 0;
   int64_t last_plan_ = 0;
+  bool memory_told_ = false;
 };
 
 }  // namespace coco::executor

@@ -27,9 +27,12 @@ struct RenderOptions {
 };
 
 /// Renders the household. `robot` and `belief` may be null; `object` selects the belief.
+/// `memory` (may be null): the household memory's remembered objects, drawn as rings whose
+/// opacity is how sure the robot still is (p_there), labelled with the class and p_there.
 cv::Mat Render(const core::Household& h, const RenderOptions& opt,
                const core::RobotState* robot = nullptr,
-               const core::BeliefState* belief = nullptr, const std::string& object = "");
+               const core::BeliefState* belief = nullptr, const std::string& object = "",
+               const core::MemorySummary* memory = nullptr);
 
 /// Writes a PNG; throws std::runtime_error naming the path on failure.
 void SavePng(const cv::Mat& image, const std::string& path);

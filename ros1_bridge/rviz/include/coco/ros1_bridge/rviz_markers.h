@@ -13,6 +13,7 @@
 //   plan        "view" id 0 (LINE_LIST: the next detect's camera frustum), id 1 (ARROW: the line
 //               of sight to the detect's target), "view_label" id 0; "robot" id 0 (CYLINDER),
 //               id 1 (ARROW: heading)
+//   memory      "remembered" id i (SPHERE, alpha 0.15 + 0.85 p_there), "remembered_labels" id i
 //   world       "rooms" id r (LINE_STRIP outline), "room_names" id r, "surfaces" id s (CUBE),
 //               "walls" id i, "obstacles" id i (CUBE)
 #pragma once
@@ -88,6 +89,11 @@ visualization_msgs::MarkerArray PlanMarkers(const core::Plan& plan,
                                             const std::optional<core::RobotState>& robot,
                                             const core::CameraConfig& cam, const RvizConfig& cfg,
                                             const std::string& frame, const ros::Time& stamp);
+
+/// The household memory: a sphere per remembered object where it was last seen (magenta, alpha
+/// 0.15 + 0.85 p_there) and a "<class> <percent>" label.
+visualization_msgs::MarkerArray MemoryMarkers(const core::MemorySummary& m, const RvizConfig& cfg,
+                                              const std::string& frame, const ros::Time& stamp);
 
 /// The known layout: room outlines with names, surfaces, walls, obstacles.
 visualization_msgs::MarkerArray WorldMarkers(const core::Household& known, const RvizConfig& cfg,

@@ -22,7 +22,7 @@
 namespace coco::ros1_bridge {
 
 struct RvizOutputs {
-  std::optional<visualization_msgs::MarkerArray> belief, detections, plan_markers, world;
+  std::optional<visualization_msgs::MarkerArray> belief, detections, plan_markers, world, memory;
   std::optional<nav_msgs::Path> plan;
 };
 
@@ -34,7 +34,7 @@ class RvizPublishers {
   void Publish(const RvizOutputs& out);
 
  private:
-  ros::Publisher belief_, detections_, plan_, plan_markers_, world_;
+  ros::Publisher belief_, detections_, plan_, plan_markers_, world_, memory_;
 };
 
 class RvizView {
@@ -53,6 +53,8 @@ class RvizView {
   void OnPlan(const core::Plan& plan);
   void OnObservation(const core::Observation& obs);
   void OnRobotState(const core::RobotState& robot);
+  /// The household memory (COCO_MEMORY).
+  void OnMemory(const core::MemorySummary& memory);
 
   /// Every rviz.period_s: the topics whose input changed (the first layout at once).
   RvizOutputs Tick(const ros::Time& now);
@@ -71,9 +73,11 @@ class RvizView {
   std::optional<core::Plan> plan_;
   std::optional<core::Observation> observation_;
   std::optional<core::RobotState> robot_;
+  std::optional<core::MemorySummary> memory_;
   std::string target_;
   bool world_dirty_ = false, world_published_ = false, belief_dirty_ = false;
   bool detections_dirty_ = false, plan_dirty_ = false, plan_markers_dirty_ = false;
+  bool memory_dirty_ = false;
   int64_t beliefs_ = 0;
 };
 
