@@ -97,6 +97,8 @@ int main(int argc, char** argv) {
   auto* merge = app.add_subcommand("merge", "join shard outputs (DIR/episodes.csv) into --out");
   std::vector<std::string> merge_dirs;
   merge->add_option("dirs", merge_dirs, "shard output directories")->required();
+  bool no_figures = false;
+  merge->add_flag("--no-figures", no_figures, "the summaries only, no figures");
   COCO_CLI_PARSE(app, argc, argv);
 
   try {
@@ -106,11 +108,13 @@ int main(int argc, char** argv) {
     for (const auto& l : o.layouts) coco::generator::LayoutSpec::Parse(l);  // validate early
     if (*merge)
       return MergeRuns(merge_dirs, o.out, layouts_s.empty() ? std::vector<std::string>{} : o.layouts,
-                       methods_s == "all" ? std::vector<std::string>{} : o.methods, o.adversarial);
+                       methods_s == "all" ? std::vector<std::string>{} : o.methods, o.adversarial,
+                       !no_figures);
 
     auto cfg = coco::stack::StackConfig::Load(config);
-    if (IsStandinLlm(cfg.llm.model) && o.variant.rfind("standin", 0) != 0 && scenario.empty() &&
-        fit_calibration.empty() && !prior_ranks)
+    const bool asks = std::any_of(o.methods.begin(), o.methods.end(), AsksCompletionsModel);
+    if (IsStandinLlm(cfg.llm.model) && asks && o.variant.rfind("standin", 0) != 0 &&
+        scenario.empty() && fit_calibration.empty() && !prior_ranks)
       throw std::invalid_argument(
           config + ": llm.model '" + cfg.llm.model + "' is the stand-in for a hosted model (the "
           "annotators behind the OpenAI API: a reference, never a result): give --variant "

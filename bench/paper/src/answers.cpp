@@ -1,5 +1,6 @@
 // Who answers a benchmark method's LLM queries: the gateway, or this tool for the references'
 // priors (Oracle, Human prior, Human answers) and human_comodel's similarity.
+#include <memory>
 #include <stdexcept>
 
 #include "coco/bench/runner.h"
@@ -148,8 +149,18 @@ coco::stack::AnswerFn AnswersFor(const std::string& method, const coco::core::Ho
                                     const coco::generator::PlacementModel* model,
                                     const coco::generator::ObjectSplits* splits,
                                     const coco::generator::GeneratorConfig& gcfg,
-                                    bool room_from_surfaces) {
+                                    bool room_from_surfaces, std::shared_ptr<bool> asked_model) {
   coco::stack::AnswerFn answers = coco::stack::GatewayAnswers(gateway);
+  if (asked_model) {
+    // The questions the completions model answers (similarity is the embedding model's).
+    answers = [inner = answers, asked_model](const coco::estimator::LlmQuery& q, std::string* fb) {
+      using coco::estimator::QueryKind;
+      if (q.kind == QueryKind::kPriorRoom || q.kind == QueryKind::kPriorSurface ||
+          q.kind == QueryKind::kLgbu || q.kind == QueryKind::kToggle)
+        *asked_model = true;
+      return inner(q, fb);
+    };
+  }
   if (method == "oracle") answers = OracleAnswers(truth, answers);
   if (method == "human_prior" || method == "human_comodel")
     answers = HumanPriorAnswers(model, splits, gcfg, truth, method == "human_comodel",

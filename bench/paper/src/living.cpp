@@ -104,12 +104,13 @@ std::vector<EpisodeRow> RunHousehold(const core::Household& truth, const stack::
     opt.goal_surface = goal;
     opt.replan_limit = replan_limit;
     auto fallbacks = std::make_shared<int>(0);
+    auto asked = std::make_shared<bool>(false);
     const stack::AnswerFn answers = CountedAnswers(
         AnswersFor(job.method, now, gateway, &model, splits, gcfg,
-                   cfg.estimator.prior_room_from_surfaces),
+                   cfg.estimator.prior_room_from_surfaces, asked),
         fallbacks);
     const stack::InProcessResult res = run.RunTask(opt, answers);
-    EpisodeRow r = RowOf(job, cfg, res, *fallbacks);
+    EpisodeRow r = RowOf(job, cfg, res, *fallbacks, *asked);
     r.task_index = t;
     r.target_known = known[target];
     rows.push_back(r);

@@ -74,7 +74,7 @@ void RunPlots(const std::string& dir, bool adversarial, bool living = false) {
 
 void WriteSummary(const std::string& out, const std::vector<EpisodeRow>& rows,
                   std::vector<std::string> layouts, std::vector<std::string> methods,
-                  bool adversarial) {
+                  bool adversarial, bool figures) {
   std::set<std::string> pl, pm;
   for (const auto& r : rows) {
     pl.insert(r.layout);
@@ -94,14 +94,14 @@ void WriteSummary(const std::string& out, const std::vector<EpisodeRow>& rows,
     coco::core::WriteFileAtomic(out + "/paired.csv", coco::bench::PairedCsv(first, layouts, methods));
     coco::core::WriteFileAtomic(out + "/summary.md",
                                 coco::bench::SummaryMarkdown(first, layouts, methods, adversarial));
-    RunPlots(out, adversarial, true);
+    if (figures) RunPlots(out, adversarial, true);
     return;
   }
   coco::core::WriteFileAtomic(out + "/summary.csv", coco::bench::SummaryCsv(rows, layouts, methods));
   coco::core::WriteFileAtomic(out + "/paired.csv", coco::bench::PairedCsv(rows, layouts, methods));
   coco::core::WriteFileAtomic(out + "/summary.md",
                               coco::bench::SummaryMarkdown(rows, layouts, methods, adversarial));
-  RunPlots(out, adversarial);
+  if (figures) RunPlots(out, adversarial);
 }
 
 }  // namespace coco::bench

@@ -74,8 +74,15 @@ stack::AnswerFn CountedAnswers(stack::AnswerFn inner, std::shared_ptr<int> fallb
   };
 }
 
+bool AsksCompletionsModel(const std::string& method) {
+  const estimator::MethodSpec m = estimator::ParseMethod(RunsAs(method));
+  const bool reference_prior = method == "oracle" || method == "human_prior" ||
+                               method == "human_comodel" || method == "human_answers";
+  return m.lgbu || (m.prior == estimator::PriorSource::kLlm && !reference_prior);
+}
+
 EpisodeRow RowOf(const Job& job, const stack::StackConfig& cfg, const stack::InProcessResult& res,
-                 int fallbacks) {
+                 int fallbacks, bool asked_model) {
   EpisodeRow r;
   r.layout = job.layout;
   r.household_seed = job.seed;
@@ -87,7 +94,7 @@ EpisodeRow RowOf(const Job& job, const stack::StackConfig& cfg, const stack::InP
   r.detects = static_cast<int>(res.report.detects.size());
   r.base_distance = res.report.base_distance;
   r.fallbacks = fallbacks;
-  r.llm = cfg.llm.model + "@" + cfg.llm.completions_base_url;
+  if (asked_model) r.llm = cfg.llm.model + "@" + cfg.llm.completions_base_url;
   r.memory = job.memory;
   r.target = res.report.target_object;
   r.moves_before_found = res.moves_before_found;
@@ -104,12 +111,14 @@ EpisodeRow RunOne(const core::Household& truth, const stack::StackConfig& base, 
   opt.episode_id = job.layout + ":" + std::to_string(job.index) + ":" + job.method;
   opt.replan_limit = replan_limit;
   auto fallbacks = std::make_shared<int>(0);  // replies the gateway marked as fallbacks
+  auto asked = std::make_shared<bool>(false);
   const stack::AnswerFn answers = CountedAnswers(
-      AnswersFor(job.method, truth, gateway, model, splits, gcfg, cfg.estimator.prior_room_from_surfaces),
+      AnswersFor(job.method, truth, gateway, model, splits, gcfg,
+                 cfg.estimator.prior_room_from_surfaces, asked),
       fallbacks);
   const auto res = stack::RunInProcess(truth, cfg, opt, answers);
   if (detects) *detects = res.report.detects;
-  return RowOf(job, cfg, res, *fallbacks);
+  return RowOf(job, cfg, res, *fallbacks, *asked);
 }
 
 void Progress::Done() {

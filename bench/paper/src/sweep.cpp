@@ -160,7 +160,7 @@ int RunSweep(const SweepOptions& o, const stack::StackConfig& cfg,
 
 int MergeRuns(const std::vector<std::string>& dirs, const std::string& out,
               const std::vector<std::string>& layouts, const std::vector<std::string>& methods,
-              bool adversarial) {
+              bool adversarial, bool figures) {
   if (out.empty()) throw std::invalid_argument("merge needs --out DIR");
   fs::create_directories(out);
   const std::string path = out + "/episodes.csv";
@@ -178,7 +178,7 @@ int MergeRuns(const std::vector<std::string>& dirs, const std::string& out,
       }
   }
   const auto rows = ReadEpisodes(path);
-  WriteSummary(out, rows, layouts, methods, adversarial);
+  WriteSummary(out, rows, layouts, methods, adversarial, figures);
   std::cerr << "coco_bench merge: " << added << " rows added, " << rows.size() << " in " << path
             << "\n";
   return 0;

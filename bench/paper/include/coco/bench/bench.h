@@ -27,9 +27,10 @@ struct EpisodeRow {
   int detects = 0;             ///< detect actions executed
   double base_distance = 0.0;  ///< cumulative base path length [m]
   int fallbacks = 0;           ///< LLM replies that were fallbacks (server down, no cache)
-  /// The language model that answered: "MODEL@COMPLETIONS_URL" (llm.model and
-  /// llm.completions_base_url). A stand-in model (IsStandinLlm) makes the row a reference
-  /// whatever its label.
+  /// The completions model that answered the episode's prior, LGBU or toggle questions:
+  /// "MODEL@COMPLETIONS_URL" (llm.model and llm.completions_base_url); empty if none did (a
+  /// method without them, or a reference that answers its priors itself). A stand-in model
+  /// (IsStandinLlm) makes the row a reference whatever its label.
   std::string llm = {};
   int task_index = 1;          ///< 1..K: the task's place in its household's sequence
   bool memory = false;         ///< the estimator's household memory was on

@@ -86,16 +86,22 @@ stack::StackConfig JobConfig(const stack::StackConfig& base, const Job& job,
 /// Answers that count the fallbacks in `fallbacks`; an LGBU query the gateway refused gets
 /// the fallback's uniform answer (counted).
 stack::AnswerFn CountedAnswers(stack::AnswerFn inner, std::shared_ptr<int> fallbacks);
-/// The episodes.csv row of a finished episode.
+/// The episodes.csv row of a finished episode; `asked_model`: the completions model answered
+/// some of its questions (the row's llm column names it, else it is empty).
 EpisodeRow RowOf(const Job& job, const stack::StackConfig& cfg, const stack::InProcessResult& res,
-                 int fallbacks);
+                 int fallbacks, bool asked_model);
 
 /// Who answers a method's LLM queries: the gateway, with the references' priors (and
-/// human_comodel's similarity) answered by this tool.
+/// human_comodel's similarity) answered by this tool. `asked_model` (optional) is set when a
+/// question went to the gateway's completions model (priors, LGBU, toggles).
 stack::AnswerFn AnswersFor(const std::string& method, const core::Household& truth,
                            llm::Gateway* gateway, const generator::PlacementModel* model,
                            const generator::ObjectSplits* splits,
-                           const generator::GeneratorConfig& gcfg, bool room_from_surfaces);
+                           const generator::GeneratorConfig& gcfg, bool room_from_surfaces,
+                           std::shared_ptr<bool> asked_model = nullptr);
+/// Whether a benchmark method asks the completions model (MCQA priors or LGBU); the others
+/// ask at most the embedding model (co-location) or nothing.
+bool AsksCompletionsModel(const std::string& method);
 
 /// One episode of `job` on `truth` (a generated household when `bench` is given, else a
 /// scenario: the config as it is). `detects` (optional) receives the detect records.
@@ -174,15 +180,17 @@ int RunSweep(const SweepOptions& o, const stack::StackConfig& cfg,
              const generator::GeneratorData& data, const generator::GeneratorConfig& gcfg,
              const BenchSettings& bench);
 /// coco_bench merge: appends the rows of dirs/episodes.csv missing from out/episodes.csv.
+/// `figures` false: the summaries only (scripts/docs/gen_docs.py reads them).
 int MergeRuns(const std::vector<std::string>& dirs, const std::string& out,
               const std::vector<std::string>& layouts, const std::vector<std::string>& methods,
-              bool adversarial);
+              bool adversarial, bool figures = true);
 
-/// summary.csv, paired.csv, summary.md of `rows` in `out`, then the figures (scripts/plots).
-/// Empty layouts / methods: those present in the rows, in table order.
+/// summary.csv, paired.csv, summary.md (living runs: also living.csv, living.md) of `rows`
+/// in `out`, then (`figures`) the figures (scripts/plots). Empty layouts / methods: those
+/// present in the rows, in table order.
 void WriteSummary(const std::string& out, const std::vector<EpisodeRow>& rows,
                   std::vector<std::string> layouts, std::vector<std::string> methods,
-                  bool adversarial);
+                  bool adversarial, bool figures = true);
 
 /// --prior-ranks (no episodes): the idealised looks of each method's initial belief.
 int PriorRanks(const stack::StackConfig& cfg, const generator::GeneratorData& data,
