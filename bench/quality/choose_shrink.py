@@ -42,6 +42,9 @@ def main():
     ap.add_argument("--build", default=os.environ.get("COCO_BUILD_DIR", os.path.join(bt.ROOT, "build")))
     a = ap.parse_args()
     cal = os.path.join(bt.ROOT, bt.llm_key(a.config, "bench_prior_calibration"))
+    # Rows of the stand-in are references and must say so (coco_bench refuses it otherwise).
+    prefix = "standin_" if bt.llm_key(a.config, "model").startswith("annotator-standin") else ""
+    label = lambda lam: f"{prefix}shrink{lam:g}"
     if not os.path.isfile(cal):
         raise SystemExit(f"{TOOL}: calibration file {cal} (llm.bench_prior_calibration of {a.config}) missing")
     out = os.path.abspath(a.out)
@@ -59,7 +62,7 @@ def main():
         bt.set_shrink(path, lam, "candidate")
         cfg = os.path.join(out, f"config_shrink{lam:g}.yaml")
         bt.write_config(TOOL, cfg, a.config, {"bench_prior_calibration": path})
-        bt.run(TOOL, bench + ["--config", cfg, "--methods", a.methods, "--variant", f"shrink{lam:g}"])
+        bt.run(TOOL, bench + ["--config", cfg, "--methods", a.methods, "--variant", label(lam)])
     # The summary of every run together (each run's own summary covers its methods only).
     bt.run(TOOL, [os.path.join(a.build, "bin", "coco_bench"), "merge", os.path.join(out, "bench"),
                   "--out", os.path.join(out, "all")])
@@ -69,7 +72,7 @@ def main():
     # Each method against itself without a prior (shrink 1: Baseline for MCQA, Co-Model for
     # MCQA with Co-Model): the shrink changes only the prior.
     def mean_time(l, m, lam):
-        s = summary.get((l, f"{m}@shrink{lam:g}"))
+        s = summary.get((l, f"{m}@{label(lam)}"))
         return float(s["time_mean_s"]) if s else None
 
     rows = []
@@ -77,7 +80,7 @@ def main():
         red, rel, slower = [], [], 0
         for l in layouts:
             for m in methods:
-                s = summary.get((l, f"{m}@shrink{lam:g}"))
+                s = summary.get((l, f"{m}@{label(lam)}"))
                 if s is None or s["time_reduction_vs_baseline"] == "":
                     continue
                 red.append(float(s["time_reduction_vs_baseline"]))

@@ -8,8 +8,8 @@ surface:
   model_exponent: 1.424        # a: 0 ignores the model
   base_rate_exponent: -1.07    # b: < 0 divides by the train-split base rate
   uniform_weight: 0.62        # w: share of uniform
-shrink: 0   # lambda: final mix with uniform, chosen on val episodes
-shrink_note: "not chosen yet (0)"
+shrink: 1   # lambda: final mix with uniform, chosen on val episodes
+shrink_note: "chosen on val episodes: 20 households x 6 layouts, seed 2002, methods mcqa,mcqa_comodel; mean reduction 0.0 % against the methods without a prior (bench/quality/choose_shrink.py, levels 0,0.25,0.5,0.75,1)"
 fit:
   world: benchmark
   split: "val"

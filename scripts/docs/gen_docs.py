@@ -25,6 +25,8 @@ Block kinds:
   prior_eval SET           coco_prior_eval's table of every candidate (its --csv file)
   soak SET                 scripts/soak.sh's summary.txt
   file SET NAME            a committed text file as it is (e.g. a tool's table on stdout)
+  paper_table LABEL        a table of the paper (../shared/paper/coco-tamp.tex, by its \label)
+  paper_apartment          the paper's real-world times (Sec. IV-B), one row per method
 Value kinds:
   summary SETS layout= method= col= [pct=D | digits=D]   a cell of summary.csv
   living SETS layout= method= memory= tasks= col= [pct=D | digits=D]   a cell of living.csv
@@ -172,6 +174,10 @@ def gen_block(data, spec):
         return "```\n" + open(data.path(pos[0], "summary.txt")).read().rstrip("\n") + "\n```\n"
     if kind == "file":
         return open(data.path(pos[0], pos[1])).read()
+    if kind == "paper_table":
+        return paper_table(pos[0])
+    if kind == "paper_apartment":
+        return paper_apartment()
     raise DocError(f"unknown block kind '{kind}'")
 
 
@@ -192,6 +198,52 @@ def gen_value(data, spec):
         rows = data.rows(pos[0])
         return str(len(pick(rows, kw, ["method", "success", "layout", "memory", "task_index"])))
     raise DocError(f"unknown value kind '{kind}'")
+
+
+PAPER = os.path.join(ROOT, "..", "shared", "paper", "coco-tamp.tex")
+
+
+def paper_text():
+    if not os.path.exists(PAPER):
+        raise DocError(f"{PAPER} missing (the paper, read-only input beside the repository)")
+    return open(PAPER).read()
+
+
+def latex_cell(c):
+    c = re.sub(r"\\textbf\{(.*?)\}", r"\1", c.strip())
+    c = c.replace("$", "").replace("\\pm", "±").replace("\\hline", "").strip()
+    return re.sub(r"\s+", " ", c)
+
+
+def paper_table(label):
+    """The tabular of the table* whose \\label is `label`, as Markdown (the paper's numbers)."""
+    tex = paper_text()
+    at = tex.find("\\label{" + label + "}")
+    if at < 0:
+        raise DocError(f"no \\label{{{label}}} in the paper")
+    start = tex.rfind("\\begin{tabular}", 0, at)
+    end = tex.find("\\end{tabular}", start)
+    body = tex[tex.find("}", tex.find("}", start) + 1) + 1:end]
+    rows = [r for r in (latex_cell(x) for x in body.split("\\\\")) if r]
+    out = []
+    for i, r in enumerate(rows):
+        cells = [latex_cell(c) for c in r.split("&")]
+        if i == 0:
+            cells = [""] + cells[1:]
+        out.append("| " + " | ".join(("**%s**" % c) if (j == 0 and i > 0) else c
+                                     for j, c in enumerate(cells)) + " |")
+        if i == 0:
+            out.append("|" + "---|" * len(cells))
+    return "\n".join(out) + "\n"
+
+
+def paper_apartment():
+    m = re.search(r"Baseline: (\d+) seconds, Co-Model: (\d+) seconds, and MCQA with Co-Model: (\d+) seconds",
+                  paper_text())
+    if not m:
+        raise DocError("the paper's real-world times (Sec. IV-B) not found")
+    return ("| method | the paper (real HSR) [s] |\n|---|---|\n"
+            f"| Baseline | {m.group(1)} |\n| Co-Model | {m.group(2)} |\n| MCQA with Co-Model | {m.group(3)} |\n")
 
 
 def scenario_table(rows):
@@ -230,11 +282,13 @@ def shrink_table(data, name):
     out = data.report(name)
     summary = {(r["layout"], r["method"]): r for r in csv.DictReader(open(os.path.join(out, "summary.csv")))}
     levels, methods, layouts = set(), set(), set()
+    prefix = ""
     for (l, m) in summary:
-        if "@shrink" in m and l != "all":
-            base, _, lab = m.partition("@shrink")
-            levels.add(float(lab))
-            methods.add(base)
+        hit = re.match(r"^(.*)@((?:standin_)?)shrink(.+)$", m)
+        if hit and l != "all":
+            methods.add(hit.group(1))
+            prefix = hit.group(2)
+            levels.add(float(hit.group(3)))
             layouts.add(l)
     rows = ["| shrink | mean reduction vs the same method without a prior (val) | vs Baseline | "
             "cells significantly slower than Baseline | cells |", "|---|---|---|---|---|"]
@@ -242,8 +296,8 @@ def shrink_table(data, name):
         rel, red, slower = [], [], 0
         for l in sorted(layouts):
             for m in sorted(methods):
-                s = summary.get((l, f"{m}@shrink{lam:g}"))
-                s1 = summary.get((l, f"{m}@shrink1"))
+                s = summary.get((l, f"{m}@{prefix}shrink{lam:g}"))
+                s1 = summary.get((l, f"{m}@{prefix}shrink1"))
                 if not s or s["time_reduction_vs_baseline"] == "":
                     continue
                 red.append(float(s["time_reduction_vs_baseline"]))

@@ -35,7 +35,7 @@ import csv, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
 key = lambda r: (r["replans"], r["execution_s"], r["detects"], r["base_distance"], r["success"])
 base = {r["household_seed"]: key(r) for r in rows if r["method"] == "baseline"}
-one = {r["household_seed"]: key(r) for r in rows if r["method"] == "mcqa@shrink1"}
+one = {r["household_seed"]: key(r) for r in rows if r["method"] == "mcqa@standin_shrink1"}
 assert base and base == one, (base, one)
 print(f"shrink 1 = Baseline on all {len(base)} households")
 PY
