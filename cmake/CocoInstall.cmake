@@ -31,12 +31,18 @@ install(DIRECTORY ${CMAKE_SOURCE_DIR}/modules/llm/model_servers/
   DESTINATION ${CMAKE_INSTALL_DATADIR}/coco/model_servers USE_SOURCE_PERMISSIONS
   PATTERN "__pycache__" EXCLUDE)
 
+# The licence and the third-party notice (every dependency's licence, the offline model's terms
+# of use) travel with every install and the .deb: share/doc/coco-tamp (Debian's place).
+install(FILES ${CMAKE_SOURCE_DIR}/LICENSE ${CMAKE_SOURCE_DIR}/THIRD_PARTY_NOTICES.md
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/coco-tamp)
+
 # cpack -G DEB (from the build folder): one package with the whole tree; binaries stripped.
 set(CPACK_PACKAGE_NAME coco-tamp)
 set(CPACK_PACKAGE_VENDOR "CoCo-TAMP runtime")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
   "CoCo-TAMP: LLM common-sense priors, a hierarchical Bayes filter and a belief-space TAMP planner for a household robot")
 set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+set(CPACK_RESOURCE_FILE_LICENSE ${CMAKE_SOURCE_DIR}/LICENSE)
 set(CPACK_PACKAGING_INSTALL_PREFIX /opt/coco)
 set(CPACK_STRIP_FILES ON)
 set(CPACK_DEBIAN_PACKAGE_MAINTAINER "CoCo-TAMP maintainers <coco-tamp@localhost>")

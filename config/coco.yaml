@@ -14,7 +14,13 @@ camera:
 
 robot:
   base_radius_m: 0.22
-  reach_m: 0.9
+  reach_m: 0.9                  # max horizontal grasp/place reach from the base centre [m]
+  min_reach_m: 0.25             # min horizontal reach [m]
+  pan_min_rad: -3.84            # head_pan_joint limits [rad] (HSR)
+  pan_max_rad: 1.75
+  tilt_min_rad: -1.57           # head_tilt_joint limits [rad]
+  tilt_max_rad: 0.52
+  arm_max_height_m: 1.35        # highest surface top the gripper reaches [m]
   drive_over_height_m: 0.03     # boxes this low (carpets) are driven over, not around [m]
 
 llm:
@@ -33,15 +39,8 @@ llm:
   backoff_max_s: 8.0
   max_concurrency: 2           # HTTP requests in flight
   seed: 1
-  # Priors (Sec. III-A): cloze scoring for small local models, mcqa (lettered) for GPT-4o.
-  # prior_source (docs/priors.md): calibrated = the model's answer and the train split's base
-  # rate weighted as fitted on val data of the world the prior serves (config/priors/*.yaml):
-  # a weak model costs nothing, a strong one shows. The paper's uncalibrated MCQA: model.
-  prior_source: calibrated     # model | base_rate | model_x_base_rate | calibrated
-  prior_calibration: config/priors/gemma_housekeep.yaml   # deployment: Housekeep val objects
-  bench_prior_calibration: config/priors/gemma_bench.yaml # coco_bench: generated val households
-  prior_room_weights: [0.2, 0.8]    # model_x_base_rate: (model, base rate) exponents
-  prior_surface_weights: [0.2, 0.9]
+  # Priors (Sec. III-A): cloze scoring for small local models, mcqa (lettered) for GPT-4o;
+  # how the answer becomes the prior: section prior: below.
   prior_examples: 4            # few-shot: train objects with their human-preferred place
   prior_data_csv: ../shared/housekeep/housekeep_rankings.csv   # base rate + examples
   prior_data_splits: ../shared/housekeep/splits.yaml
@@ -98,12 +97,9 @@ estimator:
   jitter_sigma_m: [0.05, 0.05, 0.0]   # resampling jitter x, y, z [m]
   lgbu_floor: 0.01              # floor on LGBU answers before normalising
   prior_floor: 0.01             # floor on MCQA priors before normalising
-  prior_room_from_surfaces: false  # true: bel(x_r) also from the surface answer's room masses
   human_prior_colocation: false # human_prior method with the co-location model
   colocation_once_per_object: true   # co-location evidence once per object placement
   summary_particles: 64         # particles per surface in the exported belief
-  detect_cost_radius_m: 0.35    # neighbourhood for bel(x_p) in DetectCost [m]
-  detect_cost_max: 1000000.0    # DetectCost clip
   detected_object_half_m: 0.04  # half extent of a detected object's occluder box [m]
   seed: 0                       # 0 = derive from the top-level seed
   node_resend_period_s: 2.0     # coco_estimator: re-ask unanswered LLM queries [s]
@@ -158,6 +154,7 @@ generator:
                                 # per_object: one of each object_classes from P(surface | object)
   objects_per_surface: 3        # paper: distinct classes drawn per surface
   target_split: test            # paper: task object from this split (train | val | test | all)
+  object_split: all             # the other objects placed in the household from this split
   object_classes: [apple, banana, orange, lemon, peach, mug, bowl, book, cracker_box, flat_screwdriver, hammer, toothbrush_holder]
   target: ""                    # task object ("" = drawn; paper: a target-split class placed once)
   obstacles_per_surface: 1      # thin occluders on each surface top
@@ -187,9 +184,6 @@ planner:
   heuristic: hff                # hff, hadd, hmax or blind
   search_weight: 1.0            # weighted A*: f = g + w h (< 0: greedy best-first)
   default_time_budget_s: 10.0   # when a request gives none (SS-Replan: 10 s per call)
-  detect_cost_scale: 8.0        # c_a of DetectCost = c_a / bel(x_r, x_s), in MoveCost units
-                                # (apartment: 8-12 reproduce the paper's order, docs/planner.md)
-  max_detect_cost: 1000.0       # DetectCost = min(this, c_a / bel(x_r, x_s))
   vis_min_dist_m: 0.5           # inverse-visibility ring around the belief pose
   vis_max_dist_m: 1.5
   vis_attempts: 500             # base samples per inverse-visibility call
@@ -216,12 +210,20 @@ planner:
   belief_wait_s: 0.5            # node: wait this long for a belief newer than the request's
   world_wait_s: 3.0             # node: ... and this long for a world that has its goal surface
 
-bench:                          # coco_bench on generated households only (docs/evaluation.md)
-  similarity_transform: calibrated   # their co-location is measured: use the fitted map
-  colocation_map: config/colocation/housekeep_name.yaml         # coco_fit_colocation --source name
-  annotation_colocation_map: config/colocation/housekeep_annotation.yaml  # human_comodel's
-  detect_cost_scale: 4.0        # planner.detect_cost_scale there (val: insensitive, docs/planner.md)
-  prior_room_from_surfaces: true  # estimator.prior_room_from_surfaces there (docs/priors.md)
-  prior_source: calibrated      # llm.prior_source there, with llm.bench_prior_calibration: every
-                                # surface holds 3 objects, so the fit divides by the base rate
-                                # (docs/priors.md, docs/results.md)
+detect_cost:                    # DetectCost = min(max, c_a / bel) (Sec. II): planner and estimator
+  c_a: 8.0                      # in MoveCost units (1 + metres driven); apartment: 8-12 reproduce
+                                # the paper's order of looks (docs/planner.md)
+  max: 1000.0                   # the clip (a belief of 0 costs this)
+  radius_m: 0.35                # bel(x_p): particle mass within this of the aimed pose [m]
+
+prior:                          # how a model's answer becomes the initial belief (docs/priors.md)
+  source: calibrated            # model (the paper's: the answer as it is) | base_rate |
+                                # model_x_base_rate | calibrated: answer and train base rate as
+                                # fitted on val data of the world the prior serves
+  world: housekeep              # housekeep (a real home) | benchmark (config/bench.yaml sets it)
+  calibration:                  # the configured model's calibration per world
+    housekeep: config/priors/gemma_housekeep.yaml   # fitted on Housekeep val objects
+    benchmark: config/priors/gemma_bench.yaml       # fitted on generated val households
+  room_weights: [0.2, 0.8]      # model_x_base_rate: (model, base rate) exponents
+  surface_weights: [0.2, 0.9]
+  room_from_surfaces: false     # true: bel(x_r) also from the surface answer's room masses

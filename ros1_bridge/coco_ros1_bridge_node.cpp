@@ -23,10 +23,11 @@ int main(int argc, char** argv) {
   // transport::Loop handles SIGINT/SIGTERM, so roscpp must not install its handler.
   ros::init(argc, argv, "coco_ros1_bridge", ros::init_options::NoSigintHandler);
   CLI::App app{"coco_ros1_bridge: Toyota HSR (ROS 1) <-> CoCo-TAMP LCM channels"};
-  std::string hsr_path = "config/hsr.yaml", coco_path = "config/coco.yaml", layout, url;
+  std::string hsr_path = "config/hsr.yaml", layout, url;
   std::string log_level = "info";
   app.add_option("--hsr-config", hsr_path, "ROS names, frames and timings (config/hsr.yaml)");
-  app.add_option("--config", coco_path, "module config (camera and robot sections)");
+  coco::core::ConfigOptions copts;  // module config (camera and robot sections)
+  coco::core::AddConfigOptions(app, &copts);
   app.add_option("--layout", layout, "known layout YAML (overrides bridge.layout_file)");
   app.add_option("--lcm-url", url, "LCM provider URL (default: $LCM_DEFAULT_URL)");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error");
@@ -35,10 +36,11 @@ int main(int argc, char** argv) {
     coco::core::InitLogging("coco_ros1_bridge", log_level);
     coco::ros1_bridge::BridgeOptions opts;
     opts.hsr = coco::ros1_bridge::LoadHsrConfig(hsr_path);
-    coco::core::ConfigReader root = coco::core::ConfigReader::FromFile(coco_path);
+    coco::core::ConfigReader root = coco::core::ConfigReader::FromFiles(copts.files);
     root.FinishSections(coco::core::KnownConfigSections());
     coco::core::ReadSection(root, "camera", &opts.camera);
     coco::core::ReadSection(root, "robot", &opts.robot);
+    if (coco::core::PrintConfigIfAsked(copts)) return 0;
     if (layout.empty()) layout = opts.hsr.bridge.layout_file;
     opts.known = coco::core::LoadLayout(layout).KnownLayout();
     spdlog::info("layout '{}' from {}: {} rooms, {} surfaces", opts.known.name, layout,

@@ -11,7 +11,7 @@
     -DCMAKE_PREFIX_PATH=PREFIX to catkin_make). docs/hsr.md.
   </description>
   <maintainer email="coco-tamp@example.org">CoCo-TAMP maintainers</maintainer>
-  <license>TODO</license>  <!-- the repository states no licence yet -->
+  <license file="../LICENSE">BSD-3-Clause</license>  <!-- LICENSE; THIRD_PARTY_NOTICES.md -->
 
   <buildtool_depend>catkin</buildtool_depend>
 

@@ -23,8 +23,9 @@ namespace {
 
 using namespace coco;
 
-int Run(const std::string& config_path, const std::string& layout_path, const std::string& url) {
-  auto root = core::ConfigReader::FromFile(config_path);
+int Run(const core::ConfigOptions& copts, const std::string& layout_path,
+        const std::string& url) {
+  auto root = core::ConfigReader::FromFiles(copts.files);
   uint64_t seed = 1;
   root.Get("seed", &seed);
   sim::SimConfig cfg;
@@ -34,6 +35,7 @@ int Run(const std::string& config_path, const std::string& layout_path, const st
   core::ReadSection(root, "camera", &camera);
   core::ReadSection(root, "robot", &robot);
   root.FinishSections(core::KnownConfigSections());
+  if (core::PrintConfigIfAsked(copts)) return 0;
 
   const core::Household truth = core::LoadLayout(layout_path);
   sim::Simulator simulator(truth, cfg, camera, robot,
@@ -62,14 +64,15 @@ int Run(const std::string& config_path, const std::string& layout_path, const st
 
 int main(int argc, char** argv) {
   CLI::App app{"coco_sim: headless Bullet simulator of a household and an HSR-like robot"};
-  std::string config_path = "config/coco.yaml", layout, url;
-  app.add_option("--config", config_path, "config file (seed, sim, camera, robot sections)");
+  std::string layout, url;
+  coco::core::ConfigOptions copts;  // seed, sim, camera, robot sections
+  coco::core::AddConfigOptions(app, &copts);
   app.add_option("--layout", layout, "layout YAML with ground-truth objects")->required();
   app.add_option("--lcm-url", url, "LCM provider URL (default: $LCM_DEFAULT_URL)");
   COCO_CLI_PARSE(app, argc, argv);
   try {
     coco::core::InitLogging("coco_sim");
-    return Run(config_path, layout, url);
+    return Run(copts, layout, url);
   } catch (const std::exception& e) {
     std::cerr << "coco_sim: " << e.what() << "\n";
     return coco::core::ExitCodeFor(e);

@@ -32,18 +32,25 @@ int main(int argc, char** argv) {
   CLI::App app{"coco_bench: the paper's benchmark (Sec. IV-A, Tables II-III)"};
   app.fallthrough();
   SweepOptions o;
-  std::string housekeep, splits, config = "config/coco.yaml", layouts_s, methods_s = "all",
-      shard_s, scenario, log_level = "error", memory_s;
+  std::string housekeep, splits, layouts_s, methods_s = "all", shard_s, scenario,
+      log_level = "error", memory_s, bench_config = "config/bench.yaml";
+  BenchSettings bench;
   app.add_option("--housekeep", housekeep, "housekeep_rankings.csv (required to run a sweep)");
   app.add_option("--splits", splits, "Housekeep splits.yaml (overrides generator.splits_yaml)");
   std::string similarity_transform, prior_source;
   app.add_option("--prior-source", prior_source,
-                 "override bench.prior_source (e.g. model_x_base_rate: the deployment default)")
+                 "override prior.source (e.g. model: the model's answer as it is, the paper's)")
       ->check(CLI::IsMember({"model", "base_rate", "model_x_base_rate", "calibrated"}));
   app.add_option("--similarity-transform", similarity_transform,
-                 "override bench.similarity_transform (e.g. affine_clamp: the paper's transform)")
+                 "override estimator.similarity_transform (e.g. affine_clamp: the paper's)")
       ->check(CLI::IsMember({"identity", "affine_clamp", "calibrated"}));
-  app.add_option("--config", config, "stack config")->check(CLI::ExistingFile);
+  coco::core::ConfigOptions copts;
+  coco::core::AddConfigOptions(app, &copts);
+  app.add_option("--bench-config", bench_config,
+                 "the overlay for generated households, stacked after the first --config file "
+                 "(default config/bench.yaml; '' = none)");
+  app.add_option("--annotation-colocation-map", bench.annotation_colocation_map,
+                 "human_comodel's co-location map on generated households");
   app.add_option("--layouts", layouts_s, "comma list (default: all six)");
   app.add_option("--methods", methods_s, "comma list or 'all'");
   app.add_option("--problems", o.problems, "households per layout")->check(coco::core::AtLeast(1));
@@ -106,12 +113,34 @@ int main(int argc, char** argv) {
     o.methods = ParseMethods(methods_s);
     o.layouts = layouts_s.empty() ? kAllLayouts : coco::core::SplitList(layouts_s);
     for (const auto& l : o.layouts) coco::generator::LayoutSpec::Parse(l);  // validate early
+    // Generated households (every mode but --scenario and merge): config/bench.yaml after the
+    // first file, so later overlays (a stand-in, a robot) can still change what it sets.
+    std::vector<std::string> files = copts.files;
+    if (scenario.empty() && !bench_config.empty() &&
+        std::find(files.begin(), files.end(), bench_config) == files.end())
+      files.insert(files.begin() + 1, bench_config);
     if (*merge)
       return MergeRuns(merge_dirs, o.out, layouts_s.empty() ? std::vector<std::string>{} : o.layouts,
                        methods_s == "all" ? std::vector<std::string>{} : o.methods, o.adversarial,
                        !no_figures);
 
-    auto cfg = coco::stack::StackConfig::Load(config);
+    auto cfg = coco::stack::StackConfig::Load(files);
+    if (copts.print) {  // what the stack and the generator read, before the flags' overrides
+      coco::generator::GeneratorConfig g;
+      auto root = coco::core::ConfigReader::FromFiles(files);
+      coco::core::ReadSection(root, "generator", &g);
+      coco::core::ConfigOptions stacked = copts;
+      stacked.files = files;
+      coco::core::PrintConfigIfAsked(stacked);
+      return 0;
+    }
+    if (!similarity_transform.empty()) cfg.estimator.similarity_transform = similarity_transform;
+    if (!prior_source.empty()) {
+      cfg.prior.source = prior_source;
+      cfg.Share();
+    }
+    std::string config;
+    for (const auto& f : files) config += (config.empty() ? "" : " + ") + f;
     const bool asks = std::any_of(o.methods.begin(), o.methods.end(), AsksCompletionsModel);
     if (IsStandinLlm(cfg.llm.model) && asks && o.variant.rfind("standin", 0) != 0 &&
         scenario.empty() && fit_calibration.empty() && !prior_ranks)
@@ -137,14 +166,10 @@ int main(int argc, char** argv) {
       throw std::invalid_argument("--move-prob: people move things between tasks; give "
                                   "--tasks-per-household K > 1");
     coco::generator::GeneratorConfig gcfg;
-    BenchSettings bench;
     {
-      auto root = coco::core::ConfigReader::FromFile(config);
+      auto root = coco::core::ConfigReader::FromFiles(files);
       coco::core::ReadSection(root, "generator", &gcfg);
-      coco::core::ReadSection(root, "bench", &bench);
     }
-    if (!similarity_transform.empty()) bench.similarity_transform = similarity_transform;
-    if (!prior_source.empty()) bench.prior_source = prior_source;
     if (!fit_calibration.empty() && target_split.empty()) target_split = "val";
     if (!fit_calibration.empty() && !coco::llm::IsFitSplit(target_split))
       throw std::invalid_argument("--fit-calibration: --target-split " + target_split +
@@ -169,14 +194,7 @@ int main(int argc, char** argv) {
       return Scenario(scenario, cfg, o.methods, o.replan_limit, &scenario_model, gcfg, o.out,
                       o.max_fallbacks);
     }
-    // Generated households from here on: the bench section's prior (scenarios keep the
-    // config's, above).
-    cfg.llm.prior_source = bench.prior_source;
-    if (!cfg.llm.bench_prior_calibration.empty())
-      cfg.llm.prior_calibration = cfg.llm.bench_prior_calibration;
     cfg.llm.Validate();
-    cfg.planner.detect_cost_scale = bench.detect_cost_scale;
-    cfg.estimator.prior_room_from_surfaces = bench.prior_room_from_surfaces;
     const auto data = coco::generator::LoadGeneratorData(gcfg);
     if (!fit_calibration.empty()) {
       std::string command = "coco_bench";

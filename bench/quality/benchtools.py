@@ -22,32 +22,57 @@ def run(tool, cmd, capture=False):
     return r.stdout if capture else ""
 
 
-def write_config(tool, path, base, llm):
-    """Writes a copy of the stack config `base` with some llm keys replaced (each key must
-    already be in its llm section, so a typo is an error, not a silent no-op)."""
-    text = open(os.path.join(ROOT, base)).read()
-    a = text.index("\nllm:\n") + 1
-    b = text.index("\nestimator:\n") + 1
-    section = text[a:b]
-    for key, val in llm.items():
-        pat = re.compile(r"^(  " + re.escape(key) + r":)[^\n]*$", re.M)
-        if not pat.search(section):
-            raise SystemExit(f"{tool}: {base} has no llm.{key}")
-        section = pat.sub(lambda m: f"  {key}: {val}", section, count=1)
+def _yaml_scalar(v):
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, (int, float)):
+        return repr(v)
+    return '"' + str(v).replace('"', '\\"') + '"'
+
+
+def write_overlay(tool, path, values):
+    """Writes a config overlay (stacked after the configs it changes: --config BASE --config
+    PATH) from a nested dict of sections and keys; every key must exist in the stack, so a
+    typo is an error when the tool reads it, not a silent no-op."""
+    lines = [f"# written by {tool}"]
+
+    def emit(d, indent):
+        for k, v in d.items():
+            if isinstance(v, dict):
+                lines.append(" " * indent + f"{k}:")
+                emit(v, indent + 2)
+            elif isinstance(v, (list, tuple)):
+                lines.append(" " * indent + f"{k}: [" + ", ".join(_yaml_scalar(x) for x in v) + "]")
+            else:
+                lines.append(" " * indent + f"{k}: {_yaml_scalar(v)}")
+    emit(values, 0)
     os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
     with open(path, "w") as f:
-        f.write(text[:a] + section + text[b:])
+        f.write("\n".join(lines) + "\n")
 
 
-def llm_key(path, key):
-    """The value of llm.<key> in a stack config (the text after the colon, unquoted)."""
-    text = open(os.path.join(ROOT, path)).read()
-    a = text.index("\nllm:\n") + 1
-    b = text.index("\nestimator:\n") + 1
-    m = re.search(r"^  " + re.escape(key) + r":\s*([^#\n]*)", text[a:b], re.M)
-    if not m:
-        raise SystemExit(f"no llm.{key} in {path}")
-    return m.group(1).strip().strip('"')
+def config_args(files):
+    """--config F1 --config F2 ... for a list of stacked config files."""
+    out = []
+    for f in files:
+        out += ["--config", f]
+    return out
+
+
+def config_values(build, files, bench=True):
+    """The merged values of stacked config files as coco_bench sees them (with config/bench.yaml
+    after the first file when `bench`): {dotted key: value text} from its --print-config."""
+    cmd = [os.path.join(build, "bin", "coco_bench"), *config_args(files), "--print-config"]
+    if not bench:
+        cmd += ["--bench-config", ""]
+    r = subprocess.run(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    if r.returncode != 0:
+        raise SystemExit(f"coco_bench --print-config failed: {r.stderr.strip()}")
+    out = {}
+    for line in r.stdout.splitlines():
+        key, _, rest = line.partition(": ")
+        out[key] = rest.rsplit("  # ", 1)[0].strip().strip('"')
+    return out
 
 
 def set_shrink(path, value, note):

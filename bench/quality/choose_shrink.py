@@ -14,7 +14,7 @@ cautious prior). So the chosen prior never loses time on val.
     bench/quality/choose_shrink.py --housekeep ../shared/housekeep/housekeep_rankings.csv \\
         --config config/coco.yaml --out build/artifacts/shrink/gemma
 
-The calibration file is the config's llm.bench_prior_calibration. Progress on stderr; the
+The calibration file is the stack's prior.calibration.benchmark (with config/bench.yaml). Progress on stderr; the
 table of lambdas on stdout.
 """
 import argparse
@@ -30,7 +30,8 @@ TOOL = "choose_shrink"
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--housekeep", required=True)
-    ap.add_argument("--config", default="config/coco.yaml")
+    ap.add_argument("--config", action="append", default=None,
+                    help="stacked config files (repeat; default config/coco.yaml)")
     ap.add_argument("--out", required=True)
     ap.add_argument("--levels", default="0,0.25,0.5,0.75,0.9,1")
     ap.add_argument("--methods", default="mcqa,mcqa_comodel")
@@ -41,18 +42,20 @@ def main():
     ap.add_argument("--dry-run", action="store_true", help="do not write the chosen lambda")
     ap.add_argument("--build", default=os.environ.get("COCO_BUILD_DIR", os.path.join(bt.ROOT, "build")))
     a = ap.parse_args()
-    cal = os.path.join(bt.ROOT, bt.llm_key(a.config, "bench_prior_calibration"))
+    files = a.config or ["config/coco.yaml"]
+    values = bt.config_values(a.build, files)
+    cal = os.path.join(bt.ROOT, values["prior.calibration.benchmark"])
     # Rows of the stand-in are references and must say so (coco_bench refuses it otherwise).
-    prefix = "standin_" if bt.llm_key(a.config, "model").startswith("annotator-standin") else ""
+    prefix = "standin_" if values["llm.model"].startswith("annotator-standin") else ""
     label = lambda lam: f"{prefix}shrink{lam:g}"
     if not os.path.isfile(cal):
-        raise SystemExit(f"{TOOL}: calibration file {cal} (llm.bench_prior_calibration of {a.config}) missing")
+        raise SystemExit(f"{TOOL}: calibration file {cal} (prior.calibration.benchmark of {files}) missing")
     out = os.path.abspath(a.out)
     os.makedirs(out, exist_ok=True)
     bench = [os.path.join(a.build, "bin", "coco_bench"), "--housekeep", a.housekeep,
              "--target-split", "val", "--seed", a.seed, "--layouts", a.layouts,
              "--problems", str(a.problems), "--jobs", str(a.jobs), "--out", os.path.join(out, "bench")]
-    bt.run(TOOL, bench + ["--config", a.config, "--methods", "baseline"])
+    bt.run(TOOL, bench + [*bt.config_args(files), "--methods", "baseline"])
     levels = sorted({float(x) for x in a.levels.split(",")} | {1.0})  # 1: the method without a prior
     base_text = open(cal).read()
     for lam in levels:
@@ -61,8 +64,9 @@ def main():
             f.write(base_text)
         bt.set_shrink(path, lam, "candidate")
         cfg = os.path.join(out, f"config_shrink{lam:g}.yaml")
-        bt.write_config(TOOL, cfg, a.config, {"bench_prior_calibration": path})
-        bt.run(TOOL, bench + ["--config", cfg, "--methods", a.methods, "--variant", label(lam)])
+        bt.write_overlay(TOOL, cfg, {"prior": {"calibration": {"benchmark": path}}})
+        bt.run(TOOL, bench + [*bt.config_args(files + [cfg]), "--methods", a.methods,
+                              "--variant", label(lam)])
     # The summary of every run together (each run's own summary covers its methods only).
     bt.run(TOOL, [os.path.join(a.build, "bin", "coco_bench"), "merge", os.path.join(out, "bench"),
                   "--out", os.path.join(out, "all")])

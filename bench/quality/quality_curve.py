@@ -50,8 +50,8 @@ def run(cmd, capture=False):
     return bt.run(TOOL, cmd, capture)
 
 
-def write_config(path, base, llm):
-    bt.write_config(TOOL, path, base, llm)
+def write_overlay(path, values):
+    bt.write_overlay(TOOL, path, values)
 
 
 def up(port):
@@ -123,12 +123,12 @@ def main():
     for q in [float(x) for x in a.qualities.split(",") if x.strip()]:
         priors.append({"name": f"standin_q{q:.2f}", "kind": "standin", "quality": q,
                        "base": "config/standin.yaml",
-                       "llm": {"model": f'"annotator-standin-q{q:.2f}"'}, "source": "model"})
+                       "llm": {"model": f"annotator-standin-q{q:.2f}"}, "source": "model"})
     local = {
         "gemma": {"base": "config/coco.yaml", "llm": {}, "source": "model"},
         "smollm2": {"base": "config/coco.yaml",
-                    "llm": {"completions_base_url": '"http://127.0.0.1:18084/v1"',
-                            "model": '"smollm2-135m-instruct-q4_1"'}, "source": "model"},
+                    "llm": {"completions_base_url": "http://127.0.0.1:18084/v1",
+                            "model": "smollm2-135m-instruct-q4_1"}, "source": "model"},
         "base_rate": {"base": "config/coco.yaml", "llm": {}, "source": "base_rate"},
         "product": {"base": "config/coco.yaml", "llm": {}, "source": "model_x_base_rate"},
     }
@@ -151,31 +151,36 @@ def main():
         run(bench + ["--methods", "baseline"])
         rows = []
         for p in priors:
-            cfg = os.path.join(cfgdir, p["name"] + ".yaml")
+            overlay = os.path.join(cfgdir, p["name"] + ".yaml")
             cal = os.path.join(cfgdir, p["name"] + "_bench_calibration.yaml")
-            write_config(cfg, p["base"], dict(p["llm"], bench_prior_calibration=cal))
+            values = {"prior": {"calibration": {"benchmark": cal}}}
+            if p["llm"]:
+                values["llm"] = p["llm"]
+            write_overlay(overlay, values)
+            files = [p["base"], overlay]
+            cfg = bt.config_args(files)
             # Quality on test objects: the prior as the raw row uses it.
             rep = run([os.path.join(bindir, "coco_prior_eval"), "--housekeep", a.housekeep,
-                       "--config", cfg, "--split", "test", "--skip-toggle",
+                       *cfg, "--split", "test", "--skip-toggle",
                        *(["--splits", a.splits] if a.splits else []),
                        "--source", p["source"]], capture=True)
             share = {k: float(v) for k, v in re.findall(r"^(room|surface)_gain_share: (-?[\d.]+)$", rep, re.M)}
             # The paper's use (raw) and calibrated on val households of this layout.
-            run(bench + ["--config", cfg, "--prior-source", p["source"], "--methods", "mcqa,mcqa_comodel",
+            run(bench + [*cfg, "--prior-source", p["source"], "--methods", "mcqa,mcqa_comodel",
                          "--variant", p["name"]])
             if p["source"] == "model":  # base_rate and product are fixed mixtures already
                 # Calibrated: the likelihood fit on val households of this layout (seed 1001),
                 # then the shrink chosen on other val households (seed 2002), as for the sweep.
                 run([os.path.join(bindir, "coco_bench"), "--housekeep", a.housekeep, *splits,
-                     "--config", cfg, "--prior-source", p["source"], "--layouts", a.layout,
+                     *cfg, "--prior-source", p["source"], "--layouts", a.layout,
                      "--problems", str(a.fit_problems), "--seed", "1001",
                      "--fit-calibration", cal])
                 run([sys.executable, os.path.join(ROOT, "bench/quality/choose_shrink.py"),
-                     "--housekeep", a.housekeep, "--config", cfg, "--layouts", a.layout,
+                     "--housekeep", a.housekeep, *cfg, "--layouts", a.layout,
                      "--problems", str(a.shrink_problems), "--levels", "0,0.5,0.9,1",
                      "--jobs", str(a.jobs), "--build", a.build,
                      "--out", os.path.join(out, "shrink", p["name"])], capture=True)
-                run(bench + ["--config", cfg, "--prior-source", "calibrated",
+                run(bench + [*cfg, "--prior-source", "calibrated",
                              "--methods", "mcqa,mcqa_comodel", "--variant", p["name"] + "_cal"])
             rows.append((p, share))
         # Join with coco_bench's numbers (the summary of every run together).

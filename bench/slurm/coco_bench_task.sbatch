@@ -9,7 +9,7 @@
 #   COCO_BUILD_DIR   its build directory (default $COCO_REPO/build)
 #   COCO_SWEEP_OUT   the output root (on a file system every node sees)
 #   COCO_BENCH_ARGS  the sweep's coco_bench arguments (--housekeep ... --methods ... --problems ...)
-#   COCO_CONFIG      the stack config (default config/coco.yaml)
+#   COCO_CONFIG      overlays stacked on config/coco.yaml, ':'-separated (e.g. config/standin.yaml)
 #   COCO_SERVERS     where the models are: "node" (start modules/llm/model_servers/run_model_servers.sh
 #                    on this node on ports of this task's own), "standin" (the same for the
 #                    stand-in only), or "url" (use the config's URLs: a shared server)
@@ -19,7 +19,9 @@ set -euo pipefail
 : "${COCO_REPO:?}" "${COCO_SWEEP_OUT:?}" "${COCO_BENCH_ARGS:?}"
 I="${SLURM_ARRAY_TASK_ID:?not an array task}"
 N="${SLURM_ARRAY_TASK_COUNT:?}"
-CONFIG="${COCO_CONFIG:-config/coco.yaml}"
+CONFIG_ARGS=(--config config/coco.yaml)
+IFS=: read -r -a overlays <<<"${COCO_CONFIG:-}"
+for f in "${overlays[@]}"; do [[ -z "$f" ]] || CONFIG_ARGS+=(--config "$f"); done
 cd "$COCO_REPO"
 BIN="${COCO_BUILD_DIR:-$COCO_REPO/build}/bin"
 OUT="$COCO_SWEEP_OUT"
@@ -29,22 +31,22 @@ CFG="$OUT/configs/shard_$I.yaml"
 BASEPORT=$(( 20000 + 10 * (I % 1000) ))
 LLM_PORT=$BASEPORT EMBED_PORT=$((BASEPORT + 1)) STANDIN_PORT=$((BASEPORT + 2))
 servers=""
+# This task's own overlay, stacked last: its ports and its cache.
 case "${COCO_SERVERS:-node}" in
   node)
-    sed -e "s#^  completions_base_url: .*#  completions_base_url: \"http://127.0.0.1:$LLM_PORT/v1\"#" \
-        -e "s#^  embeddings_base_url: .*#  embeddings_base_url: \"http://127.0.0.1:$EMBED_PORT/v1\"#" \
-        -e "s#^  cache_path: .*#  cache_path: \"$OUT/cache/shard_$I.sqlite\"#" "$CONFIG" >"$CFG"
+    printf 'llm:\n  completions_base_url: "http://127.0.0.1:%d/v1"\n  embeddings_base_url: "http://127.0.0.1:%d/v1"\n  cache_path: "%s"\n' \
+      $LLM_PORT $EMBED_PORT "$OUT/cache/shard_$I.sqlite" >"$CFG"
     modules/llm/model_servers/run_model_servers.sh --llm-port $LLM_PORT --embed-port $EMBED_PORT --wait-ready \
       >"$OUT/logs/servers_$I.log" 2>&1 &
     servers=$! ;;
   standin)
-    sed -e "s#^  completions_base_url: .*#  completions_base_url: \"http://127.0.0.1:$STANDIN_PORT/v1\"#" \
-        -e "s#^  cache_path: .*#  cache_path: \"$OUT/cache/shard_$I.sqlite\"#" "$CONFIG" >"$CFG"
+    printf 'llm:\n  completions_base_url: "http://127.0.0.1:%d/v1"\n  cache_path: "%s"\n' \
+      $STANDIN_PORT "$OUT/cache/shard_$I.sqlite" >"$CFG"
     modules/llm/model_servers/run_model_servers.sh --only standin --standin-port $STANDIN_PORT --wait-ready \
       >"$OUT/logs/servers_$I.log" 2>&1 &
     servers=$! ;;
   url)
-    sed -e "s#^  cache_path: .*#  cache_path: \"$OUT/cache/shard_$I.sqlite\"#" "$CONFIG" >"$CFG" ;;
+    printf 'llm:\n  cache_path: "%s"\n' "$OUT/cache/shard_$I.sqlite" >"$CFG" ;;
   *) echo "coco_bench_task: COCO_SERVERS must be node, standin or url" >&2; exit 2 ;;
 esac
 trap '[[ -n "$servers" ]] && kill -TERM "$servers" 2>/dev/null; wait 2>/dev/null || true' EXIT
@@ -58,5 +60,5 @@ if [[ -n "$servers" ]]; then  # wait (bounded) until the servers this task start
   done
 fi
 # shellcheck disable=SC2086
-"$BIN"/coco_bench $COCO_BENCH_ARGS --config "$CFG" --shard "$I/$N" \
+"$BIN"/coco_bench $COCO_BENCH_ARGS "${CONFIG_ARGS[@]}" --config "$CFG" --shard "$I/$N" \
   --max-fallbacks "${COCO_MAX_FALLBACKS:-0}" --out "$OUT/shard_$I"

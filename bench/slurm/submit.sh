@@ -2,24 +2,25 @@
 # Submits a coco_bench sweep as a Slurm job array of N shards plus a merge job that runs
 # after every shard succeeded (afterok). Prints "array=<id> merge=<id>" on stdout.
 #
-#   bench/slurm/submit.sh --shards N --out DIR [--servers node|standin|url] [--config FILE]
+#   bench/slurm/submit.sh --shards N --out DIR [--servers node|standin|url] [--config OVERLAY]...
 #       [--sbatch-args "..."] -- <coco_bench arguments: --housekeep CSV --methods ... --problems ...>
 #
 # --servers node (default): each task starts the offline model servers on its node on ports
 # of its own; standin: the stand-in only (config/standin.yaml); url: the config's URLs (a shared
 # server, e.g. a hosted model: set llm.completions_base_url and api_key_env). Every task runs
 # with --max-fallbacks 0, so a task whose server does not answer fails and the merge does not
-# run (afterok). The binaries are COCO_BUILD_DIR's (default <repo>/build). docs/evaluation.md,
+# run (afterok). --config stacks an overlay on config/coco.yaml (repeatable; docs/configuration.md).
+# The binaries are COCO_BUILD_DIR's (default <repo>/build). docs/evaluation.md,
 # "Slurm array job".
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
-shards="" out="" servers="node" config="config/coco.yaml" extra=""
+shards="" out="" servers="node" config="" extra=""
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --shards) shards="$2"; shift 2 ;;
     --out) out="$2"; shift 2 ;;
     --servers) servers="$2"; shift 2 ;;
-    --config) config="$2"; shift 2 ;;
+    --config) config="${config:+$config:}$2"; shift 2 ;;
     --sbatch-args) extra="$2"; shift 2 ;;
     --) shift; break ;;
     *) echo "submit.sh: unknown argument '$1' (--shards N --out DIR [--servers ...] -- coco_bench args)" >&2; exit 2 ;;

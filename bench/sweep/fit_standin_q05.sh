@@ -12,12 +12,8 @@ O="${1:-build/artifacts/sweep}"
 HK="${COCO_HOUSEKEEP_CSV:-../shared/housekeep/housekeep_rankings.csv}"
 B="${COCO_BUILD_DIR:-build}/bin/coco_bench"
 mkdir -p "$O"
-Q05="$O/standin_q05.yaml"
-sed -e 's|^  model: "annotator-standin-q1.00".*|  model: "annotator-standin-q0.50"|' \
-    -e 's|^  prior_calibration: .*|  prior_calibration: config/priors/standin_q05_bench.yaml|' \
-    -e 's|^  bench_prior_calibration: .*|  bench_prior_calibration: config/priors/standin_q05_bench.yaml|' \
-    config/standin.yaml > "$Q05"
-"$B" --housekeep "$HK" --config "$Q05" --seed 1001 --problems 200 \
+Q05=(--config config/coco.yaml --config config/standin.yaml --config config/standin_q05.yaml)
+"$B" --housekeep "$HK" "${Q05[@]}" --seed 1001 --problems 200 \
   --fit-calibration config/priors/standin_q05_bench.yaml > /dev/null
-.venv/bin/python bench/quality/choose_shrink.py --housekeep "$HK" --config "$Q05" \
+.venv/bin/python bench/quality/choose_shrink.py --housekeep "$HK" "${Q05[@]}" \
   --levels 0,0.25,0.5,0.75,1 --out "$O/shrink_standin_q05"

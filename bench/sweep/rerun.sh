@@ -31,14 +31,10 @@ if ! up 18081 || ! up 18082; then modules/llm/model_servers/run_model_servers.sh
 if ! up 18085; then modules/llm/model_servers/run_model_servers.sh --only standin --wait-ready & started+=($!); fi
 for _ in $(seq 1 600); do up 18081 && up 18082 && up 18085 && break; sleep 0.5; done
 
-# The stand-in at quality 0.5 (a reference): config/standin.yaml with that model and its own
-# calibration (fitted on val households: bench/sweep/fit_standin_q05.sh).
-Q05="$O/standin_q05.yaml"
-sed -e 's|^  model: "annotator-standin-q1.00".*|  model: "annotator-standin-q0.50"|' \
-    -e 's|^  prior_calibration: .*|  prior_calibration: config/priors/standin_q05_bench.yaml|' \
-    -e 's|^  bench_prior_calibration: .*|  bench_prior_calibration: config/priors/standin_q05_bench.yaml|' \
-    config/standin.yaml > "$Q05"
-grep -q 'annotator-standin-q0.50' "$Q05" || { echo "rerun.sh: could not write $Q05" >&2; exit 1; }
+# The stand-in (a reference): config/standin.yaml, and at quality 0.5 with its own calibration
+# (fitted on val households: bench/sweep/fit_standin_q05.sh) config/standin_q05.yaml on top.
+Q1=(--config config/coco.yaml --config config/standin.yaml)
+Q05=("${Q1[@]}" --config config/standin_q05.yaml)
 
 step() {  # step NAME coco_bench-args...
   local name="$1"; shift
@@ -54,15 +50,15 @@ FIFTY=(--problems 50 --seed 1)
 SIX="baseline,comodel,mcqa,mcqa_comodel,lgbu,mcqa_lgbu"
 step main "${P[@]}" "${FIFTY[@]}" --methods baseline,comodel,mcqa,mcqa_comodel,oracle,human_prior,human_comodel,human_answers
 step gemma_raw "${P[@]}" "${FIFTY[@]}" --prior-source model --methods mcqa,mcqa_comodel --variant gemma_raw
-step standin_q1 "${P[@]}" "${FIFTY[@]}" --config config/standin.yaml --methods mcqa,mcqa_comodel,lgbu,mcqa_lgbu --variant standin_q1
-step standin_q1_raw "${P[@]}" "${FIFTY[@]}" --config config/standin.yaml --prior-source model --methods mcqa,mcqa_comodel,mcqa_lgbu --variant standin_q1_raw
-step standin_q05 "${P[@]}" "${FIFTY[@]}" --config "$Q05" --methods mcqa,mcqa_comodel,lgbu,mcqa_lgbu --variant standin_q05
-step standin_q05_raw "${P[@]}" "${FIFTY[@]}" --config "$Q05" --prior-source model --methods mcqa,mcqa_comodel,mcqa_lgbu --variant standin_q05_raw
+step standin_q1 "${P[@]}" "${FIFTY[@]}" "${Q1[@]}" --methods mcqa,mcqa_comodel,lgbu,mcqa_lgbu --variant standin_q1
+step standin_q1_raw "${P[@]}" "${FIFTY[@]}" "${Q1[@]}" --prior-source model --methods mcqa,mcqa_comodel,mcqa_lgbu --variant standin_q1_raw
+step standin_q05 "${P[@]}" "${FIFTY[@]}" "${Q05[@]}" --methods mcqa,mcqa_comodel,lgbu,mcqa_lgbu --variant standin_q05
+step standin_q05_raw "${P[@]}" "${FIFTY[@]}" "${Q05[@]}" --prior-source model --methods mcqa,mcqa_comodel,mcqa_lgbu --variant standin_q05_raw
 step lgbu_gemma "${P[@]}" "${FIFTY[@]}" --methods lgbu,mcqa_lgbu
 # The paper's Fig. 6: adversarial placements on 6r12s, its 5 households and 50.
 step adversarial5 "${P[@]}" --problems 5 --seed 1 --layouts 6r12s --adversarial --methods "$SIX,oracle,human_prior"
 step adversarial50 "${P[@]}" --problems 50 --seed 1 --layouts 6r12s --adversarial --methods "$SIX,oracle,human_prior"
-step adversarial50_standin "${P[@]}" --problems 50 --seed 1 --layouts 6r12s --adversarial --config config/standin.yaml --methods mcqa,mcqa_comodel,lgbu,mcqa_lgbu --variant standin_q1
+step adversarial50_standin "${P[@]}" --problems 50 --seed 1 --layouts 6r12s --adversarial "${Q1[@]}" --methods mcqa,mcqa_comodel,lgbu,mcqa_lgbu --variant standin_q1
 # The HSR apartment (Sec. IV-B), simulated: times next to the paper's 365 / 112 / 100 s.
 step apartment --scenario config/scenarios/hsr_apartment.yaml --methods "$SIX,oracle"
 # Living in a home (issue 33): 6r12s and 8r32s x 30 households x 10 tasks, paired with and

@@ -7,6 +7,7 @@
 # (the tests do that: tests/ros/).
 #   scripts/coco-launch config/launch/hsr.yaml --isolated
 name: hsr
+config: [config/coco.yaml, "${env:COCO_CONFIG:-}"]   # then the overlays in COCO_CONFIG (a:b)
 env:
   LCM_DEFAULT_URL: "udpm://239.255.76.67:7667?ttl=0"
 grace_s: 5.0
@@ -24,7 +25,7 @@ processes:
     command: ${ROOT}/modules/llm/model_servers/run_model_servers.sh --wait-ready
     ready: {log: "run_model_servers: ready", timeout_s: 180}
   - name: gateway
-    command: ${BUILD}/bin/coco_llm_gateway --config ${ROOT}/config/coco.yaml
+    command: ${BUILD}/bin/coco_llm_gateway ${CONFIG}
     ready: {heartbeat: true, timeout_s: 30}
   # Optional rosbag of the bridge's ROS topics (docs/hsr.md, "Recording and replaying a run"):
   # off unless COCO_ROSBAG=FILE.bag is set (the script then exits 0 at once);
@@ -37,16 +38,16 @@ processes:
     stop_signal: SIGINT
     grace_s: 10.0
   - name: bridge
-    command: ${BUILD}/bin/coco_ros1_bridge --hsr-config ${ROOT}/config/hsr.yaml --config ${ROOT}/config/coco.yaml --layout ${env:COCO_SCENARIO:-config/scenarios/hsr_apartment.yaml}
+    command: ${BUILD}/bin/coco_ros1_bridge --hsr-config ${ROOT}/config/hsr.yaml ${CONFIG} --layout ${env:COCO_SCENARIO:-config/scenarios/hsr_apartment.yaml}
     ready: {heartbeat: true, timeout_s: 60}
   - name: estimator
-    command: ${BUILD}/bin/coco_estimator --config ${ROOT}/config/coco.yaml --method ${env:COCO_METHOD:-mcqa_comodel} --snapshot ${env:COCO_STATE:-build/state/hsr}/estimator.snapshot
+    command: ${BUILD}/bin/coco_estimator ${CONFIG} --method ${env:COCO_METHOD:-mcqa_comodel} --snapshot ${env:COCO_STATE:-build/state/hsr}/estimator.snapshot
     ready: {heartbeat: true, timeout_s: 30}
   - name: planner
-    command: ${BUILD}/bin/coco_planner --config ${ROOT}/config/coco.yaml
+    command: ${BUILD}/bin/coco_planner ${CONFIG}
     ready: {heartbeat: true, timeout_s: 30}
   - name: executor
-    command: ${BUILD}/bin/coco_executor --config ${ROOT}/config/coco.yaml --state ${env:COCO_STATE:-build/state/hsr}/executor.json
+    command: ${BUILD}/bin/coco_executor ${CONFIG} --state ${env:COCO_STATE:-build/state/hsr}/executor.json
     ready: {heartbeat: true, timeout_s: 30}
   - name: task
     command: ${BUILD}/bin/coco_run_task --layout ${env:COCO_SCENARIO:-config/scenarios/hsr_apartment.yaml} --artifacts ${env:COCO_ARTIFACTS:-build/artifacts/hsr} --timeout-s 1800

@@ -6,6 +6,7 @@
 #   scripts/coco-launch config/launch/hsr_lcm.yaml
 # Keep the entries in step with config/launch/hsr.yaml.
 name: hsr_lcm
+config: [config/coco.yaml, "${env:COCO_CONFIG:-}"]   # then the overlays in COCO_CONFIG (a:b)
 env:
   LCM_DEFAULT_URL: "udpm://239.255.76.67:7667?ttl=0"
 grace_s: 5.0
@@ -23,16 +24,16 @@ processes:
     command: ${ROOT}/modules/llm/model_servers/run_model_servers.sh --wait-ready
     ready: {log: "run_model_servers: ready", timeout_s: 180}
   - name: gateway
-    command: ${BUILD}/bin/coco_llm_gateway --config ${ROOT}/config/coco.yaml
+    command: ${BUILD}/bin/coco_llm_gateway ${CONFIG}
     ready: {heartbeat: true, timeout_s: 30}
   - name: estimator
-    command: ${BUILD}/bin/coco_estimator --config ${ROOT}/config/coco.yaml --method ${env:COCO_METHOD:-mcqa_comodel} --snapshot ${env:COCO_STATE:-build/state/hsr}/estimator.snapshot
+    command: ${BUILD}/bin/coco_estimator ${CONFIG} --method ${env:COCO_METHOD:-mcqa_comodel} --snapshot ${env:COCO_STATE:-build/state/hsr}/estimator.snapshot
     ready: {heartbeat: true, timeout_s: 30}
   - name: planner
-    command: ${BUILD}/bin/coco_planner --config ${ROOT}/config/coco.yaml
+    command: ${BUILD}/bin/coco_planner ${CONFIG}
     ready: {heartbeat: true, timeout_s: 30}
   - name: executor
-    command: ${BUILD}/bin/coco_executor --config ${ROOT}/config/coco.yaml --state ${env:COCO_STATE:-build/state/hsr}/executor.json
+    command: ${BUILD}/bin/coco_executor ${CONFIG} --state ${env:COCO_STATE:-build/state/hsr}/executor.json
     ready: {heartbeat: true, timeout_s: 30}
   - name: task
     command: ${BUILD}/bin/coco_run_task --layout ${env:COCO_SCENARIO:-config/scenarios/hsr_apartment.yaml} --artifacts ${env:COCO_ARTIFACTS:-build/artifacts/hsr} --timeout-s 1800

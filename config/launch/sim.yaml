@@ -5,6 +5,9 @@
 # scripts/demo.sh sets COCO_SCENARIO, COCO_METHOD and COCO_STATE; the defaults below are
 # the demo's. Format: docs/supervisor.md.
 name: sim
+# The stacked config: config/coco.yaml, then the overlays in COCO_CONFIG (':'-separated,
+# e.g. COCO_CONFIG=config/standin.yaml); ${CONFIG} passes them as --config FILE each.
+config: [config/coco.yaml, "${env:COCO_CONFIG:-}"]
 env:
   LCM_DEFAULT_URL: "udpm://239.255.76.67:7667?ttl=0"
 grace_s: 5.0
@@ -25,19 +28,19 @@ processes:
     command: ${ROOT}/modules/llm/model_servers/run_model_servers.sh --wait-ready ${env:COCO_MODEL_SERVER_ARGS:-}
     ready: {log: "run_model_servers: ready", timeout_s: 180}
   - name: gateway
-    command: ${BUILD}/bin/coco_llm_gateway --config ${env:COCO_CONFIG:-config/coco.yaml}
+    command: ${BUILD}/bin/coco_llm_gateway ${CONFIG}
     ready: {heartbeat: true, timeout_s: 30}
   - name: sim
-    command: ${BUILD}/bin/coco_sim --config ${env:COCO_CONFIG:-config/coco.yaml} --layout ${env:COCO_SCENARIO:-config/scenarios/hsr_apartment.yaml}
+    command: ${BUILD}/bin/coco_sim ${CONFIG} --layout ${env:COCO_SCENARIO:-config/scenarios/hsr_apartment.yaml}
     ready: {heartbeat: true, timeout_s: 30}
   - name: estimator
-    command: ${BUILD}/bin/coco_estimator --config ${env:COCO_CONFIG:-config/coco.yaml} --method ${env:COCO_METHOD:-mcqa_comodel} --snapshot ${env:COCO_STATE:-build/state/sim}/estimator.snapshot
+    command: ${BUILD}/bin/coco_estimator ${CONFIG} --method ${env:COCO_METHOD:-mcqa_comodel} --snapshot ${env:COCO_STATE:-build/state/sim}/estimator.snapshot
     ready: {heartbeat: true, timeout_s: 30}
   - name: planner
-    command: ${BUILD}/bin/coco_planner --config ${env:COCO_CONFIG:-config/coco.yaml}
+    command: ${BUILD}/bin/coco_planner ${CONFIG}
     ready: {heartbeat: true, timeout_s: 30}
   - name: executor
-    command: ${BUILD}/bin/coco_executor --config ${env:COCO_CONFIG:-config/coco.yaml} --state ${env:COCO_STATE:-build/state/sim}/executor.json
+    command: ${BUILD}/bin/coco_executor ${CONFIG} --state ${env:COCO_STATE:-build/state/sim}/executor.json
     ready: {heartbeat: true, timeout_s: 30}
   - name: task
     command: ${BUILD}/bin/coco_run_task --layout ${env:COCO_SCENARIO:-config/scenarios/hsr_apartment.yaml} --artifacts ${env:COCO_ARTIFACTS:-build/artifacts/demo} --timeout-s 900

@@ -8,6 +8,7 @@ coco_library(NAME coco_core
     src/robot.cpp
     src/cli.cpp
     src/llm_query.cpp
+    src/shared_config.cpp
   DEPS Eigen3::Eigen yaml-cpp spdlog::spdlog CLI11::CLI11)
 
 # The build's git description for --version (coco/core/cli.h), refreshed at every build.

@@ -18,9 +18,10 @@ namespace est = coco::estimator;
 
 int main(int argc, char** argv) {
   CLI::App app{"coco_estimator: hierarchical Bayes filter over rooms, surfaces and poses"};
-  std::string config_path = "config/coco.yaml", url, method, log_level = "info";
+  std::string url, method, log_level = "info";
   std::string snapshot_path = "build/state/estimator.snapshot";
-  app.add_option("--config", config_path, "config file (YAML)");
+  core::ConfigOptions copts;
+  core::AddConfigOptions(app, &copts);
   app.add_option("--lcm-url", url, "LCM provider URL (default: $LCM_DEFAULT_URL)");
   app.add_option("--snapshot", snapshot_path, "belief and memory snapshot (written after every change)");
   app.add_option("--method", method, "override estimator.method");
@@ -28,7 +29,8 @@ int main(int argc, char** argv) {
   COCO_CLI_PARSE(app, argc, argv);
   try {
     core::InitLogging("coco_estimator", log_level);
-    const est::ProcessConfig pc = est::LoadProcessConfig(config_path, method);
+    const est::ProcessConfig pc = est::LoadProcessConfig(copts.files, method);
+    if (core::PrintConfigIfAsked(copts)) return 0;
     const est::EstimatorConfig& cfg = pc.estimator;
     est::Session session(cfg, pc.camera, est::SessionSeed(cfg, pc.base_seed),
                          visibility::Factory(pc.camera), core::NowUtime());

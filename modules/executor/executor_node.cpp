@@ -70,17 +70,19 @@ void Wire(transport::Bus* bus, EpisodeManager* m) {
 
 int main(int argc, char** argv) {
   CLI::App app{"coco_executor: plan-execute-observe-replan episodes over LCM"};
-  std::string config = "config/coco.yaml", url, state = "build/state/executor.json";
-  app.add_option("--config", config, "config file")->check(CLI::ExistingFile);
+  std::string url, state = "build/state/executor.json";
+  coco::core::ConfigOptions copts;
+  coco::core::AddConfigOptions(app, &copts);
   app.add_option("--lcm-url", url, "LCM URL (default: $LCM_DEFAULT_URL)");
   app.add_option("--state", state, "episode state file (\"\" = none)");
   COCO_CLI_PARSE(app, argc, argv);
   try {
     coco::core::InitLogging("coco_executor");
-    auto root = coco::core::ConfigReader::FromFile(config);
+    auto root = coco::core::ConfigReader::FromFiles(copts.files);
     coco::executor::ExecutorConfig cfg;
     coco::core::ReadSection(root, "executor", &cfg);
     root.FinishSections(coco::core::KnownConfigSections());
+    if (coco::core::PrintConfigIfAsked(copts)) return 0;
     coco::transport::Bus bus(url);
     coco::transport::Loop loop(&bus);
     coco::transport::Heartbeat heartbeat(&bus, &loop, "coco_executor");

@@ -17,14 +17,16 @@
 
 int main(int argc, char** argv) {
   CLI::App app{"CoCo-TAMP LLM gateway node"};
-  std::string config_path = "config/coco.yaml", lcm_url, log_level = "info";
-  app.add_option("--config", config_path, "config file (section llm)");
+  std::string lcm_url, log_level = "info";
+  coco::core::ConfigOptions copts;  // sections llm and prior
+  coco::core::AddConfigOptions(app, &copts);
   app.add_option("--lcm-url", lcm_url, "LCM provider URL (default: $LCM_DEFAULT_URL)");
   app.add_option("--log-level", log_level, "trace|debug|info|warn|error");
   COCO_CLI_PARSE(app, argc, argv);
   try {
     coco::core::InitLogging("coco_llm_gateway", log_level);
-    coco::llm::LlmConfig cfg = coco::llm::LoadLlmConfig(config_path);
+    coco::llm::LlmConfig cfg = coco::llm::LoadLlmConfig(copts.files);
+    if (coco::core::PrintConfigIfAsked(copts)) return 0;
     coco::llm::Gateway gateway(cfg);
     coco::transport::Bus bus(lcm_url);
     coco::transport::Loop loop(&bus);

@@ -21,15 +21,17 @@ namespace {
 
 using namespace coco;
 
-int Run(const std::string& config_path, const std::string& url) {
-  auto root = core::ConfigReader::FromFile(config_path);
+int Run(const core::ConfigOptions& copts, const std::string& url) {
+  auto root = core::ConfigReader::FromFiles(copts.files);
   planner::PlannerConfig cfg;
   core::CameraConfig camera;
   core::RobotConfig robot;
   core::ReadSection(root, "planner", &cfg);
+  core::ReadSection(root, "detect_cost", &cfg.detect_cost);
   core::ReadSection(root, "camera", &camera);
   core::ReadSection(root, "robot", &robot);
   root.FinishSections(core::KnownConfigSections());
+  if (core::PrintConfigIfAsked(copts)) return 0;
   planner::PlanService service(cfg, camera, robot, visibility::Factory(camera));
 
   transport::Bus bus(url);
@@ -66,13 +68,14 @@ int Run(const std::string& config_path, const std::string& url) {
 
 int main(int argc, char** argv) {
   CLI::App app{"coco_planner: belief-space TAMP planner (PDDL + streams, OMPL, FCL)"};
-  std::string config_path = "config/coco.yaml", url;
-  app.add_option("--config", config_path, "config file (planner, camera, robot)");
+  std::string url;
+  coco::core::ConfigOptions copts;  // sections planner, detect_cost, camera, robot
+  coco::core::AddConfigOptions(app, &copts);
   app.add_option("--lcm-url", url, "LCM provider URL (default: $LCM_DEFAULT_URL)");
   COCO_CLI_PARSE(app, argc, argv);
   try {
     coco::core::InitLogging("coco_planner");
-    return Run(config_path, url);
+    return Run(copts, url);
   } catch (const std::exception& e) {
     std::cerr << "coco_planner: " << e.what() << "\n";
     return coco::core::ExitCodeFor(e);

@@ -16,10 +16,12 @@
 
 int main(int argc, char** argv) {
   CLI::App app{"Render a household layout top-down to PNG"};
-  std::string config_path, layout, out;
+  std::string layout, out;
   double pan = 0.0, tilt = 0.0, head_height = 0.0;
   bool no_robot = false;
-  app.add_option("--config", config_path, "config file (render: and camera: sections)");
+  coco::core::ConfigOptions copts;  // render: and camera: sections (none: the defaults)
+  copts.files.clear();
+  coco::core::AddConfigOptions(app, &copts);
   app.add_option("--layout", layout, "layout YAML")->required();
   app.add_option("--out", out, "output PNG")->required();
   app.add_option("--pan", pan, "head pan for the drawn frustum [rad]");
@@ -30,11 +32,12 @@ int main(int argc, char** argv) {
   try {
     coco::core::InitLogging("coco_render");
     coco::render::RenderOptions opt;
-    if (!config_path.empty()) {
-      auto root = coco::core::ConfigReader::FromFile(config_path);
+    {
+      auto root = coco::core::ConfigReader::FromFiles(copts.files);
       coco::core::ReadSection(root, "render", &opt);
       coco::core::ReadSection(root, "camera", &opt.camera);
     }
+    if (coco::core::PrintConfigIfAsked(copts)) return 0;
     const coco::core::Household h = coco::core::LoadLayout(layout);
     coco::core::RobotState robot;
     robot.base = h.robot_start;

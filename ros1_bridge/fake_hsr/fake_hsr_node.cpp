@@ -23,11 +23,12 @@ void OnTerm(int) { ros::requestShutdown(); }
 int main(int argc, char** argv) {
   ros::init(argc, argv, "coco_fake_hsr");
   CLI::App app{"coco_fake_hsr: a stand-in Toyota HSR (move_base, head, arm, detections)"};
-  std::string scenario, hsr_path = "config/hsr.yaml", coco_path = "config/coco.yaml";
+  std::string scenario, hsr_path = "config/hsr.yaml";
   app.add_option("--scenario", scenario, "household with true objects (layout YAML)")->required();
   app.add_option("--hsr-config", hsr_path,
                  "ROS names (config/hsr.yaml, incl. its fake_hsr section)");
-  app.add_option("--config", coco_path, "module config (camera, robot, sim sections)");
+  coco::core::ConfigOptions copts;  // module config (camera, robot, sim sections)
+  coco::core::AddConfigOptions(app, &copts);
   int64_t miss_grasps = -1;
   app.add_option("--miss-grasps", miss_grasps,
                  "the next N gripper closes hold nothing (overrides fake_hsr.miss_grasps)")
@@ -42,11 +43,12 @@ int main(int argc, char** argv) {
       coco::core::ReadSection(hsr_root, "fake_hsr", &o.fake);
     }
     if (miss_grasps >= 0) o.fake.miss_grasps = miss_grasps;
-    coco::core::ConfigReader root = coco::core::ConfigReader::FromFile(coco_path);
+    coco::core::ConfigReader root = coco::core::ConfigReader::FromFiles(copts.files);
     root.FinishSections(coco::core::KnownConfigSections());
     coco::core::ReadSection(root, "camera", &o.camera);
     coco::core::ReadSection(root, "robot", &o.robot);
     coco::core::ReadSection(root, "sim", &o.sim);
+    if (coco::core::PrintConfigIfAsked(copts)) return 0;
     o.truth = coco::core::LoadLayout(scenario);
     if (!ros::master::check()) {
       throw std::runtime_error("ROS master at " + ros::master::getURI() +

@@ -64,9 +64,10 @@ int main(int argc, char** argv) {
   // ros::init consumes name:=value remappings; transport::Loop handles SIGINT/SIGTERM.
   ros::init(argc, argv, "coco_rviz", ros::init_options::NoSigintHandler);
   CLI::App app{"coco_rviz: belief, particles, detections and plan as RViz topics"};
-  std::string hsr_path = "config/hsr.yaml", coco_path = "config/coco.yaml", url, log_level = "info";
+  std::string hsr_path = "config/hsr.yaml", url, log_level = "info";
   app.add_option("--hsr-config", hsr_path, "frames and the rviz section (config/hsr.yaml)");
-  app.add_option("--config", coco_path, "module config (the camera section: frustums)");
+  coco::core::ConfigOptions copts;  // module config (the camera section: frustums)
+  coco::core::AddConfigOptions(app, &copts);
   app.add_option("--lcm-url", url, "LCM provider URL (default: $LCM_DEFAULT_URL)");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error");
   COCO_CLI_PARSE(app, argc, argv);
@@ -74,9 +75,10 @@ int main(int argc, char** argv) {
     coco::core::InitLogging("coco_rviz", log_level);
     coco::ros1_bridge::HsrConfig hsr = coco::ros1_bridge::LoadHsrConfig(hsr_path);
     coco::core::CameraConfig cam;  // the camera section: frustums
-    auto root = coco::core::ConfigReader::FromFile(coco_path);
+    auto root = coco::core::ConfigReader::FromFiles(copts.files);
     root.FinishSections(coco::core::KnownConfigSections());
     coco::core::ReadSection(root, "camera", &cam);
+    if (coco::core::PrintConfigIfAsked(copts)) return 0;
     if (!coco::ros1_bridge::WaitForRosMaster()) return 0;  // a signal before the master
     coco::transport::Bus bus(url);
     coco::transport::Loop loop(&bus);

@@ -103,38 +103,12 @@ def make_tasks(args, households):
     return tasks
 
 
-def set_key(text, section, key, value, src):
-    """Sets `section.key` (two-space indented under a top-level `section:`) in place."""
-    m = re.search(r'(?m)^%s:.*$' % re.escape(section), text)
-    if not m:
-        raise SystemExit("soak: no section %s in %s" % (section, src))
-    end = re.search(r'(?m)^\S', text[m.end():])
-    stop = m.end() + (end.start() if end else len(text) - m.end())
-    block, n = re.subn(r'(?m)^(  %s: )[^#\n]*' % re.escape(key), r'\g<1>%s  ' % value,
-                       text[m.end():stop])
-    if n != 1:
-        raise SystemExit("soak: cannot set %s.%s in %s" % (section, key, src))
-    return text[:m.end()] + block + text[stop:]
-
-
-def write_config(src, dst, cache_path, overrides):
-    """config/coco.yaml with the soak's cache, configured for generated households the way
-    coco_bench configures them (its `bench:` section: the prior calibration, co-location map,
-    c_a and room masses fitted for that world, docs/priors.md); line edits keep the comments."""
-    text = open(src).read()
-    text = set_key(text, "llm", "cache_path", '"%s"' % cache_path, src)
-    cfg = load_yaml(src)
-    bench, llm = cfg["bench"], cfg["llm"]
-    world = [("llm", "prior_source", bench["prior_source"]),
-             ("llm", "prior_calibration", llm["bench_prior_calibration"]),
-             ("estimator", "similarity_transform", bench["similarity_transform"]),
-             ("estimator", "colocation_map", bench["colocation_map"]),
-             ("estimator", "prior_room_from_surfaces", "true" if bench["prior_room_from_surfaces"] else "false"),
-             ("planner", "detect_cost_scale", bench["detect_cost_scale"])]
-    for section, key, value in world + list(overrides):
-        text = set_key(text, section, key, value, src)
+def write_overlay(dst, cache_path):
+    """The soak's own overlay (stacked after config/coco.yaml and config/bench.yaml, the way
+    coco_bench configures generated households: docs/configuration.md): its response cache."""
     with open(dst, "w") as f:
-        f.write(text)
+        f.write("# coco_soak: stacked after config/coco.yaml and config/bench.yaml\n"
+                "llm:\n  cache_path: %s\n" % json.dumps(cache_path))
 
 
 def write_launch(src, dst, state, out, plan_path, logger_split_mb):
@@ -183,7 +157,7 @@ def cmd_run(args):
     households = make_households(args, build, os.path.join(state, "households"))
     tasks = make_tasks(args, households)
     cfg = os.path.join(state, "soak.yaml")
-    write_config(os.path.join(ROOT, "config/coco.yaml"), cfg, cache, [])
+    write_overlay(cfg, cache)
     flood = [] if not args.flood else (FLOOD_CHANNELS if args.flood == "all" else args.flood.split(","))
     for ch in flood:
         if ch not in FLOOD_CHANNELS:
@@ -199,7 +173,7 @@ def cmd_run(args):
         json.dump(plan, f, indent=1)
     launch = os.path.join(state, "soak.launch.yaml")
     write_launch(os.path.join(ROOT, "config/launch/sim.yaml"), launch, state, out, plan_path, args.logger_split_mb)
-    env = dict(os.environ, COCO_CONFIG=cfg, COCO_METHOD=args.method, COCO_STATE=state,
+    env = dict(os.environ, COCO_CONFIG=os.path.join(ROOT, "config/bench.yaml") + ":" + cfg, COCO_METHOD=args.method, COCO_STATE=state,
                COCO_SCENARIO=households[0], COCO_BUILD_DIR=build)
     log("%d tasks over %d households, flood %s; logs in %s" % (len(tasks), len(households),
         ",".join(flood) or "off", plan["launch_log"]))

@@ -31,14 +31,15 @@ int main(int argc, char** argv) {
   namespace gen = coco::generator;
   namespace est = coco::estimator;
   CLI::App app{"coco_fit_colocation: fit sim' of the co-location model on training households"};
-  std::string housekeep, splits, config = "config/coco.yaml", source = "name", out, csv,
+  std::string housekeep, splits, source = "name", out, csv,
                                  layouts_s;
   int households = 100, eval_households = 50, bins = 50;
   uint64_t seed = 20261216;
   bool exclude_spread = false;
   app.add_option("--housekeep", housekeep, "housekeep_rankings.csv (overrides the config)");
   app.add_option("--splits", splits, "splits.yaml (overrides generator.splits_yaml)");
-  app.add_option("--config", config, "config (generator and llm sections)")->check(CLI::ExistingFile);
+  coco::core::ConfigOptions copts;  // generator, llm and prior sections
+  coco::core::AddConfigOptions(app, &copts);
   app.add_option("--source", source, "similarity source: name, description or annotation")
       ->check(CLI::IsMember({"name", "description", "annotation"}));
   app.add_option("--households", households, "fit households per layout (train objects)")
@@ -61,10 +62,11 @@ int main(int argc, char** argv) {
     gen::GeneratorConfig gcfg;
     coco::llm::LlmConfig lcfg;
     {
-      auto root = coco::core::ConfigReader::FromFile(config);
+      auto root = coco::core::ConfigReader::FromFiles(copts.files);
       coco::core::ReadSection(root, "generator", &gcfg);
-      lcfg = coco::llm::LoadLlmConfig(config);
+      lcfg = coco::llm::LoadLlmConfig(copts.files);
     }
+    if (coco::core::PrintConfigIfAsked(copts)) return 0;
     if (!housekeep.empty()) gcfg.housekeep_csv = housekeep;
     if (!splits.empty()) gcfg.splits_yaml = splits;
     gcfg.mode = "paper";

@@ -16,10 +16,12 @@
 
 int main(int argc, char** argv) {
   CLI::App app{"Generate a household layout from the Housekeep annotations"};
-  std::string config_path, housekeep, splits, layout = "6r12s", out;
+  std::string housekeep, splits, layout = "6r12s", out;
   uint64_t seed = 1;
   bool adversarial = false;
-  app.add_option("--config", config_path, "config file with a generator: section");
+  coco::core::ConfigOptions copts;  // the generator: section (none: the defaults)
+  copts.files.clear();
+  coco::core::AddConfigOptions(app, &copts);
   app.add_option("--housekeep", housekeep, "housekeep_rankings.csv (overrides the config)");
   app.add_option("--splits", splits, "Housekeep splits.yaml (overrides generator.splits_yaml)");
   app.add_option("--layout", layout, "4r8s, 4r16s, 6r12s, 6r24s, 8r16s or 8r32s");
@@ -30,10 +32,11 @@ int main(int argc, char** argv) {
   try {
     coco::core::InitLogging("coco_generate");
     coco::generator::GeneratorConfig cfg;
-    if (!config_path.empty()) {
-      auto root = coco::core::ConfigReader::FromFile(config_path);
+    {
+      auto root = coco::core::ConfigReader::FromFiles(copts.files);
       coco::core::ReadSection(root, "generator", &cfg);
     }
+    if (coco::core::PrintConfigIfAsked(copts)) return 0;
     if (!housekeep.empty()) cfg.housekeep_csv = housekeep;
     if (!splits.empty()) cfg.splits_yaml = splits;
     const auto spec = coco::generator::LayoutSpec::Parse(layout);

@@ -13,7 +13,7 @@ endif()
 
 if(TARGET coco_stack)
   coco_gtest(NAME stack_test
-    SOURCES test/detect_belief_test.cpp
-    DEPS coco_stack)
+    SOURCES test/detect_belief_test.cpp test/config_defaults_test.cpp
+    DEPS coco_stack coco_generator coco_render)
   target_compile_definitions(stack_test PRIVATE COCO_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endif()

@@ -21,10 +21,16 @@ cd "$ROOT"
 pid=$!
 for _ in $(seq 1 100); do curl -sf "http://127.0.0.1:$PORT/health" >/dev/null && break; sleep 0.1; done
 cp config/priors/standin_q1_bench.yaml "$T/cal.yaml"
-sed -e "s#^  completions_base_url: .*#  completions_base_url: \"http://127.0.0.1:$PORT/v1\"#" \
-    -e "s#^  bench_prior_calibration: .*#  bench_prior_calibration: $T/cal.yaml#" \
-    -e "s#^  cache_path: .*#  cache_path: \"$T/cache.sqlite\"#" config/standin.yaml >"$T/standin.yaml"
-/usr/bin/python3 bench/quality/choose_shrink.py --housekeep "$HK" --config "$T/standin.yaml" \
+cat >"$T/local.yaml" <<YAML
+llm:
+  completions_base_url: "http://127.0.0.1:$PORT/v1"
+  cache_path: "$T/cache.sqlite"
+prior:
+  calibration:
+    benchmark: $T/cal.yaml
+YAML
+/usr/bin/python3 bench/quality/choose_shrink.py --housekeep "$HK" \
+  --config config/coco.yaml --config config/standin.yaml --config "$T/local.yaml" \
   --layouts 4r8s --problems 4 --levels 0,1 --methods mcqa --out "$T/out" >"$T/table.md" 2>"$T/run.log" \
   || { tail -20 "$T/run.log"; echo "FAIL: choose_shrink.py"; exit 1; }
 cat "$T/table.md"

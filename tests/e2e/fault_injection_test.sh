@@ -18,11 +18,15 @@ rm -rf "$OUT"; mkdir -p "$OUT"
 cd "$ROOT"
 # Slow the episode down (simulated seconds still count; wall time is what the kill needs) and
 # make the executor re-ask quickly after a lost plan or status.
-sed -e 's/^  realtime_factor: .*/  realtime_factor: 0.05/' \
-    -e 's/^  plan_timeout_s: .*/  plan_timeout_s: 6.0/' \
-    -e 's/^  action_timeout_s: .*/  action_timeout_s: 6.0/' \
-    -e 's/^  belief_timeout_s: .*/  belief_timeout_s: 6.0/' config/coco.yaml >"$OUT/fault.yaml"
-grep -q "realtime_factor: 0.05" "$OUT/fault.yaml" || { echo "FAIL: could not write the test config"; exit 1; }
+cat >"$OUT/fault.yaml" <<'YAML'
+# fault_injection_test: an overlay stacked on config/coco.yaml (COCO_CONFIG)
+sim:
+  realtime_factor: 0.05
+executor:
+  plan_timeout_s: 6.0
+  action_timeout_s: 6.0
+  belief_timeout_s: 6.0
+YAML
 read -r -a victims <<<"${COCO_FAULT_VICTIMS:-estimator planner executor gateway sim models}"
 step="${COCO_FAULT_STEP:-2}"
 methods=(baseline comodel mcqa_comodel)

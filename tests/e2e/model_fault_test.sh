@@ -17,7 +17,7 @@
 # "fallback used:" with that reason.
 #
 #   tests/e2e/model_fault_test.sh [slow|down|garbage ...]     (default: all three)
-# COCO_BASE_CONFIG: the config the copy is made from (default config/coco.yaml).
+# COCO_CONFIG: overlays (a:b) stacked before the test's own (e.g. config/standin.yaml).
 # Prints one "model_fault: CASE ..." line per case, then PASS.
 set -uo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
@@ -33,20 +33,20 @@ fail() { echo "FAIL: $*"; exit 1; }
 # The gateway config: both base URLs at the bad server, short timeouts, no retries, no cache,
 # a heartbeat every 0.25 s; the simulator paced (realtime_factor 0.02: a few wall seconds per
 # episode) so the gateway's heartbeats report the fallbacks before the set stops.
-sed -e "s|^  completions_base_url: .*|  completions_base_url: \"http://127.0.0.1:$PORT/v1\"|" \
-    -e "s|^  embeddings_base_url: .*|  embeddings_base_url: \"http://127.0.0.1:$PORT/v1\"|" \
-    -e 's|^  connect_timeout_s: .*|  connect_timeout_s: 1.0|' \
-    -e 's|^  request_timeout_s: .*|  request_timeout_s: 1.0|' \
-    -e 's|^  max_retries: .*|  max_retries: 0|' \
-    -e 's|^  cache_path: .*|  cache_path: ""|' \
-    -e 's|^  heartbeat_period_s: .*|  heartbeat_period_s: 0.25|' \
-    -e 's|^  realtime_factor: .*|  realtime_factor: 0.02|' "${COCO_BASE_CONFIG:-config/coco.yaml}" >"$OUT/model_fault.yaml"
-for want in "completions_base_url: \"http://127.0.0.1:$PORT/v1\"" \
-            "embeddings_base_url: \"http://127.0.0.1:$PORT/v1\"" \
-            "request_timeout_s: 1.0" "max_retries: 0" 'cache_path: ""' \
-            "heartbeat_period_s: 0.25" "realtime_factor: 0.02"; do
-  grep -qF "  $want" "$OUT/model_fault.yaml" || fail "could not write '$want' into the test config"
-done
+# An overlay stacked on config/coco.yaml (COCO_CONFIG, after any overlays the caller gave).
+cat >"$OUT/model_fault.yaml" <<YAML
+# model_fault_test: an overlay stacked on config/coco.yaml
+llm:
+  completions_base_url: "http://127.0.0.1:$PORT/v1"
+  embeddings_base_url: "http://127.0.0.1:$PORT/v1"
+  connect_timeout_s: 1.0
+  request_timeout_s: 1.0
+  max_retries: 0
+  cache_path: ""
+  heartbeat_period_s: 0.25
+sim:
+  realtime_factor: 0.02
+YAML
 
 # The launch set: config/launch/sim.yaml with its `models` process replaced by the bad server
 # (slow, garbage) or left out (down). Everything else is the real set.
@@ -108,7 +108,7 @@ for c in "${cases[@]}"; do
   d="$OUT/$c"; mkdir -p "$d/state"
   write_launch "$c" "$d/launch.yaml"
   t0=$(now_ms)
-  COCO_CONFIG="$OUT/model_fault.yaml" COCO_METHOD=mcqa_comodel COCO_STATE="$d/state" \
+  COCO_CONFIG="${COCO_CONFIG:+$COCO_CONFIG:}$OUT/model_fault.yaml" COCO_METHOD=mcqa_comodel COCO_STATE="$d/state" \
     COCO_ARTIFACTS="$d/art" COCO_LCM_LOG="$d/run.lcmlog" COCO_SCENARIO=config/scenarios/hsr_apartment.yaml \
     timeout -k 10 120 "$ROOT/scripts/coco-launch" "$d/launch.yaml" --isolated --build-dir "$BUILD" \
     --status-file "$d/status.json" >"$d/launch.log" 2>&1

@@ -9,7 +9,8 @@ trap '[ -n "${KEEP:-}" ] || rm -rf "$TMP"' EXIT
 cmake --install "$BUILD" --prefix "$TMP/prefix" --strip >"$TMP/install.log"
 for f in lib/cmake/coco/cocoConfig.cmake lib/libcoco_estimator.a include/coco/estimator/session.h \
          include/coco_lcm/belief_t.hpp bin/coco_estimator bin/coco_planner share/coco/config/coco.yaml \
-         share/coco/config/launch/sim.yaml share/coco/lcmtypes/belief_t.lcm share/coco/scripts/coco-launch; do
+         share/coco/config/launch/sim.yaml share/coco/lcmtypes/belief_t.lcm share/coco/scripts/coco-launch \
+         share/doc/coco-tamp/LICENSE share/doc/coco-tamp/THIRD_PARTY_NOTICES.md; do
   [ -e "$TMP/prefix/$f" ] || { echo "FAIL: $f not installed"; exit 1; }
 done
 for t in planner_node_probe coco_hsr_lcm_client; do

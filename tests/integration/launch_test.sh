@@ -188,6 +188,24 @@ grep -qF "badkey.yaml:4: processes[0] (idle).restrat: unknown key 'restrat'" "$L
   || fail "bad key message does not name file:line and key"
 echo "ok: unknown key rejected with file:line"
 
+# The config stack: `config:` items are substituted and split on ':'; ${CONFIG} is one
+# --config FILE per file; a missing file stops the launch before anything starts.
+cat >"$WORK/stack.yaml" <<'EOF'
+config: [config/coco.yaml, "${env:COCO_TEST_OVERLAYS:-}"]
+processes:
+  - name: show
+    command: echo ${CONFIG} --layout x
+EOF
+out="$(COCO_TEST_OVERLAYS=config/standin.yaml:config/bench.yaml "$ROOT/scripts/coco-launch" "$WORK/stack.yaml" --check)"
+grep -qF "show: echo --config $ROOT/config/coco.yaml --config $ROOT/config/standin.yaml --config $ROOT/config/bench.yaml --layout x" <<<"$out" \
+  || fail "\${CONFIG} did not expand to the three files: $out"
+out="$(env -u COCO_TEST_OVERLAYS "$ROOT/scripts/coco-launch" "$WORK/stack.yaml" --check)"
+grep -qF "show: echo --config $ROOT/config/coco.yaml --layout x" <<<"$out" || fail "unset overlays: $out"
+RC=0; err="$(COCO_TEST_OVERLAYS=config/nope.yaml "$ROOT/scripts/coco-launch" "$WORK/stack.yaml" --check 2>&1)" || RC=$?
+[[ $RC == 2 ]] || fail "missing overlay: exit code $RC, expected 2"
+grep -qF "stack.yaml:1: config: config file $ROOT/config/nope.yaml does not exist" <<<"$err" || fail "missing overlay message: $err"
+echo "ok: config stack expands and checks its files"
+
 for p in $(all_pids | sort -u); do
   ! ours_alive "$p" || fail "pid $p still alive after part 2"
 done

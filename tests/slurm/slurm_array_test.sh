@@ -96,9 +96,8 @@ echo "== one process, the same sweep"
   --table "$T/annotations.json" >"$T/standin.log" 2>&1 &
 pids+=($!)
 for _ in $(seq 1 100); do curl -sf http://127.0.0.1:28292/health >/dev/null && break; sleep 0.1; done
-sed -e 's#^  completions_base_url: .*#  completions_base_url: "http://127.0.0.1:28292/v1"#' \
-    -e "s#^  cache_path: .*#  cache_path: \"$T/one.sqlite\"#" config/standin.yaml >"$T/one.yaml"
-"$BUILD/bin/coco_bench" "${ARGS[@]}" --config "$T/one.yaml" --max-fallbacks 0 --out "$T/one" 2>"$T/one.log" \
+printf 'llm:\n  completions_base_url: "http://127.0.0.1:28292/v1"\n  cache_path: "%s"\n' "$T/one.sqlite" >"$T/one.yaml"
+"$BUILD/bin/coco_bench" "${ARGS[@]}" --config config/coco.yaml --config config/standin.yaml --config "$T/one.yaml" --max-fallbacks 0 --out "$T/one" 2>"$T/one.log" \
   || { tail "$T/one.log"; fail "the one-process run failed"; }
 a="$(tail -n +2 "$T/sweep/merged/episodes.csv" | cut -d, -f1-5,7-10 | sort)"
 b="$(tail -n +2 "$T/one/episodes.csv" | cut -d, -f1-5,7-10 | sort)"

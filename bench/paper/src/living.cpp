@@ -106,8 +106,8 @@ std::vector<EpisodeRow> RunHousehold(const core::Household& truth, const stack::
     auto fallbacks = std::make_shared<int>(0);
     auto asked = std::make_shared<bool>(false);
     const stack::AnswerFn answers = CountedAnswers(
-        AnswersFor(job.method, now, gateway, &model, splits, gcfg,
-                   cfg.estimator.prior_room_from_surfaces, asked),
+        AnswersFor(job.method, now, gateway, &model, splits, gcfg, cfg.prior.room_from_surfaces,
+                   asked),
         fallbacks);
     const stack::InProcessResult res = run.RunTask(opt, answers);
     EpisodeRow r = RowOf(job, cfg, res, *fallbacks, *asked);

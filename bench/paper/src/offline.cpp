@@ -39,7 +39,7 @@ int PriorRanks(const coco::stack::StackConfig& cfg, const coco::generator::Gener
       for (const auto& m : methods) {
         const auto spec = coco::estimator::ParseMethod(RunsAs(m));
         const auto answers = AnswersFor(m, truth, &gateway, &data.model, data.Splits(), gcfg,
-                                      cfg.estimator.prior_room_from_surfaces);
+                                      cfg.prior.room_from_surfaces);
         coco::estimator::SemanticInputs in;
         for (const auto& q : coco::estimator::RequiredQueries(known, {target}, spec))
           if (q.kind == coco::estimator::QueryKind::kPriorRoom ||
@@ -104,13 +104,13 @@ int FitCalibration(const coco::stack::StackConfig& cfg,
                    const std::vector<std::string>& layouts, int problems, uint64_t seed,
                    const std::string& out, const std::string& command) {
   coco::llm::LlmConfig mc = cfg.llm;
-  mc.prior_source = "model";  // the model's answer as it is; the base rate from the data
+  mc.prior.source = "model";  // the model's answer as it is; the base rate from the data
   coco::llm::Gateway gw(mc);
   const auto pd = coco::llm::PriorData::Load(mc.prior_data_csv, mc.prior_data_splits,
                                              mc.prior_data_split, mc.prior_data_normalisation);
   // Per household: the model's answers and the base rates, kept until the surface level is
   // fitted (the room level is fitted with the calibrated surface answer's room masses when
-  // estimator.prior_room_from_surfaces is on, as the estimator then combines them).
+  // prior.room_from_surfaces is on, as the estimator then combines them).
   struct Household {
     std::vector<double> room_model, room_base, surface_model, surface_base;
     std::vector<int> room_of_surface;
@@ -152,7 +152,7 @@ int FitCalibration(const coco::stack::StackConfig& cfg,
   if (fallbacks > 0)
     std::cerr << "coco_bench: --fit-calibration: " << fallbacks
               << " fallback answers (first: " << first_fallback << "); is the model server up?\n";
-  const bool from_surfaces = cfg.estimator.prior_room_from_surfaces;
+  const bool from_surfaces = cfg.prior.room_from_surfaces;
   // Surfaces: the true surface among all of the household's, when the estimator reads the
   // answer's room masses; otherwise among its room's surfaces (bel(x_s | x_r) alone counts).
   std::vector<coco::llm::CalibrationItem> surfaces;

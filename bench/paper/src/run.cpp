@@ -38,11 +38,8 @@ stack::StackConfig JobConfig(const stack::StackConfig& base, const Job& job,
                              const BenchSettings* bench) {
   stack::StackConfig cfg = base;
   cfg.seed = job.seed;  // estimator and simulator seeds differ per household, not per method
-  if (bench) {  // a generated household
-    cfg.estimator.similarity_transform = bench->similarity_transform;
-    cfg.estimator.colocation_map = job.method == "human_comodel" ? bench->annotation_colocation_map
-                                                                 : bench->colocation_map;
-  }
+  if (bench && job.method == "human_comodel")  // a generated household: the annotations' map
+    cfg.estimator.colocation_map = bench->annotation_colocation_map;
   // Uncalibrated, the annotation similarity (a Pearson correlation, mean 0.005 over the
   // Housekeep pairs) is taken as it is: the affine transform's offset is MiniLM's.
   if (job.method == "human_comodel" && cfg.estimator.similarity_transform == "affine_clamp")
@@ -113,8 +110,8 @@ EpisodeRow RunOne(const core::Household& truth, const stack::StackConfig& base, 
   auto fallbacks = std::make_shared<int>(0);  // replies the gateway marked as fallbacks
   auto asked = std::make_shared<bool>(false);
   const stack::AnswerFn answers = CountedAnswers(
-      AnswersFor(job.method, truth, gateway, model, splits, gcfg,
-                 cfg.estimator.prior_room_from_surfaces, asked),
+      AnswersFor(job.method, truth, gateway, model, splits, gcfg, cfg.prior.room_from_surfaces,
+                 asked),
       fallbacks);
   const auto res = stack::RunInProcess(truth, cfg, opt, answers);
   if (detects) *detects = res.report.detects;

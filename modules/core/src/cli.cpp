@@ -1,5 +1,7 @@
 #include "coco/core/cli.h"
 
+#include "coco/core/config.h"
+
 #include <cstdio>
 #include <iostream>
 #include <sstream>
@@ -53,6 +55,32 @@ CLI::Validator Bound(double min, bool strict) {
 
 CLI::Validator AtLeast(double min) { return Bound(min, false); }
 CLI::Validator Above(double min) { return Bound(min, true); }
+
+void AddConfigOptions(CLI::App& app, ConfigOptions* o) {
+  app.add_option("--config", o->files,
+                 "config file (YAML); repeat to stack overlays, later files override earlier "
+                 "ones key by key (default config/coco.yaml)")
+      ->check(CLI::ExistingFile);
+  app.add_flag_callback(
+      "--print-config",
+      [o] {
+        o->print = true;
+        RecordConfigReads(std::make_shared<ConfigRecord>());  // before the binary reads it
+      },
+      "print the config this binary uses, each value with the file:line that set it (or "
+      "'default'), and exit");
+}
+
+bool PrintConfigIfAsked(const ConfigOptions& o) {
+  if (!o.print) return false;
+  const auto record = RecordedConfigReads();
+  if (record && !record->entries.empty()) {
+    std::cout << record->Listing();
+  } else {  // the binary read nothing yet: the files as merged
+    std::cout << ConfigListing(ConfigReader::FromFiles(o.files));
+  }
+  return true;
+}
 
 int ExitCodeFor(const std::exception& e) {
   return dynamic_cast<const std::invalid_argument*>(&e) ? kExitUsage : kExitFailed;

@@ -74,22 +74,38 @@ std::string Range::Describe() const {
   return "";
 }
 
-ConfigReader::ConfigReader(std::shared_ptr<const std::string> source, YAML::Node node,
+const std::string& ConfigSources::Of(const std::string& full_key) const {
+  std::string k = full_key;
+  for (;;) {
+    if (const auto it = by_key.find(k); it != by_key.end()) return files.at(it->second);
+    // "a.b[2].c" -> "a.b[2]" -> "a.b" -> "a"
+    const size_t dot = k.find_last_of(".[");
+    if (dot == std::string::npos || dot == 0) break;
+    k.resize(dot);
+  }
+  return files.at(0);
+}
+
+ConfigReader::ConfigReader(std::shared_ptr<const ConfigSources> sources, YAML::Node node,
                            std::string prefix)
-    : source_(std::move(source)),
+    : sources_(std::move(sources)),
       node_(std::move(node)),
       prefix_(std::move(prefix)),
-      used_(std::make_shared<std::set<std::string>>()) {}
+      used_(std::make_shared<std::set<std::string>>()) {
+  for (const auto& f : sources_->files) source_name_ += (source_name_.empty() ? "" : " + ") + f;
+}
 
-ConfigReader ConfigReader::FromFile(const std::string& path) {
+namespace {
+
+std::string ReadText(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw ConfigError(path + ": cannot open file");
   std::stringstream ss;
   ss << in.rdbuf();
-  return FromString(ss.str(), path);
+  return ss.str();
 }
 
-ConfigReader ConfigReader::FromString(const std::string& text, const std::string& source_name) {
+YAML::Node ParseMap(const std::string& text, const std::string& source_name) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -100,7 +116,111 @@ ConfigReader ConfigReader::FromString(const std::string& text, const std::string
   if (!root.IsMap()) {
     throw ConfigError(MarkText(source_name, root.Mark()) + ": expected a mapping at top level");
   }
-  return ConfigReader(std::make_shared<const std::string>(source_name), root, "");
+  return root;
+}
+
+// Overlays `top` (file `idx`) onto `base` key by key: mappings merge, anything else replaces
+// (a list is a value: it is replaced whole, not appended to).
+void Overlay(YAML::Node base, const YAML::Node& top, const std::string& prefix, size_t idx,
+             std::map<std::string, size_t>* by_key) {
+  for (auto it = top.begin(); it != top.end(); ++it) {
+    const std::string k = it->first.Scalar();
+    const std::string path = prefix.empty() ? k : prefix + "." + k;
+    YAML::Node b = base[k];
+    if (b && b.IsMap() && it->second.IsMap()) {
+      Overlay(b, it->second, path, idx, by_key);
+      continue;
+    }
+    for (auto e = by_key->begin(); e != by_key->end();)  // the old value's keys are gone
+      e = e->first.rfind(path + ".", 0) == 0 || e->first.rfind(path + "[", 0) == 0
+              ? by_key->erase(e)
+              : std::next(e);
+    (*by_key)[path] = idx;
+    if (b) {
+      base[k] = it->second;
+    } else {
+      base.force_insert(it->first, it->second);  // keeps the overlay's key position
+    }
+  }
+}
+
+}  // namespace
+
+namespace {
+std::shared_ptr<ConfigRecord>& GlobalRecord() {
+  static std::shared_ptr<ConfigRecord> record;
+  return record;
+}
+}  // namespace
+
+ConfigReader ConfigReader::FromFile(const std::string& path) {
+  return Stack({{path, ReadText(path)}});
+}
+
+ConfigReader ConfigReader::FromString(const std::string& text, const std::string& source_name) {
+  return Stack({{source_name, text}});
+}
+
+ConfigReader ConfigReader::FromFiles(const std::vector<std::string>& paths) {
+  std::vector<std::pair<std::string, std::string>> texts;
+  for (const auto& p : paths) texts.emplace_back(p, ReadText(p));
+  ConfigReader r = Stack(texts);
+  r.record_ = GlobalRecord();  // a config stack (--config): --print-config records it
+  return r;
+}
+
+void RecordConfigReads(std::shared_ptr<ConfigRecord> record) { GlobalRecord() = std::move(record); }
+std::shared_ptr<ConfigRecord> RecordedConfigReads() { return GlobalRecord(); }
+
+void ConfigRecord::Add(Entry e) {
+  for (auto& old : entries) {
+    if (old.key == e.key) {
+      old = std::move(e);
+      return;
+    }
+  }
+  entries.push_back(std::move(e));
+}
+
+const ConfigRecord::Entry* ConfigRecord::Find(const std::string& key) const {
+  for (const auto& e : entries)
+    if (e.key == key) return &e;
+  return nullptr;
+}
+
+std::string ConfigRecord::Listing() const {
+  std::ostringstream o;
+  for (const auto& e : entries)
+    o << e.key << ": " << e.value << "  # " << (e.where.empty() ? "default" : e.where) << "\n";
+  return o.str();
+}
+
+ConfigReader ConfigReader::FromStrings(
+    const std::vector<std::pair<std::string, std::string>>& texts) {
+  return Stack(texts);
+}
+
+ConfigReader ConfigReader::Stack(const std::vector<std::pair<std::string, std::string>>& texts) {
+  auto sources = std::make_shared<ConfigSources>();
+  if (texts.empty()) {  // no file: every key at its default
+    sources->files.push_back("(defaults)");
+    return ConfigReader(sources, YAML::Node(YAML::NodeType::Map), "");
+  }
+  YAML::Node root;
+  for (size_t i = 0; i < texts.size(); ++i) {
+    sources->files.push_back(texts[i].first);
+    YAML::Node top = ParseMap(texts[i].second, texts[i].first);
+    if (i == 0) {
+      root = top;
+    } else {
+      Overlay(root, top, "", i, &sources->by_key);
+    }
+  }
+  return ConfigReader(sources, root, "");
+}
+
+const std::string& ConfigReader::SourceOf(const std::string& key) const {
+  return sources_->Of(FullKey(key));
 }
 
 std::string ConfigReader::FullKey(const std::string& key) const {
@@ -111,16 +231,19 @@ std::string ConfigReader::FullKey(const std::string& key) const {
 
 std::string ConfigReader::Where(const std::string& key) const {
   YAML::Mark mark = node_.Mark();
+  const std::string& file = SourceOf(key);
   if (!key.empty()) {
-    // Point at the key itself when present.
+    // Point at the key itself when present; a value an overlay replaced is where the
+    // overlay wrote it (the key's own position is the base file's).
+    const bool overlaid = !sources_->by_key.empty() && &file != &sources_->files.at(0);
     for (auto it = node_.begin(); it != node_.end(); ++it) {
       if (it->first.Scalar() == key) {
-        mark = it->first.Mark();
+        mark = overlaid && !it->second.Mark().is_null() ? it->second.Mark() : it->first.Mark();
         break;
       }
     }
   }
-  return MarkText(*source_, mark) + ": key '" + FullKey(key) + "': ";
+  return MarkText(file, mark) + ": key '" + FullKey(key) + "': ";
 }
 
 void ConfigReader::Fail(const std::string& key, const std::string& what) const {
@@ -157,12 +280,66 @@ double ConfigReader::ReadNumber(const std::string& key, const YAML::Node& n, con
   return v;
 }
 
+namespace {
+std::string FormatValue(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);  // shortest text that reads back as v
+  return std::string(buf, r.ptr);
+}
+std::string FormatValue(int v) { return std::to_string(v); }
+std::string FormatValue(int64_t v) { return std::to_string(v); }
+std::string FormatValue(uint64_t v) { return std::to_string(v); }
+std::string FormatValue(bool v) { return v ? "true" : "false"; }
+std::string FormatValue(const std::string& v) {
+  YAML::Emitter e;
+  e << v;  // quoted only where YAML needs it ("" for empty, "a: b", ...)
+  return e.c_str();
+}
+template <class T>
+std::string FormatValue(const std::vector<T>& v) {
+  std::string out = "[";
+  for (size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + FormatValue(v[i]);
+  return out + "]";
+}
+}  // namespace
+
+// Records the value in effect when a Get returns (read from the file or left at its default).
+template <class T>
+struct ConfigReader::Noted {
+  const ConfigReader* reader;
+  const std::string& key;
+  const std::optional<YAML::Node>& node;
+  const T* value;
+  Noted(const ConfigReader* r, const std::string& k, const std::optional<YAML::Node>& n, const T* v)
+      : reader(r), key(k), node(n), value(v) {}
+  ~Noted() {
+    if (reader->record_ && std::uncaught_exceptions() == 0)
+      reader->Note(key, node, FormatValue(*value));
+  }
+};
+
+ConfigReader ConfigReader::Child(YAML::Node node, std::string prefix) const {
+  ConfigReader c(sources_, std::move(node), std::move(prefix));
+  c.record_ = record_;
+  return c;
+}
+
+void ConfigReader::Note(const std::string& key, const std::optional<YAML::Node>& n,
+                        std::string value) const {
+  if (!record_) return;
+  record_->Add({FullKey(key), std::move(value), n ? MarkText(SourceOf(key), n->Mark()) : ""});
+}
+
 void ConfigReader::Get(const std::string& key, double* value, Range range, Presence presence) {
-  if (auto n = Lookup(key, presence)) *value = ReadNumber(key, *n, range, false);
+  const auto n = Lookup(key, presence);
+  if (n) *value = ReadNumber(key, *n, range, false);
+  Note(key, n, FormatValue(*value));
 }
 
 void ConfigReader::Get(const std::string& key, int* value, Range range, Presence presence) {
-  if (auto n = Lookup(key, presence)) {
+  const auto n = Lookup(key, presence);
+  Noted note(this, key, n, value);
+  if (n) {
     const double v = ReadNumber(key, *n, range, true);
     if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max()) {
       Fail(key, "integer out of range, got " + ShowValue(*n));
@@ -185,7 +362,9 @@ std::errc ParseWhole(const std::string& s, T* v) {
 // 64-bit integers are parsed exactly (a double holds only 53 bits: seeds copied from
 // episodes.csv would be silently rounded); "1e3" style integers go through ReadNumber.
 void ConfigReader::Get(const std::string& key, int64_t* value, Range range, Presence presence) {
-  if (auto n = Lookup(key, presence)) {
+  const auto n = Lookup(key, presence);
+  Noted note(this, key, n, value);
+  if (n) {
     const std::string s = n->IsScalar() ? n->Scalar() : "";
     int64_t v = 0;
     const std::errc ec = ParseWhole(s, &v);
@@ -204,7 +383,9 @@ void ConfigReader::Get(const std::string& key, int64_t* value, Range range, Pres
 }
 
 void ConfigReader::Get(const std::string& key, uint64_t* value, Presence presence) {
-  if (auto n = Lookup(key, presence)) {
+  const auto n = Lookup(key, presence);
+  Noted note(this, key, n, value);
+  if (n) {
     const std::string s = n->IsScalar() ? n->Scalar() : "";
     uint64_t v = 0;
     const std::errc ec = ParseWhole(s, &v);
@@ -217,7 +398,9 @@ void ConfigReader::Get(const std::string& key, uint64_t* value, Presence presenc
 }
 
 void ConfigReader::Get(const std::string& key, bool* value, Presence presence) {
-  if (auto n = Lookup(key, presence)) {
+  const auto n = Lookup(key, presence);
+  Noted note(this, key, n, value);
+  if (n) {
     const std::string s = n->IsScalar() ? n->Scalar() : "";
     if (s == "true" || s == "True" || s == "yes") {
       *value = true;
@@ -230,7 +413,9 @@ void ConfigReader::Get(const std::string& key, bool* value, Presence presence) {
 }
 
 void ConfigReader::Get(const std::string& key, std::string* value, Presence presence) {
-  if (auto n = Lookup(key, presence)) {
+  const auto n = Lookup(key, presence);
+  Noted note(this, key, n, value);
+  if (n) {
     if (!n->IsScalar()) Fail(key, "expected a string, got " + ShowValue(*n));
     *value = n->Scalar();
   }
@@ -238,7 +423,9 @@ void ConfigReader::Get(const std::string& key, std::string* value, Presence pres
 
 void ConfigReader::GetChoice(const std::string& key, std::string* value,
                              const std::vector<std::string>& allowed, Presence presence) {
-  if (auto n = Lookup(key, presence)) {
+  const auto n = Lookup(key, presence);
+  Noted note(this, key, n, value);
+  if (n) {
     std::string list;
     for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
     if (!n->IsScalar()) Fail(key, "expected one of " + list + ", got " + ShowValue(*n));
@@ -252,7 +439,9 @@ void ConfigReader::GetChoice(const std::string& key, std::string* value,
 
 void ConfigReader::Get(const std::string& key, std::vector<double>* value, size_t size,
                        Presence presence, Range range) {
-  if (auto n = Lookup(key, presence)) {
+  const auto n = Lookup(key, presence);
+  Noted note(this, key, n, value);
+  if (n) {
     const std::string expected =
         size ? "expected a list of " + std::to_string(size) + " numbers" : "expected a list of numbers";
     if (!n->IsSequence()) Fail(key, expected + ", got " + ShowValue(*n));
@@ -269,7 +458,9 @@ void ConfigReader::Get(const std::string& key, std::vector<double>* value, size_
 
 void ConfigReader::Get(const std::string& key, std::vector<std::string>* value,
                        Presence presence) {
-  if (auto n = Lookup(key, presence)) {
+  const auto n = Lookup(key, presence);
+  Noted note(this, key, n, value);
+  if (n) {
     if (!n->IsSequence()) Fail(key, "expected a list of strings, got " + ShowValue(*n));
     std::vector<std::string> out;
     for (size_t i = 0; i < n->size(); ++i) {
@@ -283,15 +474,16 @@ void ConfigReader::Get(const std::string& key, std::vector<std::string>* value,
 ConfigReader ConfigReader::Section(const std::string& key) {
   auto n = Lookup(key, Presence::kRequired);
   if (!n->IsMap()) Fail(key, "expected a mapping, got " + ShowValue(*n));
-  return ConfigReader(source_, *n, FullKey(key));
+  return Child(*n, FullKey(key));
 }
 
 std::optional<ConfigReader> ConfigReader::OptionalSection(const std::string& key) {
   auto n = Lookup(key, Presence::kOptional);
-  if (!n) return std::nullopt;
-  if (n->IsNull()) return ConfigReader(source_, YAML::Node(YAML::NodeType::Map), FullKey(key));
+  // Recording: an absent section reads as an empty one, so its defaults are recorded.
+  if (!n && !record_) return std::nullopt;
+  if (!n || n->IsNull()) return Child(YAML::Node(YAML::NodeType::Map), FullKey(key));
   if (!n->IsMap()) Fail(key, "expected a mapping, got " + ShowValue(*n));
-  return ConfigReader(source_, *n, FullKey(key));
+  return Child(*n, FullKey(key));
 }
 
 std::vector<ConfigReader> ConfigReader::List(const std::string& key, Presence presence) {
@@ -303,10 +495,10 @@ std::vector<ConfigReader> ConfigReader::List(const std::string& key, Presence pr
     const YAML::Node item = (*n)[i];
     const std::string child = FullKey(key) + "[" + std::to_string(i) + "]";
     if (!item.IsMap()) {
-      throw ConfigError(MarkText(*source_, item.Mark()) + ": key '" + child +
+      throw ConfigError(MarkText(sources_->Of(child), item.Mark()) + ": key '" + child +
                         "': expected a mapping, got " + ShowValue(item));
     }
-    out.push_back(ConfigReader(source_, item, child));
+    out.push_back(Child(item, child));
   }
   return out;
 }
@@ -324,7 +516,7 @@ void ConfigReader::Finish() const {
   for (auto it = node_.begin(); it != node_.end(); ++it) {
     const std::string k = it->first.Scalar();
     if (!used_->count(k)) {
-      throw ConfigError(MarkText(*source_, it->first.Mark()) + ": key '" + FullKey(k) +
+      throw ConfigError(MarkText(SourceOf(k), it->first.Mark()) + ": key '" + FullKey(k) +
                         "': unknown key" + Suggest(k, known));
     }
   }
@@ -334,16 +526,37 @@ void ConfigReader::FinishSections(const std::vector<std::string>& known_sections
   for (auto it = node_.begin(); it != node_.end(); ++it) {
     const std::string k = it->first.Scalar();
     if (std::find(known_sections.begin(), known_sections.end(), k) == known_sections.end()) {
-      throw ConfigError(MarkText(*source_, it->first.Mark()) + ": key '" + FullKey(k) +
+      throw ConfigError(MarkText(SourceOf(k), it->first.Mark()) + ": key '" + FullKey(k) +
                         "': unknown section" + Suggest(k, known_sections));
     }
   }
 }
 
+namespace {
+void List(const YAML::Node& n, const std::string& path, const ConfigSources& src,
+          std::ostringstream* o) {
+  if (n.IsMap() && n.size() > 0) {
+    for (auto it = n.begin(); it != n.end(); ++it)
+      List(it->second, path.empty() ? it->first.Scalar() : path + "." + it->first.Scalar(), src, o);
+    return;
+  }
+  YAML::Emitter e;
+  e << YAML::Flow << n;
+  *o << path << ": " << (n.IsNull() ? "" : e.c_str()) << "  # " << MarkText(src.Of(path), n.Mark())
+     << "\n";
+}
+}  // namespace
+
+std::string ConfigListing(const ConfigReader& root) {
+  std::ostringstream o;
+  List(root.node(), "", root.sources(), &o);
+  return o.str();
+}
+
 const std::vector<std::string>& KnownConfigSections() {
   static const std::vector<std::string> kSections = {
-      "seed", "camera",   "robot",  "estimator", "llm",  "planner",
-      "sim",  "executor", "render", "generator", "bench"};
+      "seed", "camera",   "robot",  "estimator", "llm",         "planner",
+      "sim",  "executor", "render", "generator", "detect_cost", "prior"};
   return kSections;
 }
 

@@ -160,3 +160,90 @@ TEST(Config, ShippedConfigLoads) {
 
 }  // namespace
 }  // namespace coco::core
+
+namespace coco::core {
+namespace {
+
+// Stacked files (--config a.yaml --config b.yaml): docs/configuration.md.
+const char* kBase =
+    "seed: 3\n"
+    "estimator:\n"
+    "  p_fn: 0.05\n"
+    "  p_fp: 0.02\n"
+    "  method: comodel\n";
+
+TEST(ConfigStack, LaterFilesOverrideKeyByKey) {
+  auto root = ConfigReader::FromStrings(
+      {{"base.yaml", kBase}, {"lab.yaml", "estimator:\n  p_fp: 0.2\n"}});
+  DemoEstimatorConfig cfg;
+  ReadSection(root, "estimator", &cfg);
+  EXPECT_DOUBLE_EQ(cfg.p_fn, 0.05);  // the base's: a mapping merges
+  EXPECT_DOUBLE_EQ(cfg.p_fp, 0.2);   // the overlay's
+  EXPECT_EQ(cfg.method, "comodel");
+  EXPECT_EQ(root.Section("estimator").SourceOf("p_fp"), "lab.yaml");
+  EXPECT_EQ(root.Section("estimator").SourceOf("p_fn"), "base.yaml");
+}
+
+TEST(ConfigStack, ABadValueInAnOverlayNamesTheOverlay) {
+  auto root = ConfigReader::FromStrings(
+      {{"config/coco.yaml", kBase}, {"homes/lab.yaml", "# our robot\nestimator:\n  p_fp: 2.5\n"}});
+  DemoEstimatorConfig cfg;
+  try {
+    ReadSection(root, "estimator", &cfg);
+    FAIL() << "p_fp 2.5 is out of [0,1]";
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind("homes/lab.yaml:3:", 0), 0u) << what;  // the overlay's line 3
+    EXPECT_NE(what.find("'estimator.p_fp'"), std::string::npos) << what;
+    EXPECT_NE(what.find("2.5"), std::string::npos) << what;
+  }
+}
+
+TEST(ConfigStack, AnUnknownKeyInAnOverlayNamesTheOverlay) {
+  auto root = ConfigReader::FromStrings(
+      {{"config/coco.yaml", kBase}, {"lab.yaml", "estimator:\n  p_fx: 0.1\n"}});
+  DemoEstimatorConfig cfg;
+  try {
+    ReadSection(root, "estimator", &cfg);
+    FAIL() << "p_fx is no key";
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind("lab.yaml:2:", 0), 0u) << what;
+    EXPECT_NE(what.find("did you mean"), std::string::npos) << what;
+  }
+}
+
+TEST(ConfigStack, NoFileIsEveryDefault) {
+  auto root = ConfigReader::FromFiles({});
+  DemoEstimatorConfig cfg;
+  cfg.p_fn = 0.3;
+  root.OptionalSection("estimator");  // absent: nothing read, nothing required
+  EXPECT_DOUBLE_EQ(cfg.p_fn, 0.3);
+  EXPECT_NO_THROW(root.FinishSections(KnownConfigSections()));
+}
+
+TEST(ConfigRecord, ListsEachValueWithTheFileThatSetItOrDefault) {
+  auto root = ConfigReader::FromStrings(
+      {{"base.yaml", kBase}, {"lab.yaml", "estimator:\n  p_fp: 0.25\n"}});
+  auto record = std::make_shared<ConfigRecord>();
+  root.Record(record);
+  uint64_t seed = 0;
+  root.Get("seed", &seed);
+  DemoEstimatorConfig cfg;
+  ReadSection(root, "estimator", &cfg);
+  struct Other {
+    int n = 7;
+    void Read(ConfigReader& r) { r.Get("n", &n); }
+  } other;
+  ReadSection(root, "planner", &other);  // absent: recorded at its default
+  EXPECT_EQ(record->Listing(),
+            "seed: 3  # base.yaml:1:7\n"
+            "estimator.p_fn: 0.05  # base.yaml:3:9\n"
+            "estimator.p_fp: 0.25  # lab.yaml:2:9\n"
+            "estimator.particles: 1000  # default\n"
+            "estimator.method: comodel  # base.yaml:5:11\n"
+            "planner.n: 7  # default\n");
+}
+
+}  // namespace
+}  // namespace coco::core

@@ -69,12 +69,9 @@ void EstimatorConfig::Read(core::ConfigReader& r) {
         core::Range::NonNegative());
   r.Get("lgbu_floor", &lgbu_floor, core::Range::Between(0.0, 0.5));
   r.Get("prior_floor", &prior_floor, core::Range::Between(0.0, 0.5));
-  r.Get("prior_room_from_surfaces", &prior_room_from_surfaces);
   r.Get("human_prior_colocation", &human_prior_colocation);
   r.Get("colocation_once_per_object", &colocation_once_per_object);
   r.Get("summary_particles", &summary_particles, core::Range::Between(0, 1e7));
-  r.Get("detect_cost_radius_m", &detect_cost_radius_m, core::Range::Positive());
-  r.Get("detect_cost_max", &detect_cost_max, core::Range::Positive());
   r.Get("detected_object_half_m", &detected_object_half_m, core::Range::Positive());
   r.Get("seed", &seed, core::Range::NonNegative());
   r.Get("node_resend_period_s", &node_resend_period_s, core::Range::Positive());
@@ -87,10 +84,12 @@ void EstimatorConfig::Read(core::ConfigReader& r) {
   if (p_fn + p_fp >= 1.0) r.Fail("p_fp", "p_fn + p_fp must be < 1");
 }
 
-ProcessConfig LoadProcessConfig(const std::string& path, const std::string& method) {
+ProcessConfig LoadProcessConfig(const std::vector<std::string>& files, const std::string& method) {
   ProcessConfig c;
-  auto root = core::ConfigReader::FromFile(path);
+  auto root = core::ConfigReader::FromFiles(files);
   core::ReadSection(root, "estimator", &c.estimator);
+  core::ReadSection(root, "prior", &c.estimator.prior);
+  core::ReadSection(root, "detect_cost", &c.estimator.detect_cost);
   core::ReadSection(root, "camera", &c.camera);
   root.Get("seed", &c.base_seed);
   root.FinishSections(core::KnownConfigSections());

@@ -144,7 +144,7 @@ void Estimator::Initialize(const std::vector<std::string>& task_objects,
         if (!std::isfinite(p) || p < 0.0)
           throw std::invalid_argument("Initialize: surface prior of '" + k +
                                       "' not a probability");
-      if (cfg_.prior_room_from_surfaces) {
+      if (cfg_.prior.room_from_surfaces) {
         // The surface answer's mass in each room is evidence about the room too.
         std::vector<double> mass(R, 0.0);
         double total = 0.0;
@@ -744,8 +744,8 @@ double Estimator::DetectCost(const std::string& object, int surface,
   if (surface < 0 || surface >= static_cast<int>(known_.surfaces.size()))
     throw std::invalid_argument("DetectCost: surface index out of range");
   const double joint = o.room_prob[known_.RoomOfSurface(surface)] * o.surface_given_room[surface];
-  const double pose_mass = o.filters[surface].MassWithin(pose, cfg_.detect_cost_radius_m);
-  return core::DetectCost(joint * pose_mass, 1.0, cfg_.detect_cost_max);  // c_a = 1
+  const double pose_mass = o.filters[surface].MassWithin(pose, cfg_.detect_cost.radius_m);
+  return core::DetectCost(joint * pose_mass, cfg_.detect_cost.c_a, cfg_.detect_cost.max);
 }
 
 }  // namespace coco::estimator

@@ -274,7 +274,7 @@ TEST(HandWorked, RoomPriorFromTheSurfaceAnswer) {
   // (0.6, 0.4); the surface conditionals are as without it.
   Fixture plain("mcqa");
   Fixture f("mcqa");
-  f.cfg.prior_room_from_surfaces = true;
+  f.cfg.prior.room_from_surfaces = true;
   f.est = std::make_unique<Estimator>(f.house, f.cfg, f.cam, &f.vis, 7);
   SemanticInputs in;
   in.room_prior["apple"] = {0.5, 0.5};

@@ -97,17 +97,9 @@ TEST(Methods, Table) {
   EXPECT_THROW(ParseMethod("magic"), std::invalid_argument);
 }
 
-TEST(Config, ReadsTheRepositoryConfig) {
-  auto root = core::ConfigReader::FromFile(std::string(COCO_SOURCE_DIR) + "/config/coco.yaml");
-  EstimatorConfig cfg, defaults;
-  core::ReadSection(root, "estimator", &cfg);
-  // config/coco.yaml keeps values = struct defaults.
-  EXPECT_EQ(cfg.method, defaults.method);
-  EXPECT_EQ(cfg.num_particles, defaults.num_particles);
-  EXPECT_EQ(cfg.similarity_transform, defaults.similarity_transform);
-  EXPECT_DOUBLE_EQ(cfg.p_fn, defaults.p_fn);
-  EXPECT_DOUBLE_EQ(cfg.colocation_lambda_m, defaults.colocation_lambda_m);
-  EXPECT_EQ(cfg.jitter_sigma_m, defaults.jitter_sigma_m);
+TEST(Config, RejectsAnUnknownMethod) {
+  // The defaults themselves: sim/stack config_defaults_test (every key, from the readers).
+  EstimatorConfig cfg;
   auto bad = core::ConfigReader::FromString("estimator:\n  method: magic\n", "x.yaml");
   EXPECT_THROW(core::ReadSection(bad, "estimator", &cfg), core::ConfigError);
 }

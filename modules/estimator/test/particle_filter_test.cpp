@@ -269,19 +269,27 @@ TEST(ParticleFilter, DeterministicGivenTheSeed) {
 TEST(DetectCost, InverseOfTheBeliefWithPoseNeighbourhood) {
   // Uniform: bel(x_r, x_s) = 0.25 for the coffee table; bel(x_p) = particle mass within
   // 0.35 m of the centre of a 0.7 m square = pi 0.35^2 / 0.49 = 0.785 (in expectation):
-  // cost = 1 / (0.25 * 0.785) = 5.09.
+  // cost = c_a / (0.25 * 0.785) = 5.09 with c_a = 1.
   const core::Household h = test::TwoRoomHouse();
   core::CameraConfig cam;
   test::AnalyticVisibility vis(h, cam);
   EstimatorConfig cfg;
   cfg.method = "baseline";
+  cfg.detect_cost.c_a = 1.0;
   Estimator est(h, cfg, cam, &vis, 1);
   est.Initialize({"apple"}, {});
   EXPECT_NEAR(est.DetectCost("apple", kCoffee, {2.0, 2.0, 0.74}), 5.09, 0.25);
   // Table: bel = 0.5 -> 2.55.
   EXPECT_NEAR(est.DetectCost("apple", kTable, {7.5, 2.5, 0.74}), 2.55, 0.15);
   // Far from every particle: the clip.
-  EXPECT_EQ(est.DetectCost("apple", kTable, {0, 0, 0}), cfg.detect_cost_max);
+  EXPECT_EQ(est.DetectCost("apple", kTable, {0, 0, 0}), cfg.detect_cost.max);
+  // The same c_a as the planner's (section detect_cost:): c_a = 8 costs 8 times as much.
+  EstimatorConfig c8 = cfg;
+  c8.detect_cost.c_a = 8.0;
+  Estimator est8(h, c8, cam, &vis, 1);
+  est8.Initialize({"apple"}, {});
+  EXPECT_NEAR(est8.DetectCost("apple", kCoffee, {2.0, 2.0, 0.74}),
+              8.0 * est.DetectCost("apple", kCoffee, {2.0, 2.0, 0.74}), 1e-9);
 }
 
 TEST(Export, SummaryIsTruncatedAndNormalised) {

@@ -70,19 +70,18 @@ std::string Compare(const coco_lcm::belief_t& want, const coco_lcm::belief_t& go
 
 int main(int argc, char** argv) {
   CLI::App app{"coco_replay_check: replay a recorded run's observations into a fresh estimator"};
-  std::string log_path, config_path = "config/coco.yaml";
+  std::string log_path;
   app.add_option("--log", log_path, "lcm-logger file")->required()->check(CLI::ExistingFile);
-  app.add_option("--config", config_path, "config the recorded run used")->check(CLI::ExistingFile);
+  core::ConfigOptions copts;  // the config the recorded run used
+  core::AddConfigOptions(app, &copts);
   COCO_CLI_PARSE(app, argc, argv);
   try {
     core::InitLogging("coco_replay_check", "warn");
-    core::ConfigReader root = core::ConfigReader::FromFile(config_path);
-    est::EstimatorConfig cfg;
-    core::ReadSection(root, "estimator", &cfg);
-    core::CameraConfig cam;
-    core::ReadSection(root, "camera", &cam);
-    uint64_t base_seed = 1;
-    root.Get("seed", &base_seed);
+    const est::ProcessConfig pc = est::LoadProcessConfig(copts.files);
+    if (core::PrintConfigIfAsked(copts)) return 0;
+    est::EstimatorConfig cfg = pc.estimator;
+    const core::CameraConfig& cam = pc.camera;
+    const uint64_t base_seed = pc.base_seed;
 
     // Pass 1: what the run knew and answered.
     lcm::LogFile log(log_path, "r");

@@ -143,7 +143,7 @@ PriorCalibration LoadPriorCalibration(const std::string& path, const std::string
     f.Fail("model", "the calibration was fitted for '" + c.fit.model + "', but the config asks " +
                         "'" + expected_model + "' (llm.model, llm.prior_mode, llm.prior_examples): " +
                         "fit one for this model (coco_bench --fit-calibration, coco_prior_eval " +
-                        "--fit-calibration) or point llm.prior_calibration at its file");
+                        "--fit-calibration) or point prior.calibration at its file");
   return c;
 }
 

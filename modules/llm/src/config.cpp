@@ -36,14 +36,6 @@ void LlmConfig::Read(core::ConfigReader& r) {
   r.Get("cloze_temperature", &cloze_temperature, Range::Positive());
   r.Get("cloze_calibrate", &cloze_calibrate);
   r.Get("prior_examples", &prior_examples, Range::Between(0, 32));
-  r.GetChoice("prior_source", &prior_source,
-              {"model", "base_rate", "model_x_base_rate", "calibrated"});
-  r.Get("prior_calibration", &prior_calibration);
-  r.Get("bench_prior_calibration", &bench_prior_calibration);
-  r.Get("prior_room_weights", &prior_room_weights, 2, core::Presence::kOptional,
-        Range::NonNegative());
-  r.Get("prior_surface_weights", &prior_surface_weights, 2, core::Presence::kOptional,
-        Range::NonNegative());
   r.Get("prior_data_csv", &prior_data_csv);
   r.Get("prior_data_splits", &prior_data_splits);
   r.GetChoice("prior_data_split", &prior_data_split, {"train", "val", "test", "all"});
@@ -76,20 +68,20 @@ void LlmConfig::Validate() const {
   if (cloze_surface_template.find("{a_object}") == std::string::npos &&
       cloze_surface_template.find("{object}") == std::string::npos)
     throw std::invalid_argument("llm.cloze_surface_template: must contain {object} or {a_object}");
-  if (prior_room_weights.size() != 2 || prior_surface_weights.size() != 2)
-    throw std::invalid_argument("llm.prior_*_weights: expected [model, base_rate] exponents");
-  if (prior_source == "calibrated" && prior_calibration.empty())
-    throw std::invalid_argument(
-        "llm.prior_calibration: prior_source calibrated needs a calibration file "
-        "(config/priors/, docs/priors.md)");
+  if (prior.room_weights.size() != 2 || prior.surface_weights.size() != 2)
+    throw std::invalid_argument("prior.*_weights: expected [model, base_rate] exponents");
+  if (prior.source == "calibrated" && prior.calibration().empty())
+    throw std::invalid_argument("prior.calibration." + prior.world + ": prior.source calibrated "
+                                "needs a calibration file (config/priors/, docs/priors.md)");
   if (backoff_max_s < backoff_initial_s)
     throw std::invalid_argument("llm.backoff_max_s: must be >= llm.backoff_initial_s");
 }
 
-LlmConfig LoadLlmConfig(const std::string& path) {
-  core::ConfigReader root = core::ConfigReader::FromFile(path);
+LlmConfig LoadLlmConfig(const std::vector<std::string>& files) {
+  core::ConfigReader root = core::ConfigReader::FromFiles(files);
   LlmConfig cfg;
   core::ReadSection(root, "llm", &cfg);
+  core::ReadSection(root, "prior", &cfg.prior);
   cfg.Validate();
   return cfg;
 }

@@ -97,9 +97,9 @@ Gateway::Gateway(LlmConfig cfg) : cfg_(std::move(cfg)) {
   if (cfg_.NeedsPriorData())
     prior_data_ = PriorData::Load(cfg_.prior_data_csv, cfg_.prior_data_splits,
                                   cfg_.prior_data_split, cfg_.prior_data_normalisation);
-  if (cfg_.prior_source == "calibrated")
+  if (cfg_.prior.source == "calibrated")
     calibration_ = std::make_unique<const PriorCalibration>(
-        LoadPriorCalibration(cfg_.prior_calibration,
+        LoadPriorCalibration(cfg_.prior.calibration(),
                              CalibrationModelTag(cfg_.model, cfg_.prior_mode, cfg_.prior_examples)));
 }
 
@@ -220,14 +220,14 @@ Reply Gateway::Fallback(Reply r, const std::string& reason) {
 
 std::vector<double> Gateway::BaseRate(PriorKind kind,
                                       const std::vector<std::string>& options) const {
-  if (!prior_data_) throw std::logic_error("Gateway::BaseRate: no prior data (llm.prior_source)");
+  if (!prior_data_) throw std::logic_error("Gateway::BaseRate: no prior data (prior.source)");
   return kind == PriorKind::kRoom ? prior_data_->RoomBaseRate(options)
                                   : prior_data_->SurfaceBaseRate(options);
 }
 
 Reply Gateway::Prior(PriorKind kind, const std::string& object,
                      const std::vector<std::string>& options) {
-  if (cfg_.prior_source == "model") return ModelPrior(kind, object, options);
+  if (cfg_.prior.source == "model") return ModelPrior(kind, object, options);
   Reply r;
   r.options = options;
   r.model = "base rate";
@@ -236,7 +236,7 @@ Reply Gateway::Prior(PriorKind kind, const std::string& object,
     return Error(r, bad);
   }
   const std::vector<double> base = BaseRate(kind, options);
-  if (cfg_.prior_source == "base_rate") {
+  if (cfg_.prior.source == "base_rate") {
     r.model = "base rate (" + cfg_.prior_data_split + " split)";
     r.cached = true;
     r.distribution = FloorNormalise(base, cfg_.prob_floor);
@@ -262,7 +262,7 @@ Reply Gateway::Prior(PriorKind kind, const std::string& object,
   }
   Reply m = ModelPrior(kind, object, options);
   if (m.status == ReplyStatus::kError) return m;
-  const auto& w = kind == PriorKind::kRoom ? cfg_.prior_room_weights : cfg_.prior_surface_weights;
+  const auto& w = kind == PriorKind::kRoom ? cfg_.prior.room_weights : cfg_.prior.surface_weights;
   m.model += " x base rate";
   // A model fallback (server down): the base rate alone is still a prior.
   m.distribution = FloorNormalise(

@@ -31,7 +31,7 @@ LlmConfig TestConfig(const std::string& url) {
   c.embeddings_base_url = url;
   c.cache_path = "";  // no cache unless a test wants one
   c.cloze_temperature = 1.0;  // the hand-worked numbers use raw scores
-  c.prior_source = "model";   // ... of the model's answer alone, zero-shot, calibrated
+  c.prior.source = "model";   // ... of the model's answer alone, zero-shot, calibrated
   c.prior_examples = 0;
   c.cloze_calibrate = true;
   c.connect_timeout_s = 1.0;

@@ -36,7 +36,7 @@ TEST(Node, AnswersPriorsAndRejectsMalformedRequests) {
   c.completions_base_url = c.embeddings_base_url = srv.base_url();
   c.cache_path = "";
   c.cloze_temperature = 1.0;  // the hand-worked numbers use raw scores
-  c.prior_source = "model";   // ... of the model's answer alone, zero-shot, calibrated
+  c.prior.source = "model";   // ... of the model's answer alone, zero-shot, calibrated
   c.prior_examples = 0;
   c.cloze_calibrate = true;
   Gateway gw(c);
@@ -90,7 +90,7 @@ TEST(Node, ResentRequestIsQueuedOnce) {
   LlmConfig c;
   c.completions_base_url = c.embeddings_base_url = srv.base_url();
   c.cache_path = "";
-  c.prior_source = "model";
+  c.prior.source = "model";
   c.prior_examples = 0;
   Gateway gw(c);
   transport::Bus bus("memq://");

@@ -1,4 +1,4 @@
-// The prior's data part (llm.prior_source, docs/priors.md): the base rate and the few-shot
+// The prior's data part (prior.source, docs/priors.md): the base rate and the few-shot
 // examples come from the train objects' annotations only; the product prior's algebra.
 #include "coco/llm/prior_data.h"
 
@@ -81,7 +81,7 @@ TEST(ProductPrior, NormalisedAndTheModelWhenTheBaseRateIsUniform) {
 
 TEST(PriorData, TheGatewaysBaseRatePriorNeedsNoServer) {
   LlmConfig c;  // the repository's defaults: prior data from ../shared/housekeep
-  c.prior_source = "base_rate";
+  c.prior.source = "base_rate";
   c.cache_path = "";
   c.completions_base_url = "http://127.0.0.1:9/v1";  // nothing listens: never asked
   Gateway gw(c);
@@ -92,7 +92,7 @@ TEST(PriorData, TheGatewaysBaseRatePriorNeedsNoServer) {
   EXPECT_LT(r.distribution[0], r.distribution[1]);  // things sit on counters, not on toilets
   EXPECT_NEAR(r.distribution[0] + r.distribution[1] + r.distribution[2], 1.0, 1e-12);
   // With the model down, model_x_base_rate falls back to the base rate (a fallback reply).
-  c.prior_source = "model_x_base_rate";
+  c.prior.source = "model_x_base_rate";
   c.max_retries = 0;
   c.connect_timeout_s = 0.2;
   Gateway down(c);

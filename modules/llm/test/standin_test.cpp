@@ -109,7 +109,7 @@ class Standin : public testing::Test {
     c.completions_base_url = "http://127.0.0.1:" + std::to_string(port_) + "/v1";
     c.embeddings_base_url = c.completions_base_url;
     c.model = model;
-    c.prior_source = "model";
+    c.prior.source = "model";
     c.prior_mode = "mcqa";
     c.mcqa_endpoint = "chat";
     c.mcqa_top_logprobs = 20;

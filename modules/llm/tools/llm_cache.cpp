@@ -14,8 +14,9 @@
 
 int main(int argc, char** argv) {
   CLI::App app{"Export, import or count the LLM response cache"};
-  std::string config_path = "config/coco.yaml", db, command, file;
-  app.add_option("--config", config_path, "config file (llm.cache_path)");
+  std::string db, command, file;
+  coco::core::ConfigOptions copts;  // llm.cache_path
+  coco::core::AddConfigOptions(app, &copts);
   app.add_option("--db", db, "cache file (overrides llm.cache_path)");
   app.add_option("command", command, "export | import | size")
       ->required()
@@ -23,8 +24,9 @@ int main(int argc, char** argv) {
   app.add_option("file", file, "JSON-lines file for export/import");
   COCO_CLI_PARSE(app, argc, argv);
   try {
-    if (db.empty()) db = coco::llm::LoadLlmConfig(config_path).cache_path;
-    if (db.empty()) throw std::runtime_error("llm.cache_path is empty in " + config_path + " and no --db");
+    if (db.empty() || copts.print) db = coco::llm::LoadLlmConfig(copts.files).cache_path;
+    if (coco::core::PrintConfigIfAsked(copts)) return 0;
+    if (db.empty()) throw std::runtime_error("llm.cache_path is empty in the config and no --db");
     if (command != "size" && file.empty()) throw std::runtime_error(command + " needs a file argument");
     coco::llm::ResponseCache cache(db);
     if (command == "export") std::cout << "exported " << cache.Export(file) << " entries to " << file << "\n";

@@ -119,14 +119,14 @@ std::string Lines(const Result& r, const LlmConfig& cfg) {
     << " HTTP calls), " << Fmt(r.warm_s, 4) << " cached\n"
     << "fallbacks: " << r.fallbacks
     << (r.first_fallback.empty() ? "" : " (first: " + r.first_fallback + ")") << "\n"
-    << "prior: source " << cfg.prior_source << ", model " << cfg.model << " (" << cfg.prior_mode
+    << "prior: source " << cfg.prior.source << ", model " << cfg.model << " (" << cfg.prior_mode
     << ", examples " << cfg.prior_examples << ", content-free calibration "
     << (cfg.cloze_calibrate ? 1 : 0) << ", temperature " << cfg.cloze_temperature << ")";
-  if (cfg.prior_source == "calibrated")
-    o << ", calibration " << cfg.prior_calibration;
-  else if (cfg.prior_source == "model_x_base_rate")
-    o << ", weights room [" << cfg.prior_room_weights[0] << ", " << cfg.prior_room_weights[1]
-      << "] surface [" << cfg.prior_surface_weights[0] << ", " << cfg.prior_surface_weights[1]
+  if (cfg.prior.source == "calibrated")
+    o << ", calibration " << cfg.prior.calibration();
+  else if (cfg.prior.source == "model_x_base_rate")
+    o << ", weights room [" << cfg.prior.room_weights[0] << ", " << cfg.prior.room_weights[1]
+      << "] surface [" << cfg.prior.surface_weights[0] << ", " << cfg.prior.surface_weights[1]
       << "]";
   o << "\n";
   return o.str();
@@ -204,7 +204,7 @@ std::string FitCalibration(Gateway& model_gw, const PriorData& data, const std::
 
 int main(int argc, char** argv) {
   CLI::App app{"coco_prior_eval: room and surface priors against the Housekeep annotators"};
-  std::string housekeep, config_path = "config/coco.yaml", out, candidates_path,
+  std::string housekeep, out, candidates_path,
                          toggle_labels = "modules/llm/data/toggle_labels.yaml",
                          splits = "../shared/housekeep/splits.yaml", split = "test",
                          human_norm = "positive", cache_override;
@@ -212,7 +212,8 @@ int main(int argc, char** argv) {
   bool skip_toggle = false;
   std::string fit_calibration;
   app.add_option("--housekeep", housekeep, "housekeep_rankings.csv")->required();
-  app.add_option("--config", config_path, "config file (section llm: the configured default)");
+  coco::core::ConfigOptions copts;  // the llm and prior sections: the configured default
+  coco::core::AddConfigOptions(app, &copts);
   app.add_option("--splits", splits, "Housekeep splits.yaml");
   app.add_option("--split", split, "objects evaluated: test (report), val (choose), train, all")
       ->check(CLI::IsMember({"train", "val", "test", "all"}));
@@ -224,7 +225,7 @@ int main(int argc, char** argv) {
                  "YAML list of {name, llm: {overrides}}: one table row each");
   app.add_option("--fit-calibration", fit_calibration,
                  "fit the configured model's prior calibration on this split (val) against the "
-                 "annotators and write it to this YAML file (llm.prior_calibration)");
+                 "annotators and write it to this YAML file (prior.calibration.housekeep)");
   app.add_option("--out", out, "also write the report as Markdown (docs/priors.md)");
   std::string csv_out;
   app.add_option("--csv", csv_out, "also write every row (the default, references, candidates) as CSV");
@@ -233,16 +234,15 @@ int main(int argc, char** argv) {
   app.add_option("--cache", cache_override, "cache file (overrides llm.cache_path)");
   std::string source_override;
   app.add_option("--source", source_override,
-                 "override llm.prior_source of the configured default (e.g. model: the model's "
+                 "override prior.source of the configured default (e.g. model: the model's "
                  "answer as it is)")
       ->check(CLI::IsMember({"model", "base_rate", "model_x_base_rate", "calibrated"}));
   COCO_CLI_PARSE(app, argc, argv);
   try {
     coco::core::InitLogging("coco_prior_eval", "warn");
-    auto root = coco::core::ConfigReader::FromFile(config_path);
-    LlmConfig cfg;
-    coco::core::ReadSection(root, "llm", &cfg);
-    if (!source_override.empty()) cfg.prior_source = source_override;
+    LlmConfig cfg = LoadLlmConfig(copts.files);
+    if (coco::core::PrintConfigIfAsked(copts)) return 0;
+    if (!source_override.empty()) cfg.prior.source = source_override;
     cfg.Validate();
     if (!cache_override.empty()) cfg.cache_path = cache_override;
     const PlacementModel hk =
@@ -289,8 +289,10 @@ int main(int argc, char** argv) {
     {
       Gateway gw(cfg);
       const Result r = Evaluate(gw, qs, "default");
-      csv += CsvRow("configured default: " + config_path, r);
-      rep << "\n[configured default: " << config_path << "]\n" << Lines(r, cfg);
+      std::string files;
+      for (const auto& f : copts.files) files += (files.empty() ? "" : " + ") + f;
+      csv += CsvRow("configured default: " + files, r);
+      rep << "\n[configured default: " << files << "]\n" << Lines(r, cfg);
     }
 
     if (!fit_calibration.empty()) {
@@ -298,7 +300,7 @@ int main(int argc, char** argv) {
         throw std::invalid_argument("--fit-calibration: --split " + split + ": fit on val (or "
                                     "train) objects, never on test or all (which holds test)");
       LlmConfig mc = cfg;
-      mc.prior_source = "model";
+      mc.prior.source = "model";
       Gateway gw(mc);
       const auto data = PriorData::Load(cfg.prior_data_csv, cfg.prior_data_splits,
                                         cfg.prior_data_split, cfg.prior_data_normalisation);
@@ -332,6 +334,10 @@ int main(int argc, char** argv) {
         LlmConfig v = cfg;
         if (auto o = c.OptionalSection("llm")) {
           v.Read(*o);
+          o->Finish();
+        }
+        if (auto o = c.OptionalSection("prior")) {
+          v.prior.Read(*o);
           o->Finish();
         }
         c.Finish();

@@ -21,8 +21,6 @@ void PlannerConfig::Read(core::ConfigReader& r) {
   r.GetChoice("heuristic", &heuristic, {"hff", "hadd", "hmax", "blind"});
   r.Get("search_weight", &search_weight);
   r.Get("default_time_budget_s", &default_time_budget_s, core::Range::Positive());
-  r.Get("detect_cost_scale", &detect_cost_scale, core::Range::Positive());
-  r.Get("max_detect_cost", &max_detect_cost, core::Range::Positive());
   r.Get("vis_min_dist_m", &vis_min_dist_m, core::Range::NonNegative());
   r.Get("vis_max_dist_m", &vis_max_dist_m, core::Range::Positive());
   r.Get("vis_attempts", &vis_attempts, core::Range::Between(1, 1e6));
@@ -268,7 +266,7 @@ class Evaluator : public StreamEvaluator {
   double Cost(const std::string& fn, const std::vector<int>& args) override {
     if (fn == "detectcost") {
       const double bel = belief_ ? belief_->SurfaceJoint(h_, At(args[1]).index) : 0.0;
-      return core::DetectCost(bel, cfg_.detect_cost_scale, cfg_.max_detect_cost);
+      return core::DetectCost(bel, cfg_.detect_cost.c_a, cfg_.detect_cost.max);
     }
     if (fn == "movecost") {
       const Payload& t = At(args[0]);

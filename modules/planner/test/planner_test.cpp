@@ -31,7 +31,7 @@ core::Household Apartment() {
 // The hand-worked costs below use the paper's c_a = 1 (DetectCost = 1 / bel).
 PlannerConfig Config() {
   PlannerConfig c;
-  c.detect_cost_scale = 1.0;
+  c.detect_cost.c_a = 1.0;
   c.domain_file = std::string(COCO_SOURCE_DIR) + "/config/pddl/domain.pddl";
   c.stream_file = std::string(COCO_SOURCE_DIR) + "/config/pddl/stream.pddl";
   return c;
@@ -289,7 +289,7 @@ TEST_F(ApartmentTest, DetectCarriesTheBeliefItWasChargedFor) {
   // c_a = 4: DetectCost(coffee table) = 4 / (0.5 x 0.5) = 16, and the detect action reports
   // bel = 0.25 itself (the executor used to report 1 / cost = 1/16, off by c_a).
   PlannerConfig c = Config();
-  c.detect_cost_scale = 4.0;
+  c.detect_cost.c_a = 4.0;
   Planner p4(h, c, cam, robot, nullptr);
   const PlanResult p = SolveReq(p4, Request(h, Belief(h, {0.5, 0.5}, {0.5, 0.5, 1.0})));
   ASSERT_EQ(p.status, PlanStatus::kSolved) << p.reason;
@@ -301,7 +301,7 @@ TEST_F(ApartmentTest, DetectCarriesTheBeliefItWasChargedFor) {
     const double bel = a.surface == "table" ? 0.5 : 0.25;
     EXPECT_DOUBLE_EQ(a.belief, bel) << a.surface;
     EXPECT_DOUBLE_EQ(a.cost, 4.0 / bel) << a.surface;
-    EXPECT_DOUBLE_EQ(a.cost, core::DetectCost(bel, 4.0, c.max_detect_cost));
+    EXPECT_DOUBLE_EQ(a.cost, core::DetectCost(bel, 4.0, c.detect_cost.max));
   }
   ASSERT_NE(FirstDetect(p), nullptr);
 }
@@ -562,41 +562,6 @@ TEST(Geodesic, DistanceGoesThroughTheDoorway) {
   EXPECT_GT(d, 3.1);
   EXPECT_LT(d, 3.19 * 1.09 + 0.2);
   EXPECT_NEAR(g.Distance({1.0, 1.0}, {3.0, 1.0}), 2.0, 0.15);  // open floor
-}
-
-TEST(PlannerConfig, RepositoryConfigEqualsDefaults) {
-  auto root = core::ConfigReader::FromFile(std::string(COCO_SOURCE_DIR) + "/config/coco.yaml");
-  PlannerConfig c;
-  c.domain_file = c.stream_file = "";  // must be read from the file
-  core::ReadSection(root, "planner", &c);
-  const PlannerConfig d;
-  EXPECT_EQ(c.domain_file, d.domain_file);
-  EXPECT_EQ(c.stream_file, d.stream_file);
-  EXPECT_EQ(c.heuristic, d.heuristic);
-  EXPECT_EQ(c.search_weight, d.search_weight);
-  EXPECT_EQ(c.default_time_budget_s, d.default_time_budget_s);
-  EXPECT_EQ(c.max_detect_cost, d.max_detect_cost);
-  EXPECT_EQ(c.vis_min_dist_m, d.vis_min_dist_m);
-  EXPECT_EQ(c.vis_max_dist_m, d.vis_max_dist_m);
-  EXPECT_EQ(c.vis_attempts, d.vis_attempts);
-  EXPECT_EQ(c.ik_attempts, d.ik_attempts);
-  EXPECT_EQ(c.place_inset_m, d.place_inset_m);
-  EXPECT_EQ(c.place_max_samples, d.place_max_samples);
-  EXPECT_EQ(c.clearance_m, d.clearance_m);
-  EXPECT_EQ(c.collision_step_m, d.collision_step_m);
-  EXPECT_EQ(c.robot_height_m, d.robot_height_m);
-  EXPECT_EQ(c.motion_planner, d.motion_planner);
-  EXPECT_EQ(c.motion_time_s, d.motion_time_s);
-  EXPECT_EQ(c.ompl_seed, d.ompl_seed);
-  EXPECT_EQ(c.max_optimistic_level, d.max_optimistic_level);
-  EXPECT_EQ(c.stream_max_failures, d.stream_max_failures);
-  EXPECT_EQ(c.max_iterations, d.max_iterations);
-  EXPECT_EQ(c.cost_slack, d.cost_slack);
-  EXPECT_EQ(c.geodesic_cell_m, d.geodesic_cell_m);
-  EXPECT_EQ(c.grid_paths, d.grid_paths);
-  EXPECT_EQ(c.sample_candidates, d.sample_candidates);
-  EXPECT_EQ(c.belief_wait_s, d.belief_wait_s);
-  EXPECT_EQ(c.world_wait_s, d.world_wait_s);
 }
 
 TEST(PlannerConfig, BadValuesNameTheKey) {

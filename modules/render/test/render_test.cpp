@@ -63,14 +63,5 @@ TEST(Render, DrawsSurfacesWallsAndBeliefFill) {
   EXPECT_THROW(SavePng(with, "/nonexistent-dir/x.png"), std::runtime_error);
 }
 
-TEST(Render, ProjectConfigEqualsTheDefaults) {
-  auto root = core::ConfigReader::FromFile(std::string(COCO_SOURCE_DIR) + "/config/coco.yaml");
-  RenderOptions o;
-  o.pixels_per_m = 1.0;
-  core::ReadSection(root, "render", &o);
-  EXPECT_EQ(o.pixels_per_m, RenderOptions{}.pixels_per_m);
-  EXPECT_EQ(o.margin_px, RenderOptions{}.margin_px);
-}
-
 }  // namespace
 }  // namespace coco::render

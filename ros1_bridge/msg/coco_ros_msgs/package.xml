@@ -7,7 +7,7 @@
     coco_ros1_bridge reads (docs/hsr.md, "The messages").
   </description>
   <maintainer email="coco-tamp@example.org">CoCo-TAMP maintainers</maintainer>
-  <license>TODO</license>  <!-- the repository states no licence yet -->
+  <license file="../../../LICENSE">BSD-3-Clause</license>
 
   <buildtool_depend>catkin</buildtool_depend>
   <build_depend>message_generation</build_depend>

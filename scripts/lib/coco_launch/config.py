@@ -21,7 +21,7 @@ DEFAULT_READY_TIMEOUT_S = 30.0
 _NAME_RE = re.compile(r"^[A-Za-z0-9_.-]+$")
 _SUBST_RE = re.compile(r"\$\{([^}]*)\}")
 
-TOP_KEYS = ("name", "env", "grace_s", "defaults", "heartbeat", "processes")
+TOP_KEYS = ("name", "env", "config", "grace_s", "defaults", "heartbeat", "processes")
 PROCESS_KEYS = ("name", "command", "args", "env", "cwd", "restart", "max_restarts", "backoff",
                 "ready", "required", "oneshot", "grace_s", "stop_signal", "heartbeat_name",
                 "enabled")
@@ -170,9 +170,13 @@ def _substitute(ctx: _Ctx, key: str, text: str, values: Dict[str, str]) -> str:
                 return default
             ctx.fail(key, f"${{env:{name}}} is not set in the environment; export it or write"
                      f" ${{env:{name}:-DEFAULT}}")
-        if var not in values:
+        if var == "CONFIG":
+            ctx.fail(key, "${CONFIG} must be a word of its own (it becomes --config FILE for"
+                     " each file of the launch file's `config:`)")
+        if var not in values or var.startswith("\0"):
             ctx.fail(key, f"unknown substitution ${{{var}}} in {text!r}; known: "
-                     + ", ".join("${%s}" % v for v in values) + ", ${env:VAR}, ${env:VAR:-DEFAULT}")
+                     + ", ".join("${%s}" % v for v in values if not v.startswith("\0"))
+                     + ", ${CONFIG}, ${env:VAR}, ${env:VAR:-DEFAULT}")
         return values[var]
     return _SUBST_RE.sub(repl, text)
 
@@ -192,7 +196,41 @@ def _words(ctx: _Ctx, key: str, value, values) -> List[str]:
             words.append(str(w).lower() if isinstance(w, bool) else str(w))
     else:
         ctx.fail(key, f"expected a string or a list of strings, got {value!r}")
-    return [_substitute(ctx, key, w, values) for w in words]
+    out: List[str] = []
+    for w in words:
+        if w == "${CONFIG}":
+            if "\0config" not in values:
+                ctx.fail(key, "${CONFIG} needs a top-level `config:` list of config files")
+            # The stacked config files (the launch file's `config:`): one --config each.
+            for f in values.get("\0config", []):
+                out += ["--config", f]
+        else:
+            out.append(_substitute(ctx, key, w, values))
+    return out
+
+
+def _config_files(ctx: _Ctx, value, values) -> List[str]:
+    """`config:` a list of config files stacked in order (later ones override earlier ones,
+    docs/configuration.md). Each item is substituted, then split on ':' like PATH, so
+    `${env:COCO_CONFIG:-}` adds any number of overlays and nothing when unset."""
+    if isinstance(value, str):
+        value = [value]
+    if not isinstance(value, list) or not value:
+        ctx.fail("config", f"expected a list of config files, got {value!r}")
+    files: List[str] = []
+    for item in value:
+        if not isinstance(item, str):
+            ctx.fail("config", f"list items must be file names, got {item!r}")
+        files += [f for f in _substitute(ctx, "config", item, values).split(":") if f]
+    if not files:
+        ctx.fail("config", "names no file once substituted")
+    # Relative to the repo root (where processes run unless cwd says otherwise), checked now
+    # so a typo stops the launch before any process starts.
+    files = [os.path.normpath(os.path.join(values["ROOT"], f)) for f in files]
+    for f in files:
+        if not os.path.isfile(f):
+            ctx.fail("config", f"config file {f} does not exist")
+    return files
 
 
 def _env(ctx: _Ctx, key: str, value, values) -> Dict[str, Optional[str]]:
@@ -319,6 +357,8 @@ def load(path: str, root: str, build: str) -> LaunchSpec:
     values = {"ROOT": root, "BUILD": build, "LAUNCH": name}
 
     env = _env(top, "env", doc["env"], values) if "env" in doc else {}
+    if "config" in doc:
+        values["\0config"] = _config_files(top, doc["config"], values)
     grace_s = top.number("grace_s", doc["grace_s"]) if "grace_s" in doc else DEFAULT_GRACE_S
 
     defaults = ProcessSpec(name="", argv=[], env=dict(env), cwd=root, grace_s=grace_s)

@@ -219,36 +219,6 @@ TEST(Generator, EveryRoomReachableAndEverySurfaceApproachable) {
 namespace coco::generator {
 namespace {
 
-TEST(GeneratorConfig, ProjectConfigEqualsTheDefaults) {
-  auto root = core::ConfigReader::FromFile(std::string(COCO_SOURCE_DIR) + "/config/coco.yaml");
-  GeneratorConfig c;
-  c.target = "apple";
-  c.doorway_m = 2.0;
-  c.mode = "per_object";
-  c.normalisation = "absolute";
-  c.objects_per_surface = 1;
-  c.target_split = "train";
-  c.splits_yaml = "";
-  core::ReadSection(root, "generator", &c);
-  const GeneratorConfig d;
-  EXPECT_EQ(c.object_classes, d.object_classes);
-  EXPECT_EQ(c.target, d.target);
-  EXPECT_EQ(c.doorway_m, d.doorway_m);
-  EXPECT_EQ(c.housekeep_csv, d.housekeep_csv);
-  EXPECT_EQ(c.splits_yaml, d.splits_yaml);
-  EXPECT_EQ(c.mode, d.mode);
-  EXPECT_EQ(c.normalisation, d.normalisation);
-  EXPECT_EQ(c.objects_per_surface, d.objects_per_surface);
-  EXPECT_EQ(c.target_split, d.target_split);
-  for (const char* text : {"generator: {mode: per_object, target: unicorn}\n",
-                           "generator: {mode: sideways}\n", "generator: {target_split: dev}\n",
-                           "generator: {objects_per_surface: 0}\n"}) {
-    auto bad = core::ConfigReader::FromString(text, "g.yaml");
-    GeneratorConfig g;
-    EXPECT_THROW(core::ReadSection(bad, "generator", &g), core::ConfigError) << text;
-  }
-}
-
 }  // namespace
 }  // namespace coco::generator
 

@@ -47,13 +47,15 @@ struct Stats {
 int main(int argc, char** argv) {
   namespace gen = coco::generator;
   CLI::App app{"coco_world_stats: common sense in generated households, per score reading"};
-  std::string housekeep, splits, config, layouts_s = "4r8s,4r16s,6r12s,6r24s,8r16s,8r32s",
+  std::string housekeep, splits, layouts_s = "4r8s,4r16s,6r12s,6r24s,8r16s,8r32s",
                                          norms_s = "absolute,room_minmax,positive,share";
   int households = 50;
   uint64_t seed = 1;
   app.add_option("--housekeep", housekeep, "housekeep_rankings.csv (overrides the config)");
   app.add_option("--splits", splits, "splits.yaml (overrides generator.splits_yaml)");
-  app.add_option("--config", config, "config with a generator: section (default: defaults)");
+  coco::core::ConfigOptions copts;  // the generator: section (none: the defaults)
+  copts.files.clear();
+  coco::core::AddConfigOptions(app, &copts);
   app.add_option("--layouts", layouts_s, "comma list");
   app.add_option("--normalisations", norms_s, "comma list of generator.normalisation values");
   app.add_option("--households", households, "per layout")->check(coco::core::AtLeast(1));
@@ -62,10 +64,11 @@ int main(int argc, char** argv) {
   try {
     coco::core::InitLogging("coco_world_stats", "warn");
     gen::GeneratorConfig base;
-    if (!config.empty()) {
-      auto root = coco::core::ConfigReader::FromFile(config);
+    {
+      auto root = coco::core::ConfigReader::FromFiles(copts.files);
       coco::core::ReadSection(root, "generator", &base);
     }
+    if (coco::core::PrintConfigIfAsked(copts)) return 0;
     if (!housekeep.empty()) base.housekeep_csv = housekeep;
     if (!splits.empty()) base.splits_yaml = splits;
     const auto layouts = coco::core::SplitList(layouts_s);

@@ -17,17 +17,29 @@
 
 namespace coco::stack {
 
-StackConfig StackConfig::Load(const std::string& path) {
+void StackConfig::Read(core::ConfigReader& root) {
+  root.Get("seed", &seed);
+  core::ReadSection(root, "camera", &camera);
+  core::ReadSection(root, "robot", &robot);
+  core::ReadSection(root, "estimator", &estimator);
+  core::ReadSection(root, "planner", &planner);
+  core::ReadSection(root, "sim", &sim);
+  core::ReadSection(root, "executor", &executor);
+  core::ReadSection(root, "llm", &llm);
+  core::ReadSection(root, "detect_cost", &detect_cost);
+  core::ReadSection(root, "prior", &prior);
+  Share();
+}
+
+void StackConfig::Share() {
+  estimator.detect_cost = planner.detect_cost = detect_cost;
+  estimator.prior = llm.prior = prior;
+}
+
+StackConfig StackConfig::Load(const std::vector<std::string>& files) {
   StackConfig c;
-  core::ConfigReader root = core::ConfigReader::FromFile(path);
-  root.Get("seed", &c.seed);
-  core::ReadSection(root, "camera", &c.camera);
-  core::ReadSection(root, "robot", &c.robot);
-  core::ReadSection(root, "estimator", &c.estimator);
-  core::ReadSection(root, "planner", &c.planner);
-  core::ReadSection(root, "sim", &c.sim);
-  core::ReadSection(root, "executor", &c.executor);
-  core::ReadSection(root, "llm", &c.llm);
+  core::ConfigReader root = core::ConfigReader::FromFiles(files);
+  c.Read(root);
   root.FinishSections(core::KnownConfigSections());
   return c;
 }

@@ -18,7 +18,10 @@ TEST(DetectBelief, ReportEqualsTheEstimatorsBeliefAtTheLook) {
   StackConfig cfg = StackConfig::Load(kSrc + "/config/coco.yaml");
   cfg.planner.domain_file = kSrc + "/config/pddl/domain.pddl";
   cfg.planner.stream_file = kSrc + "/config/pddl/stream.pddl";
-  ASSERT_NE(cfg.planner.detect_cost_scale, 1.0) << "the test needs c_a != 1 to tell the two apart";
+  ASSERT_NE(cfg.detect_cost.c_a, 1.0) << "the test needs c_a != 1 to tell the two apart";
+  // One c_a for planner and estimator (section detect_cost:).
+  ASSERT_EQ(cfg.planner.detect_cost.c_a, cfg.detect_cost.c_a);
+  ASSERT_EQ(cfg.estimator.detect_cost.c_a, cfg.detect_cost.c_a);
   const core::Household truth = core::LoadLayout(kSrc + "/config/scenarios/hsr_apartment.yaml");
   const core::Household known = truth.KnownLayout();
 
@@ -53,7 +56,7 @@ TEST(DetectBelief, ReportEqualsTheEstimatorsBeliefAtTheLook) {
     EXPECT_GT(looks[i].bel, 0.0);
     EXPECT_NEAR(r.report.detects[i].belief, looks[i].bel, 1e-12);
     // The planner charged the paper's DetectCost for exactly this belief.
-    EXPECT_NEAR(looks[i].cost, cfg.planner.detect_cost_scale / looks[i].bel, 1e-9);
+    EXPECT_NEAR(looks[i].cost, cfg.detect_cost.c_a / looks[i].bel, 1e-9);
   }
 }
 

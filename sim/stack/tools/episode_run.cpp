@@ -17,9 +17,10 @@
 
 int main(int argc, char** argv) {
   CLI::App app{"coco_episode_run: one fetch episode in-process"};
-  std::string config = "config/coco.yaml", layout, method = "mcqa_comodel", log_level = "warn";
+  std::string layout, method = "mcqa_comodel", log_level = "warn";
   int replan_limit = 0;
-  app.add_option("--config", config, "config file")->check(CLI::ExistingFile);
+  coco::core::ConfigOptions copts;
+  coco::core::AddConfigOptions(app, &copts);
   app.add_option("--layout", layout, "layout with ground-truth objects")->required()->check(CLI::ExistingFile);
   app.add_option("--method", method, "estimator method");
   app.add_option("--replan-limit", replan_limit, "override executor.replan_limit");
@@ -27,7 +28,8 @@ int main(int argc, char** argv) {
   COCO_CLI_PARSE(app, argc, argv);
   try {
     coco::core::InitLogging("coco_episode_run", log_level);
-    const auto cfg = coco::stack::StackConfig::Load(config);
+    const auto cfg = coco::stack::StackConfig::Load(copts.files);
+    if (coco::core::PrintConfigIfAsked(copts)) return 0;
     const coco::core::Household truth = coco::core::LoadLayout(layout);
     coco::llm::Gateway gateway(cfg.llm);
     coco::stack::InProcessOptions opt;

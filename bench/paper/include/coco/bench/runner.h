@@ -37,37 +37,11 @@ std::string RunsAs(const std::string& method);
 /// "all" or a comma list; throws listing the valid names.
 std::vector<std::string> ParseMethods(const std::string& s);
 
-// The `bench:` section of the config: what coco_bench changes for generated households.
-// Their co-location statistics are measured (coco_fit_colocation on households of train
-// objects), so the benchmark uses the fitted map; the deployment default of the estimator
-// (estimator.similarity_transform) stays the paper's transform (docs/estimator.md).
+/// What coco_bench adds on generated households beyond config/bench.yaml: the human_comodel
+/// reference's co-location map (fitted for the annotations' similarity, coco_fit_colocation
+/// --source annotation; the methods use estimator.colocation_map).
 struct BenchSettings {
-  std::string similarity_transform = "calibrated";  ///< for generated households
-  std::string colocation_map = "config/colocation/housekeep_name.yaml";  ///< the methods' source
-  /// human_comodel's source is the annotations: its own map.
   std::string annotation_colocation_map = "config/colocation/housekeep_annotation.yaml";
-  /// llm.prior_source on generated households; calibrated uses llm.bench_prior_calibration
-  /// (the model's calibration fitted on val households: coco_bench --fit-calibration). In
-  /// paper mode every surface holds objects_per_surface objects, so a popular receptacle
-  /// holds any one object less often: the fit divides by the base rate (docs/priors.md).
-  std::string prior_source = "calibrated";
-  /// planner.detect_cost_scale (c_a) there. The deployment's c_a is set on the apartment,
-  /// where a look in the wrong room costs a 5 m drive each way; on generated households c_a
-  /// measured insensitive on val within noise (docs/planner.md), and the sweep ran with 4.
-  double detect_cost_scale = 4.0;
-  /// estimator.prior_room_from_surfaces there: the surface answer over the household's
-  /// surfaces carries which room (docs/priors.md).
-  bool prior_room_from_surfaces = true;
-  void Read(core::ConfigReader& r) {
-    r.Get("prior_room_from_surfaces", &prior_room_from_surfaces);
-    r.Get("detect_cost_scale", &detect_cost_scale, core::Range::Positive());
-    r.GetChoice("prior_source", &prior_source,
-                {"model", "base_rate", "model_x_base_rate", "calibrated"});
-    r.GetChoice("similarity_transform", &similarity_transform,
-                {"identity", "affine_clamp", "calibrated"});
-    r.Get("colocation_map", &colocation_map);
-    r.Get("annotation_colocation_map", &annotation_colocation_map);
-  }
 };
 
 struct Job {
@@ -79,7 +53,7 @@ struct Job {
   bool memory = false;  ///< estimator.memory.enabled (living in a home; single tasks: off)
 };
 
-/// The stack config of a job: the household's seed, the bench section's co-location on
+/// The stack config of a job: the household's seed, human_comodel's co-location map on
 /// generated households (`bench` non-null), the memory switch.
 stack::StackConfig JobConfig(const stack::StackConfig& base, const Job& job,
                              const BenchSettings* bench);

@@ -12,6 +12,7 @@
 
 #include <exception>
 #include <string>
+#include <vector>
 
 namespace coco::core {
 
@@ -31,6 +32,20 @@ int ParseCli(CLI::App& app, int argc, char** argv);
 /// CLI11 names the option ("--jobs: must be >= 1, got 0").
 CLI::Validator AtLeast(double min);
 CLI::Validator Above(double min);
+
+/// The stacked config files of a tool: `--config A --config B` (B overrides A key by key;
+/// given, they replace the default config/coco.yaml, whose values are the structs' defaults,
+/// so `--config robot.yaml` alone is config/coco.yaml with the robot's changes) and
+/// `--print-config` (print every merged value with the file that set it, then exit 0).
+struct ConfigOptions {
+  std::vector<std::string> files = {"config/coco.yaml"};
+  bool print = false;
+};
+void AddConfigOptions(CLI::App& app, ConfigOptions* options);
+/// With --print-config (which records every config read from then on: ConfigRecord), prints
+/// what the binary read, each value with the file:line that set it or "default", on stdout and
+/// returns true (main returns 0). Call it after the binary has loaded its config.
+bool PrintConfigIfAsked(const ConfigOptions& options);
 
 /// The exit code for an exception caught at the top of main: std::invalid_argument (the
 /// user's input: flags, a missing required file) is kExitUsage, anything else kExitFailed.

@@ -5,7 +5,11 @@
 //
 //   config/x.yaml:12:3: key 'estimator.p_fn': expected a number in [0,1], got "high"
 //
-// Module config structs follow one pattern (see docs/adding-a-module.md):
+// Files stack (FromFiles: --config a.yaml --config b.yaml): later files override earlier ones
+// key by key (a mapping merges, anything else replaces), unknown keys are still errors, and
+// every error names the file that set the value; ConfigListing shows each value's source.
+//
+// Module config structs follow one pattern (README.md, "Adding a module"; docs/configuration.md):
 //
 //   struct FooConfig {
 //     double speed_mps = 0.3;  ///< base speed [m/s]
@@ -18,11 +22,13 @@
 
 #include <cstdint>
 #include <limits>
+#include <map>
 #include <memory>
 #include <optional>
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace coco::core {
@@ -31,6 +37,14 @@ namespace coco::core {
 class ConfigError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+};
+
+/// Which file of a stack set each key.
+struct ConfigSources {
+  std::vector<std::string> files;            ///< in stacking order; files[0] the base
+  std::map<std::string, size_t> by_key;      ///< dotted key -> file index (set by an overlay)
+  /// The file that set `full_key` (itself or its nearest enclosing key), else the base.
+  const std::string& Of(const std::string& full_key) const;
 };
 
 /// Inclusive numeric bounds for Get().
@@ -49,15 +63,46 @@ struct Range {
 
 enum class Presence { kOptional, kRequired };
 
+/// What readers read: every key with the value in effect and the file:line that set it (none:
+/// the struct's default). Filled by a recording reader (ConfigReader::Record); a recording
+/// reader reads an absent optional section as an empty one, so its defaults are recorded too.
+/// --print-config prints it; the defaults test compares the record of no file with that of
+/// config/coco.yaml.
+struct ConfigRecord {
+  struct Entry {
+    std::string key;    ///< dotted ("estimator.memory.enabled")
+    std::string value;  ///< as YAML flow text ("0.05", "[0.2, 0.8]", "calibrated")
+    std::string where;  ///< "file:line:col", or "" for the default
+  };
+  std::vector<Entry> entries;  ///< in reading order; a key read twice keeps its first place
+  void Add(Entry e);
+  const Entry* Find(const std::string& key) const;
+  /// One line per key: "key: value  # file:line:col" or "# default".
+  std::string Listing() const;
+};
+
+/// Every ConfigReader made by FromFiles/FromStrings from now on records into `record`
+/// (nullptr: stop). --print-config turns it on before a binary reads its config.
+void RecordConfigReads(std::shared_ptr<ConfigRecord> record);
+std::shared_ptr<ConfigRecord> RecordedConfigReads();
+
 class ConfigReader {
  public:
   /// Parses a file. Throws ConfigError naming the file (and line:col on YAML syntax errors).
   static ConfigReader FromFile(const std::string& path);
   /// Parses text; `source_name` stands in for the file name in messages.
   static ConfigReader FromString(const std::string& text, const std::string& source_name);
+  /// Parses each file and stacks them: each later one overrides the earlier key by key.
+  /// Throws ConfigError naming the file (and line:col) of a syntax error. No file: an empty
+  /// mapping (every key at its default).
+  static ConfigReader FromFiles(const std::vector<std::string>& paths);
+  /// The same for texts (name, text) in stacking order (tests).
+  static ConfigReader FromStrings(const std::vector<std::pair<std::string, std::string>>& texts);
 
-  /// The file name used in messages.
-  const std::string& source() const { return *source_; }
+  /// The file name used in messages (a stack: its files joined by " + ").
+  const std::string& source() const { return source_name_; }
+  /// The file that set `key` of this mapping (or this mapping itself when empty).
+  const std::string& SourceOf(const std::string& key = "") const;
   /// Dotted key path of this mapping ("" for the root).
   const std::string& prefix() const { return prefix_; }
 
@@ -94,6 +139,9 @@ class ConfigReader {
   /// Marks a key as read without reading it (for keys handled elsewhere).
   void Ignore(const std::string& key);
 
+  /// Records every key this reader and the readers made from it read (ConfigRecord).
+  void Record(std::shared_ptr<ConfigRecord> record) { record_ = std::move(record); }
+
   /// Throws ConfigError on the first key that was never read ("unknown key").
   void Finish() const;
   /// Like Finish() but for the root of a multi-module file: every top-level key must be one
@@ -103,18 +151,28 @@ class ConfigReader {
   /// "file:line:col: key 'a.b': " for `key` (or for this mapping if key is empty).
   std::string Where(const std::string& key = "") const;
   [[noreturn]] void Fail(const std::string& key, const std::string& what) const;
+  /// The YAML mapping (ConfigListing).
+  const YAML::Node& node() const { return node_; }
+  const ConfigSources& sources() const { return *sources_; }
 
  private:
-  ConfigReader(std::shared_ptr<const std::string> source, YAML::Node node, std::string prefix);
+  ConfigReader(std::shared_ptr<const ConfigSources> sources, YAML::Node node, std::string prefix);
   std::optional<YAML::Node> Lookup(const std::string& key, Presence presence);
+  static ConfigReader Stack(const std::vector<std::pair<std::string, std::string>>& texts);
+  ConfigReader Child(YAML::Node node, std::string prefix) const;
+  template <class T>
+  struct Noted;
+  void Note(const std::string& key, const std::optional<YAML::Node>& n, std::string value) const;
   std::string FullKey(const std::string& key) const;
   double ReadNumber(const std::string& key, const YAML::Node& n, const Range& range,
                     bool integer) const;
 
-  std::shared_ptr<const std::string> source_;
+  std::shared_ptr<const ConfigSources> sources_;
+  std::string source_name_;
   YAML::Node node_;
   std::string prefix_;
   std::shared_ptr<std::set<std::string>> used_;
+  std::shared_ptr<ConfigRecord> record_;
 };
 
 /// Reads section `key` of `root` into `cfg` (cfg.Read(reader)), then Finish(). An absent
@@ -129,5 +187,9 @@ void ReadSection(ConfigReader& root, const std::string& key, T* cfg) {
 
 /// Top-level sections of config/coco.yaml (one per module config struct).
 const std::vector<std::string>& KnownConfigSections();
+
+/// Every value of a (stacked) config, one line each, "key.path: value  # file:line" (the file
+/// that set it): what --print-config prints.
+std::string ConfigListing(const ConfigReader& root);
 
 }  // namespace coco::core

@@ -8,6 +8,7 @@
 
 #include "coco/core/camera.h"
 #include "coco/core/config.h"
+#include "coco/core/shared_config.h"
 #include "coco/estimator/memory.h"
 
 namespace coco::estimator {
@@ -59,25 +60,21 @@ struct EstimatorConfig {
 
   double lgbu_floor = 0.01;   ///< floor on LGBU answers before normalising (Appendix C)
   double prior_floor = 0.01;  ///< floor on MCQA priors before normalising (0 = none)
-  /// The surface answer is a distribution over every surface of the household, so it also
-  /// says which room: true = bel(x_r, 0) proportional to the room answer times the surface
-  /// answer's mass in each room (a product of the two answers; the calibration of the room
-  /// answer is then fitted with that mass, coco_bench --fit-calibration); false = the room
-  /// answer alone (the paper's factorisation).
-  bool prior_room_from_surfaces = false;
   bool human_prior_colocation = false;  ///< human_prior method uses the co-location model
   /// Apply an object's co-location evidence once per placement (its first sighting there),
   /// not at every look that sees it again (objects are stationary; docs/estimator.md).
   bool colocation_once_per_object = true;
 
   int summary_particles = 64;           ///< particles per surface in the exported belief
-  double detect_cost_radius_m = 0.35;   ///< neighbourhood for bel(x_p) in DetectCost [m]
-  double detect_cost_max = 1.0e6;       ///< DetectCost clip
   double detected_object_half_m = 0.04; ///< half extent of a detected object's occluder box [m]
   int64_t seed = 0;                     ///< 0 = derive from the top-level seed
   /// The household memory (section estimator.memory): what earlier tasks saw, as evidence
   /// at the start of a new task (coco/estimator/memory.h, docs/estimator.md).
   MemoryConfig memory;
+
+  // Shared with other modules, read from their own sections by the loaders (not by Read):
+  core::PriorConfig prior;             ///< section prior: (room_from_surfaces)
+  core::DetectCostConfig detect_cost;  ///< section detect_cost: (DetectCost's c_a, clip, radius)
 
   // Node (coco_estimator) only.
   double node_resend_period_s = 2.0;    ///< re-ask unanswered LLM queries this often [s]
@@ -87,14 +84,16 @@ struct EstimatorConfig {
   void Read(core::ConfigReader& r);
 };
 
-/// What the coco_estimator process reads from a stack config file: the estimator and camera
-/// sections and the top-level seed (throws core::ConfigError naming file, line and key).
-/// `method` overrides estimator.method unless empty (throws listing the valid names).
+/// What the coco_estimator process reads from stacked config files: the estimator, prior,
+/// detect_cost and camera sections and the top-level seed (throws core::ConfigError naming
+/// file, line and key). `method` overrides estimator.method unless empty (throws listing the
+/// valid names).
 struct ProcessConfig {
   EstimatorConfig estimator;
   core::CameraConfig camera;
   uint64_t base_seed = 1;
 };
-ProcessConfig LoadProcessConfig(const std::string& path, const std::string& method = "");
+ProcessConfig LoadProcessConfig(const std::vector<std::string>& files,
+                                const std::string& method = "");
 
 }  // namespace coco::estimator

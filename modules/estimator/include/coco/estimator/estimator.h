@@ -117,9 +117,10 @@ class Estimator {
   /// summary_particles (<= 0: all), their weights renormalised within the summary.
   core::BeliefState Export(int max_particles_per_surface = -1) const;
 
-  /// 1 / (bel(x_r) bel(x_s | x_r) bel(x_p)) for a detect of `object` on `surface` aimed at
+  /// c_a / (bel(x_r) bel(x_s | x_r) bel(x_p)) for a detect of `object` on `surface` aimed at
   /// `pose`, where bel(x_p) = weight mass of that filter's particles within
-  /// detect_cost_radius_m (xy) of `pose`; clipped to detect_cost_max.
+  /// detect_cost.radius_m (xy) of `pose`; clipped to detect_cost.max (section detect_cost:,
+  /// the planner's too).
   double DetectCost(const std::string& object, int surface, const Eigen::Vector3d& pose) const;
 
   /// Free text stored with the snapshot (the node keeps the episode id here).

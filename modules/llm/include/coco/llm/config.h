@@ -8,9 +8,8 @@
 #include <string>
 #include <vector>
 
-namespace coco::core {
-class ConfigReader;
-}
+#include "coco/core/shared_config.h"
+
 
 namespace coco::llm {
 
@@ -58,21 +57,9 @@ struct LlmConfig {
   /// (room) before the question (0 = zero-shot). Needs prior_data_*.
   int prior_examples = 4;
 
-  /// Where the prior comes from (docs/priors.md): model (the paper: the LLM's answer as it
-  /// is), base_rate (the train split's receptacle and room base rates, no model),
-  /// model_x_base_rate (model^a x base^b with the weights below), calibrated (the model's
-  /// answer and the base rate as the file prior_calibration says, fitted on val data of the
-  /// world the prior serves: coco/llm/calibration.h).
-  std::string prior_source = "calibrated";
-  /// prior_source calibrated: the calibration for deployment (fitted on the Housekeep
-  /// annotators' per-object distribution of val objects: coco_prior_eval --fit-calibration).
-  std::string prior_calibration = "config/priors/gemma_housekeep.yaml";
-  /// The calibration of this model for the benchmark's generated households (fitted on val
-  /// households: coco_bench --fit-calibration); coco_bench uses it instead of
-  /// prior_calibration there. "" = prior_calibration.
-  std::string bench_prior_calibration = "config/priors/gemma_bench.yaml";
-  std::vector<double> prior_room_weights = {0.2, 0.8};     ///< (a, b) for room priors (val fit)
-  std::vector<double> prior_surface_weights = {0.2, 0.9};  ///< (a, b) for surface priors
+  /// How the prior is made from the answer (section prior:, shared with the estimator; read
+  /// by LoadLlmConfig and the stack's loaders, not by Read).
+  core::PriorConfig prior;
   /// The annotations the base rate and the examples are learned from: the CSV, the splits
   /// file and the split (train: a val or test object's own annotations never reach it).
   std::string prior_data_csv = "../shared/housekeep/housekeep_rankings.csv";
@@ -115,11 +102,11 @@ struct LlmConfig {
   void Read(core::ConfigReader& r);
   /// Throws std::invalid_argument naming the key if values are inconsistent.
   void Validate() const;
-  /// prior_source or prior_examples need the annotations (prior_data_*).
-  bool NeedsPriorData() const { return prior_source != "model" || prior_examples > 0; }
+  /// prior.source or prior_examples need the annotations (prior_data_*).
+  bool NeedsPriorData() const { return prior.source != "model" || prior_examples > 0; }
 };
 
-/// Loads section `llm` of a config file (absent section = defaults).
-LlmConfig LoadLlmConfig(const std::string& path);
+/// Loads sections `llm` and `prior` of stacked config files (absent sections = defaults).
+LlmConfig LoadLlmConfig(const std::vector<std::string>& files);
 
 }  // namespace coco::llm

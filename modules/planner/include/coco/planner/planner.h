@@ -19,6 +19,7 @@
 #include "coco/core/belief.h"
 #include "coco/core/camera.h"
 #include "coco/core/config.h"
+#include "coco/core/shared_config.h"
 #include "coco/core/episode.h"
 #include "coco/core/household.h"
 #include "coco/core/robot.h"
@@ -37,11 +38,10 @@ struct PlannerConfig {
   std::string heuristic = "hff";    ///< hff, hadd, hmax or blind
   double search_weight = 1.0;       ///< weighted A*: f = g + w h (< 0: greedy best-first)
   double default_time_budget_s = 10.0;  ///< used when a request gives no budget [s]
-  /// c_a of DetectCost = c_a / bel(x_r, x_s) (Sec. II), in the unit of MoveCost (1 + metres
-  /// driven). The paper writes c_a = 1 with its own move-cost scale; docs/planner.md gives
-  /// the measurement behind this default.
-  double detect_cost_scale = 4.0;
-  double max_detect_cost = 1000.0;  ///< DetectCost = min(max, c_a / bel)
+  /// DetectCost = min(max, c_a / bel(x_r, x_s)) (Sec. II), in the unit of MoveCost (1 +
+  /// metres driven): section detect_cost:, shared with the estimator, set by the loaders (not
+  /// read by Read). docs/planner.md gives the measurement behind c_a's default.
+  core::DetectCostConfig detect_cost;
   double vis_min_dist_m = 0.5;      ///< inverse-visibility ring around the pose [m]
   double vis_max_dist_m = 1.5;
   int vis_attempts = 500;           ///< base samples per inverse-visibility call

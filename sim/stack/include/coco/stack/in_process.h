@@ -43,8 +43,17 @@ struct StackConfig {
   sim::SimConfig sim;
   executor::ExecutorConfig executor;
   llm::LlmConfig llm;
-  /// Throws core::ConfigError naming file:line:col and key.
-  static StackConfig Load(const std::string& path);
+  /// The sections more than one module reads (core/shared_config.h): the canonical values;
+  /// Share() copies them into the modules' configs (Read does; call it after a change).
+  core::DetectCostConfig detect_cost;
+  core::PriorConfig prior;
+  void Share();
+  /// Reads every section of `root` (not Finish: the caller decides what else it holds).
+  void Read(core::ConfigReader& root);
+  /// The stacked files (later ones override earlier ones key by key). Throws
+  /// core::ConfigError naming file:line:col and key.
+  static StackConfig Load(const std::vector<std::string>& files);
+  static StackConfig Load(const std::string& path) { return Load(std::vector<std::string>{path}); }
 };
 
 /// Answers the estimator's LLM queries. The default asks an llm::Gateway.
