@@ -4,10 +4,13 @@ coco_library(NAME coco_planner
   SOURCES
     src/pddl.cpp
     src/strips.cpp
+    src/search.cpp
     src/focused.cpp
     src/collision.cpp
     src/geodesic.cpp
     src/motion.cpp
+    src/config.cpp
+    src/streams.cpp
     src/planner.cpp
     src/service.cpp
   DEPS coco_core fcl coco::ompl Eigen3::Eigen spdlog::spdlog)
@@ -18,6 +21,7 @@ coco_gtest(NAME planner_test
     test/strips_test.cpp
     test/focused_test.cpp
     test/planner_test.cpp
+    test/planner_geometry_test.cpp
   DEPS coco_planner coco_visibility
   LABELS unit)
 
