@@ -221,6 +221,7 @@ planner:
   sample_candidates: 4          # valid base samples per call; the nearest is kept
   belief_wait_s: 0.5            # node: wait this long for a belief newer than the request's
   world_wait_s: 3.0             # node: ... and this long for a world that has its goal surface
+  export_dir: ""                # write each request's task as PDDL here ("" = off; docs/planner.md)
 
 bench:                          # coco_bench on generated households only (docs/evaluation.md)
   similarity_transform: calibrated   # their co-location is measured: use the fitted map

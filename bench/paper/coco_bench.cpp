@@ -90,6 +90,9 @@ int main(int argc, char** argv) {
   app.add_flag("--prior-ranks", prior_ranks,
                "no episodes: the rank of the true surface in each method's initial belief "
                "(idealised looks), a table on stdout");
+  app.add_option("--export-tasks", o.export_tasks,
+                 "write every plan request's task as PDDL into DIR/<layout>/<seed>/<method>/ "
+                 "(planner.export_dir; bench/planner_anchor/)");
   app.add_option("--replan-limit", o.replan_limit, "override executor.replan_limit (<= 0: config)");
   app.add_option("--scenario", scenario, "run one layout with ground truth and print detects")
       ->check(CLI::ExistingFile);

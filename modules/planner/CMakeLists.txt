@@ -12,6 +12,7 @@ coco_library(NAME coco_planner
     src/config.cpp
     src/streams.cpp
     src/planner.cpp
+    src/task_export.cpp
     src/service.cpp
   DEPS coco_core fcl coco::ompl Eigen3::Eigen spdlog::spdlog)
 
@@ -22,6 +23,7 @@ coco_gtest(NAME planner_test
     test/focused_test.cpp
     test/planner_test.cpp
     test/planner_geometry_test.cpp
+    test/task_export_test.cpp
   DEPS coco_planner coco_visibility
   LABELS unit)
 

@@ -48,6 +48,7 @@ stack::StackConfig JobConfig(const stack::StackConfig& base, const Job& job,
   if (job.method == "human_comodel" && cfg.estimator.similarity_transform == "affine_clamp")
     cfg.estimator.similarity_transform = "identity";
   cfg.estimator.memory.enabled = job.memory;
+  if (!job.export_dir.empty()) cfg.planner.export_dir = job.export_dir;
   return cfg;
 }
 

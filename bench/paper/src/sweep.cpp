@@ -71,7 +71,11 @@ int RunSweep(const SweepOptions& o, const stack::StackConfig& cfg,
           // Living: the worker checks for the last task's row once it knows the household's
           // seed (a re-drawn household has another); rows already written are not repeated.
           const bool have = !living && done.count({l, hs, label, 1, mem}) > 0;
-          if (mine && wanted && !have) todo.push_back({l, i, hs, m, label, mem});
+          const std::string export_dir =
+              o.export_tasks.empty() ? ""
+                                     : o.export_tasks + "/" + l + "/" + std::to_string(hs) + "/" +
+                                           label + (mem ? "+memory" : "");
+          if (mine && wanted && !have) todo.push_back({l, i, hs, m, label, mem, export_dir});
         }
     }
   if (!o.only_households.empty() && !household_found)

@@ -34,6 +34,7 @@ void PlannerConfig::Read(core::ConfigReader& r) {
   r.Get("grid_paths", &grid_paths);
   r.Get("belief_wait_s", &belief_wait_s, core::Range::NonNegative());
   r.Get("world_wait_s", &world_wait_s, core::Range::NonNegative());
+  r.Get("export_dir", &export_dir);
   if (vis_max_dist_m <= vis_min_dist_m) r.Fail("vis_max_dist_m", "must exceed vis_min_dist_m");
 }
 

@@ -212,11 +212,14 @@ FocusedResult FocusedSolver::Solve(const std::vector<Fact>& init, const std::vec
     const double t_start = core::MonotonicSeconds();
     Instantiate(options);
     const double t_inst = core::MonotonicSeconds();
-    const GroundTask task = Ground(domain_, *objects_, CurrentFacts(), goal, cost);
+    std::vector<Fact> iter_facts = CurrentFacts();
+    const GroundTask task = Ground(domain_, *objects_, iter_facts, goal, cost);
     const double t_ground = core::MonotonicSeconds();
     SearchOptions so = options.search;
     so.deadline_s = std::min(so.deadline_s, options.deadline_s);
     const SearchResult sr = Search(task, so);
+    res.ground_s += t_ground - t_inst;
+    res.search_s += core::MonotonicSeconds() - t_ground;
     spdlog::debug("focused it {}: instantiate {:.1f} ms ({} instances), ground {:.1f} ms, search "
                   "{:.1f} ms ({} expanded)",
                   res.iterations, 1e3 * (t_inst - t_start), instances_.size(),
@@ -258,7 +261,16 @@ FocusedResult FocusedSolver::Solve(const std::vector<Fact>& init, const std::vec
           all_real = false;
           stack.push_back(producer_[o]);
         }
+    // The searched task of this iteration (real + active optimistic facts) and its plan, kept
+    // if this skeleton becomes the answer (searched_facts(), task_export.h).
+    auto keep_searched = [&] {
+      searched_facts_ = iter_facts;
+      searched_plan_.clear();
+      for (int a : sr.plan)
+        searched_plan_.push_back({task.actions[a].schema, task.actions[a].args, task.actions[a].cost});
+    };
     if (all_real) {
+      keep_searched();
       best.clear();
       for (int a : sr.plan) best.push_back({task.actions[a].schema, task.actions[a].args, task.actions[a].cost});
       best_cost = sr.cost;
@@ -340,6 +352,7 @@ FocusedResult FocusedSolver::Solve(const std::vector<Fact>& init, const std::vec
     }
     if (c < best_cost) {
       best = std::move(cand);
+      keep_searched();
       best_cost = c;
     }
   }

@@ -3,11 +3,15 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <cmath>
 #include <stdexcept>
 
 #include "coco/core/util.h"
 #include "coco/planner/focused.h"
+#include "coco/planner/task_export.h"
 #include "streams.h"
 
 namespace coco::planner {
@@ -29,6 +33,45 @@ void CheckSchema(const Domain& d, const std::string& name, size_t params) {
       return;
     }
   throw PddlError(d.source + ": the planner needs action '" + name + "'");
+}
+
+// planner.export_dir: domain.pddl, req<id>.problem.pddl, req<id>.plan, req<id>.json. A write
+// that fails is logged, not thrown: the plan is still answered.
+void WriteExport(const std::string& dir, const PlanRequest& req, const PlanResult& res,
+                 const TaskExport& t, const TaskExport& searched) {
+  char stem[64];
+  std::snprintf(stem, sizeof(stem), "req%04lld", static_cast<long long>(req.request_id));
+  const std::filesystem::path base(dir);
+  auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream f(base / name, std::ios::binary | std::ios::trunc);
+    f << text;
+    if (!f) spdlog::error("planner.export_dir: cannot write {}", (base / name).string());
+  };
+  write("domain.pddl", t.domain);
+  write(std::string(stem) + ".problem.pddl", t.problem);
+  write(std::string(stem) + ".plan", WritePlan(t.plan, t.plan_cost));
+  if (!searched.plan.empty()) {
+    write(std::string(stem) + ".search.problem.pddl", searched.problem);
+    write(std::string(stem) + ".search.plan", WritePlan(searched.plan, searched.plan_cost));
+  }
+  std::string reason;
+  for (char c : res.reason) reason += (c == '"' || c == '\\') ? '\'' : c;
+  char meta[1024];
+  std::snprintf(meta, sizeof(meta),
+                "{\"request_id\": %lld, \"seed\": %llu, \"status\": \"%s\", \"reason\": \"%s\", "
+                "\"actions\": %zu, \"plan_cost\": %lld, \"total_cost\": %.9g, "
+                "\"cost_scale\": %g, \"planning_time_s\": %.9g, \"search_s\": %.9g, "
+                "\"ground_s\": %.9g, \"iterations\": %d, \"stream_calls\": %d, "
+                "\"objects\": %d, \"facts\": %d, \"cost_values\": %d, \"ground_actions\": %d, "
+                "\"search_plan_cost\": %lld, \"search_objects\": %d, \"search_ground_actions\": %d}\n",
+                static_cast<long long>(req.request_id), static_cast<unsigned long long>(req.seed),
+                core::ToString(res.status), reason.c_str(), res.actions.size(),
+                static_cast<long long>(t.plan_cost), res.total_cost, kExportCostScale,
+                res.planning_time_s, res.search_s, res.ground_s, res.iterations, res.stream_calls,
+                t.num_objects, t.num_facts, t.num_cost_values, t.num_actions,
+                static_cast<long long>(searched.plan_cost), searched.num_objects,
+                searched.num_actions);
+  write(std::string(stem) + ".json", meta);
 }
 
 }  // namespace
@@ -56,6 +99,13 @@ Planner::Planner(const core::Household& known, const PlannerConfig& config,
   }
   for (const auto& s : streams_.streams) KindOf(s.name);
   heuristic_ = ParseHeuristic(cfg_.heuristic);
+  if (!cfg_.export_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(cfg_.export_dir, ec);
+    if (ec || !std::filesystem::is_directory(cfg_.export_dir))
+      throw std::runtime_error("planner.export_dir: cannot create folder '" + cfg_.export_dir +
+                               "': " + ec.message());
+  }
   world_ = std::make_unique<CollisionWorld>(known_, cfg_.robot_height_m, robot_.drive_over_height_m);
   MotionOptions mo;
   mo.radius_m = robot_.base_radius_m + cfg_.clearance_m;
@@ -186,12 +236,28 @@ PlanResult Planner::Solve(const PlanRequest& req, const core::BeliefState& belie
   res.iterations = fr.iterations;
   res.stream_calls = fr.stream_calls;
   res.stream_failures = fr.stream_failures;
+  res.search_s = fr.search_s;
+  res.ground_s = fr.ground_s;
   res.ompl_calls = motion_->num_ompl_calls() - ompl_before;
+  // The task as PDDL (planner.export_dir), written after the clock stops.
+  auto finish = [&]() {
+    res.planning_time_s = core::MonotonicSeconds() - t0;
+    if (!cfg_.export_dir.empty()) {
+      const CostFunction cost = [&ev](const std::string& fn, const std::vector<int>& args) {
+        return ev.Cost(fn, args);
+      };
+      WriteExport(cfg_.export_dir, req, res,
+                  ExportTask(domain_, objects, solver.real_facts(), goal, cost, fr.plan,
+                             "coco-request"),
+                  ExportTask(domain_, objects, solver.searched_facts(), goal, cost,
+                             solver.searched_plan(), "coco-search", true));
+    }
+    return res;
+  };
   if (fr.status != SearchStatus::kSolved) {
     res.status = fr.status == SearchStatus::kTimeout ? PlanStatus::kTimeout : PlanStatus::kNoPlan;
     res.reason = fr.reason;
-    res.planning_time_s = core::MonotonicSeconds() - t0;
-    return res;
+    return finish();
   }
   res.status = PlanStatus::kSolved;
   res.reason = fr.reason;  // "" or why the search stopped early with its best plan
@@ -228,8 +294,7 @@ PlanResult Planner::Solve(const PlanRequest& req, const core::BeliefState& belie
     }
     res.actions.push_back(std::move(act));
   }
-  res.planning_time_s = core::MonotonicSeconds() - t0;
-  return res;
+  return finish();
 }
 
 }  // namespace coco::planner

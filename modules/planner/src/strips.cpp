@@ -381,8 +381,7 @@ GroundTask Ground(const Domain& domain, const ObjectTable& objects, const std::v
   return g.Run(init, goal);
 }
 
-ClassicalResult SolveClassical(const Domain& domain, const Problem& problem,
-                               const SearchOptions& options) {
+ClassicalResult GroundClassical(const Domain& domain, const Problem& problem) {
   ClassicalResult r;
   for (const auto& c : domain.constants) r.objects.Add(c.name, c.type);
   for (const auto& o : problem.objects) r.objects.Add(o.name, o.type);
@@ -411,6 +410,12 @@ ClassicalResult SolveClassical(const Domain& domain, const Problem& problem,
     return it == values.end() ? kInfCost : it->second;
   };
   r.task = Ground(domain, r.objects, init, goal, cost);
+  return r;
+}
+
+ClassicalResult SolveClassical(const Domain& domain, const Problem& problem,
+                               const SearchOptions& options) {
+  ClassicalResult r = GroundClassical(domain, problem);
   r.search = Search(r.task, options);
   for (int a : r.search.plan) r.plan.push_back(r.task.ActionName(a, domain, r.objects));
   return r;

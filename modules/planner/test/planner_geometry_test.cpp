@@ -87,6 +87,7 @@ TEST(PlannerConfig, RepositoryConfigEqualsDefaults) {
   EXPECT_EQ(c.sample_candidates, d.sample_candidates);
   EXPECT_EQ(c.belief_wait_s, d.belief_wait_s);
   EXPECT_EQ(c.world_wait_s, d.world_wait_s);
+  EXPECT_EQ(c.export_dir, d.export_dir);
 }
 
 TEST(PlannerConfig, BadValuesNameTheKey) {

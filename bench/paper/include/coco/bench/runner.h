@@ -77,6 +77,9 @@ struct Job {
   std::string method;
   std::string label;    ///< the row's method column: method, or method@variant (--variant)
   bool memory = false;  ///< estimator.memory.enabled (living in a home; single tasks: off)
+  /// planner.export_dir of the episode ("" = the config's): coco_bench --export-tasks gives
+  /// each episode DIR/<layout>/<household seed>/<method>.
+  std::string export_dir = "";
 };
 
 /// The stack config of a job: the household's seed, the bench section's co-location on
@@ -167,6 +170,9 @@ struct SweepOptions {
   std::string out;         ///< output folder (episodes.csv, summaries, figures)
   LivingOptions living;
   std::vector<bool> memory = {false};  ///< memory modes to run (living: --memory)
+  /// --export-tasks: every plan request of every episode writes the task it searched as PDDL
+  /// into export_tasks/<layout>/<household seed>/<method>/ (planner.export_dir).
+  std::string export_tasks;
 };
 /// Runs the sweep's missing episodes (resumable: rows already in out/episodes.csv are kept),
 /// then writes the summaries. Exit status as coco_bench's.

@@ -52,6 +52,12 @@ struct PlannerConfig {
   /// waits this long for a world that has it: the new household's COCO_WORLD can be late
   /// (lost in a flood, re-published every sim.world_period_s) [s]
   double world_wait_s = 3.0;
+  /// Every request writes the task it searched, after the streams, into this folder as PDDL
+  /// with integer action costs (domain.pddl, req<id>.problem.pddl, req<id>.plan: the plan
+  /// given, req<id>.json: its figures; task_export.h, docs/planner.md). "" = off. Relative to
+  /// the working directory; created if missing. Request ids repeat across episodes: give
+  /// each episode a folder of its own (coco_bench --export-tasks does).
+  std::string export_dir;
   void Read(core::ConfigReader& r);
 };
 

@@ -63,6 +63,8 @@ struct FocusedResult {
   int iterations = 0;
   int stream_calls = 0;
   int stream_failures = 0;
+  double search_s = 0.0;  ///< wall time in Search() over all iterations [s]
+  double ground_s = 0.0;  ///< wall time in Ground() over all iterations [s]
 };
 
 class FocusedSolver {
@@ -71,6 +73,14 @@ class FocusedSolver {
                 StreamEvaluator* evaluator);
   FocusedResult Solve(const std::vector<Fact>& init, const std::vector<Fact>& goal,
                       const FocusedOptions& options);
+  /// The real facts after Solve: the initial facts and those the evaluated stream calls
+  /// certified (the task over real objects that the streams made; task_export.h).
+  const std::vector<Fact>& real_facts() const { return real_facts_; }
+  /// The task of the search whose skeleton became the answer (real and optimistic facts;
+  /// optimistic objects keep their cost estimates) and that search's plan over it. Empty
+  /// when no plan was found.
+  const std::vector<Fact>& searched_facts() const { return searched_facts_; }
+  const std::vector<PlanStep>& searched_plan() const { return searched_plan_; }
 
  private:
   struct Instance {
@@ -97,6 +107,8 @@ class FocusedSolver {
   ObjectTable* objects_;
   StreamEvaluator* eval_;
   std::vector<Fact> real_facts_;
+  std::vector<Fact> searched_facts_;
+  std::vector<PlanStep> searched_plan_;
   std::vector<Instance> instances_;
   std::vector<int> producer_;  // object id -> optimistic instance (or -1)
   std::vector<int> level_;     // object id -> level

@@ -46,6 +46,8 @@ struct PlanResult {
   int stream_calls = 0;
   int stream_failures = 0;
   int64_t ompl_calls = 0;
+  double search_s = 0.0;            ///< of planning_time_s: in the task search [s]
+  double ground_s = 0.0;            ///< of planning_time_s: grounding the tasks [s]
 };
 
 class Planner {

@@ -109,5 +109,7 @@ struct ClassicalResult {
 };
 ClassicalResult SolveClassical(const Domain& domain, const Problem& problem,
                                const SearchOptions& options);
+/// The grounding half of SolveClassical (search not run).
+ClassicalResult GroundClassical(const Domain& domain, const Problem& problem);
 
 }  // namespace coco::planner
