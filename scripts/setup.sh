@@ -61,6 +61,17 @@ if ! "$ROOT/.venv/bin/python" -c "import matplotlib, sys; sys.exit(matplotlib.__
     --disable-pip-version-check install "matplotlib==$MPL_VERSION"
 fi
 
+# 2c. The planner's anchor (bench/planner_anchor/): Fast Downward (its binary ships inside the
+# PyPI package up-fast-downward) and unified-planning's plan validator, into .venv --------
+UP_FD_VERSION=1.0.0 UP_VERSION=1.3.0
+if ! "$ROOT/.venv/bin/python" -c "
+import sys, importlib.metadata as m
+sys.exit(m.version('up_fast_downward') != '$UP_FD_VERSION' or m.version('unified_planning') != '$UP_VERSION')" 2>/dev/null; then
+  run_step "Fast Downward (up-fast-downward $UP_FD_VERSION) and unified-planning $UP_VERSION into .venv" \
+    "$ROOT/.venv/bin/python" -m pip --disable-pip-version-check install \
+    "up-fast-downward==$UP_FD_VERSION" "unified-planning==$UP_VERSION"
+fi
+
 # 3. Build ---------------------------------------------------------------------------------
 if [ ! -f "$BUILD/build.ninja" ]; then
   run_step "cmake configure into $BUILD" cmake -S "$ROOT" -B "$BUILD" -G Ninja \
