@@ -1,4 +1,5 @@
 # Integration and end-to-end tests that start real processes.
+add_subdirectory(action_table)
 coco_script_test(NAME launch_supervisor
   COMMAND ${CMAKE_SOURCE_DIR}/tests/integration/launch_test.sh
   LABELS integration TIMEOUT 180)

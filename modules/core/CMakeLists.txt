@@ -6,6 +6,7 @@ coco_library(NAME coco_core
     src/camera.cpp
     src/util.cpp
     src/robot.cpp
+    src/actions.cpp
     src/cli.cpp
     src/llm_query.cpp
   DEPS Eigen3::Eigen yaml-cpp spdlog::spdlog CLI11::CLI11)

@@ -12,6 +12,7 @@ coco_library(NAME coco_planner
     src/config.cpp
     src/streams.cpp
     src/planner.cpp
+    src/plan_actions.cpp
     src/task_export.cpp
     src/service.cpp
   DEPS coco_core fcl coco::ompl Eigen3::Eigen spdlog::spdlog)

@@ -176,6 +176,8 @@ std::string HsrActions::Start(int64_t id, const core::Action& a) {
       act->send = Active::Send{act->steps[0].pub, act->steps[0].traj, now};
       break;
     }
+    default:  // a row of the action table (coco/core/actions.h) the HSR cannot do yet
+      return std::string("no HSR behaviour for action '") + core::ToString(a.kind) + "'";
   }
   active_ = std::move(act);
   return "";
@@ -203,10 +205,10 @@ void HsrActions::Finish(core::ActionOutcome outcome, const std::string& reason,
   r.reason = reason;
   r.duration_s = core::MonotonicSeconds() - active_->start_s;
   if (outcome == core::ActionOutcome::kSucceeded) {
-    const core::ActionKind kind = active_->action.kind;
+    const core::ActionSpec& spec = core::SpecOf(active_->action.kind);
     core::RobotState& s = measured_->state;
-    if (kind == core::ActionKind::kPick) s.held_object = active_->action.object;
-    if (kind == core::ActionKind::kPlace) s.held_object.clear();
+    if (spec.Has(core::kFlagPicks)) s.held_object = active_->action.object;
+    if (spec.Has(core::kFlagPlaces)) s.held_object.clear();
   }
   const int64_t id = active_->id;
   active_.reset();

@@ -10,17 +10,6 @@ double DetectCost(double bel, double c_a, double max_cost) {
   return bel > 0.0 ? std::min(max_cost, c_a / bel) : max_cost;
 }
 
-const char* ToString(ActionKind k) {
-  switch (k) {
-    case ActionKind::kMoveBase: return "move_base";
-    case ActionKind::kMoveHead: return "move_head";
-    case ActionKind::kDetect: return "detect";
-    case ActionKind::kPick: return "pick";
-    case ActionKind::kPlace: return "place";
-  }
-  return "unknown";
-}
-
 const char* ToString(ActionOutcome o) {
   switch (o) {
     case ActionOutcome::kRunning: return "running";

@@ -44,7 +44,8 @@ EstimatorServer::EstimatorServer(Session* session, const EstimatorConfig& cfg,
     After();
   });
   bus->Subscribe<coco_lcm::action_command_t>(kActionCommand, [this](const coco_lcm::action_command_t& m) {
-    if (m.kind != coco_lcm::action_command_t::PLACE) return;
+    const core::ActionSpec* spec = core::FindActionByWire(m.kind);
+    if (!spec || !spec->Has(core::kFlagPlaces)) return;  // the memory learns from places
     if (places_.size() >= kMaxPlaces) places_.erase(places_.begin());
     places_[m.command_id] = DecodeAction(m);
   });

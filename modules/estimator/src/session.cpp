@@ -78,7 +78,7 @@ void Session::SetTask(const std::vector<std::string>& task_objects,
 
 void Session::OnActionResult(const core::Action& action, const core::ActionResult& result,
                              double time_s) {
-  if (!memory_ || !known_ || action.kind != core::ActionKind::kPlace ||
+  if (!memory_ || !known_ || !core::SpecOf(action.kind).Has(core::kFlagPlaces) ||
       result.outcome != core::ActionOutcome::kSucceeded)
     return;
   const int s = known_->SurfaceIndex(action.surface);

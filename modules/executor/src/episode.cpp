@@ -89,7 +89,7 @@ void Episode::OnPlan(const core::Plan& plan, double now_s) {
   queue_.clear();
   for (const auto& a : plan.actions) {
     queue_.push_back(a);
-    if (a.kind == core::ActionKind::kDetect) break;  // execute up to and including it
+    if (core::SpecOf(a.kind).Has(core::kFlagObserves)) break;  // up to and including it
   }
   state_ = State::kExecuting;
   SendNext(now_s);
@@ -119,8 +119,9 @@ void Episode::OnActionStatus(int64_t command_id, const core::ActionResult& resul
            now_s);
     return;
   }
-  if (kind == core::ActionKind::kMoveBase) report_.base_distance += core::PathLength(in_flight_.path);
-  if (kind == core::ActionKind::kDetect) {
+  const core::ActionSpec& spec = core::SpecOf(kind);
+  if (spec.Has(core::kFlagMovesBase)) report_.base_distance += core::PathLength(in_flight_.path);
+  if (spec.Has(core::kFlagObserves)) {
     core::DetectRecord rec;
     rec.object = in_flight_.object;
     rec.surface = in_flight_.surface;
@@ -244,7 +245,10 @@ json ActionToJson(const core::Action& a) {
 
 core::Action ActionFromJson(const json& j) {
   core::Action a;
-  a.kind = static_cast<core::ActionKind>(j.at("kind").get<int>());
+  const core::ActionSpec* spec = core::FindActionByWire(j.at("kind").get<int>());
+  if (!spec) throw std::invalid_argument("action kind " + std::to_string(j.at("kind").get<int>()) +
+                                         " is not in the action table (coco/core/actions.h)");
+  a.kind = spec->kind;
   a.object = j.at("object");
   a.surface = j.at("surface");
   a.room = j.at("room");

@@ -15,39 +15,34 @@ std::string Fixed(double v, int digits) {
   return buf;
 }
 
-std::string Describe(const core::Action& a) {
+}  // namespace
+
+// Read from the action table (coco/core/actions.h): a row's flags say what the line shows; a
+// kind without a row throws (as the codec and the planner reject it).
+std::string DescribeAction(const core::Action& a) {
+  const core::ActionSpec& spec = core::SpecOf(a.kind);
   std::ostringstream os;
-  os << core::ToString(a.kind);
-  switch (a.kind) {
-    case core::ActionKind::kMoveBase:
-      if (!a.path.empty()) {
-        os << " to (" << Fixed(a.path.back().x, 2) << ", " << Fixed(a.path.back().y, 2) << ") "
-           << Fixed(core::PathLength(a.path), 1) << " m";
-      }
-      break;
-    case core::ActionKind::kMoveHead:
-      os << " pan " << Fixed(a.head_pan, 2) << " tilt " << Fixed(a.head_tilt, 2);
-      if (a.head_height_m > 0.0) os << " head " << Fixed(a.head_height_m, 2) << " m";
-      break;
-    case core::ActionKind::kDetect:
-      os << " " << a.object << " @ " << a.surface << " (" << a.room << ")";
-      // The belief DetectCost was charged for (the planner's c_a / bel, clipped): the
-      // belief itself, not 1 / cost, which is bel / c_a and wrong again under the clip.
-      if (a.belief > 0) os << " bel=" << Fixed(a.belief, 3);
-      if (a.cost > 0) os << " cost=" << Fixed(a.cost, 1);
-      if (a.head_height_m > 0.0) os << " head " << Fixed(a.head_height_m, 2) << " m";
-      break;
-    case core::ActionKind::kPick:
-      os << " " << a.object << " from " << a.surface;
-      break;
-    case core::ActionKind::kPlace:
-      os << " " << a.object << " on " << a.surface;
-      break;
+  os << spec.name;
+  if (spec.Has(core::kFlagMovesBase) && !a.path.empty()) {
+    os << " to (" << Fixed(a.path.back().x, 2) << ", " << Fixed(a.path.back().y, 2) << ") "
+       << Fixed(core::PathLength(a.path), 1) << " m";
   }
+  if (spec.Has(core::kFlagPanTilt))
+    os << " pan " << Fixed(a.head_pan, 2) << " tilt " << Fixed(a.head_tilt, 2);
+  if (spec.preposition[0] != '\0') {
+    os << " " << a.object << " " << spec.preposition << " " << a.surface;
+    if (spec.Has(core::kFlagRoom)) os << " (" << a.room << ")";
+  }
+  if (spec.Has(core::kFlagObserves)) {
+    // The belief DetectCost was charged for (the planner's c_a / bel, clipped): the belief
+    // itself, not 1 / cost, which is bel / c_a and wrong again under the clip.
+    if (a.belief > 0) os << " bel=" << Fixed(a.belief, 3);
+    if (a.cost > 0) os << " cost=" << Fixed(a.cost, 1);
+  }
+  if (spec.Has(core::kFlagHead) && a.head_height_m > 0.0)
+    os << " head " << Fixed(a.head_height_m, 2) << " m";
   return os.str();
 }
-
-}  // namespace
 
 Narrator::Narrator(std::string target, std::string artifacts_dir, std::ostream* out)
     : target_(std::move(target)), artifacts_(std::move(artifacts_dir)), out_(out) {
@@ -71,13 +66,13 @@ void Narrator::OnPlan(const core::Plan& plan) {
         << " s";
   if (!plan.reason.empty()) *out_ << " (" << plan.reason << ")";
   *out_ << std::endl;
-  for (const auto& a : plan.actions) *out_ << "           - " << Describe(a) << std::endl;
+  for (const auto& a : plan.actions) *out_ << "           - " << DescribeAction(a) << std::endl;
 }
 
 void Narrator::OnCommand(int64_t id, const core::Action& a) {
   if (commands_.count(id)) return;  // a re-send
   commands_[id] = a;
-  *out_ << "[step " << step_ << "] -> " << Describe(a) << std::endl;
+  *out_ << "[step " << step_ << "] -> " << DescribeAction(a) << std::endl;
 }
 
 void Narrator::OnStatus(int64_t id, const core::ActionResult& r) {

@@ -6,12 +6,14 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <cmath>
 #include <stdexcept>
 
 #include "coco/core/util.h"
 #include "coco/planner/focused.h"
 #include "coco/planner/task_export.h"
+#include "plan_actions.h"
 #include "streams.h"
 
 namespace coco::planner {
@@ -22,17 +24,6 @@ Heuristic ParseHeuristic(const std::string& s) {
   if (s == "hmax") return Heuristic::kHMax;
   if (s == "blind") return Heuristic::kBlind;
   return Heuristic::kHff;
-}
-
-void CheckSchema(const Domain& d, const std::string& name, size_t params) {
-  for (const auto& a : d.actions)
-    if (a.name == name) {
-      if (a.params.size() != params)
-        throw PddlError(d.source + ": action '" + name + "' must have " + std::to_string(params) +
-                        " parameters (the planner reads them by position)");
-      return;
-    }
-  throw PddlError(d.source + ": the planner needs action '" + name + "'");
 }
 
 // planner.export_dir: domain.pddl, req<id>.problem.pddl, req<id>.plan, req<id>.json. A write
@@ -82,10 +73,7 @@ Planner::Planner(const core::Household& known, const PlannerConfig& config,
     : known_(known), cfg_(config), cam_(camera), robot_(robot), vis_(visibility) {
   domain_ = LoadDomain(cfg_.domain_file);
   streams_ = LoadStreams(cfg_.stream_file, &domain_);
-  CheckSchema(domain_, "move_base", 3);
-  CheckSchema(domain_, "detect", 7);
-  CheckSchema(domain_, "pick", 5);
-  CheckSchema(domain_, "place", 5);
+  CheckDomainActions(domain_);
   for (const char* f : {"detectcost", "movecost"})
     if (!domain_.functions.count(f))
       throw PddlError(domain_.source + ": the planner needs function '" + f + "'");
@@ -262,38 +250,12 @@ PlanResult Planner::Solve(const PlanRequest& req, const core::BeliefState& belie
   res.status = PlanStatus::kSolved;
   res.reason = fr.reason;  // "" or why the search stopped early with its best plan
   res.total_cost = fr.cost;
-  for (const auto& step : fr.plan) {
-    const std::string& name = domain_.actions[step.schema].name;
-    const auto& a = step.args;
-    core::Action act;
-    act.cost = step.cost;
-    auto set_place = [&](int point_obj, int surf) {
-      act.object = req.target_object;
-      const int si = ev.At(surf).index;
-      act.surface = h.surfaces[si].name;
-      act.room = h.surfaces[si].room;
-      act.target = ev.At(point_obj).point;
-    };
-    if (name == "move_base") {
-      act.kind = core::ActionKind::kMoveBase;
-      act.path = ev.At(a[2]).path;
-    } else if (name == "detect") {
-      act.kind = core::ActionKind::kDetect;
-      set_place(a[3], a[1]);
-      act.head_pan = ev.At(a[5]).pan;
-      act.head_tilt = ev.At(a[5]).tilt;
-      act.head_height_m = ev.At(a[5]).height;
-      // The bel(x_r, x_s) the cost was charged for (core::DetectCost), reported by the executor.
-      act.belief = bel ? bel->SurfaceJoint(h, ev.At(a[1]).index) : 0.0;
-    } else if (name == "pick") {
-      act.kind = core::ActionKind::kPick;
-      set_place(a[1], a[2]);
-    } else {
-      act.kind = core::ActionKind::kPlace;
-      set_place(a[1], a[2]);
-    }
-    res.actions.push_back(std::move(act));
-  }
+  const std::function<const Payload&(int)> at = [&ev](int id) -> const Payload& {
+    return ev.At(id);
+  };
+  for (const auto& step : fr.plan)
+    res.actions.push_back(StepAction(domain_.actions[step.schema].name, step.args, step.cost, at,
+                                     h, req.target_object, bel));
   return finish();
 }
 

@@ -171,9 +171,19 @@ coco_lcm::action_command_t EncodeAction(const core::Action& a, int64_t command_i
   return m;
 }
 
+// The wire values are the action table's (coco/core/actions.h): one definition, checked here
+// against the message's constants.
+static_assert(static_cast<int>(core::ActionKind::kMoveBase) == coco_lcm::action_command_t::MOVE_BASE);
+static_assert(static_cast<int>(core::ActionKind::kMoveHead) == coco_lcm::action_command_t::MOVE_HEAD);
+static_assert(static_cast<int>(core::ActionKind::kDetect) == coco_lcm::action_command_t::DETECT);
+static_assert(static_cast<int>(core::ActionKind::kPick) == coco_lcm::action_command_t::PICK);
+static_assert(static_cast<int>(core::ActionKind::kPlace) == coco_lcm::action_command_t::PLACE);
+
 core::Action DecodeAction(const coco_lcm::action_command_t& m) {
-  if (m.kind < 1 || m.kind > 5) {
-    throw InvalidMessage("field kind has unknown value " + std::to_string(m.kind));
+  const core::ActionSpec* spec = core::FindActionByWire(m.kind);
+  if (!spec) {
+    throw InvalidMessage("field kind has unknown value " + std::to_string(m.kind) +
+                         " (not in the action table, coco/core/actions.h)");
   }
   CheckCount(m.num_waypoints, m.path.size(), "path");
   core::Action a;
@@ -199,8 +209,8 @@ core::Action DecodeAction(const coco_lcm::action_command_t& m) {
   CheckFinite(m.belief, "belief");
   a.belief = m.belief;
   a.timeout_s = m.timeout_s;
-  if (a.kind == core::ActionKind::kMoveBase && a.path.empty()) {
-    throw InvalidMessage("field path is empty for move_base");
+  if (spec->Has(core::kFlagMovesBase) && a.path.empty()) {
+    throw InvalidMessage(std::string("field path is empty for ") + spec->name);
   }
   return a;
 }

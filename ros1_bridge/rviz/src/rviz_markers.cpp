@@ -250,7 +250,7 @@ nav_msgs::Path PlanPath(const core::Plan& plan, const std::string& frame, const 
   path.header.frame_id = frame;
   path.header.stamp = stamp;
   for (const core::Action& act : plan.actions) {
-    if (act.kind != core::ActionKind::kMoveBase) continue;
+    if (!core::SpecOf(act.kind).Has(core::kFlagMovesBase)) continue;
     for (const core::Pose2& w : act.path) {
       if (!path.poses.empty()) {
         const auto& last = path.poses.back().pose;
@@ -275,8 +275,9 @@ std::optional<core::CameraPose> NextDetectView(const core::Plan& plan,
   std::optional<core::Pose2> base;
   if (robot) base = robot->base;
   for (const core::Action& act : plan.actions) {
-    if (act.kind == core::ActionKind::kMoveBase && !act.path.empty()) base = act.path.back();
-    if (act.kind != core::ActionKind::kDetect) continue;
+    const core::ActionSpec& spec = core::SpecOf(act.kind);
+    if (spec.Has(core::kFlagMovesBase) && !act.path.empty()) base = act.path.back();
+    if (!spec.Has(core::kFlagObserves)) continue;
     const double height =
         act.head_height_m > 0.0 ? act.head_height_m : (robot ? robot->head_height_m : -1.0);
     if (!base || height <= 0.0) return std::nullopt;
@@ -292,7 +293,7 @@ MarkerArray PlanMarkers(const core::Plan& plan, const std::optional<core::RobotS
   if (const auto view = NextDetectView(plan, robot, cam)) {
     const core::Action* detect = nullptr;
     for (const core::Action& act : plan.actions)
-      if (act.kind == core::ActionKind::kDetect) {
+      if (core::SpecOf(act.kind).Has(core::kFlagObserves)) {
         detect = &act;
         break;
       }

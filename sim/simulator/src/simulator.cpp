@@ -141,7 +141,10 @@ ExecutedAction Simulator::Execute(const core::Action& a) {
     }
     case core::ActionKind::kPick: out.result = Pick(a); break;
     case core::ActionKind::kPlace: out.result = Place(a); break;
-    default: out.result = Fail("unknown action kind " + std::to_string(static_cast<int>(a.kind)));
+    default:  // a row of the action table (coco/core/actions.h) the simulator cannot do
+      out.result = Fail("no simulator behaviour for action kind " +
+                        std::to_string(static_cast<int>(a.kind)) + " (" + core::ToString(a.kind) +
+                        ")");
   }
   sim_time_s_ += out.result.duration_s;
   if (out.observation) out.observation->time_s = sim_time_s_;

@@ -197,7 +197,7 @@ InProcessResult HouseholdRun::RunTask(const InProcessOptions& opt, const AnswerF
       std::string steps;
       for (const auto& a : plan.actions) {
         steps += std::string(" ") + core::ToString(a.kind);
-        if (a.kind == core::ActionKind::kDetect) steps += "(" + a.surface + ")";
+        if (core::SpecOf(a.kind).Has(core::kFlagObserves)) steps += "(" + a.surface + ")";
       }
       emit("plan " + std::to_string(plan.request_id) + ": " + core::ToString(plan.status) + steps);
       manager.OnPlan(plan, clock);
@@ -207,7 +207,7 @@ InProcessResult HouseholdRun::RunTask(const InProcessOptions& opt, const AnswerF
       bool repeated = false;
       const sim::ExecutedAction ex = simulator.ExecuteOnce(ae.id, ae.action, &repeated);
       clock = simulator.sim_time_s();
-      if (!repeated && ae.action.kind == core::ActionKind::kMoveBase && !target_seen)
+      if (!repeated && core::SpecOf(ae.action.kind).Has(core::kFlagMovesBase) && !target_seen)
         ++out.moves_before_found;
       manager.OnRobotState(simulator.state(), clock);
       if (ex.observation) {

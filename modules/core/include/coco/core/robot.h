@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "coco/core/actions.h"
 #include "coco/core/camera.h"
 #include "coco/core/geometry.h"
 
@@ -23,9 +24,7 @@ struct RobotState {
   std::string held_object;  ///< "" if the gripper is empty
 };
 
-/// Numeric values equal the action_command_t constants.
-enum class ActionKind : int8_t { kMoveBase = 1, kMoveHead = 2, kDetect = 3, kPick = 4, kPlace = 5 };
-const char* ToString(ActionKind k);
+// ActionKind and its table (wire value, PDDL name, what it does): coco/core/actions.h.
 
 struct Action {
   ActionKind kind = ActionKind::kMoveBase;

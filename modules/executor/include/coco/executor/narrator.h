@@ -15,6 +15,10 @@
 
 namespace coco::executor {
 
+/// One line for an action ("detect apple @ table (kitchen) bel=0.500 cost=2.0"), read from the
+/// action table; throws std::invalid_argument for a kind without a row.
+std::string DescribeAction(const core::Action& a);
+
 class Narrator {
  public:
   /// Draws the belief of `object` to `png_path` (e.g. with modules/render).
