@@ -190,7 +190,7 @@ render:
 planner:
   domain_file: config/pddl/domain.pddl   # relative to the working directory
   stream_file: config/pddl/stream.pddl
-  heuristic: hff                # hff, hadd, hmax or blind
+  heuristic: hff                # hff, hadd, hmax or blind (hmax: optimal A*, docs/planner.md)
   search_weight: 1.0            # weighted A*: f = g + w h (< 0: greedy best-first)
   default_time_budget_s: 10.0   # when a request gives none (SS-Replan: 10 s per call)
   detect_cost_scale: 8.0        # c_a of DetectCost = c_a / bel(x_r, x_s), in MoveCost units

@@ -13,7 +13,11 @@ namespace coco::planner {
 struct PlannerConfig {
   std::string domain_file = "config/pddl/domain.pddl";  ///< relative to the working dir
   std::string stream_file = "config/pddl/stream.pddl";
-  std::string heuristic = "hff";    ///< hff, hadd, hmax or blind
+  /// hff, hadd, hmax or blind. h_FF is not admissible: on the tasks it searched its plans were
+  /// up to 39 % above Fast Downward's optimum, h_max's optimal at the same search time
+  /// (docs/planner.md, "Measured against Fast Downward"); the switch waits for the paired
+  /// benchmark of what it does to episodes.
+  std::string heuristic = "hff";
   double search_weight = 1.0;       ///< weighted A*: f = g + w h (< 0: greedy best-first)
   double default_time_budget_s = 10.0;  ///< used when a request gives no budget [s]
   /// c_a of DetectCost = c_a / bel(x_r, x_s) (Sec. II), in the unit of MoveCost (1 + metres
