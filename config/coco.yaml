@@ -181,7 +181,7 @@ render:
 planner:
   domain_file: config/pddl/domain.pddl   # relative to the working directory
   stream_file: config/pddl/stream.pddl
-  heuristic: hff                # hff, hadd, hmax or blind
+  heuristic: hff                # hff, hadd, hmax or blind (hmax: optimal A*, docs/planner.md)
   search_weight: 1.0            # weighted A*: f = g + w h (< 0: greedy best-first)
   default_time_budget_s: 10.0   # when a request gives none (SS-Replan: 10 s per call)
   vis_min_dist_m: 0.5           # inverse-visibility ring around the belief pose
@@ -209,6 +209,7 @@ planner:
   sample_candidates: 4          # valid base samples per call; the nearest is kept
   belief_wait_s: 0.5            # node: wait this long for a belief newer than the request's
   world_wait_s: 3.0             # node: ... and this long for a world that has its goal surface
+  export_dir: ""                # write each request's task as PDDL here ("" = off; docs/planner.md)
 
 detect_cost:                    # DetectCost = min(max, c_a / bel) (Sec. II): planner and estimator
   c_a: 8.0                      # in MoveCost units (1 + metres driven); apartment: 8-12 reproduce

@@ -4,11 +4,16 @@ coco_library(NAME coco_planner
   SOURCES
     src/pddl.cpp
     src/strips.cpp
+    src/search.cpp
     src/focused.cpp
     src/collision.cpp
     src/geodesic.cpp
     src/motion.cpp
+    src/config.cpp
+    src/streams.cpp
     src/planner.cpp
+    src/plan_actions.cpp
+    src/task_export.cpp
     src/service.cpp
   DEPS coco_core fcl coco::ompl Eigen3::Eigen spdlog::spdlog)
 
@@ -18,6 +23,8 @@ coco_gtest(NAME planner_test
     test/strips_test.cpp
     test/focused_test.cpp
     test/planner_test.cpp
+    test/planner_geometry_test.cpp
+    test/task_export_test.cpp
   DEPS coco_planner coco_visibility
   LABELS unit)
 

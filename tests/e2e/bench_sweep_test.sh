@@ -18,7 +18,26 @@ cd "$ROOT"
 rm -rf "$OUT"; mkdir -p "$OUT"
 fail() { echo "FAIL: $*"; exit 1; }
 
-ARGS=(--housekeep "$HK" --layouts 4r8s,6r12s --problems 5 --methods all --jobs 2)
+# The real offline model servers (Gemma, MiniLM) on ports of the test's own, so the MCQA rows
+# are answered (coco_bench --max-fallbacks defaults to 0: no plausible uniform rows).
+LLM_PORT=18181 EMBED_PORT=18182
+modules/llm/model_servers/run_model_servers.sh --llm-port $LLM_PORT --embed-port $EMBED_PORT \
+  --wait-ready >"$OUT/servers.log" 2>&1 &
+SERVERS=$!
+trap 'kill -TERM $SERVERS 2>/dev/null; wait $SERVERS 2>/dev/null' EXIT
+for _ in $(seq 1 240); do
+  curl -sf http://127.0.0.1:$LLM_PORT/health >/dev/null && curl -sf http://127.0.0.1:$EMBED_PORT/health >/dev/null && break
+  kill -0 $SERVERS 2>/dev/null || { cat "$OUT/servers.log"; fail "the model servers exited"; }
+  sleep 0.5
+done
+cat >"$OUT/servers.yaml" <<YAML
+# bench_sweep_test: the model servers it started
+llm:
+  completions_base_url: "http://127.0.0.1:$LLM_PORT/v1"
+  embeddings_base_url: "http://127.0.0.1:$EMBED_PORT/v1"
+YAML
+ARGS=(--housekeep "$HK" --config config/coco.yaml --config "$OUT/servers.yaml"
+      --layouts 4r8s,6r12s --problems 5 --methods all --jobs 2)
 N_METHODS=10  # baseline comodel mcqa mcqa_comodel lgbu mcqa_lgbu oracle human_prior human_comodel human_answers
 EXPECT=$((2 * 5 * N_METHODS))
 
@@ -151,12 +170,14 @@ grep -q "## Table II" "$OUT/merged/summary.md" || fail "merge wrote no summary"
 [[ -s "$OUT/merged/fig3_time_6r12s.png" && -s "$OUT/merged/fig3_time_6r12s.svg" ]] || fail "merge wrote no figures"
 
 echo "== adversarial"
-"$BIN" --housekeep "$HK" --layouts 6r12s --problems 1 --methods baseline,mcqa_comodel --adversarial \
+"$BIN" --housekeep "$HK" --config config/coco.yaml --config "$OUT/servers.yaml" --layouts 6r12s \
+  --problems 1 --methods baseline,mcqa_comodel --adversarial \
   --out "$OUT/adv" 2>"$OUT/adv.log" || fail "adversarial run failed"
 for ext in png svg pdf; do [[ -s "$OUT/adv/fig6_adversarial.$ext" ]] || fail "fig6_adversarial.$ext missing"; done
 
 echo "== scenario"
-"$BIN" --scenario config/scenarios/hsr_apartment.yaml --methods baseline,comodel,mcqa_comodel \
+"$BIN" --scenario config/scenarios/hsr_apartment.yaml --config config/coco.yaml --config "$OUT/servers.yaml" \
+  --methods baseline,comodel,mcqa_comodel \
   >"$OUT/scenario.txt" 2>"$OUT/scenario.log" || { cat "$OUT/scenario.log"; fail "scenario failed"; }
 cat "$OUT/scenario.txt"
 for m in "Baseline:" "Co-Model:" "MCQA with Co-Model:"; do

@@ -72,7 +72,7 @@ for _ in $(seq 1 100); do sinfo -h -o %T 2>/dev/null | grep -q idle && break; sl
 sinfo -h -o %T | grep -q idle || fail "the node did not come up"
 echo "== slurm up: $(sinfo -h -o '%P %D %T')"
 
-ARGS=(--housekeep "$HK" --layouts 4r8s --problems 4 --methods baseline,mcqa,oracle --jobs 1)
+ARGS=(--housekeep "$HK" --layouts 4r8s --problems 4 --methods baseline,mcqa,oracle --jobs 1 --variant standin_q1)
 cd "$ROOT"
 t0=$(date +%s)
 ids="$(bench/slurm/submit.sh --shards 3 --out "$T/sweep" --servers standin --config config/standin.yaml -- "${ARGS[@]}")"
