@@ -38,6 +38,7 @@ llm:
   backoff_initial_s: 0.25      # doubled per retry, jittered (seeded); Retry-After honoured
   backoff_max_s: 8.0
   max_concurrency: 2           # HTTP requests in flight
+  max_reply_bytes: 4194304    # [bytes] a longer reply is refused as it arrives (a hostile server)
   seed: 1
   # Priors (Sec. III-A): cloze scoring for small local models, mcqa (lettered) for GPT-4o.
   # prior_source (docs/priors.md): calibrated = the model's answer and the train split's base

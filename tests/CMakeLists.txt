@@ -29,6 +29,9 @@ coco_script_test(NAME e2e_equivalence
   COMMAND ${CMAKE_SOURCE_DIR}/tests/e2e/equivalence_test.sh comodel LABELS e2e TIMEOUT 900)
 coco_script_test(NAME e2e_log_replay
   COMMAND ${CMAKE_SOURCE_DIR}/tests/e2e/log_replay_test.sh mcqa_comodel LABELS e2e TIMEOUT 900)
+# The chaos soak's bad network (root): loss, delay, duplication and reordering as asked.
+coco_script_test(NAME netem
+  COMMAND ${CMAKE_SOURCE_DIR}/tests/integration/netem_test.sh LABELS integration TIMEOUT 120)
 coco_script_test(NAME malformed_messages
   COMMAND ${CMAKE_SOURCE_DIR}/tests/integration/malformed_messages_test.sh LABELS integration TIMEOUT 180)
 coco_script_test(NAME e2e_fault_injection

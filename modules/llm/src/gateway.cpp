@@ -90,6 +90,7 @@ Gateway::Gateway(LlmConfig cfg) : cfg_(std::move(cfg)) {
   h.backoff_initial_s = cfg_.backoff_initial_s;
   h.backoff_max_s = cfg_.backoff_max_s;
   h.max_concurrency = cfg_.max_concurrency;
+  h.max_reply_bytes = cfg_.max_reply_bytes;
   h.seed = static_cast<uint64_t>(cfg_.seed);
   h.api_key_env = cfg_.api_key_env;
   http_ = std::make_unique<HttpClient>(h);

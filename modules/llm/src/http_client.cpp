@@ -18,8 +18,19 @@ void GlobalInitOnce() {
   if (rc != CURLE_OK) throw std::runtime_error("curl_global_init failed");
 }
 
+struct BodyState {
+  std::string* body = nullptr;
+  int64_t max_bytes = 0;
+  bool too_large = false;
+};
+
 size_t WriteBody(char* data, size_t size, size_t n, void* user) {
-  static_cast<std::string*>(user)->append(data, size * n);
+  auto* st = static_cast<BodyState*>(user);
+  if (static_cast<int64_t>(st->body->size() + size * n) > st->max_bytes) {
+    st->too_large = true;
+    return 0;  // curl aborts the transfer (CURLE_WRITE_ERROR)
+  }
+  st->body->append(data, size * n);
   return size * n;
 }
 
@@ -53,6 +64,7 @@ const char* ToString(HttpStatus s) {
     case HttpStatus::kConnectFailed: return "connect_failed";
     case HttpStatus::kTimeout: return "timeout";
     case HttpStatus::kTransportError: return "transport_error";
+    case HttpStatus::kReplyTooLarge: return "reply_too_large";
   }
   return "?";
 }
@@ -95,6 +107,7 @@ HttpResponse HttpClient::PostOnce(const std::string& url, const std::string& bod
     return r;
   }
   HeaderState hs;
+  BodyState bs{&r.body, cfg_.max_reply_bytes, false};
   curl_slist* headers = nullptr;
   headers = curl_slist_append(headers, "Content-Type: application/json");
   std::string auth;
@@ -107,7 +120,9 @@ HttpResponse HttpClient::PostOnce(const std::string& url, const std::string& bod
   curl_easy_setopt(h, CURLOPT_POSTFIELDS, body.data());
   curl_easy_setopt(h, CURLOPT_POSTFIELDSIZE, static_cast<long>(body.size()));
   curl_easy_setopt(h, CURLOPT_WRITEFUNCTION, WriteBody);
-  curl_easy_setopt(h, CURLOPT_WRITEDATA, &r.body);
+  curl_easy_setopt(h, CURLOPT_WRITEDATA, &bs);
+  // A declared Content-Length above the bound is refused before the body comes.
+  curl_easy_setopt(h, CURLOPT_MAXFILESIZE_LARGE, static_cast<curl_off_t>(cfg_.max_reply_bytes));
   curl_easy_setopt(h, CURLOPT_HEADERFUNCTION, ReadHeader);
   curl_easy_setopt(h, CURLOPT_HEADERDATA, &hs);
   curl_easy_setopt(h, CURLOPT_NOSIGNAL, 1L);  // required with threads
@@ -131,7 +146,14 @@ HttpResponse HttpClient::PostOnce(const std::string& url, const std::string& bod
     }
   } else {
     const std::string detail = errbuf[0] ? errbuf : curl_easy_strerror(rc);
-    if (rc == CURLE_OPERATION_TIMEDOUT) {
+    if (bs.too_large || rc == CURLE_FILESIZE_EXCEEDED) {
+      r.status = HttpStatus::kReplyTooLarge;
+      r.reason = "reply from " + url + " exceeds llm.max_reply_bytes (" +
+                 std::to_string(cfg_.max_reply_bytes) + " bytes): refused after " +
+                 std::to_string(r.body.size()) + " bytes";
+      r.body.clear();
+      r.body.shrink_to_fit();
+    } else if (rc == CURLE_OPERATION_TIMEDOUT) {
       r.status = HttpStatus::kTimeout;
       r.reason = "timeout after " + std::to_string(cfg_.request_timeout_s) + " s on " + url +
                  " (" + detail + ")";

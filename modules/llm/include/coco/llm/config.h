@@ -29,6 +29,9 @@ struct LlmConfig {
   double backoff_initial_s = 0.25;  ///< first retry delay [s], doubled per attempt
   double backoff_max_s = 8.0;       ///< cap on any retry delay, Retry-After included [s]
   int max_concurrency = 2;          ///< HTTP requests in flight at once (2 cores here)
+  /// Largest reply body accepted [bytes]: a longer one is refused as it arrives, naming the
+  /// URL (a server streaming without end must not exhaust memory). Replies here are <= ~100 kB.
+  int64_t max_reply_bytes = 4 << 20;
   int seed = 1;                     ///< seeds backoff jitter and the model's sampler
 
   // --- priors (Sec. III-A) ---

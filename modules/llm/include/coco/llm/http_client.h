@@ -1,6 +1,11 @@
 // A small JSON-over-HTTP POST client on libcurl: timeouts, retries with exponential backoff and
 // seeded jitter on HTTP 429/5xx (Retry-After honoured, capped), and a concurrency limit.
 //
+// Every reply is bounded: a body longer than `max_reply_bytes` is refused as it arrives
+// (kReplyTooLarge, the reason names the URL and the bound), so a broken or hostile server that
+// streams without end cannot exhaust the robot's memory; one that trickles byte by byte is
+// bounded by `request_timeout_s` (kTimeout, with the bytes received).
+//
 // The API key is read from the environment variable named in the config once, sent only as
 // an Authorization header, and scrubbed from every reason string this class produces.
 #pragma once
@@ -21,6 +26,8 @@ struct HttpConfig {
   double backoff_initial_s = 0.25;  ///< [s]
   double backoff_max_s = 8.0;       ///< [s], also caps Retry-After
   int max_concurrency = 2;
+  /// Largest reply body accepted [bytes]; llama-server's largest reply here is ~100 kB.
+  int64_t max_reply_bytes = 4 << 20;
   uint64_t seed = 1;
   std::string api_key_env;  ///< env var NAME ("" = no Authorization header)
 };
@@ -31,6 +38,7 @@ enum class HttpStatus {
   kConnectFailed,   ///< refused / unreachable / DNS
   kTimeout,         ///< connect or request timeout
   kTransportError,  ///< any other libcurl error
+  kReplyTooLarge,   ///< the body passed max_reply_bytes: refused, not retried
 };
 const char* ToString(HttpStatus s);
 
