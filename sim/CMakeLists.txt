@@ -16,7 +16,7 @@ endif()
 # main() in coco_sim_node.cpp.
 coco_library(NAME coco_sim_node_lib
   SOURCES node/src/sim_node.cpp
-  DEPS coco_simulator coco_transport spdlog::spdlog)
+  DEPS coco_simulator coco_transport spdlog::spdlog nlohmann_json::nlohmann_json)
 target_include_directories(coco_sim_node_lib PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/node/include>)
 install(DIRECTORY node/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

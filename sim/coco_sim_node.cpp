@@ -4,7 +4,7 @@
 // Simulation control: COCO_SIM_SCENARIO loads another household without a restart.
 //
 //   coco_sim --config config/coco.yaml --layout config/scenarios/hsr_apartment.yaml
-//            [--lcm-url URL]
+//            [--lcm-url URL] [--state FILE]   (FILE: the household a restart comes back to)
 #include <CLI/CLI.hpp>
 
 #include "coco/core/cli.h"
@@ -23,7 +23,8 @@ namespace {
 
 using namespace coco;
 
-int Run(const std::string& config_path, const std::string& layout_path, const std::string& url) {
+int Run(const std::string& config_path, std::string layout_path, const std::string& url,
+        const std::string& state_path) {
   auto root = core::ConfigReader::FromFile(config_path);
   uint64_t seed = 1;
   root.Get("seed", &seed);
@@ -35,6 +36,11 @@ int Run(const std::string& config_path, const std::string& layout_path, const st
   core::ReadSection(root, "robot", &robot);
   root.FinishSections(core::KnownConfigSections());
 
+  if (const auto restored = sim::SimNode::ReadScenarioState(state_path)) {
+    spdlog::info("restored scenario {} ('{}') from {}", restored->request_id,
+                 restored->layout_name, state_path);
+    layout_path = restored->layout_path;  // the household it was in before the restart
+  }
   const core::Household truth = core::LoadLayout(layout_path);
   sim::Simulator simulator(truth, cfg, camera, robot,
                            core::DeriveSeed(seed, "sim"));
@@ -45,10 +51,12 @@ int Run(const std::string& config_path, const std::string& layout_path, const st
   node.set_realtime_factor(cfg.realtime_factor);
   // New households on COCO_SIM_SCENARIO (soak tests): same config; the seed is derived from
   // the household's name so a household behaves the same whenever it is loaded.
-  node.EnableScenarios([&](const core::Household& h) {
-    return std::make_unique<sim::Simulator>(h, cfg, camera, robot,
-                                            core::DeriveSeed(seed, "sim:" + h.name));
-  });
+  node.EnableScenarios(
+      [&](const core::Household& h) {
+        return std::make_unique<sim::Simulator>(h, cfg, camera, robot,
+                                                core::DeriveSeed(seed, "sim:" + h.name));
+      },
+      state_path);
   loop.AddTimer(cfg.world_period_s, [&] { node.PublishWorld(); });
   loop.AddTimer(cfg.robot_state_period_s, [&] { node.PublishRobotState(); });
   node.PublishWorld();
@@ -66,10 +74,12 @@ int main(int argc, char** argv) {
   app.add_option("--config", config_path, "config file (seed, sim, camera, robot sections)");
   app.add_option("--layout", layout, "layout YAML with ground-truth objects")->required();
   app.add_option("--lcm-url", url, "LCM provider URL (default: $LCM_DEFAULT_URL)");
+  std::string state;
+  app.add_option("--state", state, "scenario state: a restart comes back to the household last loaded");
   COCO_CLI_PARSE(app, argc, argv);
   try {
     coco::core::InitLogging("coco_sim");
-    return Run(config_path, layout, url);
+    return Run(config_path, layout, url, state);
   } catch (const std::exception& e) {
     std::cerr << "coco_sim: " << e.what() << "\n";
     return coco::core::ExitCodeFor(e);

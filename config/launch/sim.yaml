@@ -10,9 +10,12 @@ env:
 grace_s: 5.0
 defaults:
   restart: on-failure
-  max_restarts: 5
+  max_restarts: 5               # restarts in a row that ran less than reset_after_s
   backoff: {initial_s: 0.5, max_s: 5.0, reset_after_s: 30.0}
   required: true
+  # The watchdog (LCM nodes heartbeat every second): silent this long = hung or paused, so
+  # SIGKILL and restart. Above the longest blocking call (a plan: planner.plan_budget_s 5 s).
+  heartbeat_timeout_s: 20.0
 processes:
   # Records every channel of the run (replay with lcm-logplayer, or tests/e2e/log_replay_test.sh).
   - name: logger
@@ -28,8 +31,9 @@ processes:
     command: ${BUILD}/bin/coco_llm_gateway --config ${env:COCO_CONFIG:-config/coco.yaml}
     ready: {heartbeat: true, timeout_s: 30}
   - name: sim
-    command: ${BUILD}/bin/coco_sim --config ${env:COCO_CONFIG:-config/coco.yaml} --layout ${env:COCO_SCENARIO:-config/scenarios/hsr_apartment.yaml}
+    command: ${BUILD}/bin/coco_sim --config ${env:COCO_CONFIG:-config/coco.yaml} --layout ${env:COCO_SCENARIO:-config/scenarios/hsr_apartment.yaml} --state ${env:COCO_STATE:-build/state/sim}/sim.json
     ready: {heartbeat: true, timeout_s: 30}
+    heartbeat_timeout_s: 40.0   # a paced action (sim.realtime_factor) blocks its loop up to 30 s
   - name: estimator
     command: ${BUILD}/bin/coco_estimator --config ${env:COCO_CONFIG:-config/coco.yaml} --method ${env:COCO_METHOD:-mcqa_comodel} --snapshot ${env:COCO_STATE:-build/state/sim}/estimator.snapshot
     ready: {heartbeat: true, timeout_s: 30}

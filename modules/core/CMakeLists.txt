@@ -25,4 +25,5 @@ coco_gtest(NAME core_test
     test/config_test.cpp
     test/household_test.cpp
     test/camera_test.cpp
+    test/util_test.cpp
   DEPS coco_core)

@@ -27,6 +27,8 @@ import sys
 import threading
 import time
 
+import coco_chaos
+
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 CLK_TCK = os.sysconf("SC_CLK_TCK")
 # Every channel the stack subscribes to (coco_flood --channel takes these).
@@ -165,11 +167,19 @@ def cmd_run(args):
             return 2
     state = os.path.abspath(args.state or os.path.join(build, "state", "soak"))
     out = os.path.abspath(args.out or os.path.join(build, "artifacts", "soak"))
+    try:
+        chaos = coco_chaos.plan_from_args(args, build)
+    except ValueError as e:
+        log(str(e))
+        return 2
+    # Where the stack keeps its state (snapshots, episode, LLM cache, recording): the state
+    # folder, or with --chaos --disk-mb a small tmpfs in it that the chaos fills.
+    sdir = os.path.join(state, "disk") if chaos and chaos["disk_mb"] > 0 else state
     # A fresh state every run except the households (deterministic from the seed) and the
     # cache copy (a warm cache is what a robot that works all day has).
     for sub in ["lcmlog", "run"]:
         shutil.rmtree(os.path.join(state, sub), ignore_errors=True)
-    for f in ["estimator.snapshot", "executor.json"]:
+    for f in ["estimator.snapshot", "executor.json", "sim.json"]:
         if os.path.exists(os.path.join(state, f)):
             os.remove(os.path.join(state, f))
     shutil.rmtree(out, ignore_errors=True)
@@ -180,6 +190,23 @@ def cmd_run(args):
     if not os.path.exists(cache) and os.path.exists(src_cache):
         shutil.copyfile(src_cache, cache)
         log("cache: copied %s to %s" % (src_cache, cache))
+    disk = None
+    if sdir != state:
+        size = (os.path.getsize(cache) if os.path.exists(cache) else 0) + chaos["disk_mb"] * 2**20
+        disk = coco_chaos.StateDisk(sdir, size)
+        disk.mount()
+        if os.path.exists(cache):
+            shutil.copyfile(cache, os.path.join(sdir, "llm_cache.sqlite"))
+        cache = os.path.join(sdir, "llm_cache.sqlite")
+        os.makedirs(os.path.join(sdir, "lcmlog"), exist_ok=True)
+    try:
+        return run_stack(args, build, state, sdir, out, cache, chaos)
+    finally:
+        if disk:
+            disk.unmount()
+
+
+def run_stack(args, build, state, sdir, out, cache, chaos):
     households = make_households(args, build, os.path.join(state, "households"))
     tasks = make_tasks(args, households)
     cfg = os.path.join(state, "soak.yaml")
@@ -189,17 +216,19 @@ def cmd_run(args):
         if ch not in FLOOD_CHANNELS:
             log("--flood: unknown channel %s (one of %s, or all)" % (ch, ",".join(FLOOD_CHANNELS)))
             return 2
-    plan = {"build": build, "state": state, "out": out, "tasks": tasks, "flood": flood,
+    plan = {"build": build, "state": state, "sdir": sdir, "out": out, "tasks": tasks, "flood": flood,
             "flood_s": args.flood_s, "flood_after": args.flood_after, "seed": args.seed,
             "sample_period_s": args.sample_period_s, "task_timeout_s": args.task_timeout_s,
             "baseline_task": args.baseline_task, "status_file": os.path.join(state, "run", "soak.status.json"),
-            "launch_log": os.path.join(out, "launch.log"), "lcmlog": os.path.join(state, "lcmlog", "run.lcmlog.0")}  # --rotate writes FILE.0
+            "launch_log": os.path.join(out, "launch.log"),
+            "lcmlog": os.path.join(sdir, "lcmlog", "run.lcmlog.0"),  # --rotate writes FILE.0
+            "chaos": chaos, "disk": sdir if sdir != state else None}
     plan_path = os.path.join(state, "plan.json")
     with open(plan_path, "w") as f:
         json.dump(plan, f, indent=1)
     launch = os.path.join(state, "soak.launch.yaml")
-    write_launch(os.path.join(ROOT, "config/launch/sim.yaml"), launch, state, out, plan_path, args.logger_split_mb)
-    env = dict(os.environ, COCO_CONFIG=cfg, COCO_METHOD=args.method, COCO_STATE=state,
+    write_launch(os.path.join(ROOT, "config/launch/sim.yaml"), launch, sdir, out, plan_path, args.logger_split_mb)
+    env = dict(os.environ, COCO_CONFIG=cfg, COCO_METHOD=args.method, COCO_STATE=sdir,
                COCO_SCENARIO=households[0], COCO_BUILD_DIR=build)
     log("%d tasks over %d households, flood %s; logs in %s" % (len(tasks), len(households),
         ",".join(flood) or "off", plan["launch_log"]))
@@ -214,8 +243,10 @@ def cmd_run(args):
         sys.stderr.write("".join(open(plan["launch_log"]).readlines()[-30:]))
         return code or 1
     lines = open(summary_path).read().splitlines()
+    chaos_line = next((ln for ln in lines if ln.startswith("chaos: ")), None)
     for line in lines[1:]:
-        log(line)
+        if line != chaos_line:
+            log(line)
     vpy = os.path.join(ROOT, ".venv", "bin", "python")
     plots = os.path.join(ROOT, "scripts", "plots", "coco_plots.py")
     if os.access(vpy, os.X_OK) and os.path.exists(plots):
@@ -224,6 +255,8 @@ def cmd_run(args):
         log("plot: %s" % (os.path.join(out, "soak.png") if r.returncode == 0 else "failed: " + r.stderr.strip()[-300:]))
     log("wall %.0f s; CSVs in %s" % (time.time() - t0, out))
     print(lines[0], flush=True)
+    if chaos_line:
+        print(chaos_line, flush=True)
     return code
 
 
@@ -384,7 +417,7 @@ def dir_bytes(path):
 
 
 def disk_usage(plan):
-    state = plan["state"]
+    state = plan.get("sdir", plan["state"])
     cache = sum(os.path.getsize(os.path.join(state, f)) for f in os.listdir(state)
                 if f.startswith("llm_cache.sqlite"))
     snaps = sum(os.path.getsize(os.path.join(state, f)) for f in os.listdir(state)
@@ -410,6 +443,7 @@ class Driver:
         self.last_counts = {}
         self.last_t = time.time()
         self.lock = threading.Lock()
+        self.chaos = coco_chaos.Chaos(plan, self.status, self.out) if plan.get("chaos") else None
 
     def status(self):
         try:
@@ -463,7 +497,14 @@ class Driver:
                "--load-layout", "--target", t["target"], "--goal", t["goal"], "--episode-id", ep,
                "--artifacts", "", "--timeout-s", str(self.plan["task_timeout_s"])]
         start = time.time()
-        r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        try:
+            # coco_run_task bounds itself (--timeout-s); past that plus a minute it hangs.
+            r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                               timeout=self.plan["task_timeout_s"] + 60)
+        except subprocess.TimeoutExpired as e:
+            out = e.stdout.decode() if isinstance(e.stdout, bytes) else (e.stdout or "")
+            r = subprocess.CompletedProcess(cmd, -9, out + "\nHANG: no end %.0f s after the start" % (
+                self.plan["task_timeout_s"] + 60))
         end = time.time()
         m = re.search(r"episode: success=(\d) replans=(\d+) detects=(\d+) planning_s=([\d.]+)", r.stdout)
         row = {"task": t["index"], "episode": ep, "household": os.path.basename(t["household"]),
@@ -490,9 +531,23 @@ class Driver:
         log("stack ready; %d tasks" % len(plan["tasks"]))
         threading.Thread(target=self.sampler, daemon=True).start()
         self.sample("start")
+        if self.chaos:
+            self.chaos.start()
         rows = []
-        floods = list(plan["flood"])
         flood_rows = []
+        try:
+            return self._tasks(rows, flood_rows)
+        except SystemExit:  # SIGTERM: the set is stopping (a required process gave up)
+            log("stopped after %d tasks; writing what there is" % len(rows))
+            if self.chaos:
+                self.chaos.stop()
+            self.stop.set()
+            self.write(rows, flood_rows)
+            raise
+
+    def _tasks(self, rows, flood_rows):
+        plan = self.plan
+        floods = list(plan["flood"])
         proc = None
         flood_start = None
         for t in plan["tasks"]:
@@ -503,9 +558,13 @@ class Driver:
                 proc = self.flood(ch, plan["seed"] * 100 + len(flood_rows))
                 flood_start = time.time()
                 log("FLOOD on %s for %.0f s starts with task %d" % (ch, plan["flood_s"], t["index"]))
+            if self.chaos:
+                self.chaos.on_task_start(t["index"])
             row = self.run_task(t)
             rows.append(row)
             self.tasks_done += 1
+            if self.chaos:
+                self.chaos.tasks_done = self.tasks_done
             if proc is not None and proc.poll() is not None:
                 fl = proc.stdout.read().strip()
                 self.sample("flood_after")
@@ -526,9 +585,13 @@ class Driver:
                                "start": flood_start, "end": time.time()})
             self.flooding = ""
         time.sleep(1.0)
+        if self.chaos:
+            self.chaos.stop()
         self.stop.set()
         self.sample("end")
         self.write(rows, flood_rows)
+        if self.chaos:  # tasks may fail under chaos (the caller bounds how many); these may not
+            return 0 if rows and self.chaos_held else 1
         return 0 if rows and all(r["success"] for r in rows) else 1
 
     def write(self, rows, flood_rows):
@@ -607,9 +670,16 @@ class Driver:
             extra.append("flood %s: %d task(s) during it, %d succeeded; %s" % (
                 fr["channel"], len(during), sum(r["success"] for r in during), fr["line"]))
         extra.append("failed tasks: %s" % ([r["task"] for r in rows if not r["success"]] or "none"))
+        head = [summary]
+        if self.chaos:
+            self.chaos.write()
+            cline, cextra, self.chaos_held = coco_chaos.summarize(self.chaos, rows, st, plan["launch_log"],
+                                                                  max_growth, max_fd)
+            head.append(cline)
+            extra += cextra
         with open(os.path.join(self.out, "summary.txt"), "w") as f:
-            f.write("\n".join([summary] + extra) + "\n")
-        for line in [summary] + extra:
+            f.write("\n".join(head + extra) + "\n")
+        for line in head + extra:
             log(line)
 
 
@@ -637,6 +707,7 @@ def main():
     r.add_argument("--task-timeout-s", type=float, default=300.0, help="coco_run_task --timeout-s (default 300)")
     r.add_argument("--baseline-task", type=int, default=20, help="growth is measured from after this task (20)")
     r.add_argument("--logger-split-mb", type=float, default=32.0, help="lcm-logger file size before rotating (32)")
+    coco_chaos.add_args(r)
     r.add_argument("--housekeep", default=os.path.join(ROOT, "..", "shared", "housekeep", "housekeep_rankings.csv"))
     r.add_argument("--splits", default=os.path.join(ROOT, "..", "shared", "housekeep", "splits.yaml"))
     r.add_argument("--state", help="state folder (default BUILD/state/soak)")

@@ -14,6 +14,8 @@
 #     oneshot exiting 7 makes coco-launch exit 7 with its sibling stopped;
 #   - a required process that keeps crashing gives up after max_restarts: exit code 3;
 #   - a bad key in a launch file is rejected naming file, line and key: exit code 2.
+# Part 3: a process killed again and again, each time after a run of reset_after_s, is never
+#   given up on; the heartbeat watchdog SIGKILLs and restarts a SIGSTOPped process.
 # Needs: $COCO_BUILD_DIR/bin/coco_ping, root (unshare -n), iproute2.
 set -euo pipefail
 
@@ -89,7 +91,7 @@ echo "ok: heartbeat monitor sees beat (seq $(proc beat heartbeat_seq))"
 kill -USR1 "$SUP"
 table_printed() { grep -qE '^coco-launch +\|   NAME +STATE +PID +RESTARTS' "$LOG"; }
 wait_for 10 "the SIGUSR1 status table" table_printed
-grep -qE '^coco-launch +\|   pub +running +'"$PUB"' +0/5' "$LOG" || fail "status table has no running pub row"
+grep -qE '^coco-launch +\|   pub +running +'"$PUB"' +0 \(0/5 in a row\)' "$LOG" || fail "status table has no running pub row"
 echo "ok: SIGUSR1 status table"
 
 kill -KILL "$PUB"
@@ -171,7 +173,7 @@ processes:
 EOF
 run_launch required
 [[ $RC == 3 ]] || fail "required process gave up: exit code $RC, expected 3"
-grep -qE '^coco-launch +\| crash: gave up after 2 restart\(s\)' "$LOG" || fail "no 'gave up' line"
+grep -qE '^coco-launch +\| crash: gave up after 2 restart\(s\) in a row' "$LOG" || fail "no 'gave up' line"
 [[ "$(proc crash restarts)" == 2 && "$(proc crash gave_up)" == true ]] || fail "crash restarts/gave_up"
 [[ "$(proc crash starts)" == 3 ]] || fail "crash started $(proc crash starts) times, expected 3"
 echo "ok: required process gives up after 2 restarts, exit 3"
@@ -190,5 +192,60 @@ echo "ok: unknown key rejected with file:line"
 
 for p in $(all_pids | sort -u); do
   ! ours_alive "$p" || fail "pid $p still alive after part 2"
+done
+
+echo "== part 3: a long day of kills, and the heartbeat watchdog"
+# A process that runs for a while between kills is restarted every time, however many kills
+# (max_restarts counts restarts in a row that ran less than reset_after_s; it used to count
+# every restart, so a long soak with a kill a minute gave up on the simulator).
+# The watchdog: a process whose heartbeats stop for heartbeat_timeout_s (SIGSTOP here, a
+# hang in real life) is SIGKILLed and restarted.
+cat >"$WORK/longday.yaml" <<'EOF'
+env:
+  LCM_DEFAULT_URL: "udpm://239.255.76.67:7667?ttl=0"
+grace_s: 1
+processes:
+  - name: lives
+    command: sleep 600
+    required: true
+    max_restarts: 1
+    backoff: {initial_s: 0.1, max_s: 0.2, reset_after_s: 1.0}
+  - name: beat
+    command: ${BUILD}/bin/coco_ping --mode pub --channel COCO_HEARTBEAT --period 0.2 --name beat
+    ready: {heartbeat: true, timeout_s: 20}
+    heartbeat_timeout_s: 2.0
+    max_restarts: 1
+    backoff: {initial_s: 0.1, max_s: 0.2, reset_after_s: 1.0}
+EOF
+LOG=$WORK/longday.out
+STATUS=$WORK/longday.status.json
+"$LAUNCH" "$WORK/longday.yaml" --isolated --build-dir "$BUILD" --status-file "$STATUS" >"$LOG" 2>&1 &
+SUP=$!
+wait_for 40 "longday running" all_running
+for k in 1 2 3; do
+  sleep 1.5  # a run longer than reset_after_s
+  OLD=$(proc lives pid)
+  kill -KILL "$OLD"
+  lives_back() { [[ "$(proc lives restarts)" == "$k" && "$(proc lives state)" == running && "$(proc lives pid)" != "$OLD" ]]; }
+  wait_for 20 "lives restarted after kill $k" lives_back
+done
+[[ "$(proc lives gave_up)" == false ]] || fail "gave up on a process that runs between kills"
+echo "ok: 3 kills of a process with max_restarts 1, each after a run of 1.5 s: restarted every time"
+BEAT=$(proc beat pid)
+kill -STOP "$BEAT"
+beat_back() { [[ "$(proc beat state)" == running && "$(proc beat pid)" != "$BEAT" && "$(proc beat watchdog_kills)" == 1 ]]; }
+wait_for 20 "the watchdog to restart the paused beat" beat_back
+grep -qE '^coco-launch +\| beat: no heartbeat for [0-9.]+ s \(heartbeat_timeout_s 2\): hung or paused; SIGKILL pid '"$BEAT" "$LOG" \
+  || fail "no watchdog line for beat"
+grep -qE '^coco-launch +\| beat exited \(SIGKILL, by the heartbeat watchdog\)' "$LOG" || fail "no watchdog exit line"
+! kill -0 "$BEAT" 2>/dev/null || fail "the paused beat pid $BEAT is still alive"
+[[ "$(proc lives restarts)" == 3 ]] || fail "the watchdog touched lives"
+echo "ok: SIGSTOPped beat killed by the watchdog after 2 s without heartbeats and restarted"
+kill -INT "$SUP"
+wait_for 30 "coco-launch to stop" sup_gone
+wait "$SUP" || true
+SUP=""
+for p in $(all_pids | sort -u); do
+  ! ours_alive "$p" || fail "pid $p still alive after part 3"
 done
 echo "PASS launch_test"

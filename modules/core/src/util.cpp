@@ -5,8 +5,10 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -47,21 +49,38 @@ uint64_t DeriveSeed(uint64_t base, const std::string& label) {
 
 void WriteFileAtomic(const std::string& path, const std::string& contents) {
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd < 0) throw std::runtime_error(path + ": cannot write (" + tmp + ")");
+  // Every failure removes the temporary file (a full disk must not fill up further with
+  // partial copies) and leaves `path` as it was; the message names the file and errno.
+  auto fail = [&](int fd, const char* what) {
+    const int err = errno;
+    if (fd >= 0) ::close(fd);
+    ::unlink(tmp.c_str());
+    throw std::runtime_error(path + ": " + what + " " + tmp + " failed: " + std::strerror(err) +
+                             " (the previous file is intact)");
+  };
+  int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) fail(-1, "creating");
   size_t off = 0;
   while (off < contents.size()) {
-    ssize_t n = ::write(fd, contents.data() + off, contents.size() - off);
+    const ssize_t n = ::write(fd, contents.data() + off, contents.size() - off);
+    if (n < 0 && errno == EINTR) continue;
     if (n <= 0) {
-      ::close(fd);
-      throw std::runtime_error(path + ": write failed");
+      if (n == 0) errno = ENOSPC;
+      fail(fd, "writing");
     }
     off += static_cast<size_t>(n);
   }
-  ::fsync(fd);
-  ::close(fd);
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    throw std::runtime_error(path + ": rename from " + tmp + " failed");
+  // Some file systems report a full disk only here (delayed allocation, NFS).
+  if (::fsync(fd) != 0) fail(fd, "syncing");
+  if (::close(fd) != 0) fail(-1, "closing");
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) fail(-1, "renaming");
+  // The rename itself is durable once the folder is synced.
+  const size_t slash = path.find_last_of('/');
+  const std::string dir = slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
+  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dfd >= 0) {
+    ::fsync(dfd);
+    ::close(dfd);
   }
 }
 

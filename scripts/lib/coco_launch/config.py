@@ -24,7 +24,7 @@ _SUBST_RE = re.compile(r"\$\{([^}]*)\}")
 TOP_KEYS = ("name", "env", "grace_s", "defaults", "heartbeat", "processes")
 PROCESS_KEYS = ("name", "command", "args", "env", "cwd", "restart", "max_restarts", "backoff",
                 "ready", "required", "oneshot", "grace_s", "stop_signal", "heartbeat_name",
-                "enabled")
+                "heartbeat_timeout_s", "enabled")
 DEFAULTS_KEYS = tuple(k for k in PROCESS_KEYS if k not in ("name", "command", "args",
                                                             "heartbeat_name"))
 BACKOFF_KEYS = ("initial_s", "max_s", "reset_after_s")
@@ -75,6 +75,9 @@ class ProcessSpec:
     grace_s: float = DEFAULT_GRACE_S  # [s] between the stop signal and SIGKILL
     stop_signal: int = signal.SIGTERM
     heartbeat_name: str = ""
+    # [s] the watchdog: a running process whose last heartbeat is older than this (a hang, or
+    # a SIGSTOP) is SIGKILLed and restarted under its policy; 0 = no watchdog
+    heartbeat_timeout_s: float = 0.0
     line: int = 0              # line of the entry in the launch file (for messages)
 
 
@@ -297,6 +300,8 @@ def _apply_common(ctx: _Ctx, m: _Map, p: ProcessSpec, values):
         p.grace_s = ctx.number("grace_s", m["grace_s"])
     if "stop_signal" in m:
         p.stop_signal = _signal(ctx, m["stop_signal"])
+    if "heartbeat_timeout_s" in m:
+        p.heartbeat_timeout_s = ctx.number("heartbeat_timeout_s", m["heartbeat_timeout_s"])
 
 
 def load(path: str, root: str, build: str) -> LaunchSpec:
@@ -393,7 +398,8 @@ def load(path: str, root: str, build: str) -> LaunchSpec:
                         backoff=defaults.backoff, ready=defaults.ready,
                         required=defaults.required, oneshot=defaults.oneshot,
                         grace_s=defaults.grace_s, stop_signal=defaults.stop_signal,
-                        heartbeat_name=pname, line=pm.line)
+                        heartbeat_name=pname, heartbeat_timeout_s=defaults.heartbeat_timeout_s,
+                        line=pm.line)
         p.env = {k: (v.replace("${NAME}", pname) if v is not None else None)
                  for k, v in defaults.env.items()}
         _apply_common(ctx, pm, p, pvalues)

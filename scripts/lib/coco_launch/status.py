@@ -72,7 +72,8 @@ def format_table(doc: dict) -> List[str]:
         else:
             hb = f"{_age(p['heartbeat_age_s'])} ago (seq {p['heartbeat_seq']})"
         state = p["state"] + (" (gave up)" if p["gave_up"] else "")
-        rows.append((p["name"], state, str(p["pid"] or "-"), f"{p['restarts']}/{limit}",
+        rows.append((p["name"], state, str(p["pid"] or "-"),
+                     f"{p['restarts']} ({p.get('restarts_in_row', 0)}/{limit} in a row)",
                      _age(p["uptime_s"]), _exit(p["last_exit"]), hb))
     widths = [max(len(r[i]) for r in rows) for i in range(len(rows[0]))]
     lines = [head]

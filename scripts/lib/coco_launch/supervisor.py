@@ -149,6 +149,8 @@ class Child:
         self.hb_at: Optional[float] = None  # [s] monotonic time of the last heartbeat
         self.hb_seq: Optional[int] = None
         self.pids: List[int] = []           # every pid this entry ever had
+        self.watchdog_kills = 0             # SIGKILLs for a missed heartbeat_timeout_s
+        self.watchdog_fired = False         # the current run was killed by the watchdog
         self.bufs: Dict[int, bytearray] = {}  # open pipe fd -> partial line
         self.files: Dict[int, object] = {}    # open pipe fd -> its file object (closes it)
         self.is_err: Dict[int, bool] = {}     # open pipe fd -> it is the child's stderr
@@ -169,6 +171,8 @@ class Supervisor:
         self.stop_queue: List[Child] = []
         self.pending_signals: List[int] = []
         self.t0 = time.monotonic()
+        # This run of the set: what a restarted child may resume from (coco_sim's scenario).
+        self.launch_id = f"{os.getpid()}-{int(time.time() * 1e6)}"
         self.dirty = True
         self.last_status_write = 0.0
         self.last_status_print = time.monotonic()
@@ -176,6 +180,7 @@ class Supervisor:
         self.monitor_state = "off"   # off | unavailable | running | restarting
         self.monitor_delay = MONITOR_BACKOFF_S[0]
         self.monitor_next = 0.0
+        self.monitor_since = 0.0  # [s] monotonic: the monitor's current run began
 
     # ----- setup ---------------------------------------------------------------------------
     def _install_signals(self):
@@ -192,6 +197,7 @@ class Supervisor:
         env = dict(os.environ)
         env.setdefault("PYTHONUNBUFFERED", "1")  # Python children: no block-buffered pipes
         env["COCO_LAUNCH"] = self.spec.name
+        env["COCO_LAUNCH_ID"] = self.launch_id
         env["COCO_LAUNCH_PROCESS"] = spec.name
         for k, v in spec.env.items():
             if v is None:
@@ -228,6 +234,7 @@ class Supervisor:
     def _start_monitor(self):
         if self._spawn(self.monitor):
             self.monitor_state = "running"
+            self.monitor_since = time.monotonic()
         else:
             self.monitor_state = "unavailable"
             self.monitor = None
@@ -258,6 +265,7 @@ class Supervisor:
         c.starts += 1
         c.pids.append(p.pid)
         c.killed, c.kill_at, c.ready_failed, c.ready_at = False, None, False, None
+        c.watchdog_fired = False
         for stream in (p.stdout, p.stderr):
             fd = stream.fileno()
             os.set_blocking(fd, False)
@@ -355,6 +363,8 @@ class Supervisor:
         how = _describe_exit(code)
         if c.ready_failed:
             how += ", not ready in time"
+        if c.watchdog_fired:
+            how += ", by the heartbeat watchdog"
         self.out.say(f"{c.spec.name} exited ({how}) after {ran:.1f} s")
         self._after_exit(c, code)
 
@@ -371,22 +381,26 @@ class Supervisor:
             self._begin_stop(rc)
             return
         again = spec.restart == "always" or (spec.restart == "on-failure" and failed)
-        if again and 0 <= spec.max_restarts <= c.restarts:
+        # A run of backoff.reset_after_s proves the process can start: only restarts in a row
+        # without one count towards max_restarts (a process killed now and then over a long
+        # day is restarted every time; one that cannot start is given up on).
+        if again and now - c.started_at >= spec.backoff.reset_after_s and not c.ready_failed:
+            c.consecutive = 0
+        if again and 0 <= spec.max_restarts <= c.consecutive:
             c.state, c.gave_up, c.settled = "failed", True, True
-            self.out.say(f"{spec.name}: gave up after {c.restarts} restart(s)"
-                         f" (max_restarts {spec.max_restarts}; last {_describe_exit(code)})")
+            self.out.say(f"{spec.name}: gave up after {c.consecutive} restart(s) in a row that ran"
+                         f" less than {spec.backoff.reset_after_s:g} s (max_restarts"
+                         f" {spec.max_restarts}; {c.restarts} in all; last {_describe_exit(code)})")
             if spec.required:
                 self.out.say(f"required process {spec.name} gave up: stopping the set")
                 self._begin_stop(EXIT_REQUIRED_GAVE_UP)
             return
         if again:
-            if now - c.started_at >= spec.backoff.reset_after_s:
-                c.consecutive = 0
             delay = min(spec.backoff.max_s, spec.backoff.initial_s * (2 ** c.consecutive))
             c.consecutive += 1
             c.state, c.next_start_at = "backoff", now + delay
-            limit = "unlimited" if spec.max_restarts < 0 else f"of {spec.max_restarts}"
-            self.out.say(f"restarting {spec.name} in {delay:g} s (restart {c.restarts + 1}"
+            limit = "unlimited" if spec.max_restarts < 0 else f"{c.consecutive} of {spec.max_restarts} in a row"
+            self.out.say(f"restarting {spec.name} in {delay:g} s (restart {c.restarts + 1};"
                          f" {limit})")
             return
         c.state = "failed" if failed else "exited"
@@ -548,6 +562,8 @@ class Supervisor:
                 "last_exit": c.last_exit,
                 "heartbeat_age_s": round(now - c.hb_at, 3) if c.hb_at is not None else None,
                 "heartbeat_seq": c.hb_seq,
+                "restarts_in_row": c.consecutive, "heartbeat_timeout_s": c.spec.heartbeat_timeout_s,
+                "watchdog_kills": c.watchdog_kills,
                 "pids": c.pids, "command": c.spec.argv,
             })
         return {
@@ -625,6 +641,7 @@ class Supervisor:
                                  f" (ready: {r.describe()}): stopping it")
                     c.ready_failed = True
                     self._terminate(c)
+            self._watchdog(c, now)
             if c.kill_at is not None and not c.killed and now >= c.kill_at and c.pgid is not None \
                     and self.phase != "stopping":
                 _signal_group(c.pgid, signal.SIGKILL)
@@ -636,6 +653,26 @@ class Supervisor:
             failed = any(c.state == "failed" for c in self.children)
             self.out.say("every process has ended" + (" (some failed)" if failed else ""))
             self._begin_stop(EXIT_SOME_FAILED if failed else EXIT_OK)
+
+    def _watchdog(self, c: Child, now: float):
+        """SIGKILLs a running process whose heartbeats stopped for heartbeat_timeout_s: hung,
+        or paused (SIGSTOP). Only once the process has sent one since its start and the
+        monitor has been up for the whole timeout (a monitor restart is not a hang)."""
+        t = c.spec.heartbeat_timeout_s
+        if (t <= 0 or c.state != "running" or c.pid is None or c.hb_at is None or c.kill_at is not None
+                or c.hb_at < c.started_at or self.monitor_state != "running"):
+            return
+        if now - self.monitor_since < t:
+            return
+        silent = now - c.hb_at
+        if silent > t:
+            self.out.say(f"{c.spec.name}: no heartbeat for {silent:.1f} s (heartbeat_timeout_s {t:g}):"
+                         f" hung or paused; SIGKILL pid {c.pid} and restart")
+            c.watchdog_kills += 1
+            c.watchdog_fired = True
+            _signal_group(c.pgid, signal.SIGKILL)
+            c.killed = True
+            c.kill_at = now
 
     def run(self) -> int:
         _prctl(PR_SET_CHILD_SUBREAPER, 1)

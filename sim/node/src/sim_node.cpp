@@ -1,8 +1,11 @@
 #include "coco/sim_node/sim_node.h"
 
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <chrono>
-#include <spdlog/spdlog.h>
+#include <cstdlib>
 #include <thread>
 
 #include "coco/core/util.h"
@@ -23,8 +26,10 @@ void SimNode::PublishRobotState() {
                 transport::EncodeRobotState(sim_->state(), core::NowUtime()));
 }
 
-void SimNode::EnableScenarios(SimulatorFactory make) {
+void SimNode::EnableScenarios(SimulatorFactory make, std::string state_path) {
   make_ = std::move(make);
+  state_path_ = std::move(state_path);
+  if (!state_path_.empty()) last_answer_ = ReadScenarioState(state_path_);
   bus_->Subscribe<coco_lcm::sim_scenario_t>(
       transport::kSimScenario, [this](const coco_lcm::sim_scenario_t& m) {
         const transport::SimScenario s = transport::DecodeSimScenario(m);  // throws naming the field
@@ -33,8 +38,51 @@ void SimNode::EnableScenarios(SimulatorFactory make) {
       });
 }
 
+std::optional<transport::SimScenario> SimNode::ReadScenarioState(const std::string& state_path) {
+  std::string text;
+  if (state_path.empty() || !core::ReadFile(state_path, &text)) return std::nullopt;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(text);
+    // Only a restart within the same launch (coco-launch sets COCO_LAUNCH_ID): a new run
+    // starts in its --layout, not in the household a previous run ended in.
+    const char* launch = std::getenv("COCO_LAUNCH_ID");
+    if (launch && j.value("launch_id", std::string()) != launch) return std::nullopt;
+    transport::SimScenario s;
+    s.request_id = j.at("request_id").get<int64_t>();
+    s.layout_path = j.at("layout_path").get<std::string>();
+    s.layout_name = j.at("layout_name").get<std::string>();
+    s.status = transport::SimScenario::Status::kLoaded;
+    return s;
+  } catch (const std::exception& e) {
+    spdlog::warn("{}: unreadable scenario state ({}); starting from --layout", state_path, e.what());
+    return std::nullopt;
+  }
+}
+
+bool SimNode::SaveScenario() {
+  if (state_path_.empty() || !last_answer_ ||
+      last_answer_->status != transport::SimScenario::Status::kLoaded)
+    return answer_saved_ = true;
+  const char* launch = std::getenv("COCO_LAUNCH_ID");
+  const nlohmann::json j = {{"request_id", last_answer_->request_id},
+                            {"layout_path", last_answer_->layout_path},
+                            {"layout_name", last_answer_->layout_name},
+                            {"launch_id", launch ? launch : ""}};
+  try {
+    core::WriteFileAtomic(state_path_, j.dump() + "\n");
+    answer_saved_ = true;
+  } catch (const std::exception& e) {
+    if (answer_saved_)  // once per scenario, not per re-send
+      spdlog::error("scenario {}: loaded but not recorded ({}); not answering until it is",
+                    last_answer_->request_id, e.what());
+    answer_saved_ = false;
+  }
+  return answer_saved_;
+}
+
 void SimNode::OnScenario(const transport::SimScenario& request) {
   if (last_answer_ && last_answer_->request_id == request.request_id) {  // a re-sent request
+    if (!answer_saved_ && !SaveScenario()) return;  // still not durable: no answer yet
     bus_->Publish(transport::kSimScenarioStatus,
                   transport::EncodeSimScenario(*last_answer_, core::NowUtime()));
     return;
@@ -63,6 +111,8 @@ void SimNode::OnScenario(const transport::SimScenario& request) {
                  request.layout_path, e.what());
   }
   last_answer_ = answer;
+  answer_saved_ = true;
+  if (!SaveScenario()) return;  // LOADED only once a restart would come back to it
   bus_->Publish(transport::kSimScenarioStatus,
                 transport::EncodeSimScenario(answer, core::NowUtime()));
 }

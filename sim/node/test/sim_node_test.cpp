@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include "coco/core/util.h"
 #include "coco/transport/channels.h"
 #include "coco/transport/codec.h"
@@ -161,6 +163,72 @@ TEST_F(SimNodeTest, ScenarioLoadsAnotherHouseholdWithoutRestart) {
   node_.PublishWorld();
   bus_.Drain();
   EXPECT_EQ(worlds_.back().name, "other_household");
+}
+
+// A restarted coco_sim must come back in the household it had loaded (the soak's chaos killed
+// the simulator mid-task: it came back in the launch file's household, the estimator reset its
+// belief and memory for that "new" layout and the task failed). The scenario is recorded before
+// LOADED is answered; when it cannot be recorded (a full disk) there is no answer until the
+// re-sent request finds it written.
+TEST_F(SimNodeTest, ScenarioIsRecordedBeforeItIsAnsweredAndSurvivesARestart) {
+  std::vector<transport::SimScenario> answers;
+  bus_.Subscribe<coco_lcm::sim_scenario_t>(
+      transport::kSimScenarioStatus, [&](const coco_lcm::sim_scenario_t& m) {
+        answers.push_back(transport::DecodeSimScenario(m));
+      });
+  const std::string dir = ::testing::TempDir() + "/sim_node_state_" + std::to_string(core::NowUtime());
+  const std::string state = dir + "/sim.json";  // dir does not exist yet: writes fail
+  int built = 0;
+  auto make = [&](const core::Household& h) {
+    ++built;
+    return std::make_unique<Simulator>(h, SimConfig{}, core::CameraConfig{}, core::RobotConfig{}, 2);
+  };
+  node_.EnableScenarios(make, state);
+  core::Household other = sim_.truth();
+  other.name = "recorded_household";
+  const std::string path = ::testing::TempDir() + "/sim_node_recorded_household.yaml";
+  core::SaveLayout(other, path);
+  transport::SimScenario r;
+  r.request_id = 7;
+  r.layout_path = path;
+  auto send = [&] {
+    bus_.Publish(transport::kSimScenario, transport::EncodeSimScenario(r, core::NowUtime()));
+    bus_.Drain();
+  };
+  send();
+  EXPECT_TRUE(answers.empty()) << "LOADED answered before it was recorded";
+  EXPECT_FALSE(SimNode::ReadScenarioState(state));
+  std::filesystem::create_directories(dir);
+  send();  // the re-send: recorded now, answered, not loaded again
+  ASSERT_EQ(answers.size(), 1u);
+  EXPECT_EQ(answers[0].status, transport::SimScenario::Status::kLoaded);
+  EXPECT_EQ(built, 1);
+  const auto restored = SimNode::ReadScenarioState(state);
+  ASSERT_TRUE(restored);
+  EXPECT_EQ(restored->layout_path, path);
+  EXPECT_EQ(restored->layout_name, "recorded_household");
+  EXPECT_EQ(restored->request_id, 7);
+  // A restarted node on the same state answers the request again without loading it.
+  Simulator again(core::LoadLayout(restored->layout_path), SimConfig{}, core::CameraConfig{},
+                  core::RobotConfig{}, 1);
+  transport::Bus bus2("memq://");
+  SimNode node2(&again, &bus2, core::CameraConfig{});
+  int built2 = 0;
+  node2.EnableScenarios([&](const core::Household& h) {
+    ++built2;
+    return std::make_unique<Simulator>(h, SimConfig{}, core::CameraConfig{}, core::RobotConfig{}, 2);
+  }, state);
+  std::vector<transport::SimScenario> answers2;
+  bus2.Subscribe<coco_lcm::sim_scenario_t>(
+      transport::kSimScenarioStatus, [&](const coco_lcm::sim_scenario_t& m) {
+        answers2.push_back(transport::DecodeSimScenario(m));
+      });
+  bus2.Publish(transport::kSimScenario, transport::EncodeSimScenario(r, core::NowUtime()));
+  bus2.Drain();
+  ASSERT_EQ(answers2.size(), 1u);
+  EXPECT_EQ(answers2[0].status, transport::SimScenario::Status::kLoaded);
+  EXPECT_EQ(built2, 0);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

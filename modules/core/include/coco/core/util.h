@@ -22,7 +22,9 @@ using Rng = std::mt19937_64;
 /// Derives an independent seed from a base seed and a label (stable across platforms).
 uint64_t DeriveSeed(uint64_t base, const std::string& label);
 
-/// Writes `contents` to `path` atomically (temp file + fsync + rename). Throws on failure.
+/// Writes `contents` to `path` atomically (temp file + fsync + rename + fsync of the folder).
+/// Throws std::runtime_error naming the file and errno on failure (ENOSPC, EFBIG, ...); then
+/// `path` is untouched (the old contents, or no file) and the temporary file is removed.
 void WriteFileAtomic(const std::string& path, const std::string& contents);
 /// Reads a whole file; returns false if it cannot be opened.
 bool ReadFile(const std::string& path, std::string* contents);

@@ -35,7 +35,16 @@ class SimNode : public transport::ActionBackend {
   /// new to it), publishes COCO_WORLD and COCO_ROBOT_STATE of the new household, then the
   /// answer on COCO_SIM_SCENARIO_STATUS (LOADED, or FAILED with the reason and the old
   /// household kept). A repeated request id is answered again without reloading.
-  void EnableScenarios(SimulatorFactory make);
+  /// With `state_path` the loaded scenario is recorded there (JSON, written atomically) before
+  /// LOADED is answered, so a restarted coco_sim comes back in the same household
+  /// (ReadScenarioState); if it cannot be written (a full disk) the answer waits: the
+  /// re-sent request retries the write.
+  void EnableScenarios(SimulatorFactory make, std::string state_path = "");
+  /// The scenario recorded in `state_path` by a previous run of this launch (nullopt if
+  /// none, unreadable (logged naming the file), or recorded under another $COCO_LAUNCH_ID,
+  /// i.e. by an earlier coco-launch). EnableScenarios with the same path answers its request
+  /// id again without reloading.
+  static std::optional<transport::SimScenario> ReadScenarioState(const std::string& state_path);
   /// Households loaded through COCO_SIM_SCENARIO since start.
   int64_t scenarios_loaded() const { return scenarios_loaded_; }
 
@@ -47,11 +56,15 @@ class SimNode : public transport::ActionBackend {
   std::optional<transport::ActionDone> Run(int64_t id, const core::Action& action) override;
 
   void OnScenario(const transport::SimScenario& request);
+  /// Writes last_answer_ to state_path_; false (logged) if it cannot.
+  bool SaveScenario();
 
   Simulator* sim_;
   std::unique_ptr<Simulator> owned_;  // the simulator of the last loaded scenario
   SimulatorFactory make_;
   std::optional<transport::SimScenario> last_answer_;
+  std::string state_path_;
+  bool answer_saved_ = true;  ///< last_answer_ is in state_path_ (or there is none)
   int64_t scenarios_loaded_ = 0;
   transport::Bus* bus_;
   core::Household known_;
