@@ -126,7 +126,10 @@ executor:
   no_plan_limit: 5              # ... or after this many planner failures in a row ("stuck")
   plan_budget_s: 5.0            # planner wall-time budget per call [s]
   plan_timeout_s: 15.0          # no plan yet: ask again after this wall time (3 x plan_budget_s) [s]
-  action_timeout_s: 10.0        # no final status yet: re-send the command id this often [s]
+  plan_resend_s: 1.5            # no plan yet: send the same request again this often [s]
+  action_resend_s: 1.5          # no status yet: re-send the command id this often [s]
+  action_timeout_s: 10.0        # RUNNING came, no final status: re-send this often [s]
+  belief_resend_s: 2.0          # after a detect, no belief with it: re-send the detect (the look is replayed) [s]
   belief_timeout_s: 20.0        # after a detect, wait at most this for the belief [s]
   seed: 1                       # base seed of plan requests (seed + plan index)
 

@@ -56,6 +56,13 @@ if(EXISTS ${CMAKE_SOURCE_DIR}/modules/transport/include/coco/transport/codec.h
     DEPS coco_estimator_lcm coco_visibility CLI11::CLI11 spdlog::spdlog)
   set_target_properties(coco_estimator_node PROPERTIES OUTPUT_NAME coco_estimator)
 
+  # The LCM side when the snapshot cannot be written (a full disk), over memq://.
+  coco_gtest(NAME estimator_server_test
+    SOURCES test/server_durability_test.cpp
+    DEPS coco_estimator_lcm coco_visibility
+    LABELS unit)
+  target_include_directories(estimator_server_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test)
+
   # Restart of the real process on udpm inside a private network namespace.
   coco_gtest(NAME estimator_node_test
     SOURCES test/node_restart_test.cpp

@@ -64,7 +64,6 @@ void Wire(transport::Bus* bus, EpisodeManager* m) {
     if (r.status != coco_lcm::llm_reply_t::OK) m->OnLlmFallback("llm " + r.object + ": " + r.reason);
   });
 }
-
 }  // namespace
 }  // namespace coco::executor
 
@@ -87,7 +86,10 @@ int main(int argc, char** argv) {
     coco::executor::LcmPort port(&bus);
     coco::executor::EpisodeManager manager(cfg, &port, state);
     coco::executor::Wire(&bus, &manager);
-    loop.AddTimer(0.2, [&] { manager.Tick(coco::core::MonotonicSeconds()); });
+    loop.AddTimer(0.2, [&] {  // timeouts and re-sends; a state file that cannot be written
+      manager.Tick(coco::core::MonotonicSeconds());
+      heartbeat.set_status(manager.durable() ? "ok" : "degraded", manager.durability());
+    });
     spdlog::info("ready on {}", bus.url());
     return loop.Run();
   } catch (const std::exception& e) {

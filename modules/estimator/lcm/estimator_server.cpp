@@ -74,31 +74,80 @@ EstimatorServer::EstimatorServer(Session* session, const EstimatorConfig& cfg,
     After();
   });
   loop->AddTimer(cfg_.node_resend_period_s, [this] { SendPending(); });
-  loop->AddTimer(cfg_.node_publish_period_s, [this] { PublishBelief(); });
+  loop->AddTimer(cfg_.node_publish_period_s, [this] { Periodic(); });
   loop->AddTimer(cfg_.node_memory_period_s, [this] { PublishMemory(); });
   heartbeat_->set_status("ok", session_->detail());
 }
 
 void EstimatorServer::After() {
-  if (session_->CommitChanges(snapshot_path_)) PublishBelief();
+  bool publish = false;
+  try {
+    publish = session_->CommitChanges(snapshot_path_);
+    if (!durable_)
+      spdlog::info("snapshot {} written again after {:.1f} s", snapshot_path_,
+                   core::MonotonicSeconds() - unsaved_since_s_);
+    durable_ = true;
+    unsaved_reason_.clear();
+  } catch (const std::exception& e) {
+    // A belief is published (acknowledged) only once it would survive a restart: while the
+    // snapshot cannot be written (a full disk) the last saved belief is what goes out, and
+    // the commit is retried every node_publish_period_s. The previous snapshot stays whole.
+    if (durable_) {
+      unsaved_since_s_ = core::MonotonicSeconds();
+      spdlog::error("snapshot not written: {}; publishing the last saved belief until it is", e.what());
+    }
+    durable_ = false;
+    unsaved_reason_ = e.what();
+  }
+  if (publish) {
+    saved_belief_ = transport::EncodeBelief(session_->estimator()->Export(cfg_.summary_particles),
+                                            *session_->household(), core::NowUtime(), 1 << 20);
+    saved_key_ = Key();
+    PublishBelief();
+    const Estimator* e = session_->estimator();
+    const std::pair<std::string, int64_t> now{e->tag(), e->seq()};
+    if (now != logged_) {  // the acknowledged belief, for the chaos soak's checks
+      spdlog::info("belief seq={} of episode '{}' {}", now.second, now.first,
+                   snapshot_path_.empty() ? "published" : "saved and published");
+      logged_ = now;
+    }
+  }
   SendPending();
   if (const HouseholdMemory* m = session_->memory()) {
     // A changed memory goes out at once (and every node_memory_period_s anyway).
     const std::pair<size_t, double> now{m->size(), m->last_time_s()};
-    if (now != published_memory_) PublishMemory();
+    if (durable_ && now != published_memory_) PublishMemory();
   }
   std::string detail = session_->detail();
   if (const HouseholdMemory* m = session_->memory())
     detail += "; memory " + std::to_string(m->size()) + " entries, " +
               std::to_string(m->ApproxBytes()) + " bytes";
+  if (!durable_) {
+    detail = "snapshot not written for " +
+             std::to_string(static_cast<int>(core::MonotonicSeconds() - unsaved_since_s_)) +
+             " s (" + unsaved_reason_ + "); belief held at seq " +
+             std::to_string(saved_belief_ ? saved_belief_->seq : -1) + "; " + detail;
+    heartbeat_->set_status("degraded", detail);
+    return;
+  }
   heartbeat_->set_status(session_->ready() ? "ok" : "waiting", detail);
 }
 
-void EstimatorServer::PublishBelief() {  // the summary the in-process harness hands the planner
-  if (!session_->ready()) return;
-  bus_->Publish(transport::kBelief,
-                transport::EncodeBelief(session_->estimator()->Export(cfg_.summary_particles),
-                                        *session_->household(), core::NowUtime(), 1 << 20));
+void EstimatorServer::Periodic() {
+  if (!durable_) After();  // retry the snapshot
+  PublishBelief();
+}
+
+std::pair<std::string, std::string> EstimatorServer::Key() const {
+  return {session_->household() ? session_->household()->name : "",
+          session_->estimator() ? session_->estimator()->tag() : ""};
+}
+
+void EstimatorServer::PublishBelief() {  // the last saved belief (the in-process harness's summary)
+  // Never one of another household or episode (a reset whose first belief is not saved yet).
+  if (!saved_belief_ || !session_->ready() || saved_key_ != Key()) return;
+  saved_belief_->utime = core::NowUtime();
+  bus_->Publish(transport::kBelief, *saved_belief_);
 }
 
 core::MemorySummary EstimatorServer::MemorySummary() const {
@@ -109,7 +158,7 @@ core::MemorySummary EstimatorServer::MemorySummary() const {
 
 void EstimatorServer::PublishMemory() {
   const HouseholdMemory* m = session_->memory();
-  if (!m) return;
+  if (!m || !durable_) return;  // like the belief: only what a restart would come back to
   published_memory_ = {m->size(), m->last_time_s()};
   bus_->Publish(transport::kMemory, transport::EncodeMemory(MemorySummary(), core::NowUtime()));
 }

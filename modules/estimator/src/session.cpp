@@ -141,7 +141,8 @@ void Session::RestoreSnapshot() {
     task_objects_ = est_->task_objects();
     episode_ = est_->tag();
     inputs_ = est_->semantics();
-    detail_ = "restored belief seq=" + std::to_string(est_->seq()) + " from " + source;
+    detail_ = "restored belief seq=" + std::to_string(est_->seq()) + " of episode '" +
+              est_->tag() + "' from " + source;
     spdlog::info("estimator: {}", detail_);
     ++changes_;
   } catch (const std::exception& e) {
@@ -274,12 +275,13 @@ int Session::TakeChanges() {
 }
 
 bool Session::CommitChanges(const std::string& snapshot_path) {
-  if (TakeChanges() == 0 || !known_) return false;
+  if (changes_ == 0 || !known_) return false;
   if (!snapshot_path.empty() && (ready() || memory_)) {
     const std::filesystem::path p(snapshot_path);
     if (p.has_parent_path()) std::filesystem::create_directories(p.parent_path());
-    core::WriteFileAtomic(snapshot_path, Snapshot());
+    core::WriteFileAtomic(snapshot_path, Snapshot());  // throws: the changes stay pending
   }
+  changes_ = 0;
   return ready();
 }
 

@@ -173,7 +173,7 @@ TEST(EstimatorNode, RestartReproducesTheBelief) {
       EXPECT_EQ(after.objects[0].particles[s][i].position,
                 before.objects[0].particles[s][i].position);
   ASSERT_TRUE(h.Until([&] { return h.last_hb.has_value(); }, 5.0));
-  EXPECT_NE(h.last_hb->detail.find("restored belief seq=1 from " + snapshot), std::string::npos)
+  EXPECT_NE(h.last_hb->detail.find("restored belief seq=1 of episode 'restart-test' from " + snapshot), std::string::npos)
       << h.last_hb->detail;
 
   // The simulator resends command 1: not applied twice. Command 2 is.

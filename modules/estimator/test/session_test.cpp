@@ -92,7 +92,7 @@ TEST(Session, AsksAppliesBuffersAndRestores) {
   EXPECT_FALSE(r.ready());
   r.SetWorld(test::TwoRoomHouse());
   ASSERT_TRUE(r.ready());
-  EXPECT_EQ(r.detail(), "restored belief seq=2 from test.snapshot");
+  EXPECT_EQ(r.detail(), "restored belief seq=2 of episode 'ep1' from test.snapshot");
   EXPECT_TRUE(r.Pending().empty());
   EXPECT_EQ(r.estimator()->Export(0).objects[0].room_prob, before.objects[0].room_prob);
   r.SetTask({"apple"}, "ep1");  // the same episode re-announced: kept

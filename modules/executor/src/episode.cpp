@@ -15,7 +15,10 @@ void ExecutorConfig::Read(core::ConfigReader& r) {
   r.Get("plan_timeout_s", &plan_timeout_s, core::Range::Positive());
   // Asking again before the planner can answer would drop every answer as stale.
   if (plan_timeout_s <= plan_budget_s) r.Fail("plan_timeout_s", "must exceed plan_budget_s");
+  r.Get("plan_resend_s", &plan_resend_s, core::Range::Positive());
+  r.Get("action_resend_s", &action_resend_s, core::Range::Positive());
   r.Get("action_timeout_s", &action_timeout_s, core::Range::Positive());
+  r.Get("belief_resend_s", &belief_resend_s, core::Range::Positive());
   r.Get("belief_timeout_s", &belief_timeout_s, core::Range::Positive());
   r.Get("no_plan_limit", &no_plan_limit, core::Range::NonNegative());
   r.Get("seed", &seed);
@@ -65,7 +68,8 @@ void Episode::RequestPlan(double now_s) {
   rq.belief_seq = belief_seq_;
   rq.time_budget_s = cfg_.plan_budget_s;
   rq.seed = cfg_.seed + static_cast<uint64_t>(report_.plans);
-  requested_at_s_ = now_s;
+  requested_at_s_ = resent_at_s_ = now_s;
+  request_ = rq;
   port_->RequestPlan(rq);
 }
 
@@ -105,12 +109,16 @@ void Episode::SendNext(double now_s) {
   queue_.pop_front();
   in_flight_id_ = next_command_id_++;
   sent_at_s_ = now_s;
+  running_ = false;
   port_->SendAction(in_flight_id_, in_flight_);
 }
 
 void Episode::OnActionStatus(int64_t command_id, const core::ActionResult& result, double now_s) {
   if (paused_ || state_ != State::kExecuting || command_id != in_flight_id_) return;  // stale
-  if (result.outcome == core::ActionOutcome::kRunning) return;
+  if (result.outcome == core::ActionOutcome::kRunning) {
+    running_ = true;  // the robot has it: re-send only every action_timeout_s now
+    return;
+  }
   report_.execution_s += result.duration_s;
   const core::ActionKind kind = in_flight_.kind;
   if (result.outcome != core::ActionOutcome::kSucceeded) {
@@ -129,7 +137,7 @@ void Episode::OnActionStatus(int64_t command_id, const core::ActionResult& resul
     report_.detects.push_back(rec);
     wait_for_command_ = command_id;
     if (auto it = observed_.find(command_id); it != observed_.end()) FillDetect(it->second);
-    wait_since_s_ = now_s;
+    wait_since_s_ = resent_at_s_ = now_s;
     state_ = State::kWaitingBelief;
     port_->Report(report_);
     // The belief that folds in this look may have arrived before the status did.
@@ -190,21 +198,35 @@ void Episode::Tick(double now_s) {
         spdlog::warn("no plan for request {} after {:.0f} s, asking again", request_id_,
                      cfg_.plan_timeout_s);
         RequestPlan(now_s);
+      } else if (now_s - resent_at_s_ > cfg_.plan_resend_s) {
+        spdlog::info("no plan for request {} after {:.1f} s: sending it again", request_id_,
+                     now_s - requested_at_s_);
+        resent_at_s_ = now_s;
+        port_->RequestPlan(request_);  // the same request: a lost one, or its lost plan
       }
       break;
-    case State::kExecuting:
-      if (now_s - sent_at_s_ > cfg_.action_timeout_s) {
-        spdlog::warn("no status for command {} after {:.0f} s, sending it again", in_flight_id_,
-                     cfg_.action_timeout_s);
+    case State::kExecuting: {
+      const double period = running_ ? cfg_.action_timeout_s : cfg_.action_resend_s;
+      if (now_s - sent_at_s_ > period) {
+        spdlog::info("no {} for command {} after {:.1f} s, sending it again",
+                     running_ ? "final status" : "status", in_flight_id_, now_s - sent_at_s_);
         sent_at_s_ = now_s;
         port_->SendAction(in_flight_id_, in_flight_);
       }
       break;
+    }
     case State::kWaitingBelief:
       if (now_s - wait_since_s_ > cfg_.belief_timeout_s) {
         spdlog::warn("no belief including detect {} after {:.0f} s, replanning on the latest",
                      wait_for_command_, cfg_.belief_timeout_s);
         OnBelief(belief_seq_, wait_for_command_, now_s);
+      } else if (now_s - resent_at_s_ > cfg_.belief_resend_s && in_flight_id_ == wait_for_command_) {
+        // A lost observation is never re-published by itself; the robot replays a finished
+        // command's look when its id comes again, and the estimator applies each look once.
+        spdlog::info("no belief including detect {} after {:.1f} s: sending the detect again",
+                     wait_for_command_, now_s - wait_since_s_);
+        resent_at_s_ = now_s;
+        port_->SendAction(in_flight_id_, in_flight_);
       }
       break;
     default:
@@ -351,10 +373,11 @@ void Episode::Resume(const core::RobotState& robot, int64_t belief_seq, double n
     case State::kExecuting:
       // The robot answers a repeated command id with its recorded status (idempotent).
       sent_at_s_ = now_s;
+      running_ = false;
       port_->SendAction(in_flight_id_, in_flight_);
       break;
     case State::kWaitingBelief:
-      wait_since_s_ = now_s;
+      wait_since_s_ = resent_at_s_ = now_s;
       // The belief that folds in the look may have come while we were paused.
       if (last_belief_command_ >= wait_for_command_) OnBelief(belief_seq_, last_belief_command_, now_s);
       break;

@@ -1,11 +1,15 @@
 // executor::EpisodeManager: when an episode starts, repeated tasks, fallbacks that arrive
 // before the start, a new task after a finished one, persistence and resume.
 #include "coco/executor/episode_manager.h"
+
+#include <unistd.h>
+
 #include "recording_port.h"
 
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -138,6 +142,48 @@ TEST(EpisodeManager, ResumesThePersistedEpisodeAfterARestart) {
   back.OnActionStatus(first_command, {core::ActionOutcome::kSucceeded, "", 1.0}, 11);
   EXPECT_TRUE(back.finished());
   std::remove(path.c_str());
+}
+
+// A full disk: the episode state cannot be written. Nothing the episode sends may go out
+// before the state that sent it is saved: a restart from the old state would send the same
+// command id again for a different action, and the robot would answer it with the old
+// result (the chaos soak's check "a new instance never reuses a command id"). The held
+// messages go out, in order and without duplicates, once the state is saved again.
+TEST(EpisodeManager, NothingGoesOutBeforeTheStateThatSentItIsSaved) {
+  const std::string dir = ::testing::TempDir() + "/em_full_" + std::to_string(::getpid());
+  const std::string state = dir + "/state", path = state + "/executor.json";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(state);
+  RecordingPort port;
+  EpisodeManager m(ExecutorConfig{}, &port, path);
+  m.OnTask(MakeTask("e1"), 0);
+  m.OnRobotState(core::RobotState{}, 0);
+  m.OnBelief(2, 0, {"apple"}, 0);
+  ASSERT_EQ(port.requests.size(), 1u);
+  EXPECT_TRUE(m.durable());
+  // The disk refuses writes (the state folder replaced by a file).
+  std::filesystem::rename(state, state + ".away");
+  { std::FILE* f = std::fopen(state.c_str(), "w"); std::fclose(f); }
+  m.OnPlan(PlaceOnly(port.requests.back().request_id), 1);
+  EXPECT_TRUE(port.actions.empty()) << "a command went out that the state file does not know";
+  EXPECT_FALSE(m.durable());
+  EXPECT_NE(m.durability().find("not saved"), std::string::npos) << m.durability();
+  for (double t = 1.2; t < 10; t += 0.2) m.Tick(t);  // re-sends while held: not piled up
+  EXPECT_TRUE(port.actions.empty());
+  // The disk takes writes again: the next tick saves and sends the command, once.
+  std::filesystem::remove(state);
+  std::filesystem::rename(state + ".away", state);
+  m.Tick(10.2);
+  EXPECT_TRUE(m.durable());
+  ASSERT_EQ(port.actions.size(), 1u);
+  const int64_t id = port.actions[0].first;
+  // A restart now knows the command: it re-sends the same id, and never reuses it.
+  RecordingPort port2;
+  EpisodeManager back(ExecutorConfig{}, &port2, path);
+  back.OnRobotState(core::RobotState{}, 11);
+  ASSERT_FALSE(port2.actions.empty());
+  EXPECT_EQ(port2.actions.back().first, id);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

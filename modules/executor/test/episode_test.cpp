@@ -179,15 +179,65 @@ TEST(Episode, NoPlanCountsAsReplanAndTimeoutsResend) {
   ep.OnPlan(none, 1);
   EXPECT_EQ(ep.report().replans, 1);
   ASSERT_EQ(port.requests.size(), 2u);
-  ep.Tick(5);
-  EXPECT_EQ(port.requests.size(), 2u);
+  ep.Tick(5);  // past plan_resend_s: the same request again
+  ASSERT_EQ(port.requests.size(), 3u);
+  EXPECT_EQ(port.requests[2].request_id, port.requests[1].request_id);
   ep.Tick(12);
-  ASSERT_EQ(port.requests.size(), 3u);  // re-asked, not counted as a replan
+  ASSERT_EQ(port.requests.size(), 4u);  // past plan_timeout_s: re-asked, not a replan
+  EXPECT_GT(port.requests[3].request_id, port.requests[2].request_id);
   EXPECT_EQ(ep.report().replans, 1);
   ep.OnPlan(Solved(port.requests.back().request_id, {Move(1)}), 13);
   ep.Tick(30);
   ASSERT_EQ(port.actions.size(), 2u);
   EXPECT_EQ(port.actions[0].first, port.actions[1].first);  // same id re-sent
+}
+
+// On a lossy link (LCM is UDP) each lost message used to cost a whole timeout (15 s for a
+// plan, 10 s for a status, 20 s and a wasted look for an observation): the chaos soak's first
+// tasks took minutes at 10 % loss. Now the same request / command id goes again after a short
+// period, and while the belief with a look is missing the detect goes again (the robot
+// replays its observation; the estimator applies a look once).
+TEST(Episode, LostMessagesAreSentAgainSoon) {
+  RecordingPort port;
+  ExecutorConfig cfg;  // plan_resend_s 1.5, action_resend_s 1.5, belief_resend_s 2
+  Episode ep(cfg, &port);
+  ep.Start(AppleTask(), {}, 0, 0.0);
+  ASSERT_EQ(port.requests.size(), 1u);
+  ep.Tick(1.0);
+  EXPECT_EQ(port.requests.size(), 1u);
+  ep.Tick(2.0);
+  ASSERT_EQ(port.requests.size(), 2u);
+  EXPECT_EQ(port.requests[1].request_id, port.requests[0].request_id);
+  EXPECT_EQ(port.requests[1].seed, port.requests[0].seed);
+  core::Action look;
+  look.kind = core::ActionKind::kDetect;
+  look.object = "apple";
+  look.surface = "table";
+  ep.OnPlan(Solved(port.requests[0].request_id, {Move(1), look}), 2.5);
+  ASSERT_EQ(port.actions.size(), 1u);
+  const int64_t move = port.actions[0].first;
+  ep.Tick(4.1);  // no status within action_resend_s: again
+  ASSERT_EQ(port.actions.size(), 2u);
+  EXPECT_EQ(port.actions[1].first, move);
+  ep.OnActionStatus(move, {core::ActionOutcome::kRunning, "", 0}, 4.2);
+  ep.Tick(8.0);  // RUNNING: the robot has it; only every action_timeout_s now
+  EXPECT_EQ(port.actions.size(), 2u);
+  ep.Tick(14.5);
+  ASSERT_EQ(port.actions.size(), 3u);
+  ep.OnActionStatus(move, Ok(1), 15);
+  ASSERT_EQ(port.actions.size(), 4u);
+  const int64_t detect = port.actions[3].first;
+  ep.OnActionStatus(detect, Ok(1), 15.5);
+  EXPECT_EQ(ep.state(), Episode::State::kWaitingBelief);
+  ep.Tick(17.0);
+  EXPECT_EQ(port.actions.size(), 4u);
+  ep.Tick(17.6);  // no belief with the look after belief_resend_s: the detect again
+  ASSERT_EQ(port.actions.size(), 5u);
+  EXPECT_EQ(port.actions[4].first, detect);
+  EXPECT_EQ(port.actions[4].second.kind, core::ActionKind::kDetect);
+  EXPECT_EQ(ep.report().replans, 0);
+  ep.OnBelief(1, detect, 18);  // the replayed look made it: plan on
+  EXPECT_EQ(ep.report().replans, 1);  // not found on the table
 }
 
 TEST(ExecutorConfig, PlanTimeoutMustExceedThePlannerBudget) {

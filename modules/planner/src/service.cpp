@@ -44,7 +44,26 @@ void PlanService::SetBelief(BeliefReader read) {
   if (known_) belief_ = read_belief_(*known_);
 }
 
+namespace {
+bool SameRequest(const core::PlanRequest& a, const core::PlanRequest& b) {
+  return a.request_id == b.request_id && a.target_object == b.target_object &&
+         a.goal_surface == b.goal_surface && a.belief_seq == b.belief_seq && a.seed == b.seed &&
+         a.time_budget_s == b.time_budget_s && a.robot.base.x == b.robot.base.x &&
+         a.robot.base.y == b.robot.base.y && a.robot.base.yaw == b.robot.base.yaw &&
+         a.robot.head_pan == b.robot.head_pan && a.robot.head_tilt == b.robot.head_tilt &&
+         a.robot.head_height_m == b.robot.head_height_m &&
+         a.robot.held_object == b.robot.held_object;
+}
+}  // namespace
+
 void PlanService::Submit(const core::PlanRequest& request, double now_s) {
+  if (answered_ && SameRequest(answered_->first, request)) {
+    replay_ = answered_->second;  // its plan was lost on the way (or the request duplicated)
+    ++replayed_;
+    spdlog::info("request {} again: its plan again", request.request_id);
+    return;
+  }
+  if (pending_ && SameRequest(*pending_, request)) return;  // re-sent while it waits
   if (pending_)
     spdlog::warn("request {} replaces unanswered request {}", request.request_id,
                  pending_->request_id);
@@ -53,6 +72,11 @@ void PlanService::Submit(const core::PlanRequest& request, double now_s) {
 }
 
 std::optional<core::Plan> PlanService::Poll(double now_s) {
+  if (replay_) {
+    std::optional<core::Plan> p;
+    p.swap(replay_);
+    return p;
+  }
   if (!pending_) return std::nullopt;
   // A goal surface the held layout lacks means the request is for a world not received yet.
   const bool world_ok = planner_ && known_->SurfaceIndex(pending_->goal_surface) >= 0;
@@ -69,7 +93,9 @@ std::optional<core::Plan> PlanService::Poll(double now_s) {
                  belief_ ? std::to_string(belief_->seq) : std::string("none"));
   const core::PlanRequest req = *pending_;
   pending_.reset();
-  return Answer(req);
+  core::Plan plan = Answer(req);
+  answered_.emplace(req, plan);
+  return plan;
 }
 
 core::Plan PlanService::Answer(const core::PlanRequest& req) {

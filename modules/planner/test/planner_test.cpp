@@ -242,6 +242,39 @@ TEST_F(ApartmentTest, UniformOverRoomsTradesBeliefAgainstMotion) {
   ExpectPathsCollisionFree(h, robot, p);
 }
 
+TEST(PlanService, ARepeatedRequestIsAnsweredWithItsPlanNotPlannedAgain) {
+  // The executor sends a request again when its plan does not come (LCM is UDP: the request
+  // or the plan was lost). The planner answers it from the plan it made (same id, same
+  // content): no second search (up to plan_budget_s) on a loaded robot. The same id with
+  // other content (an executor restarted from an old state) is planned anew.
+  const core::Household h = Apartment();
+  PlanService s(Config(), core::CameraConfig{}, core::RobotConfig{}, nullptr);
+  ASSERT_TRUE(s.SetWorld(h));
+  core::BeliefState b;
+  b.objects.push_back(Belief(h, {0.5, 0.5}, {0.5, 0.5, 1.0}));
+  s.SetBelief([b](const core::Household&) { return b; });
+  core::PlanRequest req = Request(h, b.objects[0]);
+  req.request_id = 4;
+  req.belief_seq = 0;
+  s.Submit(req, 0.0);
+  s.Submit(req, 0.0);  // duplicated on the way while it waits: one plan
+  const auto first = s.Poll(0.0);
+  ASSERT_TRUE(first.has_value());
+  EXPECT_FALSE(s.Poll(0.0).has_value());
+  s.Submit(req, 2.0);  // its plan was lost: sent again
+  const auto again = s.Poll(2.0);
+  ASSERT_TRUE(again.has_value());
+  EXPECT_EQ(s.replayed(), 1);
+  EXPECT_EQ(again->request_id, 4);
+  EXPECT_EQ(again->planning_time_s, first->planning_time_s);  // the stored plan, not a new search
+  ASSERT_EQ(again->actions.size(), first->actions.size());
+  req.robot.base.x += 1.0;  // same id, another robot pose: a new request
+  s.Submit(req, 3.0);
+  const auto other = s.Poll(3.0);
+  ASSERT_TRUE(other.has_value());
+  EXPECT_EQ(s.replayed(), 1);
+}
+
 TEST(PlanService, WaitsForAWorldWithTheGoalSurfaceThenForTheBelief) {
   // The soak lost a task when the new household's COCO_WORLD was lost in a flood: the
   // requests for the new goal surface were answered at once against the old layout and the

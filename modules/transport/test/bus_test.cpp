@@ -45,6 +45,29 @@ TEST(Bus, GarbageIsCountedWithChannelNotThrown) {
   EXPECT_NE(bus.stats().last_error.find("channel COCO_TASK"), std::string::npos);
 }
 
+// A message above Bus::kMaxMessageBytes is refused before it is decoded, naming the channel
+// and the bound, even a well-formed one: a broken or hostile peer cannot make a node decode
+// (and hold) an arbitrarily large message. One at the bound is handled.
+TEST(Bus, MessageAboveTheSizeBoundIsRefusedNamingTheChannel) {
+  Bus bus("memq://");
+  std::vector<size_t> got;
+  bus.Subscribe<coco_lcm::task_t>("COCO_TASK", [&](const coco_lcm::task_t& t) { got.push_back(t.target_object.size()); });
+  coco_lcm::task_t t;
+  t.utime = 1;
+  t.goal_surface = "table";
+  t.target_object = std::string(Bus::kMaxMessageBytes + 10, 'a');
+  bus.Publish("COCO_TASK", t);
+  t.target_object = std::string(Bus::kMaxMessageBytes - 1000, 'b');
+  ASSERT_LE(t.getEncodedSize(), static_cast<int>(Bus::kMaxMessageBytes));
+  bus.Publish("COCO_TASK", t);
+  bus.Drain();
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0], Bus::kMaxMessageBytes - 1000);
+  EXPECT_EQ(bus.stats().decode_errors, 1);
+  EXPECT_NE(bus.stats().last_error.find("channel COCO_TASK"), std::string::npos) << bus.stats().last_error;
+  EXPECT_NE(bus.stats().last_error.find("kMaxMessageBytes"), std::string::npos) << bus.stats().last_error;
+}
+
 // A flood of bad messages (coco_flood) is counted one by one but logged at most once per
 // kErrorLogPeriodS per channel, plus one summary line, so a faulty publisher cannot grow a
 // node's log (or its CPU time spent logging) without bound.

@@ -78,9 +78,10 @@ class Session {
   const std::string& detail() const { return detail_; }
   /// Belief or memory changes since the last call (the node publishes + snapshots when > 0).
   int TakeChanges();
-  /// TakeChanges(), and if something changed, writes the snapshot (belief and memory) to
-  /// `snapshot_path` atomically (creating the folder; "" = none). True: the belief is ready
-  /// and changed (publish it).
+  /// If something changed, writes the snapshot (belief and memory) to `snapshot_path`
+  /// atomically (creating the folder; "" = none), then forgets the changes. True: the belief
+  /// is ready and changed (publish it). Throws if the snapshot cannot be written; the changes
+  /// then stay pending, so the next call writes them.
   bool CommitChanges(const std::string& snapshot_path);
   /// The node's snapshot: CBOR of {format, version 2, belief (Estimator::SnapshotJson or
   /// null), memory (HouseholdMemory::ToJson or null)} (docs/estimator.md).

@@ -21,10 +21,20 @@ namespace coco::executor {
 struct ExecutorConfig {
   int replan_limit = 100;          ///< give up after this many replans (the paper: 100)
   double plan_budget_s = 5.0;      ///< planner wall-time budget per call [s]
-  double plan_timeout_s = 15.0;    ///< no plan yet: ask again after this wall time [s]
-  /// No final status yet: re-send the command id this often [s]. Safe at any period: the
-  /// robot side ignores the id it is running and replays a finished one (ActionServer).
+  double plan_timeout_s = 15.0;    ///< no plan yet: ask again (a new request) after this [s]
+  /// No plan yet: send the same request again this often [s] (a lost request or plan; the
+  /// planner answers a repeated request from the plan it made). LCM is UDP: a message lost
+  /// on a bad link used to cost the whole plan_timeout_s.
+  double plan_resend_s = 1.5;
+  /// Neither RUNNING nor the final status yet: re-send the command id this often [s]; once
+  /// RUNNING came, every action_timeout_s. Safe at any period: the robot side ignores the id
+  /// it is running and replays a finished one (ActionServer).
+  double action_resend_s = 1.5;
   double action_timeout_s = 10.0;
+  /// After a detect, no belief with it yet: re-send the detect's id this often [s], so the
+  /// robot replays the look (a lost observation) and its status; the estimator applies a look
+  /// once. After belief_timeout_s, replan on the newest belief.
+  double belief_resend_s = 2.0;
   double belief_timeout_s = 20.0;  ///< after a detect, wait at most this for the belief [s]
   /// Give up ("stuck") after this many planner failures in a row with no new evidence in
   /// between: replanning on an unchanged belief rarely finds what the last calls did not,
@@ -110,9 +120,12 @@ class Episode {
   std::deque<core::Action> queue_;  ///< actions of the current plan still to send
   core::Action in_flight_;
   int64_t in_flight_id_ = 0;
-  double sent_at_s_ = 0.0;
+  double sent_at_s_ = 0.0;       ///< the in-flight command was last sent [s]
+  bool running_ = false;         ///< RUNNING came for the in-flight command
   int64_t request_id_ = 0;
-  double requested_at_s_ = 0.0;
+  double requested_at_s_ = 0.0;  ///< the request was first sent [s]
+  double resent_at_s_ = 0.0;     ///< ... and last sent, or the detect last re-sent [s]
+  core::PlanRequest request_;    ///< the plan request in flight (re-sent as it is)
   int64_t belief_seq_ = 0;        ///< newest belief seen
   int64_t wait_for_command_ = 0;  ///< detect whose belief we wait for
   int64_t last_belief_command_ = 0;  ///< newest detect folded into a belief we saw

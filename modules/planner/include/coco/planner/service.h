@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "coco/core/belief.h"
 #include "coco/core/camera.h"
@@ -37,8 +38,14 @@ class PlanService {
   /// The latest belief, kept as a reader so that a belief arriving before its world is read
   /// once the world is known. Throws (from `read`) if it does not fit the layout held.
   void SetBelief(BeliefReader read);
-  /// Queues `request` (replacing an unanswered one) at monotonic time `now_s`.
+  /// Queues `request` (replacing an unanswered one) at monotonic time `now_s`. A request
+  /// sent again (the same id and content: its plan was lost, or the request, or it was
+  /// duplicated on the way) is answered with the plan made for it, without planning again;
+  /// a repeat of the request still waiting changes nothing. Same id, other content (an
+  /// executor restarted from an old state) is a new request.
   void Submit(const core::PlanRequest& request, double now_s);
+  /// Repeated requests answered from the stored plan since start.
+  int64_t replayed() const { return replayed_; }
   /// The queued request's plan once a belief at least as recent as request.belief_seq is held,
   /// or once planner.belief_wait_s has passed (then with the latest belief, logged). A request
   /// whose goal surface is not in the held layout waits up to planner.world_wait_s for a world
@@ -67,6 +74,9 @@ class PlanService {
   std::optional<core::BeliefState> belief_;
   std::optional<core::PlanRequest> pending_;
   double pending_since_ = 0.0;
+  std::optional<std::pair<core::PlanRequest, core::Plan>> answered_;  ///< the last one
+  std::optional<core::Plan> replay_;  ///< a repeated request's stored plan, for Poll
+  int64_t replayed_ = 0;
   std::string status_ = "no world yet";
 };
 

@@ -63,10 +63,23 @@ class Bus {
     SubscribeRaw(channel, std::move(fn));
   }
 
-  /// Subscribes a typed handler. Decoding is done here; the handler gets a valid Msg.
+  /// Largest message a typed subscription decodes [bytes]; a bigger one is counted as a
+  /// decode error naming the channel. The stack's largest is a belief, whose encoder caps it at
+  /// 1 MiB (about 17 kB in the soak's households).
+  static constexpr size_t kMaxMessageBytes = 4u << 20;
+
+  /// Subscribes a typed handler. Decoding is done here; the handler gets a valid Msg. A
+  /// message above kMaxMessageBytes is refused before decoding.
   template <class Msg>
   void Subscribe(const std::string& channel, std::function<void(const Msg&)> handler) {
     SubscribeRaw(channel, [this, channel, handler](const void* data, int size) {
+      if (size > static_cast<int>(kMaxMessageBytes)) {
+        ++stats_.decode_errors;
+        NoteError(channel, std::to_string(size) + " bytes exceed the bound of " +
+                               std::to_string(kMaxMessageBytes) +
+                               " bytes (transport::Bus::kMaxMessageBytes): not decoded");
+        return;
+      }
       Msg msg;
       int decoded = -1;
       try {
