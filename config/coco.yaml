@@ -77,6 +77,7 @@ llm:
   lgbu_mode: cloze             # cloze | mcqa
   lgbu_orders: 1               # cyclic option orders averaged (lgbu_mode mcqa)
   cache_path: "build/llm_cache.sqlite"   # SQLite response cache ("" = off)
+  cache_retry_s: 30.0          # coco_llm_gateway: a cache it cannot open (full disk) is tried again this often [s]
   node_workers: 1
   heartbeat_period_s: 1.0
 

@@ -49,6 +49,7 @@ coco_gtest(NAME llm_unit_test
 # Integration: the gateway against a misbehaving HTTP server on 127.0.0.1 run by the test.
 coco_gtest(NAME llm_failure_test
   SOURCES test/failure_test.cpp test/fake_server.cpp test/hostile_server_test.cpp
+          test/cache_failure_test.cpp
   DEPS coco_llm
   LABELS integration)
 

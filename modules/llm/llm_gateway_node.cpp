@@ -25,7 +25,8 @@ int main(int argc, char** argv) {
   try {
     coco::core::InitLogging("coco_llm_gateway", log_level);
     coco::llm::LlmConfig cfg = coco::llm::LoadLlmConfig(config_path);
-    coco::llm::Gateway gateway(cfg);
+    // A cache that cannot be opened (a full disk) must not keep the gateway down.
+    coco::llm::Gateway gateway(cfg, coco::llm::Gateway::CacheMode::kOptional);
     coco::transport::Bus bus(lcm_url);
     coco::transport::Loop loop(&bus);
     coco::llm::RequestServer server(&gateway, &bus, cfg.node_workers, coco::transport::kLlmRequest,
@@ -35,8 +36,9 @@ int main(int argc, char** argv) {
     loop.AddTimer(cfg.heartbeat_period_s, [&] {
       const auto s = server.stats();
       const auto g = gateway.stats();
-      heartbeat.set_status(s.errors + s.malformed > 0 || g.fallbacks > 0 ? "degraded" : "ok",
-                           "received=" + std::to_string(s.received) +
+      const std::string cache = gateway.cache_problem();
+      heartbeat.set_status(s.errors + s.malformed > 0 || g.fallbacks > 0 || !cache.empty() ? "degraded" : "ok",
+                           (cache.empty() ? "" : cache + "; ") + "received=" + std::to_string(s.received) +
                                " answered=" + std::to_string(s.answered) +
                                " malformed=" + std::to_string(s.malformed) +
                                " fallbacks=" + std::to_string(s.fallbacks) +

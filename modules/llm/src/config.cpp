@@ -20,6 +20,7 @@ void LlmConfig::Read(core::ConfigReader& r) {
   r.Get("backoff_max_s", &backoff_max_s, Range::NonNegative());
   r.Get("max_concurrency", &max_concurrency, Range::Between(1, 64));
   r.Get("max_reply_bytes", &max_reply_bytes, Range::Between(1024, 1 << 30));
+  r.Get("cache_retry_s", &cache_retry_s, Range::Positive());
   r.Get("seed", &seed, Range::NonNegative());
   r.GetChoice("prior_mode", &prior_mode, {"cloze", "mcqa", "embedding"});
   r.Get("embedding_temperature", &embedding_temperature, Range::Positive());

@@ -7,6 +7,9 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include <spdlog/spdlog.h>
+
+#include "coco/core/util.h"
 #include "coco/llm/cache.h"
 #include "coco/llm/http_client.h"
 #include "coco/llm/openai.h"
@@ -81,7 +84,7 @@ struct Gateway::Tally {
   }
 };
 
-Gateway::Gateway(LlmConfig cfg) : cfg_(std::move(cfg)) {
+Gateway::Gateway(LlmConfig cfg, CacheMode mode) : cfg_(std::move(cfg)), cache_mode_(mode) {
   cfg_.Validate();
   HttpConfig h;
   h.connect_timeout_s = cfg_.connect_timeout_s;
@@ -94,7 +97,14 @@ Gateway::Gateway(LlmConfig cfg) : cfg_(std::move(cfg)) {
   h.seed = static_cast<uint64_t>(cfg_.seed);
   h.api_key_env = cfg_.api_key_env;
   http_ = std::make_unique<HttpClient>(h);
-  if (!cfg_.cache_path.empty()) cache_ = std::make_unique<ResponseCache>(cfg_.cache_path);
+  if (!cfg_.cache_path.empty()) {
+    if (cache_mode_ == CacheMode::kRequired) {
+      cache_ = std::make_shared<ResponseCache>(cfg_.cache_path);
+    } else {
+      std::lock_guard<std::mutex> lock(cache_mu_);
+      OpenCache();
+    }
+  }
   if (cfg_.NeedsPriorData())
     prior_data_ = PriorData::Load(cfg_.prior_data_csv, cfg_.prior_data_splits,
                                   cfg_.prior_data_split, cfg_.prior_data_normalisation);
@@ -106,6 +116,37 @@ Gateway::Gateway(LlmConfig cfg) : cfg_(std::move(cfg)) {
 
 Gateway::~Gateway() = default;
 
+void Gateway::OpenCache() {
+  try {
+    cache_ = std::make_shared<ResponseCache>(cfg_.cache_path);
+    if (!cache_open_error_.empty()) spdlog::info("llm cache '{}' open again", cfg_.cache_path);
+    cache_open_error_.clear();
+  } catch (const std::exception& e) {
+    if (cache_open_error_.empty())
+      spdlog::error("{}; answering without the cache, retried every {:g} s", e.what(),
+                    cfg_.cache_retry_s);
+    cache_open_error_ = e.what();
+    cache_retry_at_s_ = core::MonotonicSeconds() + cfg_.cache_retry_s;
+  }
+}
+
+std::shared_ptr<ResponseCache> Gateway::Cache() {
+  std::lock_guard<std::mutex> lock(cache_mu_);
+  if (!cache_ && cache_mode_ == CacheMode::kOptional && !cfg_.cache_path.empty() &&
+      core::MonotonicSeconds() >= cache_retry_at_s_)
+    OpenCache();
+  return cache_;
+}
+
+std::string Gateway::cache_problem() const {
+  std::lock_guard<std::mutex> lock(cache_mu_);
+  if (!cache_open_error_.empty()) return "cache unavailable: " + cache_open_error_;
+  if (!cache_write_error_.empty())
+    return "cache writes failing (" + std::to_string(cache_write_errors_.load()) +
+           " in all): " + cache_write_error_;
+  return "";
+}
+
 GatewayStats Gateway::stats() const {
   GatewayStats s;
   s.http_calls = http_calls_;
@@ -113,6 +154,7 @@ GatewayStats Gateway::stats() const {
   s.cache_hits = cache_hits_;
   s.fallbacks = fallbacks_;
   s.errors = errors_;
+  s.cache_write_errors = cache_write_errors_;
   return s;
 }
 
@@ -123,9 +165,10 @@ Gateway::CallResult Gateway::Call(const std::string& base_url, const std::string
   while (!base.empty() && base.back() == '/') base.pop_back();
   const std::string url = base + "/" + endpoint;
   const std::string key = ResponseCache::MakeKey(url, body_json);
+  const std::shared_ptr<ResponseCache> cache = Cache();
   auto from_cache = [&]() {
     try {
-      if (auto hit = cache_->Get(key)) {
+      if (auto hit = cache->Get(key)) {
         ++cache_hits_;
         out.ok = out.cached = true;
         out.body = std::move(*hit);
@@ -149,7 +192,7 @@ Gateway::CallResult Gateway::Call(const std::string& base_url, const std::string
       gw->inflight_cv_.notify_all();
     }
   } flight;
-  if (cache_) {
+  if (cache) {
     if (from_cache()) return out;
     std::unique_lock<std::mutex> lock(inflight_mu_);
     while (inflight_.count(key)) {
@@ -194,15 +237,26 @@ Gateway::CallResult Gateway::Call(const std::string& base_url, const std::string
     }
   }
   if (stripped) r.body = parsed.dump();
-  if (cache_ && !parsed.contains("error")) {
+  if (cache && !parsed.contains("error")) {
     std::string model;
     json req = json::parse(body_json, nullptr, false);
     if (req.is_object() && req.contains("model") && req["model"].is_string())
       model = req["model"].get<std::string>();
     try {
-      cache_->Put(key, endpoint, model, r.body);
-    } catch (const std::exception&) {
-      // A full disk must not break answers; the next run simply asks again.
+      cache->Put(key, endpoint, model, r.body);
+      std::lock_guard<std::mutex> lock(cache_mu_);
+      if (!cache_write_error_.empty()) spdlog::info("llm cache writes work again");
+      cache_write_error_.clear();
+    } catch (const std::exception& e) {
+      // A full disk must not break answers (the next run asks again), but it is reported.
+      ++cache_write_errors_;
+      std::lock_guard<std::mutex> lock(cache_mu_);
+      const double now = core::MonotonicSeconds();
+      if (cache_write_error_.empty() || now - cache_write_logged_s_ >= 60.0) {
+        spdlog::warn("{} (answer not cached; {} such in all)", e.what(), cache_write_errors_.load());
+        cache_write_logged_s_ = now;
+      }
+      cache_write_error_ = e.what();
     }
   }
   out.ok = true;

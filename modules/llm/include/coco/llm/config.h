@@ -32,6 +32,8 @@ struct LlmConfig {
   /// Largest reply body accepted [bytes]: a longer one is refused as it arrives, naming the
   /// URL (a server streaming without end must not exhaust memory). Replies here are <= ~100 kB.
   int64_t max_reply_bytes = 4 << 20;
+  /// coco_llm_gateway: a cache that cannot be opened (a full disk) is tried again this often [s].
+  double cache_retry_s = 30.0;
   int seed = 1;                     ///< seeds backoff jitter and the model's sampler
 
   // --- priors (Sec. III-A) ---

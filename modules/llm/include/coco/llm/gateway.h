@@ -55,12 +55,18 @@ struct GatewayStats {
   int64_t cache_hits = 0;
   int64_t fallbacks = 0;
   int64_t errors = 0;
+  int64_t cache_write_errors = 0;  ///< answers that could not be cached (a full disk)
 };
 
 class Gateway {
  public:
-  /// Opens the cache (cfg.cache_path, "" = none). Throws on invalid config or unopenable cache.
-  explicit Gateway(LlmConfig cfg);
+  /// kRequired (tools, the benchmark): an unopenable cache throws. kOptional (the node): it
+  /// is logged, reported by cache_problem(), retried every llm.cache_retry_s, and answers go
+  /// on without it (a gateway restarted on a full disk must come up, not crash-loop).
+  enum class CacheMode { kRequired, kOptional };
+  /// Opens the cache (cfg.cache_path, "" = none). Throws on invalid config (and, with
+  /// kRequired, on an unopenable cache).
+  explicit Gateway(LlmConfig cfg, CacheMode mode = CacheMode::kRequired);
   ~Gateway();
   Gateway(const Gateway&) = delete;
   Gateway& operator=(const Gateway&) = delete;
@@ -103,8 +109,11 @@ class Gateway {
 
   GatewayStats stats() const;
   const LlmConfig& config() const { return cfg_; }
-  /// nullptr when the cache is off.
+  /// nullptr when the cache is off (or not open).
   ResponseCache* cache() { return cache_.get(); }
+  /// "" when the cache works or is off; else what is wrong ("cache unavailable: ...", "cache
+  /// writes failing: ..." until a write succeeds again). A failed write never fails an answer.
+  std::string cache_problem() const;
 
   /// One API call through the cache: POST base_url + "/" + endpoint with `body_json`
   /// (canonical JSON text). On success *body is the response. Public for tools and tests.
@@ -147,8 +156,17 @@ class Gateway {
   std::shared_ptr<const PriorData> prior_data_;
   std::unique_ptr<const PriorCalibration> calibration_;
   std::unique_ptr<HttpClient> http_;
-  std::unique_ptr<ResponseCache> cache_;
-  std::atomic<int64_t> http_calls_{0}, cache_hits_{0}, fallbacks_{0}, errors_{0};
+  /// The cache now (opened again if it was unavailable and cache_retry_s has passed).
+  std::shared_ptr<ResponseCache> Cache();
+  void OpenCache();  // with cache_mu_ held
+
+  CacheMode cache_mode_;
+  mutable std::mutex cache_mu_;  // guards the four below
+  std::shared_ptr<ResponseCache> cache_;
+  std::string cache_open_error_, cache_write_error_;
+  double cache_retry_at_s_ = 0.0, cache_write_logged_s_ = -1e18;  // monotonic [s]
+  std::atomic<int64_t> http_calls_{0}, cache_hits_{0}, fallbacks_{0}, errors_{0},
+      cache_write_errors_{0};
   // Single flight: a request identical to one in flight waits for it and reads its answer from
   // the cache, so within one run the same prompt always gets the same answer (llama.cpp's
   // logprobs differ slightly between two evaluations) and a warm rerun replays a cold run.
