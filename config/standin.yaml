@@ -34,7 +34,7 @@ llm:
   api_key_env: ""              # NAME of the env var holding the key ("" = none); never the key
   connect_timeout_s: 2.0
   request_timeout_s: 60.0
-  max_retries: 3               # extra attempts on HTTP 429/5xx
+  max_retries: 3               # extra attempts on HTTP 429/5xx and on connect failures
   backoff_initial_s: 0.25      # doubled per retry, jittered (seeded); Retry-After honoured
   backoff_max_s: 8.0
   max_concurrency: 2           # HTTP requests in flight
@@ -114,7 +114,7 @@ estimator:
   detect_cost_max: 1000000.0    # DetectCost clip
   detected_object_half_m: 0.04  # half extent of a detected object's occluder box [m]
   seed: 0                       # 0 = derive from the top-level seed
-  node_resend_period_s: 2.0     # coco_estimator: re-ask unanswered LLM queries [s]
+  node_resend_period_s: 1.0     # coco_estimator: re-ask unanswered LLM queries [s] (the gateway queues a request once)
   node_publish_period_s: 1.0    # coco_estimator: re-publish the belief [s]
   node_memory_period_s: 2.0     # coco_estimator: publish the household memory (COCO_MEMORY) [s]
   memory:                       # the household memory: what earlier tasks saw (docs/estimator.md)

@@ -40,6 +40,10 @@ coco_script_test(NAME e2e_fault_injection
 # (scripts/soak.sh; the long run is in docs/reliability.md).
 coco_script_test(NAME e2e_soak
   COMMAND ${CMAKE_SOURCE_DIR}/tests/e2e/soak_test.sh 6 LABELS e2e TIMEOUT 300)
+# The short chaos soak (root): loss, delay, duplication and reordering, one kill and a full
+# state disk while a few tasks run (scripts/soak.sh --chaos; the long runs in docs/reliability.md).
+coco_script_test(NAME e2e_chaos
+  COMMAND ${CMAKE_SOURCE_DIR}/tests/e2e/chaos_test.sh 6 LABELS e2e TIMEOUT 600)
 # The shrink of a prior calibration chosen on val episodes, against the stand-in server.
 coco_script_test(NAME e2e_choose_shrink
   COMMAND ${CMAKE_SOURCE_DIR}/tests/e2e/choose_shrink_test.sh LABELS e2e TIMEOUT 300)

@@ -22,6 +22,10 @@ processes:
     command: lcm-logger --force ${env:COCO_LCM_LOG:-build/state/sim/run.lcmlog}
     required: false
     ready: {after_s: 0.2}
+    # lcm-logger exits (code 1) when its disk is full, and at once again on a restart until
+    # there is room: never give up on it, try every 30 s at most (docs/reliability.md, "Chaos").
+    max_restarts: -1
+    backoff: {initial_s: 1.0, max_s: 30.0, reset_after_s: 30.0}
   - name: models
     # COCO_MODEL_SERVER_ARGS=--with-standin adds the stand-in for a hosted model (with
     # COCO_CONFIG=config/standin.yaml: the stack on the paper's lettered MCQA, a reference).

@@ -54,6 +54,8 @@ def add_args(r):
                    help="AT_S:DUR_S:key=value,... network settings for a while, e.g. 600:300:loss_pct=30")
     g.add_argument("--kill-every-s", type=float, default=60.0, help="mean time between SIGKILLs [s] (60; 0 = none)")
     g.add_argument("--kill-targets", default=",".join(STACK), help="processes to kill (default: the whole stack)")
+    g.add_argument("--kill-at", action="append", default=[],
+                   help="AT_S:PROCESS a SIGKILL at a set time (after the stack is up), e.g. 20:estimator")
     g.add_argument("--pause-every-s", type=float, default=0.0, help="mean time between SIGSTOP pauses [s] (0 = none)")
     g.add_argument("--pause-s", type=float, default=25.0, help="length of a pause [s] (25: above the heartbeat timeout)")
     g.add_argument("--pause-targets", default="gateway,sim,estimator,planner,executor", help="processes to pause")
@@ -61,6 +63,8 @@ def add_args(r):
                    help="state disk: a tmpfs of the LLM cache's size plus this many MB (0 = no disk faults)")
     g.add_argument("--disk-full-at-task", type=int, default=-1, help="fill the state disk when this task starts (-1: the middle)")
     g.add_argument("--disk-full-s", type=float, default=120.0, help="how long the disk stays full [s] (120)")
+    g.add_argument("--disk-full-kill", default="",
+                   help="PROCESS,...: SIGKILL these once the disk is full (they restart on a full disk)")
     g.add_argument("--chaos-start-s", type=float, default=0.0, help="no kill or pause before this many seconds (0)")
 
 
@@ -107,12 +111,26 @@ def plan_from_args(args, build):
     for t in kill_targets + pause_targets:
         if t not in STACK:
             raise ValueError("--kill-targets/--pause-targets: unknown process %r (one of %s)" % (t, ",".join(STACK)))
+    kill_at = []
+    for k in args.kill_at:
+        t, _, name = k.partition(":")
+        try:
+            kill_at.append((float(t), name))
+        except ValueError:
+            raise ValueError("--kill-at %r: expected AT_S:PROCESS" % k)
+        if name not in STACK:
+            raise ValueError("--kill-at %r: unknown process %r (one of %s)" % (k, name, ",".join(STACK)))
+    disk_kill = [t for t in args.disk_full_kill.split(",") if t]
+    for t in disk_kill:
+        if t not in STACK:
+            raise ValueError("--disk-full-kill: unknown process %r (one of %s)" % (t, ",".join(STACK)))
     at = args.disk_full_at_task if args.disk_full_at_task >= 0 else args.tasks // 2
     return {"net": net, "phases": [parse_phase(p) for p in args.net_phase],
-            "kill_every_s": args.kill_every_s, "kill_targets": kill_targets,
+            "kill_every_s": args.kill_every_s, "kill_targets": kill_targets, "kill_at": sorted(kill_at),
             "pause_every_s": args.pause_every_s, "pause_s": args.pause_s, "pause_targets": pause_targets,
             "disk_mb": args.disk_mb, "disk_full_at_task": at if args.disk_mb > 0 else -1,
             "disk_full_s": args.disk_full_s, "start_s": args.chaos_start_s, "seed": args.seed,
+            "disk_full_kill": disk_kill,
             "netem": netem}
 
 
@@ -363,8 +381,8 @@ class Chaos:
         st = self.status() or {"processes": []}
         return [p for p in st["processes"] if p["name"] in names and p["state"] == "running" and p.get("pgid")]
 
-    def kill_one(self):
-        procs = self._running(self.c["kill_targets"])
+    def kill_one(self, names=None):
+        procs = self._running(names or self.c["kill_targets"])
         if not procs:
             self.note("kill_skipped", "", "", "no target running")
             return
@@ -419,6 +437,8 @@ class Chaos:
         st = os.statvfs(self.disk)
         self.note("disk_full", self.disk, "", "filled %d bytes (free before %d, after %d), for %g s" % (
             self.disk_filled, free, st.f_bavail * st.f_frsize, self.c["disk_full_s"]))
+        for name in self.c.get("disk_full_kill", []):
+            self.kill_one([name])  # it must come back up on the full disk
 
     def _top_up(self, chunk):
         n = 0
@@ -469,6 +489,7 @@ class Chaos:
         next_kill = max(begin, time.time()) + (self.rng.expovariate(1.0 / c["kill_every_s"]) if c["kill_every_s"] > 0 else float("inf"))
         next_pause = max(begin, time.time()) + (self.rng.expovariate(1.0 / c["pause_every_s"]) if c["pause_every_s"] > 0 else float("inf"))
         phases = sorted(c["phases"], key=lambda p: p["at_s"])
+        kill_at = list(c.get("kill_at", []))
         active = None
         base = dict(c["net"])
         while not self.stop_ev.wait(0.2):
@@ -484,6 +505,8 @@ class Chaos:
                 if now >= next_kill:
                     self.kill_one()
                     next_kill = self._next(c["kill_every_s"])
+                while kill_at and el >= kill_at[0][0]:
+                    self.kill_one([kill_at.pop(0)[1]])
                 if now >= next_pause:
                     self.pause_one()
                     next_pause = self._next(c["pause_every_s"])
@@ -523,7 +546,7 @@ class Chaos:
 _LINE = re.compile(r"^(\S+)\s*\| (.*)$")
 _PUBLISHED = re.compile(r"belief seq=(\d+) of episode '([^']*)' saved and published")
 _RESTORED = re.compile(r"restored belief seq=(\d+) of episode '([^']*)'")
-_COMMAND = re.compile(r"\] command (\d+): ")
+_COMMAND = re.compile(r"\] command (\d+): (.*)$")
 _EP_RESTORED = re.compile(r"next command id (\d+)")
 
 
@@ -531,13 +554,14 @@ def check_log(path):
     """Acknowledged state across restarts, from the nodes' own lines in the supervisor's log:
       estimator  every instance's first belief of an episode is never older (seq) than the
                  last one the previous instance published of it;
-      executor   a new instance never sends a command id the previous one sent (its restored
-                 next id is above them all).
+      executor   a command id is never sent for two different actions (a restart from an
+                 older state would reuse ids), and a restored next id is above every id sent.
     Returns a dict of counts and the list of findings (each names the lines)."""
     est_prev = None          # (episode, seq) last published by the previous estimator instance
     est_last = None
     est_first_checked = True
     ex_prev_max = 0          # highest command id sent by previous executor instances
+    ex_cmds = {}             # command id -> the action it was first sent for
     ex_max = 0
     ex_started = False
     res = {"estimator_restarts": 0, "belief_restored": 0, "executor_restarts": 0, "episode_restored": 0,
@@ -599,11 +623,14 @@ def check_log(path):
                             % (n, r.group(1), ex_prev_max))
                 c = _COMMAND.search(text)
                 if c:
-                    cid = int(c.group(1))
-                    if cid <= ex_prev_max and cid > ex_max:
+                    cid, what = int(c.group(1)), c.group(2).strip()
+                    # The same id for the same action is a re-send (a restored in-flight
+                    # command); for another action it is a reused id.
+                    if cid in ex_cmds and ex_cmds[cid] != what:
                         res["lost"].append(
-                            "line %d: executor sent command id %d again (a previous instance sent up to %d)"
-                            % (n, cid, ex_prev_max))
+                            "line %d: executor sent command id %d for '%s'; it was '%s' before"
+                            % (n, cid, what, ex_cmds[cid]))
+                    ex_cmds.setdefault(cid, what)
                     ex_max = max(ex_max, cid)
     return res
 
@@ -624,7 +651,9 @@ def summarize(chaos, rows, status, launch_log, rss_growth, fd_growth):
     hangs = sum(1 for r in rows if r["exit"] == -9)
     procs = (status or {}).get("processes", [])
     restarts = sum(p["restarts"] for p in procs if p["name"] != "soak")
-    gave_up = sum(1 for p in procs if p.get("gave_up")) + res["gave_up"]
+    # The status file says who is given up on now; the log every give-up (the same ones, or
+    # more if the status is gone).
+    gave_up = max(sum(1 for p in procs if p.get("gave_up")), res["gave_up"])
     dropped = passed = 0
     for _, d, p in chaos.loss_by_phase:
         dropped, passed = d, p  # cumulative

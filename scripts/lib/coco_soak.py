@@ -464,7 +464,7 @@ class Driver:
                 if p["name"] == "soak" or not p.get("pgid") or p["state"] not in ("running", "starting"):
                     continue
                 s = proc_group_stats(p["pgid"])
-                self.samples.append({"t_s": t, "tasks_done": self.tasks_done, "why": why,
+                self.samples.append({"t_s": t, "wall_us": int(now * 1e6), "tasks_done": self.tasks_done, "why": why,
                                      "flood": self.flooding, "process": p["name"], "pid": p["pid"],
                                      "restarts": p["restarts"], **s})
             dt = max(1e-6, now - self.last_t)

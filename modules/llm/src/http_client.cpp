@@ -55,6 +55,11 @@ size_t ReadHeader(char* data, size_t size, size_t n, void* user) {
   return size * n;
 }
 
+bool Connected(CURL* h) {
+  curl_off_t t = 0;
+  return curl_easy_getinfo(h, CURLINFO_CONNECT_TIME_T, &t) == CURLE_OK && t > 0;
+}
+
 }  // namespace
 
 const char* ToString(HttpStatus s) {
@@ -153,6 +158,12 @@ HttpResponse HttpClient::PostOnce(const std::string& url, const std::string& bod
                  std::to_string(r.body.size()) + " bytes";
       r.body.clear();
       r.body.shrink_to_fit();
+    } else if (rc == CURLE_OPERATION_TIMEDOUT && !Connected(h)) {
+      // The TCP handshake did not finish in connect_timeout_s (a lost SYN on a lossy link):
+      // a connect failure (retried), not the request's timeout.
+      r.status = HttpStatus::kConnectFailed;
+      r.reason = "cannot connect to " + url + " within connect_timeout_s " +
+                 std::to_string(cfg_.connect_timeout_s) + " s: " + detail;
     } else if (rc == CURLE_OPERATION_TIMEDOUT) {
       r.status = HttpStatus::kTimeout;
       r.reason = "timeout after " + std::to_string(cfg_.request_timeout_s) + " s on " + url +
@@ -186,8 +197,12 @@ HttpResponse HttpClient::PostJson(const std::string& url, const std::string& jso
     double retry_after = -1;
     last = PostOnce(url, json_body, &retry_after);
     ++attempts;
-    const bool retryable = last.status == HttpStatus::kHttpError &&
-                           (last.code == 429 || (last.code >= 500 && last.code < 600));
+    // 429/5xx, and a connection that could not be made (refused, or a lost handshake on a
+    // lossy link): the next attempt may well work. A timeout after connecting is not retried
+    // (the model is slow: asking again doubles the wait).
+    const bool retryable = (last.status == HttpStatus::kHttpError &&
+                            (last.code == 429 || (last.code >= 500 && last.code < 600))) ||
+                           last.status == HttpStatus::kConnectFailed;
     if (!retryable || i >= cfg_.max_retries) break;
     const double d = BackoffDelay(i, retry_after);
     waited += d;
@@ -200,7 +215,8 @@ HttpResponse HttpClient::PostJson(const std::string& url, const std::string& jso
   slots_cv_.notify_one();
   last.attempts = attempts;
   last.waited_s = waited;
-  if (last.status == HttpStatus::kHttpError && attempts > 1)
+  if ((last.status == HttpStatus::kHttpError || last.status == HttpStatus::kConnectFailed) &&
+      attempts > 1)
     last.reason += " (after " + std::to_string(attempts) + " attempts)";
   return last;
 }

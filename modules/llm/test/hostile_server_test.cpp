@@ -16,6 +16,7 @@
 #include <fstream>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "coco/llm/gateway.h"
 #include "coco/llm/http_client.h"
@@ -146,6 +147,42 @@ TEST(HostileServer, TrickleIsCutAtTheRequestTimeout) {
   EXPECT_NE(r.reason.find("bytes received"), std::string::npos) << r.reason;
   EXPECT_GT(s, 0.9);
   EXPECT_LT(s, 2.0);
+}
+
+// A TCP handshake that does not finish (a lost SYN on a lossy link; here a listener whose
+// accept queue is full, so the kernel drops the SYNs): the chaos soak's gateway reported it as
+// "timeout after 60 s" (the request timeout) after 2 s and never tried again, so one lost
+// packet cost the estimator a fallback prior. It is a connect failure, named as such, and
+// retried like a refused connection.
+TEST(HostileServer, AHandshakeThatDoesNotFinishIsAConnectFailureAndRetried) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+  socklen_t len = sizeof a;
+  ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
+  ::listen(fd, 0);
+  std::vector<int> fill;  // never accepted: the queue is full, further SYNs are dropped
+  for (int i = 0; i < 4; ++i) {
+    const int c = ::socket(AF_INET, SOCK_STREAM | SOCK_NONBLOCK, 0);
+    ::connect(c, reinterpret_cast<sockaddr*>(&a), sizeof a);
+    fill.push_back(c);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  HttpConfig c = Config();
+  c.connect_timeout_s = 0.3;
+  c.max_retries = 2;
+  c.backoff_initial_s = 0.01;
+  HttpClient http(c);
+  const std::string url = "http://127.0.0.1:" + std::to_string(ntohs(a.sin_port)) + "/v1/completions";
+  const HttpResponse r = http.PostJson(url, "{}");
+  EXPECT_EQ(r.status, HttpStatus::kConnectFailed) << ToString(r.status) << ": " << r.reason;
+  EXPECT_NE(r.reason.find("within connect_timeout_s"), std::string::npos) << r.reason;
+  EXPECT_NE(r.reason.find(url), std::string::npos) << r.reason;
+  EXPECT_EQ(r.attempts, 3);
+  for (int f : fill) ::close(f);
+  ::close(fd);
 }
 
 TEST(HostileServer, GatewayFallsBackNamingTheUrl) {

@@ -60,8 +60,9 @@ struct Netem {
   double delay_sum_s = 0, delay_max_s = 0;
   int64_t released = 0;
 
-  void Release(double now_s) {
-    while (!held.empty() && held.begin()->first <= now_s) {
+  /// Lets through every packet due by `now_s` (all of them with `all`).
+  void Release(double now_s, bool all = false) {
+    while (!held.empty() && (all || held.begin()->first <= now_s)) {
       Held h = std::move(held.begin()->second);
       held.erase(held.begin());
       nfq_set_verdict(qh, h.id, NF_ACCEPT, 0, nullptr);
@@ -229,7 +230,7 @@ int main(int argc, char** argv) {
       next_stats = after + stats_s;
     }
   }
-  n.Release(1e300);  // let everything through
+  n.Release(coco::core::MonotonicSeconds(), true);  // let everything through
   n.Print(coco::core::MonotonicSeconds() - t0);
   nfq_destroy_queue(n.qh);
   nfq_close(h);

@@ -80,7 +80,7 @@ struct EstimatorConfig {
   MemoryConfig memory;
 
   // Node (coco_estimator) only.
-  double node_resend_period_s = 2.0;    ///< re-ask unanswered LLM queries this often [s]
+  double node_resend_period_s = 1.0;    ///< re-ask unanswered LLM queries this often [s]
   double node_publish_period_s = 1.0;   ///< re-publish the belief this often [s]
   double node_memory_period_s = 2.0;    ///< publish the household memory (COCO_MEMORY) [s]
 

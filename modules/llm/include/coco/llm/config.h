@@ -25,7 +25,7 @@ struct LlmConfig {
   // --- HTTP ---
   double connect_timeout_s = 2.0;   ///< TCP connect timeout [s]
   double request_timeout_s = 60.0;  ///< whole-request timeout [s]
-  int max_retries = 3;              ///< extra attempts on HTTP 429/5xx
+  int max_retries = 3;              ///< extra attempts on HTTP 429/5xx and on connect failures
   double backoff_initial_s = 0.25;  ///< first retry delay [s], doubled per attempt
   double backoff_max_s = 8.0;       ///< cap on any retry delay, Retry-After included [s]
   int max_concurrency = 2;          ///< HTTP requests in flight at once (2 cores here)

@@ -1,5 +1,7 @@
 // A small JSON-over-HTTP POST client on libcurl: timeouts, retries with exponential backoff and
-// seeded jitter on HTTP 429/5xx (Retry-After honoured, capped), and a concurrency limit.
+// seeded jitter on HTTP 429/5xx and on connections that could not be made (refused, or a
+// handshake not done within connect_timeout_s: a lost SYN on a lossy link; Retry-After
+// honoured, capped), and a concurrency limit.
 //
 // Every reply is bounded: a body longer than `max_reply_bytes` is refused as it arrives
 // (kReplyTooLarge, the reason names the URL and the bound), so a broken or hostile server that
@@ -22,7 +24,7 @@ namespace coco::llm {
 struct HttpConfig {
   double connect_timeout_s = 2.0;   ///< [s]
   double request_timeout_s = 60.0;  ///< [s]
-  int max_retries = 3;              ///< extra attempts on 429/5xx
+  int max_retries = 3;              ///< extra attempts on 429/5xx and on connect failures
   double backoff_initial_s = 0.25;  ///< [s]
   double backoff_max_s = 8.0;       ///< [s], also caps Retry-After
   int max_concurrency = 2;
@@ -35,7 +37,7 @@ struct HttpConfig {
 enum class HttpStatus {
   kOk,              ///< HTTP 2xx
   kHttpError,       ///< a non-2xx status after retries (code in `code`)
-  kConnectFailed,   ///< refused / unreachable / DNS
+  kConnectFailed,   ///< refused / unreachable / DNS / no handshake within connect_timeout_s
   kTimeout,         ///< connect or request timeout
   kTransportError,  ///< any other libcurl error
   kReplyTooLarge,   ///< the body passed max_reply_bytes: refused, not retried
