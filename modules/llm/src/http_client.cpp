@@ -138,6 +138,7 @@ HttpResponse HttpClient::PostOnce(const std::string& url, const std::string& bod
   curl_easy_setopt(h, CURLOPT_ERRORBUFFER, errbuf);
 
   const CURLcode rc = curl_easy_perform(h);
+  bool transient = false;
   ++attempts_;
   r.attempts = 1;
   if (rc == CURLE_OK) {
@@ -174,9 +175,14 @@ HttpResponse HttpClient::PostOnce(const std::string& url, const std::string& bod
     } else {
       r.status = HttpStatus::kTransportError;
       r.reason = "transport error on " + url + ": " + detail;
+      // The connection broke before a whole reply came (seen once in the chaos soak at 10 %
+      // loss: "Empty reply from server"): as transient as a failed connect.
+      transient = rc == CURLE_GOT_NOTHING || rc == CURLE_RECV_ERROR || rc == CURLE_SEND_ERROR ||
+                  rc == CURLE_PARTIAL_FILE;
     }
   }
   *retry_after_s = hs.retry_after_s;
+  r.transient = transient;
   curl_slist_free_all(headers);
   curl_easy_cleanup(h);
   r.reason = Scrub(r.reason);
@@ -202,7 +208,7 @@ HttpResponse HttpClient::PostJson(const std::string& url, const std::string& jso
     // (the model is slow: asking again doubles the wait).
     const bool retryable = (last.status == HttpStatus::kHttpError &&
                             (last.code == 429 || (last.code >= 500 && last.code < 600))) ||
-                           last.status == HttpStatus::kConnectFailed;
+                           last.status == HttpStatus::kConnectFailed || last.transient;
     if (!retryable || i >= cfg_.max_retries) break;
     const double d = BackoffDelay(i, retry_after);
     waited += d;
@@ -215,8 +221,7 @@ HttpResponse HttpClient::PostJson(const std::string& url, const std::string& jso
   slots_cv_.notify_one();
   last.attempts = attempts;
   last.waited_s = waited;
-  if ((last.status == HttpStatus::kHttpError || last.status == HttpStatus::kConnectFailed) &&
-      attempts > 1)
+  if (last.status != HttpStatus::kOk && attempts > 1)
     last.reason += " (after " + std::to_string(attempts) + " attempts)";
   return last;
 }

@@ -24,7 +24,7 @@
 namespace coco::llm {
 namespace {
 
-enum class Mode { kEndless, kHugeLength, kTrickle };
+enum class Mode { kEndless, kHugeLength, kTrickle, kEmptyOnce };
 
 /// Accepts connections and answers each the hostile way, until destroyed.
 class HostileServer {
@@ -64,7 +64,10 @@ class HostileServer {
       if (c < 0) return;
       char buf[4096];
       ::recv(c, buf, sizeof buf, 0);  // the request (small); its content does not matter
-      if (mode_ == Mode::kEndless) {
+      if (mode_ == Mode::kEmptyOnce) {
+        if (connections_++ > 0)  // the first connection is closed without a reply
+          Send(c, "HTTP/1.1 200 OK\r\nContent-Type: application/json\r\nContent-Length: 2\r\n\r\n{}");
+      } else if (mode_ == Mode::kEndless) {
         Send(c, "HTTP/1.1 200 OK\r\nContent-Type: application/json\r\nTransfer-Encoding: chunked\r\n\r\n");
         const std::string chunk(64 << 10, ' ');
         char head[32];
@@ -91,6 +94,7 @@ class HostileServer {
   int port_ = 0;
   std::atomic<bool> stop_{false};
   std::atomic<int64_t> sent_{0};
+  int connections_ = 0;
   std::thread thread_;
 };
 
@@ -183,6 +187,18 @@ TEST(HostileServer, AHandshakeThatDoesNotFinishIsAConnectFailureAndRetried) {
   EXPECT_EQ(r.attempts, 3);
   for (int f : fill) ::close(f);
   ::close(fd);
+}
+
+TEST(HostileServer, AConnectionClosedWithoutAReplyIsTriedAgain) {
+  HostileServer srv(Mode::kEmptyOnce);
+  HttpConfig c = Config();
+  c.max_retries = 1;
+  c.backoff_initial_s = 0.01;
+  HttpClient http(c);
+  const HttpResponse r = http.PostJson(srv.url(), "{}");
+  EXPECT_EQ(r.status, HttpStatus::kOk) << ToString(r.status) << ": " << r.reason;
+  EXPECT_EQ(r.attempts, 2);
+  EXPECT_EQ(r.body, "{}");
 }
 
 TEST(HostileServer, GatewayFallsBackNamingTheUrl) {

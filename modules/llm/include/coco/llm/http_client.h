@@ -1,7 +1,7 @@
 // A small JSON-over-HTTP POST client on libcurl: timeouts, retries with exponential backoff and
-// seeded jitter on HTTP 429/5xx and on connections that could not be made (refused, or a
-// handshake not done within connect_timeout_s: a lost SYN on a lossy link; Retry-After
-// honoured, capped), and a concurrency limit.
+// seeded jitter on HTTP 429/5xx, on connections that could not be made (refused, or a
+// handshake not done within connect_timeout_s: a lost SYN on a lossy link) and on connections
+// that broke before a whole reply came (Retry-After honoured, capped), and a concurrency limit.
 //
 // Every reply is bounded: a body longer than `max_reply_bytes` is refused as it arrives
 // (kReplyTooLarge, the reason names the URL and the bound), so a broken or hostile server that
@@ -50,6 +50,7 @@ struct HttpResponse {
   std::string body;      ///< body of the last attempt
   std::string reason;    ///< human-readable failure reason ("" on kOk); never holds the key
   int attempts = 0;      ///< HTTP attempts made
+  bool transient = false; ///< a transport error worth another attempt (empty reply, reset)
   double waited_s = 0;   ///< total backoff sleep [s]
 };
 
