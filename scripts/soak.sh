@@ -14,7 +14,13 @@
 #   soak: tasks=N success=S restarts=R rss_growth_pct=X fd_growth=F p99_belief_ms=B
 #         memory_entries=E memory_kb=K   (the household memory's largest size in the run)
 # CSVs (tasks, samples, rates, disk, latency) and soak.png in BUILD/artifacts/soak/.
-# `scripts/soak.sh --help` lists every option. Exit 0 only if every task succeeded.
+# Chaos mode (--chaos, root; scripts/lib/coco_chaos.py): packet loss, delay, duplication and
+# reordering of the namespace's traffic (iptables + coco_netem), SIGKILLs and SIGSTOP pauses at
+# seeded random times, a full state disk (--disk-mb); faults.csv beside tasks.csv, and a second
+# summary line after the soak's:
+#   chaos: tasks= success= kills= restarts= loss_pct= snapshots_lost= p99_task_s= hangs= ...
+# `scripts/soak.sh --help` lists every option. Exit 0 only if every task succeeded (with
+# --chaos: if no task hung, nothing acknowledged was lost and the supervisor gave up on nothing).
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 export COCO_BUILD_DIR="${COCO_BUILD_DIR:-$ROOT/build}"

@@ -621,7 +621,7 @@ class Driver:
         by_proc = {}
         for s in self.samples:
             by_proc.setdefault(s["process"], []).append(s)
-        growth, fd_growth, per = {}, {}, []
+        growth, fd_growth, thread_growth, per = {}, {}, {}, []
         for name, ss in by_proc.items():
             base = next((s for s in ss if s["tasks_done"] >= base_n and s["why"] == "task"), None)
             end = [s for s in ss if s["tasks_done"] == n] or ss
@@ -631,6 +631,7 @@ class Driver:
             mx = max(s["rss_kb"] for s in ss if s["tasks_done"] >= base_n)
             growth[name] = 100.0 * (last["rss_kb"] - base["rss_kb"]) / max(1, base["rss_kb"])
             fd_growth[name] = last["fds"] - base["fds"]
+            thread_growth[name] = last["threads"] - base["threads"]
             per.append("%s rss %d -> %d kB (%+.1f %%, max %d) fds %d -> %d threads %d -> %d cpu %.0f s" % (
                 name, base["rss_kb"], last["rss_kb"], growth[name], mx, base["fds"], last["fds"],
                 base["threads"], last["threads"], last["cpu_s"]))
@@ -673,8 +674,9 @@ class Driver:
         head = [summary]
         if self.chaos:
             self.chaos.write()
+            threads = max([v for k, v in thread_growth.items() if k != "logger"] or [0])
             cline, cextra, self.chaos_held = coco_chaos.summarize(self.chaos, rows, st, plan["launch_log"],
-                                                                  max_growth, max_fd)
+                                                                  max_growth, max_fd, threads)
             head.append(cline)
             extra += cextra
         with open(os.path.join(self.out, "summary.txt"), "w") as f:

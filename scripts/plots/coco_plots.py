@@ -21,6 +21,11 @@
         file descriptors of every process, belief-update and plan latency (p99 per task) and
         disk use, all against the number of tasks done; flood tasks marked.
 
+    coco_plots.py chaos DIR --out PREFIX
+        the chaos soak (scripts/soak.sh --chaos's DIR/tasks.csv, faults.csv, samples.csv): every
+        task's wall time against the minute it started, with each SIGKILL (by process), pause,
+        full state disk and network phase marked, and each process's RSS below.
+
 Run it with the project's virtual environment (.venv/bin/python; matplotlib is installed by
 scripts/setup.sh). One fixed colour and marker per method in every figure (variants of a
 method, METHOD@LABEL, keep its colour with a hatch); n on every bar; a method with n < 3 is a
@@ -345,6 +350,83 @@ def soak(args):
     save(fig, args.out)
 
 
+PROCESS_COLOURS = {"logger": "#999999", "models": "#E69F00", "gateway": "#56B4E9", "sim": "#009E73",
+                   "estimator": "#0072B2", "planner": "#D55E00", "executor": "#CC79A7"}
+
+
+def chaos(args):
+    """Task times over the chaos run with every fault marked, and each process's RSS."""
+    tasks = read_csv(os.path.join(args.dir, "tasks.csv"))
+    faults = read_csv(os.path.join(args.dir, "faults.csv"))
+    samples_path = os.path.join(args.dir, "samples.csv")
+    samples = read_csv(samples_path) if os.path.exists(samples_path) else []
+    t0 = min([int(r["start_us"]) for r in tasks] + [int(f["wall_us"]) for f in faults])
+    minutes = lambda us: (int(us) - t0) / 60e6  # noqa: E731
+    fig, (ax, ax2) = plt.subplots(2, 1, figsize=(12, 8), sharex=True,
+                                  gridspec_kw={"height_ratios": [3, 2]})
+    ok = [r for r in tasks if r["success"] == "1"]
+    bad = [r for r in tasks if r["success"] != "1"]
+    ax.plot([minutes(r["start_us"]) for r in ok], [float(r["wall_s"]) for r in ok], "o", ms=3,
+            color="#000000", label="task (succeeded)")
+    if bad:
+        ax.plot([minutes(r["start_us"]) for r in bad], [float(r["wall_s"]) for r in bad], "x", ms=7,
+                color="#D55E00", label="task (failed)")
+    seen = set()
+    for f in faults:
+        x = minutes(f["wall_us"])
+        if f["kind"] == "kill":
+            colour = PROCESS_COLOURS.get(f["target"], "#666666")
+            label = "SIGKILL " + f["target"] if f["target"] not in seen else None
+            seen.add(f["target"])
+            for a in (ax, ax2):
+                a.axvline(x, color=colour, lw=0.8, alpha=0.8, label=label if a is ax else None)
+    def spans(start_kind, end_kind, key):
+        open_at = {}
+        out = []
+        for f in faults:
+            k = f[key] if key else ""
+            if f["kind"] == start_kind:
+                open_at[k] = (minutes(f["wall_us"]), f)
+            elif f["kind"] == end_kind and k in open_at:
+                out.append((open_at.pop(k)[0], minutes(f["wall_us"]), f))
+        return out
+    for a, b, f in spans("disk_full", "disk_free", None):
+        for axx in (ax, ax2):
+            axx.axvspan(a, b, color="#F0E442", alpha=0.35, lw=0, label="state disk full" if axx is ax else None)
+    first = True
+    for f in faults:
+        if f["kind"] == "pause":
+            a = minutes(f["wall_us"])
+            m = [g for g in faults if g["kind"] == "resume" and g["target"] == f["target"] and int(g["wall_us"]) >= int(f["wall_us"])]
+            b = minutes(m[0]["wall_us"]) if m else a
+            ax.axvspan(a, b, color="#CC79A7", alpha=0.2, lw=0, label="SIGSTOP pause" if first else None)
+            first = False
+    nets = [f for f in faults if f["kind"] == "net"]
+    base = nets[0]["detail"] if nets else ""
+    for i, f in enumerate(nets[1:], 1):
+        if "phase for" in f["detail"]:
+            end = next((minutes(g["wall_us"]) for g in nets[i + 1:] if "phase over" in g["detail"]), None)
+            if end is not None:
+                ax.axvspan(minutes(f["wall_us"]), end, color="#56B4E9", alpha=0.15, lw=0,
+                           label=f["detail"].split(": ", 1)[-1].split(" delay")[0].replace("loss_pct=", "loss ") + " %")
+    ax.set(ylabel="task wall time [s]", yscale="log",
+           title="chaos: task times with the faults (whole run: %s)" % base.replace("_pct", " %").replace("_ms", " ms"))
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=7, ncol=3, loc="upper left")
+    # RSS against the run's clock (samples carry seconds since the driver started).
+    if samples:
+        for name in sorted({r["process"] for r in samples}):
+            rows = [r for r in samples if r["process"] == name]
+            ax2.plot([minutes(r["wall_us"]) for r in rows], [int(r["rss_kb"]) / 1024.0 for r in rows],
+                     label=name, color=PROCESS_COLOURS.get(name))
+        ax2.set(ylabel="RSS [MiB]", yscale="log")
+        ax2.legend(fontsize=7, ncol=4)
+    ax2.set(xlabel="minutes into the run")
+    ax2.grid(True, alpha=0.3)
+    fig.tight_layout()
+    save(fig, args.out)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     sub = ap.add_subparsers(dest="cmd", required=True)
@@ -370,6 +452,10 @@ def main():
     so.add_argument("dir")
     so.add_argument("--out", required=True, help="output prefix (PREFIX.png/.svg/.pdf)")
     so.set_defaults(func=soak)
+    ch = sub.add_parser("chaos", help="the chaos soak's task times with the faults marked")
+    ch.add_argument("dir", help="scripts/soak.sh --chaos output (tasks.csv, faults.csv, samples.csv)")
+    ch.add_argument("--out", required=True, help="output prefix (PREFIX.png/.svg/.pdf)")
+    ch.set_defaults(func=chaos)
     ap.add_argument("--quiet", action="store_true", help="do not list the files written")
     args = ap.parse_args()
     global QUIET

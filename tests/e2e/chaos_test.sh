@@ -27,10 +27,11 @@ code=$?
 echo "$out"
 [ "$code" = 0 ] || fail "soak.sh --chaos exited $code"
 line="$(grep '^chaos: ' <<<"$out" | tail -n 1)"
-[[ "$line" =~ ^chaos:\ tasks=$N\ success=([0-9]+)\ kills=([0-9]+)\ restarts=([0-9]+)\ loss_pct=([0-9.]+)\ snapshots_lost=([0-9]+)\ p99_task_s=([0-9.]+)\ hangs=([0-9]+)\ pauses=[0-9]+\ gave_up=([0-9]+)\ rss_growth_pct=([-0-9.]+|nan)\ fd_growth=(-?[0-9]+)$ ]] ||
+[[ "$line" =~ ^chaos:\ tasks=$N\ success=([0-9]+)\ kills=([0-9]+)\ restarts=([0-9]+)\ loss_pct=([0-9.]+)\ snapshots_lost=([0-9]+)\ p99_task_s=([0-9.]+)\ hangs=([0-9]+)\ pauses=[0-9]+\ gave_up=([0-9]+)\ rss_growth_pct=([-0-9.]+|nan)\ fd_growth=(-?[0-9]+)\ thread_growth=(-?[0-9]+)$ ]] ||
   fail "unexpected summary line '$line'"
 ok="${BASH_REMATCH[1]}"; kills="${BASH_REMATCH[2]}"; restarts="${BASH_REMATCH[3]}"; loss="${BASH_REMATCH[4]}"
 lost="${BASH_REMATCH[5]}"; hangs="${BASH_REMATCH[7]}"; gave="${BASH_REMATCH[8]}"; fds="${BASH_REMATCH[10]}"
+threads="${BASH_REMATCH[11]}"
 [ "$ok" = "$N" ] || fail "$ok of $N tasks succeeded"
 [ "$hangs" = 0 ] || fail "$hangs task(s) hung"
 [ "$lost" = 0 ] || fail "acknowledged state lost $lost time(s)"
@@ -41,6 +42,7 @@ sed -n '/chaos: disk_full /,/chaos: disk_free /p' "$OUT/launch.log" | grep -qE '
   fail "the gateway did not come back up on the full disk"
 awk -v l="$loss" 'BEGIN { exit !(l >= 6 && l <= 14) }' || fail "measured loss $loss % (asked 10 %)"
 [ "$fds" = 0 ] || fail "fd growth $fds (must be 0)"
+[ "$threads" = 0 ] || fail "thread growth $threads (must be 0)"
 for f in tasks faults samples; do [ -s "$OUT/$f.csv" ] || fail "$OUT/$f.csv missing"; done
 grep -q ',kill,estimator,' "$OUT/faults.csv" || fail "no kill in faults.csv"
 grep -q ',disk_full,' "$OUT/faults.csv" && grep -q ',disk_free,' "$OUT/faults.csv" || fail "no full disk in faults.csv"
