@@ -23,9 +23,9 @@ namespace {
 
 using namespace coco;
 
-int Run(const std::string& config_path, std::string layout_path, const std::string& url,
+int Run(const core::ConfigOptions& copts, std::string layout_path, const std::string& url,
         const std::string& state_path) {
-  auto root = core::ConfigReader::FromFile(config_path);
+  auto root = core::ConfigReader::FromFiles(copts.files);
   uint64_t seed = 1;
   root.Get("seed", &seed);
   sim::SimConfig cfg;
@@ -35,6 +35,7 @@ int Run(const std::string& config_path, std::string layout_path, const std::stri
   core::ReadSection(root, "camera", &camera);
   core::ReadSection(root, "robot", &robot);
   root.FinishSections(core::KnownConfigSections());
+  if (core::PrintConfigIfAsked(copts)) return 0;
 
   if (const auto restored = sim::SimNode::ReadScenarioState(state_path)) {
     spdlog::info("restored scenario {} ('{}') from {}", restored->request_id,
@@ -70,8 +71,9 @@ int Run(const std::string& config_path, std::string layout_path, const std::stri
 
 int main(int argc, char** argv) {
   CLI::App app{"coco_sim: headless Bullet simulator of a household and an HSR-like robot"};
-  std::string config_path = "config/coco.yaml", layout, url;
-  app.add_option("--config", config_path, "config file (seed, sim, camera, robot sections)");
+  std::string layout, url;
+  coco::core::ConfigOptions copts;  // seed, sim, camera, robot sections
+  coco::core::AddConfigOptions(app, &copts);
   app.add_option("--layout", layout, "layout YAML with ground-truth objects")->required();
   app.add_option("--lcm-url", url, "LCM provider URL (default: $LCM_DEFAULT_URL)");
   std::string state;
@@ -79,7 +81,7 @@ int main(int argc, char** argv) {
   COCO_CLI_PARSE(app, argc, argv);
   try {
     coco::core::InitLogging("coco_sim");
-    return Run(config_path, layout, url, state);
+    return Run(copts, layout, url, state);
   } catch (const std::exception& e) {
     std::cerr << "coco_sim: " << e.what() << "\n";
     return coco::core::ExitCodeFor(e);

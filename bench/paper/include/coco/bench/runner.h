@@ -37,37 +37,11 @@ std::string RunsAs(const std::string& method);
 /// "all" or a comma list; throws listing the valid names.
 std::vector<std::string> ParseMethods(const std::string& s);
 
-// The `bench:` section of the config: what coco_bench changes for generated households.
-// Their co-location statistics are measured (coco_fit_colocation on households of train
-// objects), so the benchmark uses the fitted map; the deployment default of the estimator
-// (estimator.similarity_transform) stays the paper's transform (docs/estimator.md).
+/// What coco_bench adds on generated households beyond config/bench.yaml: the human_comodel
+/// reference's co-location map (fitted for the annotations' similarity, coco_fit_colocation
+/// --source annotation; the methods use estimator.colocation_map).
 struct BenchSettings {
-  std::string similarity_transform = "calibrated";  ///< for generated households
-  std::string colocation_map = "config/colocation/housekeep_name.yaml";  ///< the methods' source
-  /// human_comodel's source is the annotations: its own map.
   std::string annotation_colocation_map = "config/colocation/housekeep_annotation.yaml";
-  /// llm.prior_source on generated households; calibrated uses llm.bench_prior_calibration
-  /// (the model's calibration fitted on val households: coco_bench --fit-calibration). In
-  /// paper mode every surface holds objects_per_surface objects, so a popular receptacle
-  /// holds any one object less often: the fit divides by the base rate (docs/priors.md).
-  std::string prior_source = "calibrated";
-  /// planner.detect_cost_scale (c_a) there. The deployment's c_a is set on the apartment,
-  /// where a look in the wrong room costs a 5 m drive each way; on generated households c_a
-  /// measured insensitive on val within noise (docs/planner.md), and the sweep ran with 4.
-  double detect_cost_scale = 4.0;
-  /// estimator.prior_room_from_surfaces there: the surface answer over the household's
-  /// surfaces carries which room (docs/priors.md).
-  bool prior_room_from_surfaces = true;
-  void Read(core::ConfigReader& r) {
-    r.Get("prior_room_from_surfaces", &prior_room_from_surfaces);
-    r.Get("detect_cost_scale", &detect_cost_scale, core::Range::Positive());
-    r.GetChoice("prior_source", &prior_source,
-                {"model", "base_rate", "model_x_base_rate", "calibrated"});
-    r.GetChoice("similarity_transform", &similarity_transform,
-                {"identity", "affine_clamp", "calibrated"});
-    r.Get("colocation_map", &colocation_map);
-    r.Get("annotation_colocation_map", &annotation_colocation_map);
-  }
 };
 
 struct Job {
@@ -79,23 +53,29 @@ struct Job {
   bool memory = false;  ///< estimator.memory.enabled (living in a home; single tasks: off)
 };
 
-/// The stack config of a job: the household's seed, the bench section's co-location on
+/// The stack config of a job: the household's seed, human_comodel's co-location map on
 /// generated households (`bench` non-null), the memory switch.
 stack::StackConfig JobConfig(const stack::StackConfig& base, const Job& job,
                              const BenchSettings* bench);
 /// Answers that count the fallbacks in `fallbacks`; an LGBU query the gateway refused gets
 /// the fallback's uniform answer (counted).
 stack::AnswerFn CountedAnswers(stack::AnswerFn inner, std::shared_ptr<int> fallbacks);
-/// The episodes.csv row of a finished episode.
+/// The episodes.csv row of a finished episode; `asked_model`: the completions model answered
+/// some of its questions (the row's llm column names it, else it is empty).
 EpisodeRow RowOf(const Job& job, const stack::StackConfig& cfg, const stack::InProcessResult& res,
-                 int fallbacks);
+                 int fallbacks, bool asked_model);
 
 /// Who answers a method's LLM queries: the gateway, with the references' priors (and
-/// human_comodel's similarity) answered by this tool.
+/// human_comodel's similarity) answered by this tool. `asked_model` (optional) is set when a
+/// question went to the gateway's completions model (priors, LGBU, toggles).
 stack::AnswerFn AnswersFor(const std::string& method, const core::Household& truth,
                            llm::Gateway* gateway, const generator::PlacementModel* model,
                            const generator::ObjectSplits* splits,
-                           const generator::GeneratorConfig& gcfg, bool room_from_surfaces);
+                           const generator::GeneratorConfig& gcfg, bool room_from_surfaces,
+                           std::shared_ptr<bool> asked_model = nullptr);
+/// Whether a benchmark method asks the completions model (MCQA priors or LGBU); the others
+/// ask at most the embedding model (co-location) or nothing.
+bool AsksCompletionsModel(const std::string& method);
 
 /// One episode of `job` on `truth` (a generated household when `bench` is given, else a
 /// scenario: the config as it is). `detects` (optional) receives the detect records.
@@ -174,15 +154,17 @@ int RunSweep(const SweepOptions& o, const stack::StackConfig& cfg,
              const generator::GeneratorData& data, const generator::GeneratorConfig& gcfg,
              const BenchSettings& bench);
 /// coco_bench merge: appends the rows of dirs/episodes.csv missing from out/episodes.csv.
+/// `figures` false: the summaries only (scripts/docs/gen_docs.py reads them).
 int MergeRuns(const std::vector<std::string>& dirs, const std::string& out,
               const std::vector<std::string>& layouts, const std::vector<std::string>& methods,
-              bool adversarial);
+              bool adversarial, bool figures = true);
 
-/// summary.csv, paired.csv, summary.md of `rows` in `out`, then the figures (scripts/plots).
-/// Empty layouts / methods: those present in the rows, in table order.
+/// summary.csv, paired.csv, summary.md (living runs: also living.csv, living.md) of `rows`
+/// in `out`, then (`figures`) the figures (scripts/plots). Empty layouts / methods: those
+/// present in the rows, in table order.
 void WriteSummary(const std::string& out, const std::vector<EpisodeRow>& rows,
                   std::vector<std::string> layouts, std::vector<std::string> methods,
-                  bool adversarial);
+                  bool adversarial, bool figures = true);
 
 /// --prior-ranks (no episodes): the idealised looks of each method's initial belief.
 int PriorRanks(const stack::StackConfig& cfg, const generator::GeneratorData& data,
