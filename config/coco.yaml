@@ -34,10 +34,11 @@ llm:
   api_key_env: ""              # NAME of the env var holding the key ("" = none); never the key
   connect_timeout_s: 2.0
   request_timeout_s: 60.0
-  max_retries: 3               # extra attempts on HTTP 429/5xx
+  max_retries: 3               # extra attempts on HTTP 429/5xx and on connect failures
   backoff_initial_s: 0.25      # doubled per retry, jittered (seeded); Retry-After honoured
   backoff_max_s: 8.0
   max_concurrency: 2           # HTTP requests in flight
+  max_reply_bytes: 4194304    # [bytes] a longer reply is refused as it arrives (a hostile server)
   seed: 1
   # Priors (Sec. III-A): cloze scoring for small local models, mcqa (lettered) for GPT-4o;
   # how the answer becomes the prior: section prior: below.
@@ -75,6 +76,7 @@ llm:
   lgbu_mode: cloze             # cloze | mcqa
   lgbu_orders: 1               # cyclic option orders averaged (lgbu_mode mcqa)
   cache_path: "build/llm_cache.sqlite"   # SQLite response cache ("" = off)
+  cache_retry_s: 30.0          # coco_llm_gateway: a cache it cannot open (full disk) is tried again this often [s]
   node_workers: 1
   heartbeat_period_s: 1.0
 
@@ -102,7 +104,7 @@ estimator:
   summary_particles: 64         # particles per surface in the exported belief
   detected_object_half_m: 0.04  # half extent of a detected object's occluder box [m]
   seed: 0                       # 0 = derive from the top-level seed
-  node_resend_period_s: 2.0     # coco_estimator: re-ask unanswered LLM queries [s]
+  node_resend_period_s: 1.0     # coco_estimator: re-ask unanswered LLM queries [s] (the gateway queues a request once)
   node_publish_period_s: 1.0    # coco_estimator: re-publish the belief [s]
   node_memory_period_s: 2.0     # coco_estimator: publish the household memory (COCO_MEMORY) [s]
   memory:                       # the household memory: what earlier tasks saw (docs/estimator.md)
@@ -121,7 +123,10 @@ executor:
   no_plan_limit: 5              # ... or after this many planner failures in a row ("stuck")
   plan_budget_s: 5.0            # planner wall-time budget per call [s]
   plan_timeout_s: 15.0          # no plan yet: ask again after this wall time (3 x plan_budget_s) [s]
-  action_timeout_s: 10.0        # no final status yet: re-send the command id this often [s]
+  plan_resend_s: 1.5            # no plan yet: send the same request again this often [s]
+  action_resend_s: 1.5          # no status yet: re-send the command id this often [s]
+  action_timeout_s: 10.0        # RUNNING came, no final status: re-send this often [s]
+  belief_resend_s: 2.0          # after a detect, no belief with it: re-send the detect (the look is replayed) [s]
   belief_timeout_s: 20.0        # after a detect, wait at most this for the belief [s]
   seed: 1                       # base seed of plan requests (seed + plan index)
 

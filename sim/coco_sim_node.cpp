@@ -4,7 +4,7 @@
 // Simulation control: COCO_SIM_SCENARIO loads another household without a restart.
 //
 //   coco_sim --config config/coco.yaml --layout config/scenarios/hsr_apartment.yaml
-//            [--lcm-url URL]
+//            [--lcm-url URL] [--state FILE]   (FILE: the household a restart comes back to)
 #include <CLI/CLI.hpp>
 
 #include "coco/core/cli.h"
@@ -23,8 +23,8 @@ namespace {
 
 using namespace coco;
 
-int Run(const core::ConfigOptions& copts, const std::string& layout_path,
-        const std::string& url) {
+int Run(const core::ConfigOptions& copts, std::string layout_path, const std::string& url,
+        const std::string& state_path) {
   auto root = core::ConfigReader::FromFiles(copts.files);
   uint64_t seed = 1;
   root.Get("seed", &seed);
@@ -37,6 +37,11 @@ int Run(const core::ConfigOptions& copts, const std::string& layout_path,
   root.FinishSections(core::KnownConfigSections());
   if (core::PrintConfigIfAsked(copts)) return 0;
 
+  if (const auto restored = sim::SimNode::ReadScenarioState(state_path)) {
+    spdlog::info("restored scenario {} ('{}') from {}", restored->request_id,
+                 restored->layout_name, state_path);
+    layout_path = restored->layout_path;  // the household it was in before the restart
+  }
   const core::Household truth = core::LoadLayout(layout_path);
   sim::Simulator simulator(truth, cfg, camera, robot,
                            core::DeriveSeed(seed, "sim"));
@@ -47,10 +52,12 @@ int Run(const core::ConfigOptions& copts, const std::string& layout_path,
   node.set_realtime_factor(cfg.realtime_factor);
   // New households on COCO_SIM_SCENARIO (soak tests): same config; the seed is derived from
   // the household's name so a household behaves the same whenever it is loaded.
-  node.EnableScenarios([&](const core::Household& h) {
-    return std::make_unique<sim::Simulator>(h, cfg, camera, robot,
-                                            core::DeriveSeed(seed, "sim:" + h.name));
-  });
+  node.EnableScenarios(
+      [&](const core::Household& h) {
+        return std::make_unique<sim::Simulator>(h, cfg, camera, robot,
+                                                core::DeriveSeed(seed, "sim:" + h.name));
+      },
+      state_path);
   loop.AddTimer(cfg.world_period_s, [&] { node.PublishWorld(); });
   loop.AddTimer(cfg.robot_state_period_s, [&] { node.PublishRobotState(); });
   node.PublishWorld();
@@ -69,10 +76,12 @@ int main(int argc, char** argv) {
   coco::core::AddConfigOptions(app, &copts);
   app.add_option("--layout", layout, "layout YAML with ground-truth objects")->required();
   app.add_option("--lcm-url", url, "LCM provider URL (default: $LCM_DEFAULT_URL)");
+  std::string state;
+  app.add_option("--state", state, "scenario state: a restart comes back to the household last loaded");
   COCO_CLI_PARSE(app, argc, argv);
   try {
     coco::core::InitLogging("coco_sim");
-    return Run(copts, layout, url);
+    return Run(copts, layout, url, state);
   } catch (const std::exception& e) {
     std::cerr << "coco_sim: " << e.what() << "\n";
     return coco::core::ExitCodeFor(e);

@@ -30,6 +30,9 @@ coco_script_test(NAME e2e_equivalence
   COMMAND ${CMAKE_SOURCE_DIR}/tests/e2e/equivalence_test.sh comodel LABELS e2e TIMEOUT 900)
 coco_script_test(NAME e2e_log_replay
   COMMAND ${CMAKE_SOURCE_DIR}/tests/e2e/log_replay_test.sh mcqa_comodel LABELS e2e TIMEOUT 900)
+# The chaos soak's bad network (root): loss, delay, duplication and reordering as asked.
+coco_script_test(NAME netem
+  COMMAND ${CMAKE_SOURCE_DIR}/tests/integration/netem_test.sh LABELS integration TIMEOUT 120)
 coco_script_test(NAME malformed_messages
   COMMAND ${CMAKE_SOURCE_DIR}/tests/integration/malformed_messages_test.sh LABELS integration TIMEOUT 180)
 coco_script_test(NAME e2e_fault_injection
@@ -38,6 +41,10 @@ coco_script_test(NAME e2e_fault_injection
 # (scripts/soak.sh; the long run is in docs/reliability.md).
 coco_script_test(NAME e2e_soak
   COMMAND ${CMAKE_SOURCE_DIR}/tests/e2e/soak_test.sh 6 LABELS e2e TIMEOUT 300)
+# The short chaos soak (root): loss, delay, duplication and reordering, one kill and a full
+# state disk while a few tasks run (scripts/soak.sh --chaos; the long runs in docs/reliability.md).
+coco_script_test(NAME e2e_chaos
+  COMMAND ${CMAKE_SOURCE_DIR}/tests/e2e/chaos_test.sh 6 LABELS e2e TIMEOUT 600)
 # The shrink of a prior calibration chosen on val episodes, against the stand-in server.
 coco_script_test(NAME e2e_choose_shrink
   COMMAND ${CMAKE_SOURCE_DIR}/tests/e2e/choose_shrink_test.sh LABELS e2e TIMEOUT 300)

@@ -18,8 +18,19 @@ void GlobalInitOnce() {
   if (rc != CURLE_OK) throw std::runtime_error("curl_global_init failed");
 }
 
+struct BodyState {
+  std::string* body = nullptr;
+  int64_t max_bytes = 0;
+  bool too_large = false;
+};
+
 size_t WriteBody(char* data, size_t size, size_t n, void* user) {
-  static_cast<std::string*>(user)->append(data, size * n);
+  auto* st = static_cast<BodyState*>(user);
+  if (static_cast<int64_t>(st->body->size() + size * n) > st->max_bytes) {
+    st->too_large = true;
+    return 0;  // curl aborts the transfer (CURLE_WRITE_ERROR)
+  }
+  st->body->append(data, size * n);
   return size * n;
 }
 
@@ -44,6 +55,11 @@ size_t ReadHeader(char* data, size_t size, size_t n, void* user) {
   return size * n;
 }
 
+bool Connected(CURL* h) {
+  curl_off_t t = 0;
+  return curl_easy_getinfo(h, CURLINFO_CONNECT_TIME_T, &t) == CURLE_OK && t > 0;
+}
+
 }  // namespace
 
 const char* ToString(HttpStatus s) {
@@ -53,6 +69,7 @@ const char* ToString(HttpStatus s) {
     case HttpStatus::kConnectFailed: return "connect_failed";
     case HttpStatus::kTimeout: return "timeout";
     case HttpStatus::kTransportError: return "transport_error";
+    case HttpStatus::kReplyTooLarge: return "reply_too_large";
   }
   return "?";
 }
@@ -95,6 +112,7 @@ HttpResponse HttpClient::PostOnce(const std::string& url, const std::string& bod
     return r;
   }
   HeaderState hs;
+  BodyState bs{&r.body, cfg_.max_reply_bytes, false};
   curl_slist* headers = nullptr;
   headers = curl_slist_append(headers, "Content-Type: application/json");
   std::string auth;
@@ -107,7 +125,9 @@ HttpResponse HttpClient::PostOnce(const std::string& url, const std::string& bod
   curl_easy_setopt(h, CURLOPT_POSTFIELDS, body.data());
   curl_easy_setopt(h, CURLOPT_POSTFIELDSIZE, static_cast<long>(body.size()));
   curl_easy_setopt(h, CURLOPT_WRITEFUNCTION, WriteBody);
-  curl_easy_setopt(h, CURLOPT_WRITEDATA, &r.body);
+  curl_easy_setopt(h, CURLOPT_WRITEDATA, &bs);
+  // A declared Content-Length above the bound is refused before the body comes.
+  curl_easy_setopt(h, CURLOPT_MAXFILESIZE_LARGE, static_cast<curl_off_t>(cfg_.max_reply_bytes));
   curl_easy_setopt(h, CURLOPT_HEADERFUNCTION, ReadHeader);
   curl_easy_setopt(h, CURLOPT_HEADERDATA, &hs);
   curl_easy_setopt(h, CURLOPT_NOSIGNAL, 1L);  // required with threads
@@ -118,6 +138,7 @@ HttpResponse HttpClient::PostOnce(const std::string& url, const std::string& bod
   curl_easy_setopt(h, CURLOPT_ERRORBUFFER, errbuf);
 
   const CURLcode rc = curl_easy_perform(h);
+  bool transient = false;
   ++attempts_;
   r.attempts = 1;
   if (rc == CURLE_OK) {
@@ -131,7 +152,20 @@ HttpResponse HttpClient::PostOnce(const std::string& url, const std::string& bod
     }
   } else {
     const std::string detail = errbuf[0] ? errbuf : curl_easy_strerror(rc);
-    if (rc == CURLE_OPERATION_TIMEDOUT) {
+    if (bs.too_large || rc == CURLE_FILESIZE_EXCEEDED) {
+      r.status = HttpStatus::kReplyTooLarge;
+      r.reason = "reply from " + url + " exceeds llm.max_reply_bytes (" +
+                 std::to_string(cfg_.max_reply_bytes) + " bytes): refused after " +
+                 std::to_string(r.body.size()) + " bytes";
+      r.body.clear();
+      r.body.shrink_to_fit();
+    } else if (rc == CURLE_OPERATION_TIMEDOUT && !Connected(h)) {
+      // The TCP handshake did not finish in connect_timeout_s (a lost SYN on a lossy link):
+      // a connect failure (retried), not the request's timeout.
+      r.status = HttpStatus::kConnectFailed;
+      r.reason = "cannot connect to " + url + " within connect_timeout_s " +
+                 std::to_string(cfg_.connect_timeout_s) + " s: " + detail;
+    } else if (rc == CURLE_OPERATION_TIMEDOUT) {
       r.status = HttpStatus::kTimeout;
       r.reason = "timeout after " + std::to_string(cfg_.request_timeout_s) + " s on " + url +
                  " (" + detail + ")";
@@ -141,9 +175,14 @@ HttpResponse HttpClient::PostOnce(const std::string& url, const std::string& bod
     } else {
       r.status = HttpStatus::kTransportError;
       r.reason = "transport error on " + url + ": " + detail;
+      // The connection broke before a whole reply came (seen once in the chaos soak at 10 %
+      // loss: "Empty reply from server"): as transient as a failed connect.
+      transient = rc == CURLE_GOT_NOTHING || rc == CURLE_RECV_ERROR || rc == CURLE_SEND_ERROR ||
+                  rc == CURLE_PARTIAL_FILE;
     }
   }
   *retry_after_s = hs.retry_after_s;
+  r.transient = transient;
   curl_slist_free_all(headers);
   curl_easy_cleanup(h);
   r.reason = Scrub(r.reason);
@@ -164,8 +203,12 @@ HttpResponse HttpClient::PostJson(const std::string& url, const std::string& jso
     double retry_after = -1;
     last = PostOnce(url, json_body, &retry_after);
     ++attempts;
-    const bool retryable = last.status == HttpStatus::kHttpError &&
-                           (last.code == 429 || (last.code >= 500 && last.code < 600));
+    // 429/5xx, and a connection that could not be made (refused, or a lost handshake on a
+    // lossy link): the next attempt may well work. A timeout after connecting is not retried
+    // (the model is slow: asking again doubles the wait).
+    const bool retryable = (last.status == HttpStatus::kHttpError &&
+                            (last.code == 429 || (last.code >= 500 && last.code < 600))) ||
+                           last.status == HttpStatus::kConnectFailed || last.transient;
     if (!retryable || i >= cfg_.max_retries) break;
     const double d = BackoffDelay(i, retry_after);
     waited += d;
@@ -178,7 +221,7 @@ HttpResponse HttpClient::PostJson(const std::string& url, const std::string& jso
   slots_cv_.notify_one();
   last.attempts = attempts;
   last.waited_s = waited;
-  if (last.status == HttpStatus::kHttpError && attempts > 1)
+  if (last.status != HttpStatus::kOk && attempts > 1)
     last.reason += " (after " + std::to_string(attempts) + " attempts)";
   return last;
 }

@@ -24,10 +24,15 @@ struct LlmConfig {
   // --- HTTP ---
   double connect_timeout_s = 2.0;   ///< TCP connect timeout [s]
   double request_timeout_s = 60.0;  ///< whole-request timeout [s]
-  int max_retries = 3;              ///< extra attempts on HTTP 429/5xx
+  int max_retries = 3;              ///< extra attempts on HTTP 429/5xx and on connect failures
   double backoff_initial_s = 0.25;  ///< first retry delay [s], doubled per attempt
   double backoff_max_s = 8.0;       ///< cap on any retry delay, Retry-After included [s]
   int max_concurrency = 2;          ///< HTTP requests in flight at once (2 cores here)
+  /// Largest reply body accepted [bytes]: a longer one is refused as it arrives, naming the
+  /// URL (a server streaming without end must not exhaust memory). Replies here are <= ~100 kB.
+  int64_t max_reply_bytes = 4 << 20;
+  /// coco_llm_gateway: a cache that cannot be opened (a full disk) is tried again this often [s].
+  double cache_retry_s = 30.0;
   int seed = 1;                     ///< seeds backoff jitter and the model's sampler
 
   // --- priors (Sec. III-A) ---

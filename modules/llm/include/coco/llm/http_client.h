@@ -1,5 +1,12 @@
 // A small JSON-over-HTTP POST client on libcurl: timeouts, retries with exponential backoff and
-// seeded jitter on HTTP 429/5xx (Retry-After honoured, capped), and a concurrency limit.
+// seeded jitter on HTTP 429/5xx, on connections that could not be made (refused, or a
+// handshake not done within connect_timeout_s: a lost SYN on a lossy link) and on connections
+// that broke before a whole reply came (Retry-After honoured, capped), and a concurrency limit.
+//
+// Every reply is bounded: a body longer than `max_reply_bytes` is refused as it arrives
+// (kReplyTooLarge, the reason names the URL and the bound), so a broken or hostile server that
+// streams without end cannot exhaust the robot's memory; one that trickles byte by byte is
+// bounded by `request_timeout_s` (kTimeout, with the bytes received).
 //
 // The API key is read from the environment variable named in the config once, sent only as
 // an Authorization header, and scrubbed from every reason string this class produces.
@@ -17,10 +24,12 @@ namespace coco::llm {
 struct HttpConfig {
   double connect_timeout_s = 2.0;   ///< [s]
   double request_timeout_s = 60.0;  ///< [s]
-  int max_retries = 3;              ///< extra attempts on 429/5xx
+  int max_retries = 3;              ///< extra attempts on 429/5xx and on connect failures
   double backoff_initial_s = 0.25;  ///< [s]
   double backoff_max_s = 8.0;       ///< [s], also caps Retry-After
   int max_concurrency = 2;
+  /// Largest reply body accepted [bytes]; llama-server's largest reply here is ~100 kB.
+  int64_t max_reply_bytes = 4 << 20;
   uint64_t seed = 1;
   std::string api_key_env;  ///< env var NAME ("" = no Authorization header)
 };
@@ -28,9 +37,10 @@ struct HttpConfig {
 enum class HttpStatus {
   kOk,              ///< HTTP 2xx
   kHttpError,       ///< a non-2xx status after retries (code in `code`)
-  kConnectFailed,   ///< refused / unreachable / DNS
+  kConnectFailed,   ///< refused / unreachable / DNS / no handshake within connect_timeout_s
   kTimeout,         ///< connect or request timeout
   kTransportError,  ///< any other libcurl error
+  kReplyTooLarge,   ///< the body passed max_reply_bytes: refused, not retried
 };
 const char* ToString(HttpStatus s);
 
@@ -40,6 +50,7 @@ struct HttpResponse {
   std::string body;      ///< body of the last attempt
   std::string reason;    ///< human-readable failure reason ("" on kOk); never holds the key
   int attempts = 0;      ///< HTTP attempts made
+  bool transient = false; ///< a transport error worth another attempt (empty reply, reset)
   double waited_s = 0;   ///< total backoff sleep [s]
 };
 
