@@ -24,12 +24,18 @@ install(FILES ${CMAKE_BINARY_DIR}/cocoConfig.cmake ${CMAKE_BINARY_DIR}/cocoConfi
 # Configuration, scenarios, PDDL, launch files; the supervisor and its library.
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/coco/config)
 install(PROGRAMS ${CMAKE_SOURCE_DIR}/scripts/coco-launch ${CMAKE_SOURCE_DIR}/scripts/spy.sh
-  DESTINATION ${CMAKE_INSTALL_DATADIR}/coco/scripts)
+  ${CMAKE_SOURCE_DIR}/scripts/setup-llm.sh DESTINATION ${CMAKE_INSTALL_DATADIR}/coco/scripts)
+# The marker that share/coco is an install (scripts/lib/coco_paths.sh, coco-launch): binaries
+# in ../../bin, state and the model servers' venv outside the prefix (docs/install.md).
+file(WRITE ${CMAKE_BINARY_DIR}/coco-installed
+  "# share/coco of an installed CoCo-TAMP ${PROJECT_VERSION}: nothing is written under it\n")
+install(FILES ${CMAKE_BINARY_DIR}/coco-installed DESTINATION ${CMAKE_INSTALL_DATADIR}/coco
+  RENAME .coco-installed)
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/scripts/lib/ DESTINATION ${CMAKE_INSTALL_DATADIR}/coco/scripts/lib
   PATTERN "__pycache__" EXCLUDE)
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/modules/llm/model_servers/
-  DESTINATION ${CMAKE_INSTALL_DATADIR}/coco/model_servers USE_SOURCE_PERMISSIONS
-  PATTERN "__pycache__" EXCLUDE)
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/coco/modules/llm/model_servers USE_SOURCE_PERMISSIONS
+  PATTERN "__pycache__" EXCLUDE PATTERN "test_*" EXCLUDE)
 
 # The licence and the third-party notice (every dependency's licence, the offline model's terms
 # of use) travel with every install and the .deb: share/doc/coco-tamp (Debian's place).

@@ -7,10 +7,14 @@
 # Only PyPI is used (pip); nothing is downloaded at run time afterwards.
 #
 #   scripts/setup-llm.sh            # called by scripts/setup.sh after apt
-# Environment: COCO_VENV (default <repo>/.venv), LLAMA_CPP_BUILD_JOBS (default 2).
+# Installed (share/coco/scripts/setup-llm.sh of the .deb): the same, into the user's
+# ${XDG_DATA_HOME:-~/.local/share}/coco/venv, where the installed model servers look.
+# Environment: COCO_VENV (default <repo>/.venv; installed: as above), LLAMA_CPP_BUILD_JOBS
+# (default 2).
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-VENV="${COCO_VENV:-$ROOT/.venv}"
+. "$ROOT/scripts/lib/coco_paths.sh"
+VENV="${COCO_VENV:-$(coco_default_venv "$ROOT")}"
 MODELS="$VENV/models"
 LOGDIR="$VENV/setup-logs"
 PY="$VENV/bin/python"

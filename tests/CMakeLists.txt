@@ -67,3 +67,8 @@ add_subdirectory(fuzz)
 coco_script_test(NAME install_find_package
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh
   LABELS integration TIMEOUT 300)
+# The installed runtime runs the robot (issue 35): the default scenario from the installed
+# files alone, as an unprivileged user; nothing written under the prefix (docs/install.md).
+coco_script_test(NAME install_runs_robot
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/installed_run_test.sh
+  LABELS e2e TIMEOUT 600)

@@ -2,7 +2,7 @@
 # marked fallbacks) while coco_garbage floods every channel with malformed messages. Used by
 # tests/integration/malformed_messages_test.sh.
 name: garbage
-config: [config/coco.yaml, "${env:COCO_CONFIG:-}"]   # then the overlays in COCO_CONFIG (a:b)
+config: [config/coco.yaml, "${STATE_CONFIG}", "${env:COCO_CONFIG:-}"]   # then the overlays in COCO_CONFIG (a:b)
 env:
   LCM_DEFAULT_URL: "udpm://239.255.76.67:7667?ttl=0"
 grace_s: 5.0

@@ -7,7 +7,7 @@
 # (the tests do that: tests/ros/).
 #   scripts/coco-launch config/launch/hsr.yaml --isolated
 name: hsr
-config: [config/coco.yaml, "${env:COCO_CONFIG:-}"]   # then the overlays in COCO_CONFIG (a:b)
+config: [config/coco.yaml, "${STATE_CONFIG}", "${env:COCO_CONFIG:-}"]   # then the overlays in COCO_CONFIG (a:b)
 env:
   LCM_DEFAULT_URL: "udpm://239.255.76.67:7667?ttl=0"
 grace_s: 5.0
@@ -18,7 +18,7 @@ defaults:
   required: true
 processes:
   - name: logger
-    command: lcm-logger --force ${env:COCO_LCM_LOG:-build/state/hsr/run.lcmlog}
+    command: lcm-logger --force ${env:COCO_LCM_LOG:-${STATE}/state/hsr/run.lcmlog}
     required: false
     ready: {after_s: 0.2}
   - name: models
@@ -41,14 +41,14 @@ processes:
     command: ${BUILD}/bin/coco_ros1_bridge --hsr-config ${ROOT}/config/hsr.yaml ${CONFIG} --layout ${env:COCO_SCENARIO:-config/scenarios/hsr_apartment.yaml}
     ready: {heartbeat: true, timeout_s: 60}
   - name: estimator
-    command: ${BUILD}/bin/coco_estimator ${CONFIG} --method ${env:COCO_METHOD:-mcqa_comodel} --snapshot ${env:COCO_STATE:-build/state/hsr}/estimator.snapshot
+    command: ${BUILD}/bin/coco_estimator ${CONFIG} --method ${env:COCO_METHOD:-mcqa_comodel} --snapshot ${env:COCO_STATE:-${STATE}/state/hsr}/estimator.snapshot
     ready: {heartbeat: true, timeout_s: 30}
   - name: planner
     command: ${BUILD}/bin/coco_planner ${CONFIG}
     ready: {heartbeat: true, timeout_s: 30}
   - name: executor
-    command: ${BUILD}/bin/coco_executor ${CONFIG} --state ${env:COCO_STATE:-build/state/hsr}/executor.json
+    command: ${BUILD}/bin/coco_executor ${CONFIG} --state ${env:COCO_STATE:-${STATE}/state/hsr}/executor.json
     ready: {heartbeat: true, timeout_s: 30}
   - name: task
-    command: ${BUILD}/bin/coco_run_task --layout ${env:COCO_SCENARIO:-config/scenarios/hsr_apartment.yaml} --artifacts ${env:COCO_ARTIFACTS:-build/artifacts/hsr} --timeout-s 1800
+    command: ${BUILD}/bin/coco_run_task --layout ${env:COCO_SCENARIO:-config/scenarios/hsr_apartment.yaml} --artifacts ${env:COCO_ARTIFACTS:-${STATE}/artifacts/hsr} --timeout-s 1800
     oneshot: true

@@ -7,7 +7,7 @@
 name: sim
 # The stacked config: config/coco.yaml, then the overlays in COCO_CONFIG (':'-separated,
 # e.g. COCO_CONFIG=config/standin.yaml); ${CONFIG} passes them as --config FILE each.
-config: [config/coco.yaml, "${env:COCO_CONFIG:-}"]
+config: [config/coco.yaml, "${STATE_CONFIG}", "${env:COCO_CONFIG:-}"]
 env:
   LCM_DEFAULT_URL: "udpm://239.255.76.67:7667?ttl=0"
 grace_s: 5.0
@@ -22,7 +22,7 @@ defaults:
 processes:
   # Records every channel of the run (replay with lcm-logplayer, or tests/e2e/log_replay_test.sh).
   - name: logger
-    command: lcm-logger --force ${env:COCO_LCM_LOG:-build/state/sim/run.lcmlog}
+    command: lcm-logger --force ${env:COCO_LCM_LOG:-${STATE}/state/sim/run.lcmlog}
     required: false
     ready: {after_s: 0.2}
     # lcm-logger exits (code 1) when its disk is full, and at once again on a restart until
@@ -38,18 +38,18 @@ processes:
     command: ${BUILD}/bin/coco_llm_gateway ${CONFIG}
     ready: {heartbeat: true, timeout_s: 30}
   - name: sim
-    command: ${BUILD}/bin/coco_sim ${CONFIG} --layout ${env:COCO_SCENARIO:-config/scenarios/hsr_apartment.yaml} --state ${env:COCO_STATE:-build/state/sim}/sim.json
+    command: ${BUILD}/bin/coco_sim ${CONFIG} --layout ${env:COCO_SCENARIO:-config/scenarios/hsr_apartment.yaml} --state ${env:COCO_STATE:-${STATE}/state/sim}/sim.json
     ready: {heartbeat: true, timeout_s: 30}
     heartbeat_timeout_s: 40.0   # a paced action (sim.realtime_factor) blocks its loop up to 30 s
   - name: estimator
-    command: ${BUILD}/bin/coco_estimator ${CONFIG} --method ${env:COCO_METHOD:-mcqa_comodel} --snapshot ${env:COCO_STATE:-build/state/sim}/estimator.snapshot
+    command: ${BUILD}/bin/coco_estimator ${CONFIG} --method ${env:COCO_METHOD:-mcqa_comodel} --snapshot ${env:COCO_STATE:-${STATE}/state/sim}/estimator.snapshot
     ready: {heartbeat: true, timeout_s: 30}
   - name: planner
     command: ${BUILD}/bin/coco_planner ${CONFIG}
     ready: {heartbeat: true, timeout_s: 30}
   - name: executor
-    command: ${BUILD}/bin/coco_executor ${CONFIG} --state ${env:COCO_STATE:-build/state/sim}/executor.json
+    command: ${BUILD}/bin/coco_executor ${CONFIG} --state ${env:COCO_STATE:-${STATE}/state/sim}/executor.json
     ready: {heartbeat: true, timeout_s: 30}
   - name: task
-    command: ${BUILD}/bin/coco_run_task --layout ${env:COCO_SCENARIO:-config/scenarios/hsr_apartment.yaml} --artifacts ${env:COCO_ARTIFACTS:-build/artifacts/demo} --timeout-s 900
+    command: ${BUILD}/bin/coco_run_task --layout ${env:COCO_SCENARIO:-config/scenarios/hsr_apartment.yaml} --artifacts ${env:COCO_ARTIFACTS:-${STATE}/artifacts/demo} --timeout-s 900
     oneshot: true

@@ -208,6 +208,34 @@ RC=0; err="$(COCO_TEST_OVERLAYS=config/nope.yaml "$ROOT/scripts/coco-launch" "$W
 grep -qF "stack.yaml:1: config: config file $ROOT/config/nope.yaml does not exist" <<<"$err" || fail "missing overlay message: $err"
 echo "ok: config stack expands and checks its files"
 
+# ${STATE} (--state-dir), a default that substitutes (${env:X:-${STATE}/...}), ${STATE_CONFIG}
+# (the overlay pointing llm.cache_path into the state dir), and an install's defaults: BUILD
+# the prefix, STATE ~/.local/state/coco (the marker share/coco/.coco-installed).
+cat >"$WORK/state.yaml" <<'EOF'
+name: st
+config: [config/coco.yaml, "${STATE_CONFIG}"]
+processes:
+  - name: show
+    command: echo ${CONFIG} --snapshot ${env:COCO_TEST_SNAP:-${STATE}/state/x}/e.snapshot
+EOF
+out="$(env -u COCO_TEST_SNAP "$ROOT/scripts/coco-launch" "$WORK/state.yaml" --check --state-dir "$WORK/st")"
+grep -qF "show: echo --config $ROOT/config/coco.yaml --config $WORK/st/run/st.state.yaml --snapshot $WORK/st/state/x/e.snapshot" <<<"$out" \
+  || fail "\${STATE} / nested default / \${STATE_CONFIG}: $out"
+grep -qxF "  cache_path: \"$WORK/st/llm_cache.sqlite\"" "$WORK/st/run/st.state.yaml" \
+  || fail "state overlay: $(cat "$WORK/st/run/st.state.yaml")"
+out="$(COCO_TEST_SNAP=/elsewhere "$ROOT/scripts/coco-launch" "$WORK/state.yaml" --check --state-dir "$WORK/st")"
+grep -qF -- "--snapshot /elsewhere/e.snapshot" <<<"$out" || fail "a set variable must win over the default: $out"
+mkdir -p "$WORK/inst/share/coco/scripts" "$WORK/inst/bin"
+cp -r "$ROOT/scripts/coco-launch" "$ROOT/scripts/lib" "$WORK/inst/share/coco/scripts/"
+cp -r "$ROOT/config" "$WORK/inst/share/coco/"
+touch "$WORK/inst/share/coco/.coco-installed"
+out="$(env -u COCO_BUILD_DIR -u COCO_STATE_DIR -u COCO_TEST_SNAP HOME="$WORK/home" XDG_STATE_HOME= \
+  "$WORK/inst/share/coco/scripts/coco-launch" "$WORK/state.yaml" --check)"
+grep -qF "ROOT=$WORK/inst/share/coco BUILD=$WORK/inst STATE=$WORK/home/.local/state/coco " <<<"$out" \
+  || fail "installed defaults: $out"
+[[ ! -e "$WORK/inst/share/coco/build" ]] || fail "an installed --check wrote under the prefix"
+echo "ok: \${STATE}, nested defaults, \${STATE_CONFIG}; installed: BUILD = prefix, STATE = ~/.local/state/coco"
+
 for p in $(all_pids | sort -u); do
   ! ours_alive "$p" || fail "pid $p still alive after part 2"
 done

@@ -17,13 +17,14 @@
 #                                           [--only llm|embed|standin] [--with-standin] [--wait-ready]
 #                                           [--standin-quality Q] [--standin-port P]
 #                                           [--standin-seed S] [--housekeep CSV]
-# Environment: COCO_VENV (default <repo>/.venv), COCO_LLM_MODEL (GGUF file),
+# Environment: COCO_VENV (default <repo>/.venv; installed: ~/.local/share/coco/venv), COCO_LLM_MODEL (GGUF file),
 # COCO_LLM_THREADS (default 2), COCO_LLM_CTX (default 2048), COCO_BUILD_DIR (default
 # <repo>/build), COCO_STANDIN_PORT (default 18085), COCO_HOUSEKEEP_CSV (default
 # <repo>/../shared/housekeep/housekeep_rankings.csv).
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../../.." && pwd)"
-VENV="${COCO_VENV:-$ROOT/.venv}"
+. "$ROOT/scripts/lib/coco_paths.sh"  # a build tree or an install (share/coco)
+VENV="${COCO_VENV:-$(coco_default_venv "$ROOT")}"
 LLM_PORT="${COCO_LLM_PORT:-18081}"
 EMBED_PORT="${COCO_EMBED_PORT:-18082}"
 MODEL="${COCO_LLM_MODEL:-$VENV/models/gemma-3-270m-q4_k_m.gguf}"
@@ -33,7 +34,7 @@ STANDIN_PORT="${COCO_STANDIN_PORT:-18085}"
 STANDIN_QUALITY=1.0
 STANDIN_SEED=1
 HOUSEKEEP_CSV="${COCO_HOUSEKEEP_CSV:-$ROOT/../shared/housekeep/housekeep_rankings.csv}"
-BUILD="${COCO_BUILD_DIR:-$ROOT/build}"
+BUILD="${COCO_BUILD_DIR:-$(coco_default_build "$ROOT")}"
 ONLY=""
 WITH_STANDIN=0  # --with-standin: the stand-in as well as the llm and embed servers
 WAIT_READY=0

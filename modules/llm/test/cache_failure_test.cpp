@@ -24,7 +24,7 @@ LlmConfig CachedConfig(const std::string& url, const std::string& cache) {
   c.completions_base_url = url;
   c.embeddings_base_url = url;
   c.cache_path = cache;
-  c.prior_source = "model";
+  c.prior.source = "model";
   c.prior_examples = 0;
   c.max_retries = 0;
   c.request_timeout_s = 5.0;

@@ -208,7 +208,7 @@ TEST(HostileServer, GatewayFallsBackNamingTheUrl) {
   cfg.completions_base_url = base;
   cfg.embeddings_base_url = base;
   cfg.cache_path = "";
-  cfg.prior_source = "model";
+  cfg.prior.source = "model";
   cfg.prior_examples = 0;
   cfg.max_retries = 0;
   cfg.request_timeout_s = 5.0;

@@ -27,11 +27,38 @@ def _parser() -> argparse.ArgumentParser:
                    help="print the status table every S seconds (0 = only on SIGUSR1)")
     p.add_argument("--build-dir", metavar="DIR",
                    help="substituted for ${BUILD} (default: $COCO_BUILD_DIR, else ROOT/build)")
+    p.add_argument("--state-dir", metavar="DIR",
+                   help="substituted for ${STATE}, where the processes write (state, logs,"
+                        " caches, artifacts): default $COCO_STATE_DIR, else ROOT/build in a"
+                        " build tree, $XDG_STATE_HOME/coco (~/.local/state/coco) installed")
     p.add_argument("--status-file", metavar="FILE",
-                   help="JSON status of the set (default: BUILD/run/<launch name>.status.json)")
+                   help="JSON status of the set (default: STATE/run/<launch name>.status.json)")
     p.add_argument("--check", action="store_true",
                    help="validate the launch file, print the resolved processes and exit")
     return p
+
+
+# CMake installs this marker into share/coco (cmake/CocoInstall.cmake): ROOT is then an
+# installed tree, read-only for the robot's user, whose binaries are in ROOT/../../bin.
+INSTALLED_MARK = ".coco-installed"
+
+
+def resolve_dirs(root: str, build_dir=None, state_dir=None):
+    """(BUILD, STATE). A build tree: BUILD = ROOT/build, STATE = BUILD. Installed: BUILD = the
+    prefix (ROOT/../..), STATE = $XDG_STATE_HOME/coco, never inside the prefix."""
+    installed = os.path.isfile(os.path.join(root, INSTALLED_MARK))
+    default_build = (os.path.dirname(os.path.dirname(root)) if installed
+                     else os.path.join(root, "build"))
+    build = os.path.abspath(build_dir or os.environ.get("COCO_BUILD_DIR") or default_build)
+    if state_dir or os.environ.get("COCO_STATE_DIR"):
+        state = os.path.abspath(state_dir or os.environ["COCO_STATE_DIR"])
+    elif installed:
+        xdg = os.environ.get("XDG_STATE_HOME") or os.path.join(os.path.expanduser("~"),
+                                                               ".local", "state")
+        state = os.path.join(os.path.abspath(xdg), "coco")
+    else:
+        state = build
+    return build, state
 
 
 def _reexec_isolated(argv) -> None:
@@ -54,19 +81,18 @@ def main(argv=None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     args = _parser().parse_args(argv)
     root = os.path.dirname(os.path.dirname(os.path.realpath(sys.argv[0])))
-    build = os.path.abspath(args.build_dir or os.environ.get("COCO_BUILD_DIR")
-                            or os.path.join(root, "build"))
+    build, state = resolve_dirs(root, args.build_dir, args.state_dir)
     launch_path = os.path.abspath(args.launch_file)
     if args.status_period < 0:
         print("coco-launch: --status-period must be >= 0", file=sys.stderr)
         return EXIT_BAD_LAUNCH
     try:
-        spec = cfg.load(launch_path, root=root, build=build)
+        spec = cfg.load(launch_path, root=root, build=build, state=state)
     except cfg.LaunchError as e:
         print(f"coco-launch: {e}", file=sys.stderr)
         return EXIT_BAD_LAUNCH
     if args.check:
-        print(f"launch {spec.name}: ROOT={root} BUILD={build} grace_s={spec.grace_s:g}")
+        print(f"launch {spec.name}: ROOT={root} BUILD={build} STATE={state} grace_s={spec.grace_s:g}")
         for p in spec.processes:
             flags = [f"restart={p.restart}", f"max_restarts={p.max_restarts}",
                      f"ready={p.ready.describe()}"] + [k for k in ("required", "oneshot")
@@ -85,7 +111,7 @@ def main(argv=None) -> int:
         _reexec_isolated(argv)  # does not return
     os.environ.pop(ISOLATED_MARK, None)
     status_file = os.path.abspath(args.status_file or
-                                  os.path.join(build, "run", f"{spec.name}.status.json"))
+                                  os.path.join(state, "run", f"{spec.name}.status.json"))
     sup = Supervisor(spec, status_file=status_file, status_period=args.status_period,
                      isolated=isolated_now)
     return sup.run()

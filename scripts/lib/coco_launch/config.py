@@ -4,6 +4,7 @@ Everything a user can get wrong is rejected here, before any process starts, wit
 of the form `FILE:LINE: processes[i] (NAME).key: what is wrong; what is allowed`.
 """
 
+import json
 import os
 import re
 import shlex
@@ -19,7 +20,6 @@ DEFAULT_GRACE_S = 5.0
 DEFAULT_MAX_RESTARTS = 5
 DEFAULT_READY_TIMEOUT_S = 30.0
 _NAME_RE = re.compile(r"^[A-Za-z0-9_.-]+$")
-_SUBST_RE = re.compile(r"\$\{([^}]*)\}")
 
 TOP_KEYS = ("name", "env", "config", "grace_s", "defaults", "heartbeat", "processes")
 PROCESS_KEYS = ("name", "command", "args", "env", "cwd", "restart", "max_restarts", "backoff",
@@ -162,15 +162,39 @@ class _Ctx:
         return value
 
 
+def _split_braces(ctx: _Ctx, key: str, text: str):
+    """Yields (literal, None) and (None, inner) pieces of text: inner is what stands between
+    `${` and its matching `}` (nested `${...}` allowed, as in ${env:X:-${STATE}/x})."""
+    i, n = 0, len(text)
+    while i < n:
+        j = text.find("${", i)
+        if j < 0:
+            yield text[i:], None
+            return
+        if j > i:
+            yield text[i:j], None
+        depth, k = 1, j + 2
+        while k < n and depth:
+            if text.startswith("${", k):
+                depth, k = depth + 1, k + 2
+                continue
+            if text[k] == "}":
+                depth -= 1
+            k += 1
+        if depth:
+            ctx.fail(key, f"unclosed ${{ in {text!r}")
+        yield None, text[j + 2:k - 1]
+        i = k
+
+
 def _substitute(ctx: _Ctx, key: str, text: str, values: Dict[str, str]) -> str:
-    def repl(mo):
-        var = mo.group(1)
+    def repl(var):
         if var.startswith("env:"):
             name, sep, default = var[4:].partition(":-")
             if name in os.environ:
                 return os.environ[name]
             if sep:
-                return default
+                return _substitute(ctx, key, default, values)  # the default may substitute
             ctx.fail(key, f"${{env:{name}}} is not set in the environment; export it or write"
                      f" ${{env:{name}:-DEFAULT}}")
         if var == "CONFIG":
@@ -181,7 +205,8 @@ def _substitute(ctx: _Ctx, key: str, text: str, values: Dict[str, str]) -> str:
                      + ", ".join("${%s}" % v for v in values if not v.startswith("\0"))
                      + ", ${CONFIG}, ${env:VAR}, ${env:VAR:-DEFAULT}")
         return values[var]
-    return _SUBST_RE.sub(repl, text)
+    return "".join(lit if var is None else repl(var)
+                   for lit, var in _split_braces(ctx, key, text))
 
 
 def _words(ctx: _Ctx, key: str, value, values) -> List[str]:
@@ -342,8 +367,27 @@ def _apply_common(ctx: _Ctx, m: _Map, p: ProcessSpec, values):
         p.heartbeat_timeout_s = ctx.number("heartbeat_timeout_s", m["heartbeat_timeout_s"])
 
 
-def load(path: str, root: str, build: str) -> LaunchSpec:
-    """Reads and validates a launch file. `root` is the repo root, `build` the build dir."""
+def write_state_config(state: str, name: str) -> str:
+    """The overlay `${STATE_CONFIG}` names: the config keys that say where a node writes,
+    pointed into the state dir (never the install prefix). Written atomically; returns it."""
+    run = os.path.join(state, "run")
+    os.makedirs(run, exist_ok=True)
+    out = os.path.join(run, f"{name}.state.yaml")
+    text = ("# Written by coco-launch (docs/supervisor.md, \"The state dir\"): where the nodes"
+            " of this launch write.\n"
+            f"llm:\n  cache_path: {json.dumps(os.path.join(state, 'llm_cache.sqlite'))}\n")
+    tmp = f"{out}.tmp.{os.getpid()}"
+    with open(tmp, "w", encoding="utf-8") as f:
+        f.write(text)
+    os.replace(tmp, out)
+    return out
+
+
+def load(path: str, root: str, build: str, state: Optional[str] = None) -> LaunchSpec:
+    """Reads and validates a launch file. `root` is the repo (or installed share/coco) root,
+    `build` what ${BUILD} stands for (the build dir, or the install prefix), `state` the
+    writable state dir (${STATE}; default `build`)."""
+    state = state or build
     try:
         with open(path, encoding="utf-8") as f:
             doc = yaml.load(f, Loader=_Loader)
@@ -359,7 +403,13 @@ def load(path: str, root: str, build: str) -> LaunchSpec:
     name = doc.get("name", os.path.splitext(os.path.basename(path))[0])
     if not isinstance(name, str) or not _NAME_RE.match(name):
         top.fail("name", f"expected letters, digits, '_', '.', '-', got {name!r}")
-    values = {"ROOT": root, "BUILD": build, "LAUNCH": name}
+    values = {"ROOT": root, "BUILD": build, "LAUNCH": name, "STATE": state}
+    if "${STATE_CONFIG}" in str(doc.get("config", "")):
+        try:
+            values["STATE_CONFIG"] = write_state_config(state, name)
+        except OSError as e:
+            top.fail("config", f"cannot write the state overlay under {state} (--state-dir): "
+                     f"{e.strerror}")
 
     env = _env(top, "env", doc["env"], values) if "env" in doc else {}
     if "config" in doc:
