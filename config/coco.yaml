@@ -47,6 +47,7 @@ llm:
   prior_data_splits: ../shared/housekeep/splits.yaml
   prior_data_split: train      # only train objects' annotations reach the prior
   prior_data_normalisation: positive
+  prior_data_file: ""          # derived data (coco_prior_data) read instead of the annotations ("" = the CSV)
   prior_mode: cloze            # cloze | mcqa | embedding
   embedding_temperature: 0.05  # softmax temperature on cosines (prior_mode embedding)
   mcqa_orders: 4               # cyclic option orders averaged

@@ -39,10 +39,16 @@ coco_executable(NAME coco_llm_cache
   SOURCES tools/llm_cache.cpp
   DEPS coco_llm CLI11::CLI11)
 
+# The derived prior data a deployment ships instead of the annotations (llm.prior_data_file).
+coco_executable(NAME coco_prior_data
+  SOURCES tools/prior_data.cpp
+  DEPS coco_llm CLI11::CLI11 spdlog::spdlog)
+
 # Unit: pure functions, the cache, and the client against a scripted HTTP server in-process.
 coco_gtest(NAME llm_unit_test
   SOURCES test/prompts_test.cpp test/parse_test.cpp test/scoring_test.cpp test/cache_test.cpp
-          test/config_test.cpp test/prior_data_test.cpp test/calibration_test.cpp
+          test/config_test.cpp test/prior_data_test.cpp test/prior_data_file_test.cpp
+          test/calibration_test.cpp
   DEPS coco_llm
   LABELS unit)
 

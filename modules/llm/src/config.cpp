@@ -43,6 +43,7 @@ void LlmConfig::Read(core::ConfigReader& r) {
   r.GetChoice("prior_data_split", &prior_data_split, {"train", "val", "test", "all"});
   r.GetChoice("prior_data_normalisation", &prior_data_normalisation,
               {"absolute", "room_minmax", "positive", "share"});
+  r.Get("prior_data_file", &prior_data_file);
   r.GetChoice("similarity_source", &similarity_source, {"description", "name"});
   r.Get("description_max_tokens", &description_max_tokens, Range::Between(1, 4096));
   r.GetChoice("toggle_mode", &toggle_mode, {"llm", "list"});

@@ -106,8 +106,7 @@ Gateway::Gateway(LlmConfig cfg, CacheMode mode) : cfg_(std::move(cfg)), cache_mo
     }
   }
   if (cfg_.NeedsPriorData())
-    prior_data_ = PriorData::Load(cfg_.prior_data_csv, cfg_.prior_data_splits,
-                                  cfg_.prior_data_split, cfg_.prior_data_normalisation);
+    prior_data_ = LoadPriorData(cfg_);  // llm.prior_data_file, or the annotations
   if (cfg_.prior.source == "calibrated")
     calibration_ = std::make_unique<const PriorCalibration>(
         LoadPriorCalibration(cfg_.prior.calibration(),

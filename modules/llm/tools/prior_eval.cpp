@@ -302,8 +302,7 @@ int main(int argc, char** argv) {
       LlmConfig mc = cfg;
       mc.prior.source = "model";
       Gateway gw(mc);
-      const auto data = PriorData::Load(cfg.prior_data_csv, cfg.prior_data_splits,
-                                        cfg.prior_data_split, cfg.prior_data_normalisation);
+      const auto data = LoadPriorData(cfg);  // llm.prior_data_file, or the annotations
       std::string command = "coco_prior_eval";
       for (int a = 1; a < argc; ++a) command += std::string(" ") + argv[a];
       rep << "\n[calibration fit on split " << split << ", model " << mc.model << ", "

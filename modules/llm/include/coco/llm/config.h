@@ -71,6 +71,11 @@ struct LlmConfig {
   std::string prior_data_splits = "../shared/housekeep/splits.yaml";
   std::string prior_data_split = "train";
   std::string prior_data_normalisation = "positive";  ///< as generator.normalisation
+  /// The same data derived once into a small file (coco_prior_data; docs/llm.md "The derived
+  /// prior data (deployments)"): when set, read instead of the annotations (prior_data_csv
+  /// and _splits are not opened), and its split and normalisation must equal the two above.
+  /// "" = the annotations.
+  std::string prior_data_file = "";
 
   // --- co-location model (Sec. III-B, Appendix A) ---
   /// description (the paper: embed the model's three sentences) | name (embed the class name).
@@ -107,7 +112,7 @@ struct LlmConfig {
   void Read(core::ConfigReader& r);
   /// Throws std::invalid_argument naming the key if values are inconsistent.
   void Validate() const;
-  /// prior.source or prior_examples need the annotations (prior_data_*).
+  /// prior.source or prior_examples need the annotations (prior_data_*, or prior_data_file).
   bool NeedsPriorData() const { return prior.source != "model" || prior_examples > 0; }
 };
 
