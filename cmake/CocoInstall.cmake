@@ -11,6 +11,29 @@ get_property(coco_runtime_targets GLOBAL PROPERTY COCO_RUNTIME_TARGETS)
 add_custom_target(coco_runtime DEPENDS ${coco_runtime_targets}
   $<$<TARGET_EXISTS:coco_lcmtypes_jar>:coco_lcmtypes_jar>)
 
+# The derived prior data an install uses instead of the Housekeep annotations (issue 35;
+# docs/llm.md "The derived prior data"): made at build time by coco_prior_data from the
+# annotations config/coco.yaml names (read-only input beside the repository, never copied
+# into it or installed), installed as share/coco/config/priors/prior_data_train.yaml, and the
+# installed coco.yaml's llm.prior_data_file points at it. Without the annotations at build
+# time there is no file, and the installed gateway's error names llm.prior_data_file.
+set(COCO_PRIOR_DATA_CSV ${CMAKE_SOURCE_DIR}/../shared/housekeep/housekeep_rankings.csv)
+set(COCO_PRIOR_DATA_FILE ${CMAKE_BINARY_DIR}/priors/prior_data_train.yaml)
+if(EXISTS ${COCO_PRIOR_DATA_CSV})
+  file(RELATIVE_PATH _rel ${CMAKE_SOURCE_DIR} ${COCO_PRIOR_DATA_FILE})  # a provenance without /home/...
+  add_custom_command(OUTPUT ${COCO_PRIOR_DATA_FILE}
+    COMMAND coco_prior_data --config config/coco.yaml --out ${_rel} > /dev/null
+    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+    DEPENDS coco_prior_data ${CMAKE_SOURCE_DIR}/config/coco.yaml ${COCO_PRIOR_DATA_CSV}
+            ${CMAKE_SOURCE_DIR}/../shared/housekeep/splits.yaml
+    COMMENT "Deriving the install's prior data (coco_prior_data)")
+  add_custom_target(coco_prior_data_file ALL DEPENDS ${COCO_PRIOR_DATA_FILE})
+  add_dependencies(coco_runtime coco_prior_data_file)
+  install(FILES ${COCO_PRIOR_DATA_FILE} DESTINATION ${CMAKE_INSTALL_DATADIR}/coco/config/priors)
+else()
+  message(STATUS "No ${COCO_PRIOR_DATA_CSV}: an install has no derived prior data")
+endif()
+
 install(EXPORT coco-targets NAMESPACE coco:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/coco)
 configure_package_config_file(${CMAKE_SOURCE_DIR}/cmake/cocoConfig.cmake.in
   ${CMAKE_BINARY_DIR}/cocoConfig.cmake
@@ -23,6 +46,10 @@ install(FILES ${CMAKE_BINARY_DIR}/cocoConfig.cmake ${CMAKE_BINARY_DIR}/cocoConfi
 
 # Configuration, scenarios, PDDL, launch files; the supervisor and its library.
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/coco/config)
+# The installed coco.yaml reads the derived prior data, not ../shared/housekeep (above).
+# The installed coco.yaml reads the derived prior data, not ../shared/housekeep (above).
+install(CODE "set(COCO_INSTALL_DATADIR \"${CMAKE_INSTALL_DATADIR}\")")
+install(SCRIPT ${CMAKE_SOURCE_DIR}/cmake/CocoInstalledConfig.cmake)
 install(PROGRAMS ${CMAKE_SOURCE_DIR}/scripts/coco-launch ${CMAKE_SOURCE_DIR}/scripts/spy.sh
   ${CMAKE_SOURCE_DIR}/scripts/setup-llm.sh DESTINATION ${CMAKE_INSTALL_DATADIR}/coco/scripts)
 # The marker that share/coco is an install (scripts/lib/coco_paths.sh, coco-launch): binaries
