@@ -13,6 +13,11 @@ coco_script_test(NAME plots_quality
 coco_script_test(NAME test_sh_skips
   COMMAND ${CMAKE_SOURCE_DIR}/tests/integration/test_sh_skips_test.sh
   LABELS unit TIMEOUT 60)
+# The docs' tables and values regenerated from the committed per-episode data (docs/data/)
+# must match docs/ as committed; a changed digit must fail (scripts/docs/gen_docs.py --check).
+coco_script_test(NAME docs_tables
+  COMMAND ${CMAKE_SOURCE_DIR}/tests/integration/docs_tables_test.sh
+  LABELS integration TIMEOUT 300)
 coco_script_test(NAME standin_config
   COMMAND ${CMAKE_SOURCE_DIR}/tests/integration/standin_config_test.sh
   LABELS unit TIMEOUT 60)
