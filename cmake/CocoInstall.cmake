@@ -80,6 +80,13 @@ set(CPACK_PACKAGING_INSTALL_PREFIX /opt/coco)
 set(CPACK_STRIP_FILES ON)
 set(CPACK_DEBIAN_PACKAGE_MAINTAINER "CoCo-TAMP maintainers <coco-tamp@localhost>")
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)  # runtime library packages from dpkg-shlibdeps
+# What the installed scripts run besides the binaries: coco-launch (python3, PyYAML; ip and
+# unshare for --isolated), the model servers' set-up and health checks (python3-venv, pip from
+# the registry; curl). Recommended: lcm-spy's (liblcm-java, a JRE) and the compiler that
+# share/coco/scripts/setup-llm.sh needs to build llama-server from its PyPI package on board
+# (cmake, g++, make; not needed where the model runs on another computer).
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "python3, python3-yaml, python3-venv, python3-pip, iproute2, util-linux, curl")
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "liblcm-java, default-jre-headless, cmake, g++, make")
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_GENERATOR DEB)
 include(CPack)

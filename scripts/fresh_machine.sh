@@ -6,11 +6,18 @@
 # A step that only works here because this machine has something installed fails there.
 #
 #   scripts/fresh_machine.sh [--root DIR] [--rev REV] [--tests] [--keep] [--jobs N]
+#   scripts/fresh_machine.sh --deb FILE [--root DIR] [--keep] [--jobs N]
 #
 #   --root DIR  where the new machine lives (default /var/tmp/coco-fresh; wiped first)
 #   --rev REV   what to clone (default HEAD of this checkout; commit it first)
 #   --tests     also run scripts/test.sh (-L unit only with --tests=unit)
 #   --keep      keep DIR afterwards (a rerun of setup.sh inside then shows the idempotent path)
+#   --deb FILE  the robot's computer instead of a newcomer's: no clone, no build; `apt-get
+#               install ./FILE` (the package's own Depends and Recommends from the registry),
+#               then as an unprivileged user `robot` the installed setup-llm.sh (the offline
+#               model into ~/.local/share/coco/venv), the installed hsr_lcm.yaml --check and
+#               the installed coco-launch sim.yaml --isolated, which must end
+#               `episode: success=1` with nothing written under /opt/coco (issue 35).
 #
 # stdout: one line per step, `step<TAB>seconds<TAB>result`, then `total`; logs: DIR/logs/.
 # Needs root (mmdebstrap, chroot, bind mounts) and Debian's mmdebstrap package. What a new
@@ -25,6 +32,7 @@ REV=HEAD
 TESTS=""
 KEEP=0
 JOBS=2
+DEB=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --root) ROOTFS="$2"; shift 2 ;;
@@ -33,6 +41,7 @@ while [ $# -gt 0 ]; do
     --tests=unit) TESTS=unit; shift ;;
     --keep) KEEP=1; shift ;;
     --jobs) JOBS="$2"; shift 2 ;;
+    --deb) DEB="$(realpath "$2")"; shift 2 ;;
     -h|--help) sed -n '2,20p' "$0"; exit 0 ;;
     *) echo "fresh_machine.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
@@ -41,6 +50,7 @@ log() { echo "fresh_machine: $*" >&2; }
 die() { log "error: $*"; exit 2; }
 [ "$(id -u)" = 0 ] || die "needs root (mmdebstrap, chroot and bind mounts)"
 command -v mmdebstrap >/dev/null || die "mmdebstrap missing: apt-get install mmdebstrap"
+[ -z "$DEB" ] || [ -f "$DEB" ] || die "--deb: no file '$DEB' (cd build && cpack -G DEB)"
 [[ "$JOBS" =~ ^[1-9][0-9]*$ ]] || die "--jobs must be a positive integer, not '$JOBS'"
 COMMIT="$(git -C "$SRC" rev-parse --verify "$REV^{commit}")" || die "--rev: no commit '$REV' in $SRC"
 SHARED="$(cd "$SRC/.." && pwd)/shared"
@@ -121,13 +131,51 @@ bind /sys "$ROOTFS/sys"
 bind /dev "$ROOTFS/dev"
 bind /dev/pts "$ROOTFS/dev/pts"
 bind /dev/shm "$ROOTFS/dev/shm"
-bind "$SHARED" "$ROOTFS/work/shared" ro
-bind "$SRC/.git" "$ROOTFS/mnt/source.git" ro
+if [ -z "$DEB" ]; then
+  bind "$SHARED" "$ROOTFS/work/shared" ro
+  bind "$SRC/.git" "$ROOTFS/mnt/source.git" ro
+fi
 
 IN=(chroot "$ROOTFS" /usr/bin/env -i HOME=/root LANG=C.UTF-8 TERM=dumb
     PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin
     PIP_CERT=/etc/ssl/certs/ca-certificates.crt PIP_DEFAULT_TIMEOUT=180
     COCO_JOBS="$JOBS" LLAMA_CPP_BUILD_JOBS="$JOBS")
+if [ -n "$DEB" ]; then
+  # The robot's computer: the package, its dependencies, an unprivileged user, the installed
+  # files alone (../shared is not mounted: the derived prior file must be in the package).
+  cp "$DEB" "$ROOTFS/tmp/coco.deb"
+  timed install-deb "$LOGS/install-deb.log" "${IN[@]}" bash -c \
+    "apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y /tmp/coco.deb" ||
+    fail_tail "$LOGS/install-deb.log"
+  "${IN[@]}" useradd -m -s /bin/bash robot
+  AS_ROBOT=(chroot "$ROOTFS" /usr/sbin/runuser -u robot -- /usr/bin/env -i HOME=/home/robot
+    LANG=C.UTF-8 TERM=dumb PATH=/usr/local/bin:/usr/bin:/bin:/usr/sbin:/sbin
+    PIP_CERT=/etc/ssl/certs/ca-certificates.crt PIP_DEFAULT_TIMEOUT=180 LLAMA_CPP_BUILD_JOBS="$JOBS")
+  S=/opt/coco/share/coco
+  timed setup-llm "$LOGS/setup-llm.log" "${AS_ROBOT[@]}" "$S/scripts/setup-llm.sh" ||
+    fail_tail "$LOGS/setup-llm.log"
+  timed hsr-check "$LOGS/hsr-check.log" "${AS_ROBOT[@]}" "$S/scripts/coco-launch" \
+    "$S/config/launch/hsr_lcm.yaml" --check || fail_tail "$LOGS/hsr-check.log"
+  grep -q "BUILD=/opt/coco STATE=/home/robot/.local/state/coco" "$LOGS/hsr-check.log" ||
+    { log "hsr_lcm.yaml did not resolve to the install and the user's state dir"; fail_tail "$LOGS/hsr-check.log"; }
+  touch "$ROOTFS/tmp/stamp"; sleep 1
+  # The kernel refuses a user namespace inside a chroot, so the private network namespace is
+  # made as root (as a robot's service unit would) and coco-launch --isolated, run as robot,
+  # finds itself isolated already.
+  timed run "$LOGS/run.log" chroot "$ROOTFS" unshare -n /bin/sh -c \
+    'ip link set lo up && ip route add 224.0.0.0/4 dev lo && exec "$@"' sh \
+    "${AS_ROBOT[@]:2}" "$S/scripts/coco-launch" "$S/config/launch/sim.yaml" --isolated ||
+    fail_tail "$LOGS/run.log"
+  line="$(grep -o 'episode: .*' "$LOGS/run.log" | tail -n 1 || true)"
+  log "run: $line"
+  case "$line" in "episode: success=1"*) ;; *) log "no episode: success=1"; fail_tail "$LOGS/run.log" ;; esac
+  written="$(find "$ROOTFS/opt/coco" -newer "$ROOTFS/tmp/stamp" | head -n 5)"
+  [ -z "$written" ] || die "written under /opt/coco: $written"
+  if dpkg -c "$DEB" | grep -E 'housekeep_rankings|splits\.yaml'; then die "the package holds Housekeep annotations"; fi
+  row "install+setup-llm+run" $(( SECONDS - T_ALL )) ok
+  row total $(( SECONDS - T_ALL )) ok
+  exit 0
+fi
 # 2. The newcomer's steps, timed from the clone on.
 T_USER=$SECONDS
 timed clone "$LOGS/clone.log" "${IN[@]}" bash -c \

@@ -47,10 +47,15 @@ Answers (the last user message):
     v_eff = max(v, 1e-3)): the observed option: found (1 - p_fn) v_eff, not found
     (1 - v) + v p_fn; every other option: found p_fp v_eff, not found 1 - v p_fp; no
     observation: 1 for every option.
-    u = H(belief) / ln(n) (normalised entropy over the n options; n = 1: u = 0).
-    Answer d = normalise(lik_i * belief_i * h'_i ** u), h' = the MCQA answer above for the
+    w = 1 if the stated belief is uniform (every value within 0.01 of the others: two-decimal
+    rounding of a uniform belief; the belief says nothing yet), else 0.
+    Answer d = normalise(lik_i * belief_i * h'_i ** w), h' = the MCQA answer above for the
     same object and options at the same quality (confusion, tau and the 1e-3 offset included,
-    deterministic from the same sha256(seed, object)). Q = 0 gives uniform letters. Emitted
+    deterministic from the same sha256(seed, object)). The annotators' common sense enters
+    once, into a belief that holds none yet; a belief that holds anything already holds it
+    (an LGBU belief is the previous answer), so later answers are the Bayes update alone.
+    (Weighting h' in at every answer counted the annotators again at every look: the belief
+    stuck to the surfaces they favour after misses there, and LGBU failed 171 of 300.) Q = 0 gives uniform letters. Emitted
     exactly like the MCQA answer (0.99 d on the letters, 0.01 on the fillers).
     This is still a reference, not a model: the annotators plus exact Bayes arithmetic, an
     upper reference for what a model's LGBU answer could be, not a model's result. (For
@@ -325,31 +330,34 @@ def observation_likelihood(n, observed, v, found):
     return [at if i == observed else other for i in range(n)]
 
 
-def normalised_entropy(p):
-    """H(p) / ln(n) in [0, 1]; 0 for a single option."""
-    if len(p) < 2:
-        return 0.0
-    h = -sum(x * math.log(x) for x in p if x > 0.0)
-    return min(1.0, max(0.0, h / math.log(len(p))))
+UNIFORM_TOLERANCE = 0.01  # a uniform belief printed with two decimals (0.33, 0.33, 0.34)
+
+
+def is_uniform(p, values=None):
+    """True if the belief as stated in the prompt (values, before normalisation; p if None)
+    is uniform up to its two-decimal rounding; a single option is not (there is nothing to
+    add)."""
+    v = p if values is None else values
+    return len(p) >= 2 and max(v) - min(v) <= UNIFORM_TOLERANCE + 1e-9
 
 
 def lgbu_answer(ann, obj, options, text, quality, seed, param):
     """d over the options for an LGBU prompt, and a dict for the log.
 
-    d = normalise(lik_i * belief_i * h'_i ** u): the exact Bayes update of the stated belief
+    d = normalise(lik_i * belief_i * h'_i ** w): the exact Bayes update of the stated belief
     by the stated observation, with the annotators' h' (the MCQA answer for this object and
-    these options at this quality: confusion, tau and offset included) weighted by the
-    belief's normalised entropy u. Q = 0: uniform."""
+    these options at this quality: confusion, tau and offset included) only into a uniform
+    belief (w = 1; else w = 0: the prior enters once). Q = 0: uniform."""
     belief, observed, v, found = parse_lgbu(text, options, param)
     n = len(options)
     if quality <= 0.0:
-        return [1.0 / n] * n, {"u": float("nan"), "used": obj, "tau": 0.0,
+        return [1.0 / n] * n, {"w": float("nan"), "used": obj, "tau": 0.0,
                                "observed": observed, "v": v, "found": found}
     lik = observation_likelihood(n, observed, v, found)
-    u = normalised_entropy(belief)
+    u = 1.0 if is_uniform(belief) else 0.0
     h, used, tau, _ = mcqa_answer(ann, obj, options, quality, seed)
     d = normalise([lik[i] * belief[i] * h[i] ** u for i in range(n)])
-    return d, {"u": u, "used": used, "tau": tau, "observed": observed, "v": v, "found": found}
+    return d, {"w": u, "used": used, "tau": tau, "observed": observed, "v": v, "found": found}
 
 
 # ------------------------------------------------------------------------------ the request
@@ -497,11 +505,11 @@ def complete(req, ann, default_quality, seed, fingerprint, log):
                 obj, okind, quality, ranked[0][0],
                 "" if used == obj else " confused_with=" + used, tau))
         elif kind == "lgbu":
-            log("prompt=lgbu object=%s quality=%.2f observed=%s v=%.2f result=%s u=%.3f top=%s%s"
+            log("prompt=lgbu object=%s quality=%.2f observed=%s v=%.2f result=%s w=%g top=%s%s"
                 " tau=%.3f" % (
                     obj, quality, "none" if info["observed"] is None else
                     chr(ord("A") + info["observed"]), info["v"],
-                    "found" if info["found"] else "not_found", info["u"], ranked[0][0],
+                    "found" if info["found"] else "not_found", info["w"], ranked[0][0],
                     "" if info["used"] == obj else " confused_with=" + info["used"],
                     info["tau"]))
         else:

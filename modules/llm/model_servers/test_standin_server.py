@@ -297,13 +297,43 @@ class StandinServer(unittest.TestCase):
             self.assertGreaterEqual(p[2], 0.95, vis)
         # Found on the sink, which both the belief (0.30) and the annotators (0.1) disfavour:
         # the likelihood ratio of a detection is (1 - p_fn) / p_fp = 99, so the answer is the
-        # sink, but the annotators weigh in (u = H(0.7, 0.3) / ln 2 = 0.881291):
-        #   sink / counter = (0.99 * 0.3) / (0.01 * 0.7) * (0.101 / 0.901) ** 0.881291
-        #                  = 42.428571 * 0.145381 = 6.16831  ->  p(sink) = 0.86050
+        # sink. The belief is not uniform, so it already holds whatever common sense it was
+        # given (w = 0): the Bayes update alone,
+        #   sink / counter = (0.99 * 0.73 * 0.3) / (0.01 * 0.73 * 0.7) = 42.428571
+        #   p(sink) = 42.428571 / 43.428571 = 0.976974
+        # (with the annotators weighed in again, (0.101 / 0.901) ** w, it would be 0.86050 at
+        # the belief's entropy as w, or 0.82630 at w = 1.)
         prompt = lgbu("apple", "counter in kitchen: 0.70, sink in kitchen: 0.30",
                       "sink in kitchen", "0.73", "found", opts[:2])
         p = self.lgbu_probs("annotator-standin", prompt, 2)
-        self.assertAlmostEqual(p[1], 0.86050, delta=1e-4)
+        self.assertAlmostEqual(p[1], 0.976974, delta=1e-5)
+
+    def test_lgbu_common_sense_enters_once(self):
+        # An LGBU belief is the previous answer. Two misses in a row in the kitchen, which the
+        # annotators favour for the apple (h' = [0.751, 0.251] / 1.002), at v = 0.8:
+        # the first answer (uniform belief, w = 1) is the worked example's [0.385508, 0.614492];
+        # the second, told that belief (two decimals: 0.39 / 0.61, not uniform, w = 0), is
+        # the Bayes update alone: [0.39 * 0.208, 0.61 * 0.992] = [0.08112, 0.60512]
+        #   -> kitchen 0.118209. Weighing the annotators in again would give 0.286 (w = 1).
+        opts = ["Kitchen", "Living room"]
+        first = self.lgbu_probs("annotator-standin", lgbu(
+            "apple", "kitchen: 0.50, living room: 0.50", "kitchen", "0.80", "not found", opts), 2)
+        self.assertAlmostEqual(first[0], 0.385508, delta=1e-5)
+        belief = "kitchen: %.2f, living room: %.2f" % (first[0], first[1])
+        self.assertEqual(belief, "kitchen: 0.39, living room: 0.61")
+        second = self.lgbu_probs("annotator-standin", lgbu(
+            "apple", belief, "kitchen", "0.80", "not found", opts), 2)
+        self.assertAlmostEqual(second[0], 0.08112 / (0.08112 + 0.60512), delta=1e-5)
+        self.assertAlmostEqual(second[0], 0.118209, delta=1e-5)
+        # A uniform belief printed with rounding (0.33 / 0.33 / 0.34) still takes the
+        # annotators in: with no observation it is the MCQA answer.
+        opts3 = ["Kitchen", "Living room", "Bathroom"]
+        p = self.lgbu_probs("annotator-standin", lgbu(
+            "apple", "kitchen: 0.33, living room: 0.33, bathroom: 0.34", "nowhere", "0.00",
+            "not found", opts3), 3)
+        _, r = self.chat(body("annotator-standin", mcqa("an apple", opts3)))
+        for got, want in zip(p, letter_probs(r, 3)):
+            self.assertAlmostEqual(got, want, delta=2e-3)
 
     def test_lgbu_peaked_belief_follows_bayes_not_the_annotators(self):
         # The belief is sure of the bathroom, which the annotators rule out for an apple
