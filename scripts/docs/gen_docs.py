@@ -125,11 +125,19 @@ class Data:
 
 
 def md_section(path, title):
+    """The body of the section titled TITLE, with its subsections (up to the next heading of
+    the same or a higher level)."""
     text = open(path).read()
     parts = re.split(r"^(#+ .*)$", text, flags=re.M)
     for i in range(1, len(parts), 2):
         if parts[i].lstrip("#").strip() == title:
-            return parts[i + 1].strip("\n") + "\n"
+            level = len(parts[i]) - len(parts[i].lstrip("#"))
+            body = parts[i + 1]
+            for j in range(i + 2, len(parts), 2):
+                if len(parts[j]) - len(parts[j].lstrip("#")) <= level:
+                    break
+                body += parts[j] + parts[j + 1]
+            return body.strip("\n") + "\n"
     heads = [parts[i].lstrip("#").strip() for i in range(1, len(parts), 2)]
     raise DocError(f"no section '{title}' in {os.path.basename(path)} (has: {heads})")
 

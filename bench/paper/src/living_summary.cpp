@@ -197,7 +197,8 @@ std::string LivingMarkdown(const std::vector<EpisodeRow>& rows,
         << Fixed(p.diff.half_width, 1) << (sig ? (p.diff.mean < 0 ? " faster" : " slower") : "")
         << " | " << Fixed(100.0 * p.reduction, 1) << " % ± "
         << Fixed(100.0 * p.diff.half_width / p.off.mean, 1) << " | " << Fixed(oracle, 1) << " | "
-        << Fixed(p.on.mean / oracle, 2) << "x | " << ok_off << " / " << ok_on << " of " << n << " |\n";
+        << (std::isfinite(p.on.mean / oracle) ? Fixed(p.on.mean / oracle, 2) + "x" : "n/a")
+        << " | " << ok_off << " / " << ok_on << " of " << n << " |\n";
     }
   o << "\n## Mean time per task index [s]\n\n";
   for (const auto& l : layouts) {
