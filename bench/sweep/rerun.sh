@@ -54,8 +54,8 @@ step standin_q1 "${P[@]}" "${FIFTY[@]}" "${Q1[@]}" --methods mcqa,mcqa_comodel,l
 step standin_q1_raw "${P[@]}" "${FIFTY[@]}" "${Q1[@]}" --prior-source model --methods mcqa,mcqa_comodel,mcqa_lgbu --variant standin_q1_raw
 step standin_q05 "${P[@]}" "${FIFTY[@]}" "${Q05[@]}" --methods mcqa,mcqa_comodel,lgbu,mcqa_lgbu --variant standin_q05
 step standin_q05_raw "${P[@]}" "${FIFTY[@]}" "${Q05[@]}" --prior-source model --methods mcqa,mcqa_comodel,mcqa_lgbu --variant standin_q05_raw
-# LGBU with Gemma: two questions of 0.4-0.9 s per replan and most episodes reach the replan
-# limit (about 2 min of wall time each on 2 cores), so the number of households is a knob:
+# LGBU with Gemma: two questions per replan and most episodes reach the replan limit (about
+# half a minute of wall time each on 2 cores, cache warm), so the number of households is a knob:
 # COCO_LGBU_GEMMA_PROBLEMS (default 50; the committed run says what it used).
 step lgbu_gemma "${P[@]}" --problems "${COCO_LGBU_GEMMA_PROBLEMS:-50}" --seed 1 --methods lgbu,mcqa_lgbu
 # The paper's Fig. 6: adversarial placements on 6r12s, its 5 households and 50 (Gemma's LGBU

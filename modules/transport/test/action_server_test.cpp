@@ -230,8 +230,10 @@ TEST_F(SyncActionServerTest, MalformedMessagesAreLoggedWithTheChannelAndDoNotSto
   bus_.Publish(kActionCommand, bad);
   bus_.Drain();
   EXPECT_EQ(bus_.stats().invalid, 1);
-  EXPECT_EQ(bus_.stats().last_error, std::string("channel ") + kActionCommand +
-                                         ": rejected message: field kind has unknown value 99");
+  EXPECT_EQ(bus_.stats().last_error,
+            std::string("channel ") + kActionCommand +
+                ": rejected message: field kind has unknown value 99 (not in the action table, "
+                "coco/core/actions.h)");
   EXPECT_TRUE(Take().empty());  // nothing answered, nothing remembered
 
   Send(9);  // still serving, and 9 was never taken
