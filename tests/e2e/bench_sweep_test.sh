@@ -47,11 +47,14 @@ t0=$(date +%s.%N)
 t1=$(date +%s.%N)
 echo "sweep wall time: $(awk -v a="$t0" -v b="$t1" 'BEGIN { print b - a }') s"
 CSV="$OUT/run/episodes.csv"
-head -1 "$CSV" | grep -qx 'layout,household_seed,method,success,replans,planning_s,execution_s,detects,base_distance,fallbacks' \
-  || fail "bad header: $(head -1 "$CSV")"
+# coco_bench's columns (docs/evaluation.md): the paper's, the model that answered, and the
+# living-in-a-home ones (task_index 1 and memory 0 in a single-task run).
+HEADER='layout,household_seed,method,success,replans,planning_s,execution_s,detects,base_distance,fallbacks,llm,task_index,memory,target,target_known,moves_before_found'
+NCOL=16
+head -1 "$CSV" | grep -qx "$HEADER" || fail "bad header: $(head -1 "$CSV")"
 rows=$(($(wc -l <"$CSV") - 1))
 (( rows == EXPECT )) || fail "episodes.csv has $rows rows, expected $EXPECT"
-awk -F, 'NR > 1 && NF != 10 { bad = 1 } END { exit bad }' "$CSV" || fail "a row has != 10 columns"
+awk -F, -v n=$NCOL 'NR > 1 && NF != n { bad = 1 } END { exit bad }' "$CSV" || fail "a row has != $NCOL columns"
 dups=$(tail -n +2 "$CSV" | cut -d, -f1-3 | sort | uniq -d | wc -l)
 (( dups == 0 )) || fail "$dups duplicate (layout, household, method) rows"
 for l in 4r8s 6r12s; do
@@ -154,7 +157,7 @@ last=$(tail -1 "$CSV")
 head -n -1 "$CSV" >"$OUT/cut.csv"; printf '%s' "${last:0:20}" >>"$OUT/cut.csv"; cp "$OUT/cut.csv" "$CSV"
 "$BIN" "${ARGS[@]}" --out "$OUT/run" 2>"$OUT/rerun2.log" || fail "rerun after cut failed"
 grep -q "^coco_bench: 1 episodes to run" "$OUT/rerun2.log" || { cat "$OUT/rerun2.log"; fail "cut row not re-run"; }
-rows=$(($(tail -n +2 "$CSV" | awk -F, 'NF == 10' | wc -l)))
+rows=$(($(tail -n +2 "$CSV" | awk -F, -v n=$NCOL 'NF == n' | wc -l)))
 (( rows == EXPECT )) || fail "after the cut rerun: $rows complete rows, expected $EXPECT"
 
 echo "== shards + merge"
@@ -164,8 +167,8 @@ n0=$(($(wc -l <"$OUT/s0/episodes.csv") - 1)); n1=$(($(wc -l <"$OUT/s1/episodes.c
 (( n0 == EXPECT / 2 && n1 == EXPECT / 2 )) || fail "shards have $n0 + $n1 rows, expected $((EXPECT / 2)) each"
 "$BIN" merge "$OUT/s0" "$OUT/s1" --out "$OUT/merged" 2>"$OUT/merge.log" || { cat "$OUT/merge.log"; fail "merge failed"; }
 # Episodes are deterministic given the household seed; only planning_s (wall time) may differ.
-diff <(tail -n +2 "$CSV" | awk -F, 'NF == 10' | cut -d, -f1-5,7-10 | sort) \
-     <(tail -n +2 "$OUT/merged/episodes.csv" | cut -d, -f1-5,7-10 | sort) || fail "merged shard episodes differ from the single run's"
+diff <(tail -n +2 "$CSV" | awk -F, -v n=$NCOL 'NF == n' | cut -d, -f1-5,7- | sort) \
+     <(tail -n +2 "$OUT/merged/episodes.csv" | cut -d, -f1-5,7- | sort) || fail "merged shard episodes differ from the single run's"
 grep -q "## Table II" "$OUT/merged/summary.md" || fail "merge wrote no summary"
 [[ -s "$OUT/merged/fig3_time_6r12s.png" && -s "$OUT/merged/fig3_time_6r12s.svg" ]] || fail "merge wrote no figures"
 

@@ -99,8 +99,8 @@ for _ in $(seq 1 100); do curl -sf http://127.0.0.1:28292/health >/dev/null && b
 printf 'llm:\n  completions_base_url: "http://127.0.0.1:28292/v1"\n  cache_path: "%s"\n' "$T/one.sqlite" >"$T/one.yaml"
 "$BUILD/bin/coco_bench" "${ARGS[@]}" --config config/coco.yaml --config config/standin.yaml --config "$T/one.yaml" --max-fallbacks 0 --out "$T/one" 2>"$T/one.log" \
   || { tail "$T/one.log"; fail "the one-process run failed"; }
-a="$(tail -n +2 "$T/sweep/merged/episodes.csv" | cut -d, -f1-5,7-10 | sort)"
-b="$(tail -n +2 "$T/one/episodes.csv" | cut -d, -f1-5,7-10 | sort)"
+a="$(tail -n +2 "$T/sweep/merged/episodes.csv" | cut -d, -f1-5,7-10,12- | sort)"
+b="$(tail -n +2 "$T/one/episodes.csv" | cut -d, -f1-5,7-10,12- | sort)"
 n=$(wc -l <<<"$b")
 (( n == 12 )) || fail "the one-process run has $n rows, expected 12"
 [[ "$a" == "$b" ]] || { diff <(echo "$a") <(echo "$b"); fail "the Slurm rows differ from the one-process run"; }
