@@ -25,13 +25,13 @@ namespace testing_apartment {
 
 using core::ActionKind;
 
-core::Household Apartment() {
+inline core::Household Apartment() {
   return core::LoadLayout(std::string(COCO_SOURCE_DIR) + "/config/scenarios/hsr_apartment.yaml")
       .KnownLayout();
 }
 
 // The hand-worked costs below use the paper's c_a = 1 (DetectCost = 1 / bel).
-PlannerConfig Config() {
+inline PlannerConfig Config() {
   PlannerConfig c;
   c.detect_cost.c_a = 1.0;
   c.domain_file = std::string(COCO_SOURCE_DIR) + "/config/pddl/domain.pddl";
@@ -41,7 +41,7 @@ PlannerConfig Config() {
 
 // 4 x 4 particles per surface on its top face, equal weights (heaviest-first order is then the
 // list order).
-core::ObjectBelief Belief(const core::Household& h, std::vector<double> rooms,
+inline core::ObjectBelief Belief(const core::Household& h, std::vector<double> rooms,
                           std::vector<double> surfaces) {
   core::ObjectBelief b;
   b.object = "apple";
@@ -68,9 +68,9 @@ struct TestRequest : core::PlanRequest {
   core::BeliefState belief;
 };
 
-PlanResult SolveReq(Planner& planner, const TestRequest& r) { return planner.Solve(r, r.belief); }
+inline PlanResult SolveReq(Planner& planner, const TestRequest& r) { return planner.Solve(r, r.belief); }
 
-TestRequest Request(const core::Household& h, const core::ObjectBelief& b) {
+inline TestRequest Request(const core::Household& h, const core::ObjectBelief& b) {
   TestRequest r;
   r.robot.base = h.robot_start;
   r.target_object = "apple";
@@ -83,7 +83,7 @@ TestRequest Request(const core::Household& h, const core::ObjectBelief& b) {
 
 // Independent of the planner's CollisionWorld: one FCL box per wall / surface / obstacle and
 // an upright cylinder of the bare base radius, checked every 2 cm along every segment.
-void ExpectPathsCollisionFree(const core::Household& h, const core::RobotConfig& robot,
+inline void ExpectPathsCollisionFree(const core::Household& h, const core::RobotConfig& robot,
                               const PlanResult& plan) {
   std::vector<std::unique_ptr<fcl::CollisionObject<double>>> boxes;
   auto add = [&](const core::Box& b) {
@@ -127,7 +127,7 @@ void ExpectPathsCollisionFree(const core::Household& h, const core::RobotConfig&
 
 // Plan shape and continuity: each move starts where the robot is; detect aims at its target;
 // pick/place targets are within the arm's reach of the base.
-void ExpectConsistent(const core::Household& h, const core::CameraConfig& cam,
+inline void ExpectConsistent(const core::Household& h, const core::CameraConfig& cam,
                       const core::RobotConfig& robot, const TestRequest& req,
                       const PlanResult& plan) {
   core::Pose2 at = req.robot.base;
@@ -173,20 +173,20 @@ void ExpectConsistent(const core::Household& h, const core::CameraConfig& cam,
   EXPECT_NEAR(sum, plan.total_cost, 1e-6);
 }
 
-std::vector<ActionKind> Kinds(const PlanResult& p) {
+inline std::vector<ActionKind> Kinds(const PlanResult& p) {
   std::vector<ActionKind> k;
   for (const auto& a : p.actions) k.push_back(a.kind);
   return k;
 }
 
-const core::Action* FirstDetect(const PlanResult& p) {
+inline const core::Action* FirstDetect(const PlanResult& p) {
   for (const auto& a : p.actions)
     if (a.kind == ActionKind::kDetect) return &a;
   return nullptr;
 }
 
 // Where the base is when the plan reaches action `d`.
-core::Pose2 BaseAt(const TestRequest& req, const PlanResult& p, const core::Action* d) {
+inline core::Pose2 BaseAt(const TestRequest& req, const PlanResult& p, const core::Action* d) {
   core::Pose2 at = req.robot.base;
   for (const auto& a : p.actions) {
     if (&a == d) break;
