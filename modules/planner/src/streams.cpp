@@ -29,6 +29,16 @@ double HalfDiagonal(const core::Box& b) { return std::hypot(b.half.x(), b.half.y
 
 void FetchStreams::OnOptimistic(const StreamDecl& s, const std::vector<int>& in,
                                 const std::vector<int>& out) {
+  // A configuration within `reach` of the pose object `pose` (a view or a grasp conf).
+  const auto conf_near = [this](int conf, int pose, Payload::Role role, double reach) {
+    const Payload p = At(pose);
+    Payload& q = At(conf);
+    q.kind = Payload::kConf;
+    q.role = role;
+    q.pose = pose;
+    q.anchor = p.anchor;
+    q.slack = p.slack + reach;
+  };
   switch (KindOf(s.name)) {
     case StreamKind::kPoseB:
     case StreamKind::kPlacePose: {
@@ -40,29 +50,13 @@ void FetchStreams::OnOptimistic(const StreamDecl& s, const std::vector<int>& in,
       p.slack = HalfDiagonal(b);
       break;
     }
-    case StreamKind::kVisibility: {
-      const Payload pb = At(in[1]);
-      Payload& q = At(out[2]);
-      q.kind = Payload::kConf;
-      q.role = Payload::kView;
-      q.pose = in[1];
-      q.anchor = pb.anchor;
-      q.slack = pb.slack + cfg_.vis_max_dist_m;
+    case StreamKind::kVisibility:
+      conf_near(out[2], in[1], Payload::kView, cfg_.vis_max_dist_m);
       At(out[0]).kind = Payload::kHead;
       At(out[1]).kind = Payload::kHead;
       break;
-    }
     case StreamKind::kGrasp: At(out[0]).kind = Payload::kGrasp; break;
-    case StreamKind::kIk: {
-      const Payload p = At(in[1]);
-      Payload& q = At(out[0]);
-      q.kind = Payload::kConf;
-      q.role = Payload::kGraspConf;
-      q.pose = in[1];
-      q.anchor = p.anchor;
-      q.slack = p.slack + robot_.reach_m;
-      break;
-    }
+    case StreamKind::kIk: conf_near(out[0], in[1], Payload::kGraspConf, robot_.reach_m); break;
     case StreamKind::kMotion: {
       Payload& t = At(out[0]);
       t.kind = Payload::kTraj;
