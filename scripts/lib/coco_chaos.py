@@ -31,6 +31,8 @@ import threading
 import time
 
 STACK = ["logger", "models", "gateway", "sim", "estimator", "planner", "executor"]
+# The state a process restores after a restart, in the stack's state folder.
+STATE_FILES = {"estimator": "estimator.snapshot", "executor": "executor.json"}
 NET_KEYS = ("loss_pct", "delay_ms", "jitter_ms", "duplicate_pct", "reorder_pct")
 
 
@@ -55,7 +57,10 @@ def add_args(r):
     g.add_argument("--kill-every-s", type=float, default=60.0, help="mean time between SIGKILLs [s] (60; 0 = none)")
     g.add_argument("--kill-targets", default=",".join(STACK), help="processes to kill (default: the whole stack)")
     g.add_argument("--kill-at", action="append", default=[],
-                   help="AT_S:PROCESS a SIGKILL at a set time (after the stack is up), e.g. 20:estimator")
+                   help="AT_S:PROCESS[:with-state] a SIGKILL at a set time (after the stack is up), e.g. "
+                        "20:estimator; with-state defers it until the process has state to lose (the "
+                        "estimator a belief in its snapshot, the executor an episode file), so that the "
+                        "restart has something to restore whatever the machine's speed")
     g.add_argument("--pause-every-s", type=float, default=0.0, help="mean time between SIGSTOP pauses [s] (0 = none)")
     g.add_argument("--pause-s", type=float, default=25.0, help="length of a pause [s] (25: above the heartbeat timeout)")
     g.add_argument("--pause-targets", default="gateway,sim,estimator,planner,executor", help="processes to pause")
@@ -113,13 +118,22 @@ def plan_from_args(args, build):
             raise ValueError("--kill-targets/--pause-targets: unknown process %r (one of %s)" % (t, ",".join(STACK)))
     kill_at = []
     for k in args.kill_at:
-        t, _, name = k.partition(":")
+        parts = k.split(":")
         try:
-            kill_at.append((float(t), name))
+            if len(parts) not in (2, 3):
+                raise ValueError
+            t, name = float(parts[0]), parts[1]
         except ValueError:
-            raise ValueError("--kill-at %r: expected AT_S:PROCESS" % k)
+            raise ValueError("--kill-at %r: expected AT_S:PROCESS[:with-state]" % k)
         if name not in STACK:
             raise ValueError("--kill-at %r: unknown process %r (one of %s)" % (k, name, ",".join(STACK)))
+        with_state = len(parts) == 3
+        if with_state and parts[2] != "with-state":
+            raise ValueError("--kill-at %r: unknown condition %r (with-state)" % (k, parts[2]))
+        if with_state and name not in STATE_FILES:
+            raise ValueError("--kill-at %r: %s keeps no state (with-state is for %s)" % (
+                k, name, ",".join(sorted(STATE_FILES))))
+        kill_at.append((t, name, with_state))
     disk_kill = [t for t in args.disk_full_kill.split(",") if t]
     for t in disk_kill:
         if t not in STACK:
@@ -268,6 +282,7 @@ class Chaos:
     def __init__(self, plan, status_fn, out):
         self.c = plan["chaos"]
         self.disk = plan.get("disk")
+        self.state_dir = plan.get("sdir") or self.disk or ""
         self.status = status_fn
         self.out = out
         self.rng = random.Random(self.c["seed"] * 7919 + 37)
@@ -384,6 +399,19 @@ class Chaos:
         st = self.status() or {"processes": []}
         return [p for p in st["processes"] if p["name"] in names and p["state"] == "running" and p.get("pgid")]
 
+    def holds_state(self, name):
+        """Whether NAME has state a restart must restore: the estimator a belief in its
+        snapshot (not only household memory), the executor an episode file."""
+        path = os.path.join(self.state_dir, STATE_FILES[name])
+        if name == "executor":
+            return os.path.exists(path)
+        try:
+            with open(path, "rb") as f:
+                v, _ = _cbor_item(f.read(), 0)
+        except (OSError, ValueError):
+            return False
+        return isinstance(v, dict) and v.get("belief") is not None
+
     def kill_one(self, names=None):
         procs = self._running(names or self.c["kill_targets"])
         if not procs:
@@ -493,6 +521,7 @@ class Chaos:
         next_pause = max(begin, time.time()) + (self.rng.expovariate(1.0 / c["pause_every_s"]) if c["pause_every_s"] > 0 else float("inf"))
         phases = sorted(c["phases"], key=lambda p: p["at_s"])
         kill_at = list(c.get("kill_at", []))
+        deferred = False
         active = None
         base = dict(c["net"])
         while not self.stop_ev.wait(0.2):
@@ -509,7 +538,15 @@ class Chaos:
                     self.kill_one()
                     next_kill = self._next(c["kill_every_s"])
                 while kill_at and el >= kill_at[0][0]:
-                    self.kill_one([kill_at.pop(0)[1]])
+                    _, name, with_state = kill_at[0]
+                    if with_state and not self.holds_state(name):
+                        if not deferred:
+                            deferred = True
+                            self.note("kill_deferred", name, "", "no state to lose yet: the kill waits for it")
+                        break
+                    deferred = False
+                    kill_at.pop(0)
+                    self.kill_one([name])
                 if now >= next_pause:
                     self.pause_one()
                     next_pause = self._next(c["pause_every_s"])

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The short chaos soak (ctest e2e_chaos): scripts/soak.sh --chaos with a few tasks on generated
 # households under 10 % packet loss, 50 +- 20 ms delay, 1 % duplication and reordering for the
-# whole run, one SIGKILL of the estimator mid-run, the state disk full for 20 s from the middle
+# whole run, one SIGKILL of the estimator mid-run once it holds a belief (a set time would
+# find none on a slow machine and prove no restore), the state disk full for 20 s from the middle
 # task on and the gateway SIGKILLed as it fills (it must come back up on the full disk).
 # Passes when every task succeeds, none hangs, no acknowledged state is lost
 # (restored beliefs and command ids against what was published before each kill; the
@@ -20,7 +21,7 @@ fail() { echo "FAIL: $*"; [ -f "$OUT/summary.txt" ] && sed 's/^/  /' "$OUT/summa
 start=$(date +%s)
 out="$(COCO_BUILD_DIR="$BUILD" "$ROOT/scripts/soak.sh" --tasks "$N" --households 3 --targets-per-household 2 \
   --chaos --loss-pct 10 --delay-ms 50 --jitter-ms 20 --duplicate-pct 1 --reorder-pct 1 \
-  --kill-every-s 0 --kill-at 12:estimator --disk-mb 64 --disk-full-at-task $((N / 2)) --disk-full-s 20 \
+  --kill-every-s 0 --kill-at 12:estimator:with-state --disk-mb 64 --disk-full-at-task $((N / 2)) --disk-full-s 20 \
   --disk-full-kill gateway \
   --sample-period-s 2 --task-timeout-s 240 --baseline-task 1 --state "$STATE" --out "$OUT")"
 code=$?
