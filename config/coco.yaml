@@ -141,6 +141,7 @@ sim:
     pick_s: 8.0                 # one grasp [s]
     place_s: 8.0                # one placement [s]
   detect_min_visible_fraction: 0.3  # share of an object's sample points that must be visible
+  findable_min_visible_fraction: 0.7  # coco_bench living runs: a target less visible from its best view is put down again
   detect_pose_sigma_m: 0.01     # Gaussian noise on detected positions [m]
   p_false_negative: 0.0         # per visible object per detect (0: deterministic demo)
   p_false_positive: 0.0         # one spurious detection per detect

@@ -5,6 +5,8 @@
 #include <map>
 #include <stdexcept>
 
+#include <spdlog/spdlog.h>
+
 #include "coco/bench/runner.h"
 #include "coco/core/util.h"
 #include "coco/simulator/simulator.h"
@@ -37,6 +39,28 @@ std::vector<std::string> LivingTargets(const core::Household& truth, int tasks,
   return out;
 }
 
+namespace {
+
+// Object k of `objects` put down again by a person: a surface from the generator's placement
+// distribution for its class (uniform with --adversarial), a clear spot on it.
+core::ObjectPlacement PutDown(const core::Household& h, const std::vector<core::ObjectPlacement>& objects,
+                              size_t k, const generator::PlacementModel& model,
+                              const generator::GeneratorConfig& gcfg, bool adversarial,
+                              core::Rng& rng) {
+  const core::ObjectPlacement& obj = objects[k];
+  std::vector<double> w = generator::ObjectSurfaceDistribution(model, h, obj.cls, adversarial);
+  if (std::none_of(w.begin(), w.end(), [](double x) { return x > 0.0; }))
+    w.assign(h.surfaces.size(), 1.0);  // implausible everywhere: anywhere
+  const int si = generator::SampleIndex(w, rng);
+  core::Household scratch = h;
+  scratch.objects = objects;
+  scratch.objects.erase(scratch.objects.begin() + static_cast<std::ptrdiff_t>(k));
+  generator::PlaceOnSurface(obj.name, obj.cls, si, gcfg, rng, &scratch);
+  return scratch.objects.back();
+}
+
+}  // namespace
+
 std::set<std::string> MovePeople(sim::Simulator* sim, const generator::PlacementModel& model,
                                  const generator::GeneratorConfig& gcfg, const LivingOptions& o,
                                  uint64_t seed, int task_index) {
@@ -46,23 +70,40 @@ std::set<std::string> MovePeople(sim::Simulator* sim, const generator::Placement
   const std::string held = sim->state().held_object;
   std::vector<core::ObjectPlacement> objects = h.objects;
   for (size_t k = 0; k < objects.size(); ++k) {
-    const core::ObjectPlacement obj = objects[k];
-    if (obj.name == held) continue;
-    core::Rng rng(core::DeriveSeed(seed, "living:move:" + std::to_string(task_index) + ":" + obj.name));
+    if (objects[k].name == held) continue;
+    core::Rng rng(core::DeriveSeed(seed, "living:move:" + std::to_string(task_index) + ":" +
+                                             objects[k].name));
     if (generator::Uniform01(rng) >= o.move_prob) continue;
-    std::vector<double> w = generator::ObjectSurfaceDistribution(model, h, obj.cls, o.adversarial);
-    if (std::none_of(w.begin(), w.end(), [](double x) { return x > 0.0; }))
-      w.assign(h.surfaces.size(), 1.0);  // implausible everywhere: anywhere
-    const int si = generator::SampleIndex(w, rng);
-    core::Household scratch = h;
-    scratch.objects = objects;
-    scratch.objects.erase(scratch.objects.begin() + static_cast<std::ptrdiff_t>(k));
-    generator::PlaceOnSurface(obj.name, obj.cls, si, gcfg, rng, &scratch);
-    objects[k] = scratch.objects.back();
-    moved.insert(obj.cls);
+    objects[k] = PutDown(h, objects, k, model, gcfg, o.adversarial, rng);
+    moved.insert(objects[k].cls);
   }
   sim->SetObjects(std::move(objects));
   return moved;
+}
+
+int KeepFindable(sim::Simulator* sim, const std::string& target,
+                 const generator::PlacementModel& model, const generator::GeneratorConfig& gcfg,
+                 const LivingOptions& o, uint64_t seed, int task_index) {
+  const int k = sim->truth().ObjectIndex(target);
+  if (k < 0) throw std::logic_error("living: '" + target + "' is not in the household");
+  core::Rng rng(core::DeriveSeed(seed, "living:findable:" + std::to_string(task_index)));
+  for (int attempt = 0; attempt < kFindableAttempts; ++attempt) {
+    if (sim->Findable(target)) {
+      if (attempt > 0)
+        spdlog::info("living: task {}: '{}' was hidden from every view; put down again {} time(s)",
+                     task_index, target, attempt);
+      return attempt;
+    }
+    std::vector<core::ObjectPlacement> objects = sim->truth().objects;
+    objects[static_cast<size_t>(k)] =
+        PutDown(sim->truth(), objects, static_cast<size_t>(k), model, gcfg, o.adversarial, rng);
+    sim->SetObjects(std::move(objects));
+  }
+  if (sim->Findable(target)) return kFindableAttempts;
+  spdlog::warn("living: task {}: '{}' is hidden from every view after {} placements; the task "
+               "runs as it is",
+               task_index, target, kFindableAttempts);
+  return -1;
 }
 
 std::vector<EpisodeRow> RunHousehold(const core::Household& truth, const stack::StackConfig& base,
@@ -84,6 +125,11 @@ std::vector<EpisodeRow> RunHousehold(const core::Household& truth, const stack::
     if (t > 1) {
       sim.AdvanceClock(living.between_tasks_s);
       for (const auto& c : MovePeople(&sim, model, gcfg, living, job.seed, t)) known[c] = false;
+      // A task no look can solve measures only the replan limit: if people (or the robot's
+      // last place) left the target hidden from every view, a person puts it down again.
+      if (KeepFindable(&sim, targets[static_cast<size_t>(t - 1)], model, gcfg, living, job.seed,
+                       t) != 0)
+        known[targets[static_cast<size_t>(t - 1)]] = false;
     }
     const core::Household now = sim.truth();
     const std::string& target = targets[static_cast<size_t>(t - 1)];

@@ -18,6 +18,7 @@ void SimConfig::Read(core::ConfigReader& r) {
     t->Finish();
   }
   r.Get("detect_min_visible_fraction", &detect_min_visible_fraction, core::Range::Unit());
+  r.Get("findable_min_visible_fraction", &findable_min_visible_fraction, core::Range::Unit());
   r.Get("detect_pose_sigma_m", &detect_pose_sigma_m, core::Range::NonNegative());
   r.Get("p_false_negative", &p_false_negative, core::Range::Unit());
   r.Get("p_false_positive", &p_false_positive, core::Range::Unit());

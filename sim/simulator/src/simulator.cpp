@@ -119,6 +119,36 @@ double Simulator::ObjectVisibleFraction(const std::string& name) const {
   return vis_->VisibleFraction(CameraPose(), visibility::ObjectBox(truth_.objects[i]), name);
 }
 
+double Simulator::BestViewFraction(const std::string& name) const {
+  const int i = truth_.ObjectIndex(name);
+  if (i < 0 || truth_.objects[i].name == state_.held_object) return 0.0;
+  const core::ObjectPlacement& o = truth_.objects[i];
+  const core::Box box = visibility::ObjectBox(o);
+  constexpr int kAngles = 32;
+  const double heights[] = {camera_.min_height_m, camera_.max_height_m};
+  double best = 0.0;
+  for (double d : {0.9, 1.3, 1.8, 2.4}) {
+    for (int k = 0; k < kAngles; ++k) {
+      const double a = 2.0 * core::kPi * k / kAngles;
+      const Eigen::Vector2d xy = o.position.head<2>() + d * Eigen::Vector2d(std::cos(a), std::sin(a));
+      if (truth_.RoomAt(xy) < 0) continue;
+      const Eigen::Vector2d to = o.position.head<2>() - xy;
+      const core::Pose2 base{xy.x(), xy.y(), std::atan2(to.y(), to.x())};
+      if (BaseCollides(base)) continue;
+      for (double h : heights) {
+        double pan = 0.0, tilt = 0.0;
+        core::AimHead(camera_, base, h, o.position, &pan, &tilt);
+        if (!core::CheckHeadLimits(robot_, pan, tilt, core::ReasonNumbers::kSignificant).empty())
+          continue;
+        const core::CameraPose cam = core::CameraFromRobot(camera_, base, pan, tilt, h);
+        best = std::max(best, vis_->VisibleFraction(cam, box, o.name));
+        if (best >= 1.0) return best;
+      }
+    }
+  }
+  return best;
+}
+
 int Simulator::FindObject(const std::string& n) const {
   const int i = truth_.ObjectIndex(n);
   if (i >= 0) return i;

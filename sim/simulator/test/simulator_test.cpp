@@ -267,6 +267,34 @@ TEST(Simulator, AnObjectHidesTheOneBehindIt) {
   EXPECT_TRUE(boxseen);
 }
 
+TEST(Simulator, BestViewFractionFindsAnObjectInTheOpenAndNotOneWalledIn) {
+  core::Household h = Layout();
+  {
+    Simulator sim(h, Exact(), core::CameraConfig{}, core::RobotConfig{}, 7);
+    // The apple stands free on the table: some view around it sees (almost) all of it.
+    EXPECT_GE(sim.BestViewFraction("apple"), 0.7);
+    EXPECT_TRUE(sim.Findable("apple"));
+    EXPECT_EQ(sim.BestViewFraction("no_such_object"), 0.0);
+  }
+  // Four 0.4 m boxes around the apple, 6 cm from it: from 0.9 m away even the raised camera
+  // (1.35 m) looks at the apple's top (0.83 m) under the boxes' tops (1.15 m).
+  const Eigen::Vector3d apple = h.objects[static_cast<size_t>(h.ObjectIndex("apple"))].position;
+  const double d = 0.06 + 0.04 + 0.02;
+  const Eigen::Vector2d offsets[] = {{d, 0}, {-d, 0}, {0, d}, {0, -d}};
+  for (int k = 0; k < 4; ++k) {
+    core::ObjectPlacement b;
+    b.name = "wall" + std::to_string(k);
+    b.cls = "banana";
+    b.surface = "table";
+    b.half = k < 2 ? Eigen::Vector3d(0.02, 0.14, 0.2) : Eigen::Vector3d(0.14, 0.02, 0.2);
+    b.position = {apple.x() + offsets[k].x(), apple.y() + offsets[k].y(), 0.95};
+    h.objects.push_back(b);
+  }
+  Simulator sim(h, Exact(), core::CameraConfig{}, core::RobotConfig{}, 7);
+  EXPECT_LT(sim.BestViewFraction("apple"), Exact().detect_min_visible_fraction);
+  EXPECT_FALSE(sim.Findable("apple"));
+}
+
 TEST(Simulator, NoiseAndFalseDetectionsAreSeeded) {
   SimConfig cfg;  // sigma 0.01 m
   const core::CameraConfig cam;

@@ -107,6 +107,15 @@ std::vector<std::string> LivingTargets(const core::Household& truth, int tasks,
 std::set<std::string> MovePeople(sim::Simulator* sim, const generator::PlacementModel& model,
                                  const generator::GeneratorConfig& gcfg, const LivingOptions& o,
                                  uint64_t seed, int task_index);
+/// How many times KeepFindable puts a hidden target down again before giving up.
+inline constexpr int kFindableAttempts = 20;
+/// Before task `task_index`: while no view the robot can take finds `target`
+/// (sim::Simulator::Findable: people put it behind other things), a person puts it down again
+/// as MovePeople would. Returns how many times (0: it was findable), or -1 (with a warning)
+/// if it is still hidden after kFindableAttempts.
+int KeepFindable(sim::Simulator* sim, const std::string& target,
+                 const generator::PlacementModel& model, const generator::GeneratorConfig& gcfg,
+                 const LivingOptions& o, uint64_t seed, int task_index);
 /// The K tasks of one household for `job` (one row per task, task_index 1..K): one
 /// stack::HouseholdRun; between tasks the clock advances and people move things.
 std::vector<EpisodeRow> RunHousehold(const core::Household& truth, const stack::StackConfig& base,

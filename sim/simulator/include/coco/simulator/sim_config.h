@@ -27,6 +27,10 @@ struct SimConfig {
   TimeModel time;
   double detect_min_visible_fraction = 0.3;  ///< object reported iff this share of its
                                              ///< sample points is visible, in [0,1]
+  /// Living in a home (coco_bench --tasks-per-household): before a task, a target whose
+  /// best view (Simulator::BestViewFraction) shows less than this share of it is put down
+  /// again, since people left it hidden behind other things; in [0,1].
+  double findable_min_visible_fraction = 0.7;
   double detect_pose_sigma_m = 0.01;    ///< Gaussian noise on reported positions [m]
   double p_false_negative = 0.0;        ///< P(miss | visible object), per object per detect
   double p_false_positive = 0.0;        ///< P(one spurious detection) per detect

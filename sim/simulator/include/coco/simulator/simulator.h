@@ -73,6 +73,18 @@ class Simulator {
   bool BaseCollides(const core::Pose2& p, std::string* what = nullptr) const;
   /// Visible fraction of the true object `name` from the current camera pose.
   double ObjectVisibleFraction(const std::string& name) const;
+  /// The largest visible fraction of the true object `name` from a fixed set of views the
+  /// robot can take: base poses inside the house and clear of its footprints, on rings
+  /// 0.9-2.4 m around the object, facing it, the camera at its lowest and highest and aimed
+  /// at it within the head's limits (ray casts against the layout and the other objects).
+  /// Below SimConfig::detect_min_visible_fraction no look finds it: people have hidden it.
+  /// Costs 256 views of 15 ray casts (about a millisecond).
+  double BestViewFraction(const std::string& name) const;
+  /// BestViewFraction(name) >= findable_min_visible_fraction: plainly in sight from some
+  /// view, so a look the planner chooses without knowing the objects can find it.
+  bool Findable(const std::string& name) const {
+    return BestViewFraction(name) >= cfg_.findable_min_visible_fraction;
+  }
 
  private:
   core::ActionResult MoveBase(const core::Action& a);
