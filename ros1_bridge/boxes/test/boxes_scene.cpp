@@ -278,7 +278,6 @@ int main(int argc, char** argv) {
     ros::spinOnce();
     ros::WallDuration(0.05).sleep();
   }
-  ros::WallDuration(0.3).sleep();  // let the node's tf listener take the static transform
 
   const Cube cube;
   const std::vector<double> z = RenderDepth(map_from_opt, cube);
@@ -313,12 +312,12 @@ int main(int argc, char** argv) {
     for (const auto& [stamp, array] : got) stamps.push_back(stamp);
     frames = static_cast<int>(stamps.size());
   }
-  for (int i = 0; i < frames && ros::ok() && !listen; ++i) {
-    const ros::Time stamp = ros::Time::now();
-    stamps.push_back(stamp);
+  // One depth frame, its camera_info and (after the detector's latency) its boxes, as case cc
+  // with the camera frame fid; i: the frame's index (-1: a warm-up frame).
+  auto publish_frame = [&](const Case& cc, const std::string& fid, const ros::Time& stamp, int i) {
     sensor_msgs::CameraInfo info;
     info.header.stamp = stamp;
-    info.header.frame_id = frame_id;
+    info.header.frame_id = fid;
     info.width = kW;
     info.height = kH;
     info.distortion_model = "plumb_bob";
@@ -326,7 +325,7 @@ int main(int argc, char** argv) {
     info.K = {kFx, 0, kCx, 0, kFy, kCy, 0, 0, 1};
     info.R = {1, 0, 0, 0, 1, 0, 0, 0, 1};
     info.P = {kFx, 0, kCx, 0, 0, kFy, kCy, 0, 0, 0, 1, 0};
-    if (c.name == "size_mismatch") {
+    if (cc.name == "size_mismatch") {
       info.width = kW / 2;
       info.height = kH / 2;
     }
@@ -334,10 +333,10 @@ int main(int argc, char** argv) {
     im.header = info.header;
     im.width = kW;
     im.height = kH;
-    const bool fl = c.float_depth;
+    const bool fl = cc.float_depth;
     im.encoding = fl ? "32FC1" : "16UC1";
-    if (c.name == "encoding") im.encoding = "rgb8";
-    const size_t bytes = fl ? 4 : (c.name == "encoding" ? 3 : 2);
+    if (cc.name == "encoding") im.encoding = "rgb8";
+    const size_t bytes = fl ? 4 : (cc.name == "encoding" ? 3 : 2);
     im.step = static_cast<uint32_t>(kW * bytes);
     im.data.assign(static_cast<size_t>(im.step) * kH, 0);
     for (int v = 0; v < kH; ++v) {
@@ -348,8 +347,8 @@ int main(int argc, char** argv) {
                                std::fabs(d - (map_from_opt.inverse() * kP).z()) < 0.2;
         if (d > 0) d += noise(rng);
         if (drop01(rng) < 0.01) d = 0.0;
-        if (on_object && (c.name == "no_depth" || c.name == "nan_depth")) {
-          d = c.name == "nan_depth" ? std::numeric_limits<double>::quiet_NaN() : 0.0;
+        if (on_object && (cc.name == "no_depth" || cc.name == "nan_depth")) {
+          d = cc.name == "nan_depth" ? std::numeric_limits<double>::quiet_NaN() : 0.0;
         }
         uint8_t* px = &im.data[static_cast<size_t>(v) * im.step + u * bytes];
         if (fl) {
@@ -374,9 +373,9 @@ int main(int argc, char** argv) {
     boxes.image_header.frame_id = "head_rgbd_sensor_rgb_frame";
     boxes.image_header.stamp = stamp + ros::Duration(0.004);
     darknet_ros_msgs::BoundingBox b = apple;
-    if (c.name == "bad_probability") b.probability = std::numeric_limits<double>::quiet_NaN();
-    if (c.name != "empty") boxes.bounding_boxes.push_back(b);
-    if (c.name == "outside") {
+    if (cc.name == "bad_probability") b.probability = std::numeric_limits<double>::quiet_NaN();
+    if (cc.name != "empty") boxes.bounding_boxes.push_back(b);
+    if (cc.name == "outside") {
       darknet_ros_msgs::BoundingBox right = apple;
       right.Class = "banana";
       right.xmin = kW + 10;
@@ -390,13 +389,13 @@ int main(int argc, char** argv) {
       boxes.bounding_boxes.push_back(right);
       boxes.bounding_boxes.push_back(corner);
     }
-    if (c.name == "unknown_class") {
+    if (cc.name == "unknown_class") {
       darknet_ros_msgs::BoundingBox ball = apple;
       ball.Class = "sports ball";
       boxes.bounding_boxes.push_back(ball);
     }
     boxes_pub.publish(boxes);
-    if (c.name == "empty" && i == frames / 2 && count_pub) {
+    if (cc.name == "empty" && i == frames / 2 && count_pub) {
       darknet_ros_msgs::ObjectCount n;
       n.header.stamp = ros::Time::now();
       n.header.frame_id = "detection";
@@ -404,6 +403,35 @@ int main(int argc, char** argv) {
       count_stamp = n.header.stamp;
       count_pub.publish(n);
     }
+  };
+  if (!listen) {
+    // Warm up: good frames (at the frame rate) until the node answers one, so that its tf listener holds the
+    // static transform and the counted frames measure the node, not the start-up race (on a
+    // loaded machine 0.3 s was not always enough: two frames dropped as no_tf).
+    const Case& good = cases.at("good");
+    const ros::WallTime warm_deadline = ros::WallTime::now() + ros::WallDuration(connect_timeout_s);
+    bool warm = false;
+    while (ros::ok() && !warm && ros::WallTime::now() < warm_deadline) {
+      const ros::Time stamp = ros::Time::now();
+      publish_frame(good, kCameraFrame, stamp, -1);
+      const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(1.0 / rate_hz);
+      // An answer to any warm-up frame will do (the node's sync may answer one late).
+      while (ros::ok() && !(warm = !got.empty()) && ros::WallTime::now() < until) {
+        ros::spinOnce();
+        ros::WallDuration(0.02).sleep();
+      }
+    }
+    if (!warm) {
+      std::cerr << "coco_boxes_scene: coco_boxes_to_detections answered no good frame within "
+                << connect_timeout_s << " s\n";
+      return 1;
+    }
+    got.clear();
+  }
+  for (int i = 0; i < frames && ros::ok() && !listen; ++i) {
+    const ros::Time stamp = ros::Time::now();
+    stamps.push_back(stamp);
+    publish_frame(c, frame_id, stamp, i);
     ros::spinOnce();
     ros::WallDuration(std::max(0.0, 1.0 / rate_hz - 0.03)).sleep();
   }
