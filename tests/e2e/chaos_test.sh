@@ -37,7 +37,7 @@ threads="${BASH_REMATCH[11]}"
 [ "$hangs" = 0 ] || fail "$hangs task(s) hung"
 [ "$lost" = 0 ] || fail "acknowledged state lost $lost time(s)"
 [ "$gave" = 0 ] || fail "the supervisor gave up $gave time(s)"
-[ "$kills" = 2 ] || fail "kills=$kills (two were planned: the estimator, the gateway on the full disk)"
+[ "$kills" = 2 ] || fail "kills=$kills (two were planned: the estimator once it held a belief (a kill_deferred row in faults.csv says it never did), the gateway on the full disk)"
 [ "$restarts" -ge 2 ] || fail "the killed estimator and gateway were not both restarted"
 sed -n '/chaos: disk_full /,/chaos: disk_free /p' "$OUT/launch.log" | grep -qE '^coco-launch +\| gateway ready' ||
   fail "the gateway did not come back up on the full disk"
