@@ -87,19 +87,19 @@ int KeepFindable(sim::Simulator* sim, const std::string& target,
   const int k = sim->truth().ObjectIndex(target);
   if (k < 0) throw std::logic_error("living: '" + target + "' is not in the household");
   core::Rng rng(core::DeriveSeed(seed, "living:findable:" + std::to_string(task_index)));
-  for (int attempt = 0; attempt < kFindableAttempts; ++attempt) {
+  for (int attempt = 0;; ++attempt) {
     if (sim->Findable(target)) {
       if (attempt > 0)
         spdlog::info("living: task {}: '{}' was hidden from every view; put down again {} time(s)",
                      task_index, target, attempt);
       return attempt;
     }
+    if (attempt == kFindableAttempts) break;
     std::vector<core::ObjectPlacement> objects = sim->truth().objects;
     objects[static_cast<size_t>(k)] =
         PutDown(sim->truth(), objects, static_cast<size_t>(k), model, gcfg, o.adversarial, rng);
     sim->SetObjects(std::move(objects));
   }
-  if (sim->Findable(target)) return kFindableAttempts;
   spdlog::warn("living: task {}: '{}' is hidden from every view after {} placements; the task "
                "runs as it is",
                task_index, target, kFindableAttempts);
