@@ -1,11 +1,9 @@
 #include "coco/sim_node/sim_node.h"
 
-#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <chrono>
-#include <cstdlib>
 #include <thread>
 
 #include "coco/core/util.h"
@@ -38,38 +36,12 @@ void SimNode::EnableScenarios(SimulatorFactory make, std::string state_path) {
       });
 }
 
-std::optional<transport::SimScenario> SimNode::ReadScenarioState(const std::string& state_path) {
-  std::string text;
-  if (state_path.empty() || !core::ReadFile(state_path, &text)) return std::nullopt;
-  try {
-    const nlohmann::json j = nlohmann::json::parse(text);
-    // Only a restart within the same launch (coco-launch sets COCO_LAUNCH_ID): a new run
-    // starts in its --layout, not in the household a previous run ended in.
-    const char* launch = std::getenv("COCO_LAUNCH_ID");
-    if (launch && j.value("launch_id", std::string()) != launch) return std::nullopt;
-    transport::SimScenario s;
-    s.request_id = j.at("request_id").get<int64_t>();
-    s.layout_path = j.at("layout_path").get<std::string>();
-    s.layout_name = j.at("layout_name").get<std::string>();
-    s.status = transport::SimScenario::Status::kLoaded;
-    return s;
-  } catch (const std::exception& e) {
-    spdlog::warn("{}: unreadable scenario state ({}); starting from --layout", state_path, e.what());
-    return std::nullopt;
-  }
-}
-
 bool SimNode::SaveScenario() {
   if (state_path_.empty() || !last_answer_ ||
       last_answer_->status != transport::SimScenario::Status::kLoaded)
     return answer_saved_ = true;
-  const char* launch = std::getenv("COCO_LAUNCH_ID");
-  const nlohmann::json j = {{"request_id", last_answer_->request_id},
-                            {"layout_path", last_answer_->layout_path},
-                            {"layout_name", last_answer_->layout_name},
-                            {"launch_id", launch ? launch : ""}};
   try {
-    core::WriteFileAtomic(state_path_, j.dump() + "\n");
+    WriteScenarioState(state_path_, *last_answer_);
     answer_saved_ = true;
   } catch (const std::exception& e) {
     if (answer_saved_)  // once per scenario, not per re-send

@@ -45,6 +45,10 @@ class SimNode : public transport::ActionBackend {
   /// i.e. by an earlier coco-launch). EnableScenarios with the same path answers its request
   /// id again without reloading.
   static std::optional<transport::SimScenario> ReadScenarioState(const std::string& state_path);
+  /// Records `loaded` in `state_path` for ReadScenarioState (with $COCO_LAUNCH_ID); throws
+  /// what core::WriteFileAtomic throws (a full disk).
+  static void WriteScenarioState(const std::string& state_path,
+                                 const transport::SimScenario& loaded);
   /// Households loaded through COCO_SIM_SCENARIO since start.
   int64_t scenarios_loaded() const { return scenarios_loaded_; }
 
