@@ -29,7 +29,7 @@ cmake_minimum_required(VERSION 3.16)
 project(coco_ros1_bridge LANGUAGES CXX)
 
 set(COCO_ROS_COMPONENTS roscpp std_msgs geometry_msgs actionlib actionlib_msgs move_base_msgs
-    sensor_msgs trajectory_msgs nav_msgs tf2_ros cv_bridge message_filters visualization_msgs)
+    sensor_msgs trajectory_msgs nav_msgs tf2_ros tf2_msgs cv_bridge message_filters visualization_msgs)
 
 if(TARGET coco_core)
   set(COCO_ROS_IN_TREE ON)

@@ -25,6 +25,7 @@
   <depend>trajectory_msgs</depend>
   <depend>nav_msgs</depend>
   <depend>tf2_ros</depend>
+  <depend>tf2_msgs</depend>
   <depend>cv_bridge</depend>
   <depend>message_filters</depend>
   <depend>visualization_msgs</depend>

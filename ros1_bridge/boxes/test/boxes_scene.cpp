@@ -39,7 +39,7 @@
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
 #include <tf2_ros/static_transform_broadcaster.h>
-#include <tf2_ros/transform_broadcaster.h>
+#include <tf2_msgs/TFMessage.h>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -255,7 +255,10 @@ int main(int argc, char** argv) {
       boost::function<void(const coco_ros_msgs::DetectionArray::ConstPtr&)>(
           [&got](const coco_ros_msgs::DetectionArray::ConstPtr& m) { got[m->header.stamp] = *m; }));
   tf2_ros::StaticTransformBroadcaster static_tf;
-  tf2_ros::TransformBroadcaster dynamic_tf;
+  // /tf written directly (not through tf2_ros::TransformBroadcaster) so that the stale case can
+  // wait for the node's tf listener: a transform sent before it connects is lost, and the lookup
+  // then fails as "frame does not exist" instead of the extrapolation the case is about.
+  auto tf_pub = nh.advertise<tf2_msgs::TFMessage>("/tf", 10);
   const Eigen::Isometry3d map_from_opt = MapFromOptical();
   if (!listen) {
     static_tf.sendTransform(ToMsg(map_from_opt, cfg.frames.map, kCameraFrame, ros::Time::now()));
@@ -294,8 +297,18 @@ int main(int argc, char** argv) {
   if (c.name == "stale_tf") {
     frame_id = "stale_camera";
     // Once, 3 s in the past, and never again: lookups at the image stamps would extrapolate.
-    dynamic_tf.sendTransform(ToMsg(map_from_opt, cfg.frames.map, frame_id,
-                                   ros::Time::now() - ros::Duration(3.0)));
+    while (ros::ok() && tf_pub.getNumSubscribers() == 0) {
+      if (ros::WallTime::now() > deadline) {
+        std::cerr << "coco_boxes_scene: nobody subscribed to /tf within " << connect_timeout_s
+                  << " s\n";
+        return 1;
+      }
+      ros::WallDuration(0.05).sleep();
+    }
+    tf2_msgs::TFMessage tf;
+    tf.transforms.push_back(ToMsg(map_from_opt, cfg.frames.map, frame_id,
+                                  ros::Time::now() - ros::Duration(3.0)));
+    tf_pub.publish(tf);
     ros::WallDuration(0.3).sleep();
   }
 
