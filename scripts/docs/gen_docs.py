@@ -21,7 +21,8 @@ Block kinds:
   scenario SET             the apartment listing: per method its detects, replans and times
   calibrations             the fitted values of config/priors/*_bench.yaml and *_housekeep.yaml
   shrink SET               the shrink table of bench/quality/choose_shrink.py's val episodes
-  quality SET              the Fig. 5 table (bench/quality/quality_curve.py's quality_curve.csv)
+  quality SET|FIG.csv      the Fig. 5 table (bench/quality/quality_curve.py's quality_curve.csv,
+                           in a data set or a figure's CSV under docs/)
   prior_eval SET           coco_prior_eval's table of every candidate (its --csv file)
   soak SET                 scripts/soak.sh's summary.txt
   file SET NAME            a committed text file as it is (e.g. a tool's table on stdout)
@@ -55,7 +56,7 @@ import yaml
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 DATA = os.path.join(ROOT, "docs", "data")
 DOCS = ["docs/results.md", "docs/priors.md", "docs/reliability.md", "docs/evaluation.md",
-        "docs/estimator.md"]
+        "docs/estimator.md", "docs/llm.md"]
 BLOCK = re.compile(r"(<!-- gen:(?P<spec>.*?) -->\n)(?P<body>.*?)(<!-- /gen -->)", re.S)
 VALUE = re.compile(r"(<!-- val:(?P<spec>.*?) -->)(?P<body>.*?)(<!-- /val -->)", re.S)
 
@@ -175,6 +176,11 @@ def gen_block(data, spec):
     if kind == "shrink":
         return shrink_table(data, pos[0])
     if kind == "quality":
+        if pos and pos[0].endswith(".csv"):  # a figure's committed data, e.g. figures/fig5_quality_6r12s.csv
+            path = os.path.join(ROOT, "docs", pos[0])
+            if not os.path.exists(path):
+                raise DocError(f"no docs/{pos[0]}")
+            return quality_table(path)
         return quality_table(data.path(pos[0], "quality_curve.csv"))
     if kind == "prior_eval":
         return prior_eval_table(data.path(pos[0], "prior_eval.csv"))
@@ -319,6 +325,24 @@ def shrink_table(data, name):
     return "\n".join(rows) + "\n"
 
 
+# quality_curve.py's prior names, as the Fig. 5 table shows them.
+QUALITY_LABELS = {"gemma": "Gemma-3-270M, 4 examples", "smollm2": "SmolLM2-135M, 4 examples",
+                  "base_rate": "base rate (train objects)", "product": "Gemma x base rate"}
+
+
+def quality_label(prior):
+    hit = re.match(r"^standin_q([0-9.]+)$", prior)
+    if hit:
+        return f"stand-in q {float(hit.group(1)):g} (reference)"
+    return QUALITY_LABELS.get(prior, prior)
+
+
+def signed(v, digits=1):
+    """+1.2 / -1.2, and 0.0 for what rounds to zero (never -0.0)."""
+    s = f"{v:+.{digits}f}"
+    return f"{0:.{digits}f}" if float(s) == 0 else s
+
+
 def quality_table(path):
     rows = list(csv.DictReader(open(path)))
     priors = []
@@ -330,15 +354,15 @@ def quality_table(path):
         if not hit or hit[0]["time_vs_baseline_mean_s"] == "":
             return "-"
         h = hit[0]
-        s = f"{float(h['time_vs_baseline_mean_s']):+.1f} ± {float(h['time_vs_baseline_ci_s'] or 'nan'):.1f}"
-        if cal and h.get("shrink"):
+        s = f"{signed(float(h['time_vs_baseline_mean_s']))} ± {float(h['time_vs_baseline_ci_s'] or 'nan'):.1f}"
+        if cal and m == "mcqa" and h.get("shrink"):
             s += f" ({float(h['shrink']):g})"
         return s
     out = ["| prior (6r12s) | surface / room gain share | MCQA as is [s] | MCQA calibrated [s] (shrink) | "
            "MCQA with Co-Model as is [s] | calibrated [s] |", "| --- | --- | --- | --- | --- | --- |"]
     for p in priors:
         r = next(x for x in rows if x["prior"] == p)
-        out.append(f"| {r.get('label', p)} | {float(r['surface_gain_share']):.2f} / {float(r['room_gain_share']):.2f} | "
+        out.append(f"| {quality_label(p)} | {float(r['surface_gain_share']):.2f} / {float(r['room_gain_share']):.2f} | "
                    f"{cell(p, 'mcqa', 0)} | {cell(p, 'mcqa', 1)} | {cell(p, 'mcqa_comodel', 0)} | {cell(p, 'mcqa_comodel', 1)} |")
     return "\n".join(out) + "\n"
 
