@@ -126,7 +126,10 @@ void Overlay(YAML::Node base, const YAML::Node& top, const std::string& prefix, 
   for (auto it = top.begin(); it != top.end(); ++it) {
     const std::string k = it->first.Scalar();
     const std::string path = prefix.empty() ? k : prefix + "." + k;
-    YAML::Node b = base[k];
+    // A const lookup: yaml-cpp's non-const operator[] leaves a placeholder for a missing key,
+    // and a key inserted after it was never found again (the overlay's value was dropped).
+    const YAML::Node& cbase = base;
+    YAML::Node b = cbase[k];
     if (b && b.IsMap() && it->second.IsMap()) {
       Overlay(b, it->second, path, idx, by_key);
       continue;

@@ -184,6 +184,27 @@ TEST(ConfigStack, LaterFilesOverrideKeyByKey) {
   EXPECT_EQ(root.Section("estimator").SourceOf("p_fn"), "base.yaml");
 }
 
+// An overlay may set what the first file leaves out: a key of a section the first file has, and
+// a whole section (config/standin.yaml first, then config/bench.yaml: bench.yaml's prior.world
+// and estimator section were dropped, so stand-in runs silently used the deployment's world).
+TEST(ConfigStack, AnOverlayAddsKeysAndSectionsTheFirstFileLacks) {
+  auto root = ConfigReader::FromStrings(
+      {{"standin.yaml", "seed: 3\nprior:\n  calibration: x\n"},
+       {"bench.yaml", "prior:\n  world: benchmark\nestimator:\n  p_fn: 0.05\n  p_fp: 0.2\n  method: comodel\n"},
+       {"shrink.yaml", "prior:\n  calibration: y\n"}});
+  ConfigReader prior = root.Section("prior");
+  std::string world = "housekeep", calibration;
+  prior.Get("world", &world);
+  prior.Get("calibration", &calibration);
+  EXPECT_EQ(world, "benchmark");
+  EXPECT_EQ(calibration, "y");
+  EXPECT_EQ(prior.SourceOf("world"), "bench.yaml");
+  DemoEstimatorConfig cfg;
+  ReadSection(root, "estimator", &cfg);
+  EXPECT_DOUBLE_EQ(cfg.p_fp, 0.2);
+  EXPECT_EQ(root.Section("estimator").SourceOf("p_fp"), "bench.yaml");
+}
+
 TEST(ConfigStack, ABadValueInAnOverlayNamesTheOverlay) {
   auto root = ConfigReader::FromStrings(
       {{"config/coco.yaml", kBase}, {"homes/lab.yaml", "# our robot\nestimator:\n  p_fp: 2.5\n"}});
