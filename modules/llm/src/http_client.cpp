@@ -74,34 +74,8 @@ const char* ToString(HttpStatus s) {
   return "?";
 }
 
-// One share handle per client: its connection cache lets every request reuse a kept-alive
-// connection to the same server (libcurl locks it through these callbacks; one mutex per kind
-// of shared data, as curl_share_setopt(3) asks).
-struct HttpClient::Share {
-  CURLSH* sh = nullptr;
-  std::mutex mu[CURL_LOCK_DATA_LAST];
-
-  Share() {
-    sh = curl_share_init();
-    if (!sh) throw std::runtime_error("curl_share_init failed");
-    curl_share_setopt(sh, CURLSHOPT_LOCKFUNC, &Share::Lock);
-    curl_share_setopt(sh, CURLSHOPT_UNLOCKFUNC, &Share::Unlock);
-    curl_share_setopt(sh, CURLSHOPT_USERDATA, this);
-    curl_share_setopt(sh, CURLSHOPT_SHARE, CURL_LOCK_DATA_CONNECT);
-    curl_share_setopt(sh, CURLSHOPT_SHARE, CURL_LOCK_DATA_DNS);
-  }
-  ~Share() { curl_share_cleanup(sh); }
-  static void Lock(CURL*, curl_lock_data d, curl_lock_access, void* user) {
-    static_cast<Share*>(user)->mu[d].lock();
-  }
-  static void Unlock(CURL*, curl_lock_data d, void* user) {
-    static_cast<Share*>(user)->mu[d].unlock();
-  }
-};
-
 HttpClient::HttpClient(HttpConfig cfg) : cfg_(std::move(cfg)), rng_(cfg_.seed) {
   GlobalInitOnce();
-  share_ = std::make_unique<Share>();
   if (cfg_.max_concurrency < 1) cfg_.max_concurrency = 1;
   if (!cfg_.api_key_env.empty()) {
     if (const char* k = std::getenv(cfg_.api_key_env.c_str())) api_key_ = k;
@@ -146,7 +120,6 @@ HttpResponse HttpClient::PostOnce(const std::string& url, const std::string& bod
     auth = "Authorization: Bearer " + api_key_;
     headers = curl_slist_append(headers, auth.c_str());
   }
-  curl_easy_setopt(h, CURLOPT_SHARE, share_->sh);
   curl_easy_setopt(h, CURLOPT_URL, url.c_str());
   curl_easy_setopt(h, CURLOPT_HTTPHEADER, headers);
   curl_easy_setopt(h, CURLOPT_POSTFIELDS, body.data());

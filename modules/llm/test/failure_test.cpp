@@ -97,25 +97,6 @@ TEST(Failure, Http500ThenOkIsRetried) {
   EXPECT_NEAR(r.distribution[2], 0.099624, 1e-6);
 }
 
-// One connection for many requests when the server keeps it (llama-server, the project's
-// servers): on a link with 50 ms of delay each new connection cost its handshake, a lost SYN
-// a whole second (the chaos soak). A server that closes after each reply is connected again.
-TEST(Failure, KeptConnectionsAreReusedAndClosedOnesReopened) {
-  FakeServer kept(GoodCloze, /*keep_alive=*/true);
-  Gateway gw(TestConfig(kept.base_url()));
-  for (const char* o : {"toaster", "lamp", "towel", "rake", "cup"})
-    EXPECT_EQ(gw.Prior(PriorKind::kRoom, o, kRooms).status, ReplyStatus::kOk);
-  EXPECT_EQ(kept.requests(), 10);  // calibrated: the object's question and the content-free one
-  EXPECT_EQ(kept.connections(), 1);
-
-  FakeServer closing(GoodCloze);
-  Gateway gw2(TestConfig(closing.base_url()));
-  for (const char* o : {"toaster", "lamp", "towel"})
-    EXPECT_EQ(gw2.Prior(PriorKind::kRoom, o, kRooms).status, ReplyStatus::kOk);
-  EXPECT_EQ(closing.connections(), closing.requests());
-  EXPECT_GE(closing.requests(), 3);
-}
-
 TEST(Failure, Http429HonoursRetryAfter) {
   std::atomic<int> n{0};
   FakeServer srv([&](const FakeRequest& r) {

@@ -59,8 +59,7 @@ bool ReadRequest(int fd, FakeRequest* req) {
 
 }  // namespace
 
-FakeServer::FakeServer(Handler h, bool keep_alive)
-    : handler_(std::move(h)), keep_alive_(keep_alive) {
+FakeServer::FakeServer(Handler h) : handler_(std::move(h)) {
   listen_fd_ = socket(AF_INET, SOCK_STREAM, 0);
   int one = 1;
   setsockopt(listen_fd_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof(one));
@@ -95,16 +94,8 @@ void FakeServer::Run() {
     if (poll(&p, 1, 50) <= 0) continue;
     const int fd = accept(listen_fd_, nullptr, nullptr);
     if (fd < 0) continue;
-    ++connections_;
-    for (;;) {
-      if (keep_alive_) {  // wait for the client's next request, or its close
-        pollfd c{fd, POLLIN, 0};
-        while (!stop_ && poll(&c, 1, 50) == 0) {
-        }
-        if (stop_) break;
-      }
-      FakeRequest req;
-      if (!ReadRequest(fd, &req)) break;
+    FakeRequest req;
+    if (ReadRequest(fd, &req)) {
       ++requests_;
       {
         std::lock_guard<std::mutex> lock(mu_);
@@ -117,11 +108,9 @@ void FakeServer::Run() {
         std::this_thread::sleep_for(std::chrono::milliseconds(10));
       const std::string out = "HTTP/1.1 " + std::to_string(r.code) + " " + StatusText(r.code) +
                               "\r\nContent-Type: application/json\r\nContent-Length: " +
-                              std::to_string(r.body.size()) + "\r\nConnection: " +
-                              (keep_alive_ ? "keep-alive" : "close") + "\r\n" +
+                              std::to_string(r.body.size()) + "\r\nConnection: close\r\n" +
                               r.extra_headers + "\r\n" + r.body;
       send(fd, out.data(), out.size(), MSG_NOSIGNAL);
-      if (!keep_alive_) break;
     }
     close(fd);
   }

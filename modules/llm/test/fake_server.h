@@ -1,7 +1,6 @@
 // A scripted HTTP/1.1 server on 127.0.0.1 (ephemeral port) for tests: each request is passed
 // to a handler that returns the status, extra headers, body and an optional delay. One
-// connection at a time; "Connection: close" after each reply, or (keep_alive) the connection
-// kept for the client's next request, as llama-server and the project's servers do.
+// connection at a time; "Connection: close" after each reply.
 #pragma once
 
 #include <atomic>
@@ -26,14 +25,12 @@ struct FakeResponse {
 class FakeServer {
  public:
   using Handler = std::function<FakeResponse(const FakeRequest&)>;
-  explicit FakeServer(Handler h, bool keep_alive = false);
+  explicit FakeServer(Handler h);
   ~FakeServer();
   int port() const { return port_; }
   /// "http://127.0.0.1:<port>/v1"
   std::string base_url() const;
   int requests() const { return requests_.load(); }
-  /// TCP connections accepted so far.
-  int connections() const { return connections_.load(); }
   std::vector<FakeRequest> received();
 
  private:
@@ -43,8 +40,6 @@ class FakeServer {
   int port_ = 0;
   std::atomic<bool> stop_{false};
   std::atomic<int> requests_{0};
-  std::atomic<int> connections_{0};
-  bool keep_alive_ = false;
   std::mutex mu_;
   std::vector<FakeRequest> received_;
   std::thread thread_;

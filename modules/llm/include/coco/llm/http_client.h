@@ -8,10 +8,6 @@
 // streams without end cannot exhaust the robot's memory; one that trickles byte by byte is
 // bounded by `request_timeout_s` (kTimeout, with the bytes received).
 //
-// Connections are kept and reused (one libcurl connection cache shared by every request of a
-// client, HTTP keep-alive): on a link with 50 ms of delay a new TCP connection per question
-// cost its handshake each time, and a lost SYN a whole second.
-//
 // The API key is read from the environment variable named in the config once, sent only as
 // an Authorization header, and scrubbed from every reason string this class produces.
 #pragma once
@@ -19,7 +15,6 @@
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
-#include <memory>
 #include <mutex>
 #include <random>
 #include <string>
@@ -78,7 +73,6 @@ class HttpClient {
 
  private:
   HttpResponse PostOnce(const std::string& url, const std::string& body, double* retry_after_s);
-  struct Share;  ///< the libcurl share handle (connection and DNS caches) and its locks
   double BackoffDelay(int retry_index, double retry_after_s);
 
   HttpConfig cfg_;
@@ -89,7 +83,6 @@ class HttpClient {
   std::mutex slots_mu_;
   std::condition_variable slots_cv_;
   int in_flight_ = 0;
-  std::unique_ptr<Share> share_;
 };
 
 }  // namespace coco::llm
