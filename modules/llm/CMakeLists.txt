@@ -10,6 +10,9 @@ coco_library(NAME coco_llm
     src/prompts.cpp
     src/scoring.cpp
     src/gateway.cpp
+    src/gateway_detail.cpp
+    src/gateway_priors.cpp
+    src/gateway_semantics.cpp
     src/prior_data.cpp
     src/calibration.cpp
   DEPS coco_core coco_housekeep CURL::libcurl nlohmann_json::nlohmann_json SQLite::SQLite3 Threads::Threads
