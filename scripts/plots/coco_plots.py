@@ -34,6 +34,7 @@ value written there. Files written go to stderr.
 """
 import argparse
 import csv
+import gzip
 import math
 import os
 import sys
@@ -110,6 +111,10 @@ def style(method, variants):
 
 
 def read_csv(path):
+    """Rows of a CSV file, or of its gzip copy PATH.gz (committed data sets are gzipped)."""
+    if not os.path.exists(path) and os.path.exists(path + ".gz"):
+        with gzip.open(path + ".gz", "rt") as f:
+            return list(csv.DictReader(f))
     try:
         with open(path) as f:
             return list(csv.DictReader(f))
@@ -359,7 +364,7 @@ def chaos(args):
     tasks = read_csv(os.path.join(args.dir, "tasks.csv"))
     faults = read_csv(os.path.join(args.dir, "faults.csv"))
     samples_path = os.path.join(args.dir, "samples.csv")
-    samples = read_csv(samples_path) if os.path.exists(samples_path) else []
+    samples = read_csv(samples_path) if os.path.exists(samples_path) or os.path.exists(samples_path + ".gz") else []
     t0 = min([int(r["start_us"]) for r in tasks] + [int(f["wall_us"]) for f in faults])
     minutes = lambda us: (int(us) - t0) / 60e6  # noqa: E731
     fig, (ax, ax2) = plt.subplots(2, 1, figsize=(12, 8), sharex=True,
