@@ -12,7 +12,11 @@ env:
   LCM_DEFAULT_URL: "udpm://239.255.76.67:7667?ttl=0"
 grace_s: 5.0
 defaults:
-  restart: on-failure
+  # A service of the stack never ends by itself while the set runs: whatever stops it (a crash,
+  # a signal, a SIGTERM from outside the supervisor, after which it exits 0) it is restarted.
+  # With on-failure a clean exit was final: a stray SIGTERM left the chaos soak without its
+  # model servers for 150 tasks (docs/reliability.md, "Chaos").
+  restart: always
   max_restarts: 5               # restarts in a row that ran less than reset_after_s
   backoff: {initial_s: 0.5, max_s: 5.0, reset_after_s: 30.0}
   required: true

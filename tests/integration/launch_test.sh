@@ -294,4 +294,15 @@ SUP=""
 for p in $(all_pids | sort -u); do
   ! ours_alive "$p" || fail "pid $p still alive after part 3"
 done
+echo "== part 4: the stack's launch files restart a service whatever ended it"
+# A service that exits 0 (run_model_servers.sh and the nodes on a SIGTERM from outside the
+# supervisor) was not restarted under on-failure: the chaos soak ran 150 tasks without its
+# model servers. Every process of sim/hsr/hsr_lcm but the oneshot task and the rosbag
+# recorder (off, it exits 0 at once) must be restart=always.
+for f in sim hsr hsr_lcm; do
+  out="$("$ROOT/scripts/coco-launch" "$ROOT/config/launch/$f.yaml" --check)" || fail "$f.yaml --check failed"
+  bad="$(grep -E '^  [a-z_]+: ' <<<"$out" | grep -vE '^  (task|rosbag): ' | grep -v 'restart=always' | cut -d: -f1 | tr -d ' ' | tr '\n' ' ' || true)"
+  [[ -z "$bad" ]] || fail "config/launch/$f.yaml: not restart=always: $bad"
+done
+echo "ok: every service of sim, hsr and hsr_lcm is restart=always"
 echo "PASS launch_test"
