@@ -10,6 +10,8 @@ coco_library(NAME coco_estimator
     src/particle_filter.cpp
     src/semantic_inputs.cpp
     src/estimator.cpp
+    src/estimator_lgbu.cpp
+    src/estimator_update.cpp
     src/snapshot.cpp
     src/session.cpp
     src/memory.cpp

@@ -164,6 +164,9 @@ class Estimator {
     const core::Detection* d = nullptr;
     int surface = -1;
   };
+  /// Every detection of `obs` with its surface; throws std::invalid_argument naming the first
+  /// that lies on no known surface.
+  std::vector<ResolvedDetection> ResolveDetections(const core::Observation& obs) const;
   struct DetectedObject {
     core::Box box;
     std::string cls;  ///< its class (task objects are not exported as occluders)
