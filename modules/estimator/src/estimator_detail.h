@@ -1,5 +1,5 @@
-// Helpers shared by the estimator's source files (estimator.cpp, estimator_lgbu.cpp).
-// Internal: not installed.
+// Helpers shared by the estimator's source files (estimator.cpp, estimator_update.cpp,
+// estimator_lgbu.cpp). Internal: not installed.
 #pragma once
 
 #include <vector>
