@@ -58,7 +58,7 @@ file(WRITE ${CMAKE_BINARY_DIR}/coco-installed
   "# share/coco of an installed CoCo-TAMP ${PROJECT_VERSION}: nothing is written under it\n")
 install(FILES ${CMAKE_BINARY_DIR}/coco-installed DESTINATION ${CMAKE_INSTALL_DATADIR}/coco
   RENAME .coco-installed)
-install(DIRECTORY ${CMAKE_SOURCE_DIR}/scripts/lib/ DESTINATION ${CMAKE_INSTALL_DATADIR}/coco/scripts/lib
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/scripts/lib/ DESTINATION ${CMAKE_INSTALL_DATADIR}/coco/scripts/lib USE_SOURCE_PERMISSIONS
   PATTERN "__pycache__" EXCLUDE)
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/modules/llm/model_servers/
   DESTINATION ${CMAKE_INSTALL_DATADIR}/coco/modules/llm/model_servers USE_SOURCE_PERMISSIONS

@@ -38,6 +38,10 @@ coco_script_test(NAME e2e_log_replay
 # The chaos soak's bad network (root): loss, delay, duplication and reordering as asked.
 coco_script_test(NAME netem
   COMMAND ${CMAKE_SOURCE_DIR}/tests/integration/netem_test.sh LABELS integration TIMEOUT 120)
+# The recorder bounds what it leaves on disk however often it is killed (root: udpm traffic in
+# a private namespace).
+coco_script_test(NAME record
+  COMMAND ${CMAKE_SOURCE_DIR}/tests/integration/record_test.sh LABELS integration TIMEOUT 60)
 coco_script_test(NAME malformed_messages
   COMMAND ${CMAKE_SOURCE_DIR}/tests/integration/malformed_messages_test.sh LABELS integration TIMEOUT 180)
 coco_script_test(NAME e2e_fault_injection

@@ -20,8 +20,10 @@ defaults:
   backoff: {initial_s: 0.5, max_s: 5.0, reset_after_s: 30.0}
   required: true
 processes:
+  # The recording: FILE is this run; a restart moves the earlier runs to FILE.1 .. FILE.4
+  # (scripts/lib/coco_record.sh; lcm-logger --force overwrote them).
   - name: logger
-    command: lcm-logger --force ${env:COCO_LCM_LOG:-${STATE}/state/hsr/run.lcmlog}
+    command: ${ROOT}/scripts/lib/coco_record.sh --keep 4 ${env:COCO_LCM_LOG:-${STATE}/state/hsr/run.lcmlog}
     required: false
     ready: {after_s: 0.2}
   - name: models

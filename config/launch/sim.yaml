@@ -25,8 +25,10 @@ defaults:
   heartbeat_timeout_s: 20.0
 processes:
   # Records every channel of the run (replay with lcm-logplayer, or tests/e2e/log_replay_test.sh).
+  # The recording: FILE is this run; a restart moves the earlier runs to FILE.1 .. FILE.4
+  # (scripts/lib/coco_record.sh; lcm-logger --force overwrote them).
   - name: logger
-    command: lcm-logger --force ${env:COCO_LCM_LOG:-${STATE}/state/sim/run.lcmlog}
+    command: ${ROOT}/scripts/lib/coco_record.sh --keep 4 ${env:COCO_LCM_LOG:-${STATE}/state/sim/run.lcmlog}
     required: false
     ready: {after_s: 0.2}
     # lcm-logger exits (code 1) when its disk is full, and at once again on a restart until

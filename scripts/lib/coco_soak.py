@@ -118,9 +118,11 @@ def write_launch(src, dst, state, out, plan_path, logger_split_mb):
     procs = [p for p in launch["processes"] if p["name"] != "task"]
     for p in procs:
         if p["name"] == "logger":
-            # Bounded recording: at most 4 files of logger_split_mb each (--rotate 3).
-            p["command"] = ("lcm-logger --quiet --rotate 3 --split-mb %g %s/lcmlog/run.lcmlog"
-                            % (logger_split_mb, state))
+            # Bounded recording: at most 4 files of about logger_split_mb each, whatever the
+            # recorder's restarts (coco_record.sh starts every run in a new file; lcm-logger's
+            # own --rotate appends to the file it finds and counts the split per process).
+            p["command"] = ("%s --keep 4 --split-mb %g %s/lcmlog/run.lcmlog --quiet"
+                            % (os.path.join(ROOT, "scripts/lib/coco_record.sh"), logger_split_mb, state))
     procs.append({"name": "soak",
                   "command": ["/usr/bin/python3", "-u", os.path.join(ROOT, "scripts/lib/coco_soak.py"),
                               "drive", "--plan", plan_path],
