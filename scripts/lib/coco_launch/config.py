@@ -1,7 +1,9 @@
 """Launch file loading and validation (the format is documented in docs/supervisor.md).
 
 Everything a user can get wrong is rejected here, before any process starts, with a message
-of the form `FILE:LINE: processes[i] (NAME).key: what is wrong; what is allowed`.
+of the form `FILE:LINE: processes[i] (NAME).key: what is wrong; what is allowed`. What a
+loaded file becomes (the dataclasses, their defaults, LaunchError) is in spec.py; its names
+are imported here, so cfg.ProcessSpec and the rest keep working.
 """
 
 import json
@@ -9,16 +11,15 @@ import os
 import re
 import shlex
 import signal
-from dataclasses import dataclass, field
 from typing import Dict, List, Optional
 
 import yaml
 
+from .spec import (DEFAULT_GRACE_S, DEFAULT_HEARTBEAT_CHANNEL, DEFAULT_MAX_RESTARTS,  # noqa: F401
+                   DEFAULT_READY_TIMEOUT_S, Backoff, HeartbeatSpec, LaunchError, LaunchSpec,
+                   ProcessSpec, Ready)
+
 RESTART_POLICIES = ("always", "on-failure", "never")
-DEFAULT_HEARTBEAT_CHANNEL = "COCO_HEARTBEAT"
-DEFAULT_GRACE_S = 5.0
-DEFAULT_MAX_RESTARTS = 5
-DEFAULT_READY_TIMEOUT_S = 30.0
 _NAME_RE = re.compile(r"^[A-Za-z0-9_.-]+$")
 
 TOP_KEYS = ("name", "env", "config", "grace_s", "defaults", "heartbeat", "processes")
@@ -30,74 +31,6 @@ DEFAULTS_KEYS = tuple(k for k in PROCESS_KEYS if k not in ("name", "command", "a
 BACKOFF_KEYS = ("initial_s", "max_s", "reset_after_s")
 READY_KEYS = ("after_s", "log", "heartbeat", "timeout_s")
 HEARTBEAT_KEYS = ("monitor", "channel", "command")
-
-
-class LaunchError(Exception):
-    """Bad launch file or bad flags: the message says where and what to change."""
-
-
-@dataclass
-class Backoff:
-    initial_s: float = 0.5     # [s] delay before the first restart
-    max_s: float = 10.0        # [s] the delay doubles per consecutive failure up to this
-    reset_after_s: float = 10.0  # [s] a run at least this long resets the delay to initial_s
-
-
-@dataclass
-class Ready:
-    kind: str = "none"         # none | after | log | heartbeat
-    after_s: float = 0.0       # [s] for kind == after
-    log: Optional[re.Pattern] = None  # for kind == log: first matching output line
-    timeout_s: float = DEFAULT_READY_TIMEOUT_S  # [s] not ready by then = failed start
-
-    def describe(self) -> str:
-        if self.kind == "after":
-            return f"after {self.after_s:g} s"
-        if self.kind == "log":
-            return f"log /{self.log.pattern}/"
-        if self.kind == "heartbeat":
-            return "heartbeat"
-        return "at start"
-
-
-@dataclass
-class ProcessSpec:
-    name: str
-    argv: List[str]
-    env: Dict[str, Optional[str]]  # launch env + process env; None = unset the variable
-    cwd: str
-    restart: str = "on-failure"
-    max_restarts: int = DEFAULT_MAX_RESTARTS  # -1 = unlimited
-    backoff: Backoff = field(default_factory=Backoff)
-    ready: Ready = field(default_factory=Ready)
-    required: bool = False
-    oneshot: bool = False
-    grace_s: float = DEFAULT_GRACE_S  # [s] between the stop signal and SIGKILL
-    stop_signal: int = signal.SIGTERM
-    heartbeat_name: str = ""
-    # [s] the watchdog: a running process whose last heartbeat is older than this (a hang, or
-    # a SIGSTOP) is SIGKILLed and restarted under its policy; 0 = no watchdog
-    heartbeat_timeout_s: float = 0.0
-    line: int = 0              # line of the entry in the launch file (for messages)
-
-
-@dataclass
-class HeartbeatSpec:
-    monitor: str = "auto"      # auto | on | off
-    channel: str = DEFAULT_HEARTBEAT_CHANNEL
-    argv: List[str] = field(default_factory=list)
-
-
-@dataclass
-class LaunchSpec:
-    name: str
-    path: str
-    root: str
-    build: str
-    env: Dict[str, Optional[str]]
-    grace_s: float
-    heartbeat: HeartbeatSpec
-    processes: List[ProcessSpec]
 
 
 class _Map(dict):

@@ -5,9 +5,13 @@ one killpg stops a child with all its grandchildren) and get SIGKILL if the supe
 (PR_SET_PDEATHSIG). The supervisor is a child subreaper, so orphaned grandchildren are
 re-parented to it and reaped here, and a process group is empty exactly when killpg(pgid, 0)
 fails.
+
+The Supervisor class is split by concern: this file has its setup, the processes (start,
+exit, restart policy), their output and the loop; heartbeat.py the heartbeat monitor and
+the watchdog, stopping.py the stopping of the set, status_report.py the status (mixins of
+Supervisor). osutil.py has the OS calls, child.py Child, printer.py Printer.
 """
 
-import ctypes
 import errno
 import os
 import selectors
@@ -20,143 +24,25 @@ from typing import Dict, List, Optional
 
 from . import config as cfg
 from . import status as st
+from .child import Child
+from .heartbeat import HeartbeatMixin
+# cli.py imports in_isolated_netns from here.
+from .osutil import (PR_SET_CHILD_SUBREAPER, _child_setup, _describe_exit, _prctl,  # noqa: F401
+                     _signal_group, in_isolated_netns, netns_id)
+from .printer import SUPERVISOR, Printer
+from .status_report import STATUS_FILE_PERIOD_S, StatusMixin  # noqa: F401
+from .stopping import StoppingMixin
 
-PR_SET_PDEATHSIG = 1
-PR_SET_CHILD_SUBREAPER = 36
-SUPERVISOR = "coco-launch"
 # Exit codes of coco-launch besides a oneshot's own code.
 EXIT_OK = 0
 EXIT_SOME_FAILED = 1       # every process ended by itself and at least one failed
 EXIT_BAD_LAUNCH = 2        # bad flags or launch file
 EXIT_REQUIRED_GAVE_UP = 3  # a `required: true` process gave up
 LOOP_PERIOD_S = 0.1        # [s] select timeout; all timers are checked at this resolution
-STATUS_FILE_PERIOD_S = 1.0  # [s] status file refresh (heartbeat ages, uptimes)
 MONITOR_BACKOFF_S = (1.0, 30.0)  # [s] heartbeat monitor restart delay, initial and max
 
-_libc = ctypes.CDLL(None, use_errno=True)
 
-
-def _prctl(option: int, arg: int) -> None:
-    _libc.prctl(option, ctypes.c_ulong(arg), 0, 0, 0)
-
-
-def _child_setup():
-    # Runs in the child between fork and exec (single-threaded parent, so this is safe).
-    _prctl(PR_SET_PDEATHSIG, signal.SIGKILL)
-
-
-def _group_alive(pgid: int) -> bool:
-    try:
-        os.killpg(pgid, 0)
-        return True
-    except ProcessLookupError:
-        return False
-    except PermissionError:
-        return True
-
-
-def _signal_group(pgid: int, sig: int) -> None:
-    try:
-        os.killpg(pgid, sig)
-    except (ProcessLookupError, PermissionError):
-        pass
-
-
-def _pgid_of(pid: int) -> Optional[int]:
-    try:
-        with open(f"/proc/{pid}/stat", encoding="ascii", errors="replace") as f:
-            return int(f.read().rsplit(")", 1)[1].split()[2])
-    except (OSError, ValueError, IndexError):
-        return None
-
-
-def in_isolated_netns() -> bool:
-    """True when this network namespace has no interface but lo (/proc/net is per netns)."""
-    try:
-        with open("/proc/net/dev", encoding="ascii") as f:
-            names = [ln.split(":", 1)[0].strip() for ln in f.readlines()[2:]]
-    except OSError:
-        return False
-    return names == ["lo"]
-
-
-def netns_id() -> Optional[str]:
-    try:
-        return os.readlink("/proc/self/ns/net")
-    except OSError:
-        return None
-
-
-def _describe_exit(code: int) -> str:
-    if code < 0:
-        try:
-            return signal.Signals(-code).name
-        except ValueError:
-            return f"signal {-code}"
-    return f"code {code}"
-
-
-class Printer:
-    """Writes `name | line` with the names aligned; coloured when stdout is a terminal."""
-    COLOURS = (36, 33, 32, 35, 34, 91, 92, 93, 94, 95, 96)
-
-    def __init__(self, names: List[str]):
-        self.width = max(len(n) for n in names + [SUPERVISOR])
-        self.colour = sys.stdout.isatty() and not os.environ.get("NO_COLOR")
-        self.codes = {n: self.COLOURS[i % len(self.COLOURS)] for i, n in enumerate(names)}
-        self.codes[SUPERVISOR] = 1
-        self.broken = False
-
-    def line(self, name: str, text: str, stream=None) -> None:
-        if self.broken:
-            return
-        stream = stream or sys.stdout
-        label = name.ljust(self.width)
-        if self.colour:
-            label = f"\033[{self.codes.get(name, 37)}m{label}\033[0m"
-        try:
-            stream.write(f"{label} | {text}\n")
-            stream.flush()
-        except BrokenPipeError:
-            self.broken = True  # the reader went away; keep supervising silently
-
-    def say(self, text: str) -> None:
-        self.line(SUPERVISOR, text)
-
-
-class Child:
-    """One supervised process (or the heartbeat monitor) and its run history."""
-
-    def __init__(self, spec: cfg.ProcessSpec):
-        self.spec = spec
-        self.state = "waiting"   # waiting|starting|running|backoff|exited|failed|stopping|stopped
-        self.popen: Optional[subprocess.Popen] = None
-        self.pid: Optional[int] = None      # current leader pid, None when not running
-        self.pgid: Optional[int] = None     # group to signal; kept until the group is empty
-        self.started_at = 0.0               # [s] monotonic
-        self.start_wall = 0.0               # [s] epoch
-        self.starts = 0
-        self.restarts = 0
-        self.consecutive = 0                # failures without a run of backoff.reset_after_s
-        self.next_start_at = 0.0            # [s] monotonic, in state backoff
-        self.settled = False                # ready or finished once: the next one may start
-        self.ready_at: Optional[float] = None
-        self.ready_failed = False           # stopped for missing its readiness deadline
-        self.kill_at: Optional[float] = None  # [s] monotonic: SIGKILL the group then
-        self.killed = False
-        self.last_exit: Optional[dict] = None
-        self.gave_up = False
-        self.hb_at: Optional[float] = None  # [s] monotonic time of the last heartbeat
-        self.hb_seq: Optional[int] = None
-        self.pids: List[int] = []           # every pid this entry ever had
-        self.watchdog_kills = 0             # SIGKILLs for a missed heartbeat_timeout_s
-        self.watchdog_fired = False         # the current run was killed by the watchdog
-        self.bufs: Dict[int, bytearray] = {}  # open pipe fd -> partial line
-        self.files: Dict[int, object] = {}    # open pipe fd -> its file object (closes it)
-        self.is_err: Dict[int, bool] = {}     # open pipe fd -> it is the child's stderr
-
-
-class Supervisor:
+class Supervisor(HeartbeatMixin, StoppingMixin, StatusMixin):
     def __init__(self, spec: cfg.LaunchSpec, status_file: str, status_period: float,
                  isolated: bool):
         self.spec = spec
@@ -208,36 +94,6 @@ class Supervisor:
 
     def _lcm_url(self) -> str:
         return self.spec.env.get("LCM_DEFAULT_URL") or os.environ.get("LCM_DEFAULT_URL") or ""
-
-    def _setup_monitor(self):
-        hb = self.spec.heartbeat
-        url = self._lcm_url()
-        if hb.monitor == "off":
-            self.monitor_state = "off"
-            return
-        if hb.monitor == "auto" and not self.isolated and (not url or url.startswith("udpm")):
-            self.monitor_state = "off"
-            self.out.say("heartbeat monitor off: udpm on the host network is not allowed here"
-                         " (use --isolated, or heartbeat: {monitor: true})")
-            return
-        prog = hb.argv[0]
-        if not (os.path.isfile(prog) and os.access(prog, os.X_OK)) and not shutil.which(prog):
-            self.monitor_state = "unavailable"
-            self.out.say(f"heartbeat ages unavailable: {prog} not found (build coco_ping, or"
-                         " set heartbeat.command)")
-            return
-        spec = cfg.ProcessSpec(name="(heartbeat)", argv=list(hb.argv), env=dict(self.spec.env),
-                               cwd=self.spec.root, grace_s=1.0)
-        self.monitor = Child(spec)
-        self._start_monitor()
-
-    def _start_monitor(self):
-        if self._spawn(self.monitor):
-            self.monitor_state = "running"
-            self.monitor_since = time.monotonic()
-        else:
-            self.monitor_state = "unavailable"
-            self.monitor = None
 
     # ----- processes -----------------------------------------------------------------------
     def _spawn(self, c: Child) -> bool:
@@ -463,135 +319,6 @@ class Supervisor:
                 and c.spec.ready.log.search(line)):
             self._set_ready(c, f"log /{c.spec.ready.log.pattern}/")
 
-    def _on_heartbeat(self, name: str, pid: int, seq: int):
-        now = time.monotonic()
-        running = [c for c in self.children if c.pid is not None]
-        owner = next((c for c in running if c.pid == pid), None)
-        if owner is None:
-            pg = _pgid_of(pid)
-            owner = next((c for c in running if pg is not None and c.pgid == pg), None)
-        if owner is None:
-            owner = next((c for c in running if c.spec.heartbeat_name == name), None)
-        if owner is None:
-            return
-        owner.hb_at, owner.hb_seq = now, seq
-        if owner.state == "starting" and owner.spec.ready.kind == "heartbeat":
-            self._set_ready(owner, f"heartbeat from {name} pid {pid}")
-
-    # ----- stopping ------------------------------------------------------------------------
-    def _begin_stop(self, code: int):
-        if self.phase == "stopping":
-            return
-        self.phase = "stopping"
-        if self.exit_code is None:
-            self.exit_code = code
-        for c in self.children:
-            if c.state in ("waiting", "backoff"):
-                c.state = "stopped" if c.state == "backoff" else "waiting"
-        self.stop_queue = [c for c in reversed(self.children) if c.pgid is not None]
-        if self.monitor is not None:
-            self.stop_queue.append(self.monitor)
-        alive = [c.spec.name for c in self.stop_queue if c.pid is not None and c is not self.monitor]
-        if alive:
-            self.out.say("stopping " + ", ".join(alive))
-        self.dirty = True
-
-    def _advance_stop(self):
-        now = time.monotonic()
-        while self.stop_queue:
-            c = self.stop_queue[0]
-            if c.pid is None and (c.pgid is None or not _group_alive(c.pgid)):
-                c.pgid = None
-                if c.state not in ("exited", "failed"):
-                    c.state = "stopped"
-                self.stop_queue.pop(0)
-                self.dirty = True
-                continue
-            if c.kill_at is None:
-                if c.pid is not None:
-                    c.state = "stopping"
-                self._terminate(c)
-            elif not c.killed and now >= c.kill_at:
-                self.out.say(f"{c.spec.name} still running {c.spec.grace_s:g} s after"
-                             f" {signal.Signals(c.spec.stop_signal).name}: SIGKILL")
-                _signal_group(c.pgid, signal.SIGKILL)
-                c.killed = True
-            elif c.killed and now >= c.kill_at + 10.0:
-                self.out.say(f"{c.spec.name}: process group {c.pgid} survives SIGKILL; leaving it")
-                c.pgid = None
-                continue
-            return
-
-    def _kill_all(self):
-        for c in self._all():
-            if c.pgid is not None:
-                _signal_group(c.pgid, signal.SIGKILL)
-                c.killed = True
-                c.kill_at = c.kill_at or time.monotonic()
-
-    def _kill_orphans(self):
-        """SIGKILLs processes re-parented to us that left their group (setsid daemons)."""
-        me = str(os.getpid())
-        for d in os.listdir("/proc"):
-            if not d.isdigit():
-                continue
-            try:
-                with open(f"/proc/{d}/status", encoding="ascii", errors="replace") as f:
-                    ppid = next((ln.split()[1] for ln in f if ln.startswith("PPid:")), None)
-            except OSError:
-                continue
-            if ppid == me:
-                try:
-                    os.kill(int(d), signal.SIGKILL)
-                    os.waitpid(int(d), 0)
-                except (OSError, ChildProcessError):
-                    pass
-
-    # ----- status --------------------------------------------------------------------------
-    def status_doc(self) -> dict:
-        now = time.monotonic()
-        procs = []
-        for c in self.children:
-            procs.append({
-                "name": c.spec.name, "state": c.state, "pid": c.pid, "pgid": c.pgid,
-                "restarts": c.restarts, "starts": c.starts, "max_restarts": c.spec.max_restarts,
-                "restart": c.spec.restart, "required": c.spec.required,
-                "oneshot": c.spec.oneshot, "gave_up": c.gave_up,
-                "ready": c.state == "running",
-                "uptime_s": round(now - c.started_at, 3) if c.pid is not None else None,
-                "last_exit": c.last_exit,
-                "heartbeat_age_s": round(now - c.hb_at, 3) if c.hb_at is not None else None,
-                "heartbeat_seq": c.hb_seq,
-                "restarts_in_row": c.consecutive, "heartbeat_timeout_s": c.spec.heartbeat_timeout_s,
-                "watchdog_kills": c.watchdog_kills,
-                "pids": c.pids, "command": c.spec.argv,
-            })
-        return {
-            "launch": self.spec.name, "file": os.path.abspath(self.spec.path),
-            "state": self.phase, "exit_code": self.exit_code if self.phase == "stopped" else None,
-            "supervisor_pid": os.getpid(), "isolated": self.isolated, "netns": netns_id(),
-            "heartbeat_monitor": self.monitor_state,
-            "heartbeat_monitor_pid": self.monitor.pid if self.monitor else None,
-            "heartbeat_monitor_pids": self.monitor.pids if self.monitor else [],
-            "uptime_s": round(now - self.t0, 3), "updated": time.time(),
-            "processes": procs,
-        }
-
-    def _write_status(self, force=False):
-        now = time.monotonic()
-        if not force and not self.dirty and now - self.last_status_write < STATUS_FILE_PERIOD_S:
-            return
-        try:
-            st.write_json_atomic(self.status_file, self.status_doc())
-        except OSError as e:
-            self.out.say(f"cannot write status file {self.status_file}: {e.strerror}")
-        self.dirty = False
-        self.last_status_write = now
-
-    def print_status(self):
-        for ln in st.format_table(self.status_doc()):
-            self.out.say(ln)
-
     # ----- the loop ------------------------------------------------------------------------
     def _handle_signals(self):
         try:
@@ -653,26 +380,6 @@ class Supervisor:
             failed = any(c.state == "failed" for c in self.children)
             self.out.say("every process has ended" + (" (some failed)" if failed else ""))
             self._begin_stop(EXIT_SOME_FAILED if failed else EXIT_OK)
-
-    def _watchdog(self, c: Child, now: float):
-        """SIGKILLs a running process whose heartbeats stopped for heartbeat_timeout_s: hung,
-        or paused (SIGSTOP). Only once the process has sent one since its start and the
-        monitor has been up for the whole timeout (a monitor restart is not a hang)."""
-        t = c.spec.heartbeat_timeout_s
-        if (t <= 0 or c.state != "running" or c.pid is None or c.hb_at is None or c.kill_at is not None
-                or c.hb_at < c.started_at or self.monitor_state != "running"):
-            return
-        if now - self.monitor_since < t:
-            return
-        silent = now - c.hb_at
-        if silent > t:
-            self.out.say(f"{c.spec.name}: no heartbeat for {silent:.1f} s (heartbeat_timeout_s {t:g}):"
-                         f" hung or paused; SIGKILL pid {c.pid} and restart")
-            c.watchdog_kills += 1
-            c.watchdog_fired = True
-            _signal_group(c.pgid, signal.SIGKILL)
-            c.killed = True
-            c.kill_at = now
 
     def run(self) -> int:
         _prctl(PR_SET_CHILD_SUBREAPER, 1)

@@ -1,0 +1,56 @@
+"""The soak's `drive`: what it samples from /proc and the disk: a process group's RSS, fds,
+threads and CPU, and the bytes of the state folder's cache, snapshots and recording."""
+import os
+
+CLK_TCK = os.sysconf("SC_CLK_TCK")
+
+
+def proc_group_stats(pgid):
+    """RSS [kB], fds, threads, CPU [s] summed over the process group (the model servers are
+    a shell and its children)."""
+    rss = fds = threads = 0
+    cpu = 0.0
+    pids = []
+    for d in os.listdir("/proc"):
+        if not d.isdigit():
+            continue
+        try:
+            with open("/proc/%s/stat" % d) as f:
+                st = f.read()
+            fields = st[st.rfind(")") + 2:].split()
+            if int(fields[2]) != pgid:  # field 5: pgrp
+                continue
+            cpu += (int(fields[11]) + int(fields[12])) / CLK_TCK
+            threads += int(fields[17])
+            with open("/proc/%s/status" % d) as f:
+                for line in f:
+                    if line.startswith("VmRSS:"):
+                        rss += int(line.split()[1])
+            fds += len(os.listdir("/proc/%s/fd" % d))
+            pids.append(int(d))
+        except (FileNotFoundError, ProcessLookupError, PermissionError, IndexError, ValueError):
+            continue
+    return {"rss_kb": rss, "fds": fds, "threads": threads, "cpu_s": cpu, "pids": len(pids)}
+
+
+def dir_bytes(path):
+    total = 0
+    for dp, _, files in os.walk(path):
+        for f in files:
+            try:
+                total += os.path.getsize(os.path.join(dp, f))
+            except FileNotFoundError:
+                pass
+    return total
+
+
+def disk_usage(plan):
+    state = plan.get("sdir", plan["state"])
+    cache = sum(os.path.getsize(os.path.join(state, f)) for f in os.listdir(state)
+                if f.startswith("llm_cache.sqlite"))
+    snaps = sum(os.path.getsize(os.path.join(state, f)) for f in os.listdir(state)
+                if f.startswith("estimator.snapshot") or f.startswith("executor.json"))
+    lcmlog = dir_bytes(os.path.join(state, "lcmlog"))
+    launch_log = os.path.getsize(plan["launch_log"]) if os.path.exists(plan["launch_log"]) else 0
+    return {"cache_bytes": cache, "snapshot_bytes": snaps, "lcmlog_bytes": lcmlog,
+            "launch_log_bytes": launch_log}
