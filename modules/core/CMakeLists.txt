@@ -1,6 +1,7 @@
 coco_library(NAME coco_core
   SOURCES
     src/config.cpp
+    src/config_get.cpp
     src/geometry.cpp
     src/household.cpp
     src/camera.cpp

@@ -1,6 +1,6 @@
 # coco_transport: the only library that links LCM. Nodes use it; logic libraries do not.
 coco_library(NAME coco_transport
-  SOURCES src/bus.cpp src/codec.cpp src/action_server.cpp
+  SOURCES src/bus.cpp src/codec.cpp src/codec_planning.cpp src/codec_services.cpp src/action_server.cpp
   DEPS coco_lcmtypes coco_core PkgConfig::LCM spdlog::spdlog)
 
 coco_gtest(NAME transport_test
