@@ -15,7 +15,7 @@ endif()
 # The node: message side in coco_sim_node_lib (links coco_transport; tested over memq://),
 # main() in coco_sim_node.cpp.
 coco_library(NAME coco_sim_node_lib
-  SOURCES node/src/sim_node.cpp node/src/scenario_state.cpp
+  SOURCES node/src/sim_node.cpp node/src/sim_node_scenarios.cpp node/src/scenario_state.cpp
   DEPS coco_simulator coco_transport spdlog::spdlog nlohmann_json::nlohmann_json)
 target_include_directories(coco_sim_node_lib PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/node/include>)

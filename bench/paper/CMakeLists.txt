@@ -2,7 +2,7 @@
 # episodes (coco_stack, sim/stack). Needs every module of the stack; skipped if one is skipped.
 if(TARGET coco_stack AND TARGET coco_generator AND TARGET coco_render)
   coco_library(NAME coco_bench_lib
-    SOURCES src/bench.cpp src/living_summary.cpp
+    SOURCES src/bench.cpp src/episodes.cpp src/living_summary.cpp
     DEPS coco_core Boost::headers
     PRIVATE_DEPS spdlog::spdlog)
   # What coco_bench runs (answers, episodes, reports, the offline tools), apart from its

@@ -5,7 +5,7 @@ if(NOT TARGET coco_housekeep)
 endif()
 
 coco_library(NAME coco_generator
-  SOURCES src/generator.cpp
+  SOURCES src/generator.cpp src/placement.cpp
   DEPS coco_core coco_housekeep)
 
 coco_executable(NAME coco_generate SOURCES coco_generate.cpp
