@@ -37,7 +37,7 @@ int Run(const core::ConfigOptions& copts, std::string layout_path, const std::st
   root.FinishSections(core::KnownConfigSections());
   if (core::PrintConfigIfAsked(copts)) return 0;
 
-  if (const auto restored = sim::SimNode::ReadScenarioState(state_path)) {
+  if (const auto restored = sim_node::SimNode::ReadScenarioState(state_path)) {
     spdlog::info("restored scenario {} ('{}') from {}", restored->request_id,
                  restored->layout_name, state_path);
     layout_path = restored->layout_path;  // the household it was in before the restart
@@ -48,7 +48,7 @@ int Run(const core::ConfigOptions& copts, std::string layout_path, const std::st
   transport::Bus bus(url);
   transport::Loop loop(&bus);
   transport::Heartbeat heartbeat(&bus, &loop, "coco_sim");
-  sim::SimNode node(&simulator, &bus, camera);
+  sim_node::SimNode node(&simulator, &bus, camera);
   node.set_realtime_factor(cfg.realtime_factor);
   // New households on COCO_SIM_SCENARIO (soak tests): same config; the seed is derived from
   // the household's name so a household behaves the same whenever it is loaded.

@@ -76,7 +76,7 @@ int main(int argc, char** argv) {
 
     std::unique_ptr<coco::llm::Gateway> gateway;
     int64_t fallbacks = 0;
-    coco::bench::SimilarityFn sim;
+    coco::colocation_fit::SimilarityFn sim;
     if (source == "annotation") {
       sim = [&](const std::string& a, const std::string& b) {
         return data.model.AnnotationSimilarity(a, b);
@@ -91,7 +91,7 @@ int main(int argc, char** argv) {
       };
     }
 
-    coco::bench::PairOptions fit;
+    coco::colocation_fit::PairOptions fit;
     if (!layouts_s.empty()) fit.layouts = coco::core::SplitList(layouts_s);
     fit.households = households;
     fit.seed = seed;
@@ -104,7 +104,7 @@ int main(int argc, char** argv) {
     train_cfg.target = "";
     const double t0 = coco::core::MonotonicSeconds();
     std::set<std::string> seen;
-    const auto pairs = coco::bench::CollectPairs(data, train_cfg, fit, sim, &seen);
+    const auto pairs = coco::colocation_fit::CollectPairs(data, train_cfg, fit, sim, &seen);
     for (const auto& c : seen)
       if (sp.SplitOf(c) != "train")
         throw std::logic_error("fit read a non-train class '" + c + "'");
@@ -124,7 +124,7 @@ int main(int argc, char** argv) {
     // object and no test object are looked up.
     std::vector<est::PairSample> held;
     if (eval_households > 0) {
-      coco::bench::PairOptions ev = fit;
+      coco::colocation_fit::PairOptions ev = fit;
       ev.households = eval_households;
       ev.seed = coco::core::DeriveSeed(seed, "held-out");
       ev.allowed.clear();
@@ -137,7 +137,7 @@ int main(int argc, char** argv) {
       val_cfg.object_split = "all";
       val_cfg.target_split = "val";
       val_cfg.target = "";
-      held = coco::bench::CollectPairs(data, val_cfg, ev, sim);
+      held = coco::colocation_fit::CollectPairs(data, val_cfg, ev, sim);
     }
     const auto top_val = est::SameSurfaceAtTop(held);
     // sim' the map gives at the top decile's lowest raw similarity (held-out pairs).
@@ -168,7 +168,7 @@ int main(int argc, char** argv) {
       std::cerr << "coco_fit_colocation: wrote " << out << "\n";
     }
     if (!csv.empty()) {
-      coco::core::WriteFileAtomic(csv, coco::bench::ColocationCsv(m, pairs, bins));
+      coco::core::WriteFileAtomic(csv, coco::colocation_fit::ColocationCsv(m, pairs, bins));
       std::cerr << "coco_fit_colocation: wrote " << csv << "\n";
     }
     if (gateway) {

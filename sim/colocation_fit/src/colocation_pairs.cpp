@@ -9,7 +9,7 @@
 
 #include "coco/core/util.h"
 
-namespace coco::bench {
+namespace coco::colocation_fit {
 
 std::vector<estimator::PairSample> CollectPairs(const generator::GeneratorData& data,
                                                 const generator::GeneratorConfig& cfg,
@@ -91,4 +91,4 @@ std::string ColocationCsv(const estimator::ColocationMap& m,
   return o.str();
 }
 
-}  // namespace coco::bench
+}  // namespace coco::colocation_fit

@@ -6,7 +6,7 @@
 
 #include <map>
 
-namespace coco::bench {
+namespace coco::colocation_fit {
 namespace {
 
 const generator::GeneratorData& Data() {
@@ -86,4 +86,4 @@ TEST(ColocationPairs, EveryPairOfAHouseholdOnceWithItsFlags) {
 }
 
 }  // namespace
-}  // namespace coco::bench
+}  // namespace coco::colocation_fit

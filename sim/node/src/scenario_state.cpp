@@ -8,7 +8,7 @@
 #include "coco/core/util.h"
 #include "coco/sim_node/sim_node.h"
 
-namespace coco::sim {
+namespace coco::sim_node {
 
 std::optional<transport::SimScenario> SimNode::ReadScenarioState(const std::string& state_path) {
   std::string text;
@@ -41,4 +41,4 @@ void SimNode::WriteScenarioState(const std::string& state_path,
   core::WriteFileAtomic(state_path, j.dump() + "\n");
 }
 
-}  // namespace coco::sim
+}  // namespace coco::sim_node

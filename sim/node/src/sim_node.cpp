@@ -12,7 +12,7 @@
 #include "coco/transport/channels.h"
 #include "coco/transport/codec.h"
 
-namespace coco::sim {
+namespace coco::sim_node {
 
 SimNode::SimNode(Simulator* sim, transport::Bus* bus, core::CameraConfig camera)
     : sim_(sim), bus_(bus), known_(sim->KnownLayout()), server_(bus, this, camera) {}
@@ -29,7 +29,7 @@ void SimNode::PublishRobotState() {
 std::optional<transport::ActionDone> SimNode::Run(int64_t id, const core::Action& action) {
   // ExecuteOnce: even an id the server no longer remembers is not executed twice.
   bool repeated = false;
-  const ExecutedAction done = sim_->ExecuteOnce(id, action, &repeated);
+  const sim::ExecutedAction done = sim_->ExecuteOnce(id, action, &repeated);
   if (realtime_factor_ > 0.0 && !repeated) {
     // Paced execution blocks this node's loop, like a robot busy with the action.
     std::this_thread::sleep_for(std::chrono::duration<double>(
@@ -38,4 +38,4 @@ std::optional<transport::ActionDone> SimNode::Run(int64_t id, const core::Action
   return transport::ActionDone{done.result, done.observation};
 }
 
-}  // namespace coco::sim
+}  // namespace coco::sim_node

@@ -8,7 +8,7 @@
 #include "coco/transport/channels.h"
 #include "coco/transport/codec.h"
 
-namespace coco::sim {
+namespace coco::sim_node {
 
 void SimNode::EnableScenarios(SimulatorFactory make, std::string state_path) {
   make_ = std::move(make);
@@ -75,4 +75,4 @@ void SimNode::OnScenario(const transport::SimScenario& request) {
                 transport::EncodeSimScenario(answer, core::NowUtime()));
 }
 
-}  // namespace coco::sim
+}  // namespace coco::sim_node

@@ -9,8 +9,9 @@
 #include "coco/transport/channels.h"
 #include "coco/transport/codec.h"
 
-namespace coco::sim {
+namespace coco::sim_node {
 namespace {
+using namespace coco::sim;
 
 struct Status {
   int64_t id;
@@ -232,4 +233,4 @@ TEST_F(SimNodeTest, ScenarioIsRecordedBeforeItIsAnsweredAndSurvivesARestart) {
 }
 
 }  // namespace
-}  // namespace coco::sim
+}  // namespace coco::sim_node

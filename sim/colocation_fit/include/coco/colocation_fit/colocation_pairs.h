@@ -11,7 +11,7 @@
 #include "coco/estimator/colocation_map.h"
 #include "coco/generator/generator.h"
 
-namespace coco::bench {
+namespace coco::colocation_fit {
 
 /// Raw similarity of two classes (a similarity source: gateway embeddings, annotations).
 using SimilarityFn = std::function<double(const std::string&, const std::string&)>;
@@ -42,4 +42,4 @@ std::vector<estimator::PairSample> CollectPairs(const generator::GeneratorData& 
 std::string ColocationCsv(const estimator::ColocationMap& fitted,
                           const std::vector<estimator::PairSample>& pairs, int bins);
 
-}  // namespace coco::bench
+}  // namespace coco::colocation_fit

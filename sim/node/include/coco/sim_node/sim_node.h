@@ -15,7 +15,9 @@
 #include "coco/transport/bus.h"
 #include "coco/transport/codec.h"
 
-namespace coco::sim {
+namespace coco::sim_node {
+
+using sim::Simulator;
 
 class SimNode : public transport::ActionBackend {
  public:
@@ -76,4 +78,4 @@ class SimNode : public transport::ActionBackend {
   transport::ActionServer server_;
 };
 
-}  // namespace coco::sim
+}  // namespace coco::sim_node
