@@ -15,6 +15,7 @@ coco_library(NAME coco_estimator
     src/snapshot.cpp
     src/session.cpp
     src/memory.cpp
+    src/memory_json.cpp
     src/colocation_map.cpp
   DEPS coco_core Eigen3::Eigen spdlog::spdlog nlohmann_json::nlohmann_json)
 
