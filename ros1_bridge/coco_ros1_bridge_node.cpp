@@ -7,16 +7,16 @@
 // (name:=other) on the command line are passed to ros::init.
 #include <CLI/CLI.hpp>
 
-#include "coco/core/cli.h"
 #include <ros/ros.h>
 #include <spdlog/spdlog.h>
+#include "coco/core/cli.h"
 
 #include <iostream>
 
-#include "src/bridge.h"
 #include "coco/core/config.h"
 #include "coco/core/util.h"
 #include "coco/transport/bus.h"
+#include "src/bridge.h"
 
 int main(int argc, char** argv) {
   // ros::init consumes name:=value remappings and __name/__ns; CLI11 sees the rest. Our own

@@ -7,8 +7,8 @@
 //            [--lcm-url URL] [--state FILE]   (FILE: the household a restart comes back to)
 #include <CLI/CLI.hpp>
 
-#include "coco/core/cli.h"
 #include <spdlog/spdlog.h>
+#include "coco/core/cli.h"
 
 #include <iostream>
 #include <memory>
@@ -38,13 +38,12 @@ int Run(const core::ConfigOptions& copts, std::string layout_path, const std::st
   if (core::PrintConfigIfAsked(copts)) return 0;
 
   if (const auto restored = sim_node::SimNode::ReadScenarioState(state_path)) {
-    spdlog::info("restored scenario {} ('{}') from {}", restored->request_id,
-                 restored->layout_name, state_path);
+    spdlog::info("restored scenario {} ('{}') from {}", restored->request_id, restored->layout_name,
+                 state_path);
     layout_path = restored->layout_path;  // the household it was in before the restart
   }
   const core::Household truth = core::LoadLayout(layout_path);
-  sim::Simulator simulator(truth, cfg, camera, robot,
-                           core::DeriveSeed(seed, "sim"));
+  sim::Simulator simulator(truth, cfg, camera, robot, core::DeriveSeed(seed, "sim"));
   transport::Bus bus(url);
   transport::Loop loop(&bus);
   transport::Heartbeat heartbeat(&bus, &loop, "coco_sim");
@@ -77,7 +76,8 @@ int main(int argc, char** argv) {
   app.add_option("--layout", layout, "layout YAML with ground-truth objects")->required();
   app.add_option("--lcm-url", url, "LCM provider URL (default: $LCM_DEFAULT_URL)");
   std::string state;
-  app.add_option("--state", state, "scenario state: a restart comes back to the household last loaded");
+  app.add_option("--state", state,
+                 "scenario state: a restart comes back to the household last loaded");
   COCO_CLI_PARSE(app, argc, argv);
   try {
     coco::core::InitLogging("coco_sim");

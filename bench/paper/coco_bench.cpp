@@ -9,8 +9,8 @@
 //   coco_bench --scenario config/scenarios/hsr_apartment.yaml --methods baseline,mcqa_comodel
 //
 // See docs/evaluation.md.
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <cstdio>
@@ -33,7 +33,8 @@ int main(int argc, char** argv) {
   app.fallthrough();
   SweepOptions o;
   std::string housekeep, splits, layouts_s, methods_s = "all", shard_s, scenario,
-      log_level = "error", memory_s, bench_config = "config/bench.yaml";
+                                            log_level = "error", memory_s,
+                                            bench_config = "config/bench.yaml";
   BenchSettings bench;
   app.add_option("--housekeep", housekeep, "housekeep_rankings.csv (required to run a sweep)");
   app.add_option("--splits", splits, "Housekeep splits.yaml (overrides generator.splits_yaml)");
@@ -123,9 +124,9 @@ int main(int argc, char** argv) {
         std::find(files.begin(), files.end(), bench_config) == files.end())
       files.insert(files.begin() + 1, bench_config);
     if (*merge)
-      return MergeRuns(merge_dirs, o.out, layouts_s.empty() ? std::vector<std::string>{} : o.layouts,
-                       methods_s == "all" ? std::vector<std::string>{} : o.methods, o.adversarial,
-                       !no_figures);
+      return MergeRuns(
+          merge_dirs, o.out, layouts_s.empty() ? std::vector<std::string>{} : o.layouts,
+          methods_s == "all" ? std::vector<std::string>{} : o.methods, o.adversarial, !no_figures);
 
     auto cfg = coco::stack::StackConfig::Load(files);
     if (copts.print) {  // what the stack and the generator read, before the flags' overrides
@@ -148,7 +149,8 @@ int main(int argc, char** argv) {
     if (IsStandinLlm(cfg.llm.model) && asks && o.variant.rfind("standin", 0) != 0 &&
         scenario.empty() && fit_calibration.empty() && !prior_ranks)
       throw std::invalid_argument(
-          config + ": llm.model '" + cfg.llm.model + "' is the stand-in for a hosted model (the "
+          config + ": llm.model '" + cfg.llm.model +
+          "' is the stand-in for a hosted model (the "
           "annotators behind the OpenAI API: a reference, never a result): give --variant "
           "standin_<label> so that its rows say so");
     if (scenario.empty()) {
@@ -163,11 +165,12 @@ int main(int argc, char** argv) {
     }
     o.living.adversarial = o.adversarial;
     if (memory_s.empty()) memory_s = o.living.tasks > 1 ? "both" : "off";
-    o.memory = memory_s == "both" ? std::vector<bool>{false, true}
-                                  : std::vector<bool>{memory_s == "on"};
+    o.memory =
+        memory_s == "both" ? std::vector<bool>{false, true} : std::vector<bool>{memory_s == "on"};
     if (o.living.tasks == 1 && o.living.move_prob > 0.0)
-      throw std::invalid_argument("--move-prob: people move things between tasks; give "
-                                  "--tasks-per-household K > 1");
+      throw std::invalid_argument(
+          "--move-prob: people move things between tasks; give "
+          "--tasks-per-household K > 1");
     coco::generator::GeneratorConfig gcfg;
     {
       auto root = coco::core::ConfigReader::FromFiles(files);
@@ -189,8 +192,9 @@ int main(int argc, char** argv) {
     if (!scenario.empty()) {
       // A scenario has its own ground truth: the Housekeep model only for the human
       // references (generator.housekeep_csv unless --housekeep); no splits needed.
-      if (!human) return Scenario(scenario, cfg, o.methods, o.replan_limit, nullptr, gcfg, o.out,
-                                 o.max_fallbacks);
+      if (!human)
+        return Scenario(scenario, cfg, o.methods, o.replan_limit, nullptr, gcfg, o.out,
+                        o.max_fallbacks);
       const auto scenario_model = coco::generator::PlacementModel::Load(
           gcfg.housekeep_csv, coco::generator::ParseNormalisation(gcfg.normalisation),
           coco::generator::ParseIncorrectOrder(gcfg.incorrect_rank1));
@@ -202,7 +206,8 @@ int main(int argc, char** argv) {
     if (!fit_calibration.empty()) {
       std::string command = "coco_bench";
       for (int a = 1; a < argc; ++a) command += std::string(" ") + argv[a];
-      return FitCalibration(cfg, data, gcfg, o.layouts, o.problems, o.seed, fit_calibration, command);
+      return FitCalibration(cfg, data, gcfg, o.layouts, o.problems, o.seed, fit_calibration,
+                            command);
     }
     if (prior_ranks)
       return PriorRanks(cfg, data, gcfg, o.layouts, o.methods, o.problems, o.seed, o.adversarial,

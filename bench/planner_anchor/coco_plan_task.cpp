@@ -118,16 +118,18 @@ int main(int argc, char** argv) {
           if (k == 0) {
             first = std::move(g);
             first.search = r;
-            for (int act : r.plan) first.plan.push_back(first.task.ActionName(act, d, first.objects));
+            for (int act : r.plan)
+              first.plan.push_back(first.task.ActionName(act, d, first.objects));
           }
         }
         out << ", \"parse_s\": " << (t1 - t0) << ", \"ground_s\": " << Median(ground_s)
-            << ", \"search_s\": " << Median(search_s) << ", \"status\": "
-            << Json(ToString(first.search.status)) << ", \"cost\": " << first.search.cost
-            << ", \"expanded\": " << first.search.expanded
+            << ", \"search_s\": " << Median(search_s)
+            << ", \"status\": " << Json(ToString(first.search.status))
+            << ", \"cost\": " << first.search.cost << ", \"expanded\": " << first.search.expanded
             << ", \"evaluated\": " << first.search.generated
             << ", \"ground_actions\": " << first.task.actions.size() << ", \"plan\": [";
-        for (size_t i = 0; i < first.plan.size(); ++i) out << (i ? ", " : "") << Json(first.plan[i]);
+        for (size_t i = 0; i < first.plan.size(); ++i)
+          out << (i ? ", " : "") << Json(first.plan[i]);
         out << "]";
         if (!plan.empty()) {
           const PlanCheck pc2 = CheckPlan(d, p, Slurp(plan), plan);

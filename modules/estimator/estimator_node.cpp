@@ -1,8 +1,8 @@
 // coco_estimator: the hierarchical Bayes filter (estimator::Session) and its household memory
 // behind LCM (lcm/estimator_server.h has the channels). Wiring only: the Session owns the
 // belief and the memory, and their snapshot (written after every change) is restored on start.
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include <cstdio>
 
@@ -23,7 +23,8 @@ int main(int argc, char** argv) {
   core::ConfigOptions copts;
   core::AddConfigOptions(app, &copts);
   app.add_option("--lcm-url", url, "LCM provider URL (default: $LCM_DEFAULT_URL)");
-  app.add_option("--snapshot", snapshot_path, "belief and memory snapshot (written after every change)");
+  app.add_option("--snapshot", snapshot_path,
+                 "belief and memory snapshot (written after every change)");
   app.add_option("--method", method, "override estimator.method");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error");
   COCO_CLI_PARSE(app, argc, argv);

@@ -2,8 +2,8 @@
 // COCO_ACTION_STATUS, COCO_OBSERVATION, COCO_BELIEF, COCO_ROBOT_STATE, COCO_LLM_REPLY;
 // publishes COCO_PLAN_REQUEST, COCO_ACTION_CMD, COCO_EPISODE_REPORT. Wiring only: the
 // executor::EpisodeManager starts, resumes and persists (--state) the episodes.
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include <string>
 #include <vector>
@@ -45,7 +45,8 @@ void Wire(transport::Bus* bus, EpisodeManager* m) {
   bus->Subscribe<coco_lcm::task_t>(kTask, [=](const coco_lcm::task_t& t) {
     m->OnTask({t.episode_id, t.target_object, t.goal_surface, "", t.replan_limit}, now());
   });
-  bus->Subscribe<coco_lcm::plan_t>(kPlan, [=](const coco_lcm::plan_t& p) { m->OnPlan(DecodePlan(p), now()); });
+  bus->Subscribe<coco_lcm::plan_t>(
+      kPlan, [=](const coco_lcm::plan_t& p) { m->OnPlan(DecodePlan(p), now()); });
   bus->Subscribe<coco_lcm::action_status_t>(kActionStatus, [=](const coco_lcm::action_status_t& s) {
     m->OnActionStatus(s.command_id, DecodeActionStatus(s), now());
   });
@@ -61,7 +62,8 @@ void Wire(transport::Bus* bus, EpisodeManager* m) {
     m->OnRobotState(DecodeRobotState(r), now());
   });
   bus->Subscribe<coco_lcm::llm_reply_t>(kLlmReply, [=](const coco_lcm::llm_reply_t& r) {
-    if (r.status != coco_lcm::llm_reply_t::OK) m->OnLlmFallback("llm " + r.object + ": " + r.reason);
+    if (r.status != coco_lcm::llm_reply_t::OK)
+      m->OnLlmFallback("llm " + r.object + ": " + r.reason);
   });
 }
 }  // namespace

@@ -3,8 +3,8 @@
 // SQLite cache). Requests are answered on worker threads; replies are published from the loop.
 #include <CLI/CLI.hpp>
 
-#include "coco/core/cli.h"
 #include <spdlog/spdlog.h>
+#include "coco/core/cli.h"
 
 #include <iostream>
 
@@ -39,14 +39,14 @@ int main(int argc, char** argv) {
       const auto s = server.stats();
       const auto g = gateway.stats();
       const std::string cache = gateway.cache_problem();
-      heartbeat.set_status(s.errors + s.malformed > 0 || g.fallbacks > 0 || !cache.empty() ? "degraded" : "ok",
-                           (cache.empty() ? "" : cache + "; ") + "received=" + std::to_string(s.received) +
-                               " answered=" + std::to_string(s.answered) +
-                               " malformed=" + std::to_string(s.malformed) +
-                               " fallbacks=" + std::to_string(s.fallbacks) +
-                               " queued=" + std::to_string(s.queued) +
-                               " http_calls=" + std::to_string(g.http_calls) +
-                               " cache_hits=" + std::to_string(g.cache_hits));
+      heartbeat.set_status(
+          s.errors + s.malformed > 0 || g.fallbacks > 0 || !cache.empty() ? "degraded" : "ok",
+          (cache.empty() ? "" : cache + "; ") + "received=" + std::to_string(s.received) +
+              " answered=" + std::to_string(s.answered) +
+              " malformed=" + std::to_string(s.malformed) +
+              " fallbacks=" + std::to_string(s.fallbacks) + " queued=" + std::to_string(s.queued) +
+              " http_calls=" + std::to_string(g.http_calls) +
+              " cache_hits=" + std::to_string(g.cache_hits));
     });
     spdlog::info("model {} at {}, embeddings {} at {}, cache '{}'", cfg.model,
                  cfg.completions_base_url, cfg.embedding_model, cfg.embeddings_base_url,

@@ -3,8 +3,8 @@
 // the belief and the request that waits up to planner.belief_wait_s for a fresh belief.
 //
 //   coco_planner --config config/coco.yaml [--lcm-url memq://]
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include <iostream>
 
@@ -44,21 +44,24 @@ int Run(const core::ConfigOptions& copts, const std::string& url) {
       heartbeat.set_status("ok", service.status());
     }
   };
-  bus.Subscribe<coco_lcm::world_layout_t>(transport::kWorld, [&](const coco_lcm::world_layout_t& m) {
-    if (service.SetWorld(transport::DecodeWorld(m))) heartbeat.set_status("ok", service.status());
-    poll();
-  });
+  bus.Subscribe<coco_lcm::world_layout_t>(transport::kWorld,
+                                          [&](const coco_lcm::world_layout_t& m) {
+                                            if (service.SetWorld(transport::DecodeWorld(m)))
+                                              heartbeat.set_status("ok", service.status());
+                                            poll();
+                                          });
   bus.Subscribe<coco_lcm::belief_t>(transport::kBelief, [&](const coco_lcm::belief_t& m) {
-    service.SetBelief([m](const core::Household& known) { return transport::DecodeBelief(m, known); });
+    service.SetBelief(
+        [m](const core::Household& known) { return transport::DecodeBelief(m, known); });
     poll();
   });
-  bus.Subscribe<coco_lcm::plan_request_t>(transport::kPlanRequest,
-                                          [&](const coco_lcm::plan_request_t& m) {
-    const core::PlanRequest req = transport::DecodePlanRequest(m);
-    if (req.request_id <= 0) throw transport::InvalidMessage("field request_id must be > 0");
-    service.Submit(req, core::MonotonicSeconds());
-    poll();
-  });
+  bus.Subscribe<coco_lcm::plan_request_t>(
+      transport::kPlanRequest, [&](const coco_lcm::plan_request_t& m) {
+        const core::PlanRequest req = transport::DecodePlanRequest(m);
+        if (req.request_id <= 0) throw transport::InvalidMessage("field request_id must be > 0");
+        service.Submit(req, core::MonotonicSeconds());
+        poll();
+      });
   loop.AddTimer(0.02, poll);
   spdlog::info("coco_planner on {}", url.empty() ? "default LCM URL" : url);
   return loop.Run();

@@ -4,8 +4,8 @@
 //               [--config config/coco.yaml] [--pan RAD --tilt RAD]
 #include <CLI/CLI.hpp>
 
-#include "coco/core/cli.h"
 #include <spdlog/spdlog.h>
+#include "coco/core/cli.h"
 
 #include <filesystem>
 #include <iostream>

@@ -7,9 +7,9 @@
 // Logs go to stderr; stdout carries only --list-topics output.
 #include <CLI/CLI.hpp>
 
-#include "coco/core/cli.h"
 #include <ros/ros.h>
 #include <spdlog/spdlog.h>
+#include "coco/core/cli.h"
 
 #include <atomic>
 #include <csignal>
@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (!coco::ros1_bridge::WaitForRosMaster()) return 0;  // a signal before the master
-    std::signal(SIGINT, OnSignal);  // from now on a signal stops ros::spin
+    std::signal(SIGINT, OnSignal);                         // from now on a signal stops ros::spin
     std::signal(SIGTERM, OnSignal);
     coco::ros1_bridge::BoxesNode node(std::move(cfg));
     spdlog::info("ready (ROS master {})", ros::master::getURI());

@@ -183,8 +183,8 @@ struct FakeHsr::Impl {
                std::to_string(misses_left) + " more to miss)";
       return commanded;
     }
-    const double held = (commanded - o.fake.held_hand_position) * dir > 0.0
-                            ? o.fake.held_hand_position : commanded;
+    const double held =
+        (commanded - o.fake.held_hand_position) * dir > 0.0 ? o.fake.held_hand_position : commanded;
     *text += " (grasp " + std::to_string(grasps) + ": stops on the object at " +
              std::to_string(held) + ")";
     return held;
@@ -237,7 +237,8 @@ struct FakeHsr::Impl {
   // The camera rises with the torso: height from the lift joint (jumps to its command).
   double HeadHeight() const {
     const auto it = joints.find(o.hsr.head.lift_joint);
-    return o.camera.min_height_m + o.hsr.head.height_per_lift * (it == joints.end() ? 0.0 : it->second);
+    return o.camera.min_height_m +
+           o.hsr.head.height_per_lift * (it == joints.end() ? 0.0 : it->second);
   }
 
   void Publish(double now) {
@@ -287,8 +288,8 @@ struct FakeHsr::Impl {
       Eigen::Vector3d p = obj.position;
       if (o.fake.noise_m > 0) p += Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
       arr.detections.push_back(DetectionInFrame(obj.cls.empty() ? obj.name : obj.cls, obj.name,
-                                                o.fake.confidence, p, map_cam,
-                                                o.fake.camera_frame, stamp));
+                                                o.fake.confidence, p, map_cam, o.fake.camera_frame,
+                                                stamp));
     }
     detections_pub.publish(arr);
   }

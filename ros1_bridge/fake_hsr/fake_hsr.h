@@ -28,19 +28,19 @@
 namespace coco::ros1_bridge {
 
 struct FakeHsrConfig {
-  double base_speed_mps = 2.0;        ///< straight-line base speed [m/s]; 0 = jump to the goal
-  double base_yaw_rate_radps = 3.0;   ///< [rad/s]
-  double publish_period_s = 0.02;     ///< joint states, pose, tf [s]
-  double detection_period_s = 0.2;    ///< perception topic [s]
+  double base_speed_mps = 2.0;       ///< straight-line base speed [m/s]; 0 = jump to the goal
+  double base_yaw_rate_radps = 3.0;  ///< [rad/s]
+  double publish_period_s = 0.02;    ///< joint states, pose, tf [s]
+  double detection_period_s = 0.2;   ///< perception topic [s]
   std::string camera_frame = "head_rgbd_sensor_rgb_frame";  ///< REP-103 optical frame
-  double confidence = 0.9;            ///< reported detector score [0,1]
-  double noise_m = 0.0;               ///< Gaussian position noise per axis [m]
-  int64_t seed = 1;                   ///< noise seed
+  double confidence = 0.9;                                  ///< reported detector score [0,1]
+  double noise_m = 0.0;  ///< Gaussian position noise per axis [m]
+  int64_t seed = 1;      ///< noise seed
   /// Grasps: a gripper command towards gripper.closed_position stops at held_hand_position
   /// (fingers on an object), except for the next miss_grasps closes, which reach the
   /// commanded closed position (closed on nothing). Also set at run time by a
   /// std_msgs/Int32 on ~miss_grasps (/coco_fake_hsr/miss_grasps) or --miss-grasps.
-  double held_hand_position = 0.35;   ///< [rad], between closed and open
+  double held_hand_position = 0.35;  ///< [rad], between closed and open
   int64_t miss_grasps = 0;
   void Read(core::ConfigReader& r);
 };

@@ -5,9 +5,9 @@
 //       [--hsr-config config/hsr.yaml] [--config config/coco.yaml] [--miss-grasps N]
 #include <CLI/CLI.hpp>
 
-#include "coco/core/cli.h"
 #include <ros/ros.h>
 #include <spdlog/spdlog.h>
+#include "coco/core/cli.h"
 
 #include <csignal>
 #include <iostream>

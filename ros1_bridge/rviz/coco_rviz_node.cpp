@@ -4,14 +4,15 @@
 //   LCM in : COCO_WORLD, COCO_BELIEF, COCO_PLAN_REQUEST (the target), COCO_PLAN,
 //            COCO_OBSERVATION, COCO_ROBOT_STATE, COCO_MEMORY
 //   ROS out: rviz.belief_topic, rviz.detections_topic, rviz.plan_markers_topic,
-//            rviz.world_topic, rviz.memory_topic (visualization_msgs/MarkerArray) and rviz.plan_topic
-//            (nav_msgs/Path), all latched, in frames.map (rviz_markers.h says what is drawn)
+//            rviz.world_topic, rviz.memory_topic (visualization_msgs/MarkerArray) and
+//            rviz.plan_topic (nav_msgs/Path), all latched, in frames.map (rviz_markers.h says what
+//            is drawn)
 //
 // What is republished when: rviz_view.h. Nothing goes back to LCM. It waits for the ROS master
 // at start and, like coco_boxes_to_detections, does not re-register after a master restart.
-#include <CLI/CLI.hpp>
 #include <ros/ros.h>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include <iostream>
 #include <memory>
@@ -43,9 +44,8 @@ void Wire(const HsrConfig& hsr, RvizView* view, ros::NodeHandle* nh, transport::
   bus->Subscribe<L::plan_request_t>(kPlanRequest,
                                     [=](const auto& r) { view->OnTarget(r.target_object); });
   bus->Subscribe<L::plan_t>(kPlan, [=](const auto& m) { view->OnPlan(DecodePlan(m)); });
-  bus->Subscribe<L::observation_t>(kObservation, [=](const auto& o) {
-    view->OnObservation(DecodeObservation(o));
-  });
+  bus->Subscribe<L::observation_t>(
+      kObservation, [=](const auto& o) { view->OnObservation(DecodeObservation(o)); });
   bus->Subscribe<L::memory_t>(kMemory, [=](const auto& m) { view->OnMemory(DecodeMemory(m)); });
   bus->Subscribe<L::robot_state_t>(kRobotState,
                                    [=](const auto& m) { view->OnRobotState(DecodeRobotState(m)); });

@@ -106,13 +106,12 @@ void Bridge::Connect() {
   // spin_thread=false: its callbacks run in our ros::spinOnce().
   r.move_base = std::make_unique<MoveBaseClient>(r.nh, c.navigation.action, false);
   r.tf_listener = std::make_unique<tf2_ros::TransformListener>(r.tf_buffer, r.nh, false);
-  spdlog::info("ROS: move_base '{}', head '{}', arm '{}', gripper '{}', pose {} '{}', joints '{}', "
-               "detections '{}'",
-               c.navigation.action, c.head.topic, c.arm.topic, c.gripper.topic,
-               c.frames.pose_source,
-               c.frames.pose_source == "tf" ? c.frames.map + "->" + c.frames.base
-                                            : c.frames.pose_topic,
-               c.frames.joint_states_topic, c.perception.topic);
+  spdlog::info(
+      "ROS: move_base '{}', head '{}', arm '{}', gripper '{}', pose {} '{}', joints '{}', "
+      "detections '{}'",
+      c.navigation.action, c.head.topic, c.arm.topic, c.gripper.topic, c.frames.pose_source,
+      c.frames.pose_source == "tf" ? c.frames.map + "->" + c.frames.base : c.frames.pose_topic,
+      c.frames.joint_states_topic, c.perception.topic);
 }
 
 void Bridge::Disconnect() {

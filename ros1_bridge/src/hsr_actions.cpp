@@ -58,7 +58,7 @@ struct HsrActions::Active {
   };
   std::optional<Send> send;
   std::optional<Send> then_send;  // head + lift: the arm command goes right after the head's
-  double budget_s = 0.0;  // head/detect: deadline = send time + budget
+  double budget_s = 0.0;          // head/detect: deadline = send time + budget
 };
 
 namespace {
@@ -227,8 +227,7 @@ void HsrActions::Advance() {
         const bool first = a.phase != Active::Phase::kSteps || a.step_index == 0;
         return Finish(first ? core::ActionOutcome::kRejected : core::ActionOutcome::kFailed,
                       "no subscriber on " + a.send->pub->getTopic() + " after " +
-                          Fmt(c.bridge.subscriber_wait_s) +
-                          " s (is the controller running?)");
+                          Fmt(c.bridge.subscriber_wait_s) + " s (is the controller running?)");
       }
       return;
     }
@@ -269,9 +268,8 @@ void HsrActions::Advance() {
         const int64_t id = a.id;
         const size_t index = a.goal_index;
         ros_->move_base->sendGoal(
-            a.goals[index],
-            [this, id, index](const actionlib::SimpleClientGoalState& s,
-                              const move_base_msgs::MoveBaseResultConstPtr&) {
+            a.goals[index], [this, id, index](const actionlib::SimpleClientGoalState& s,
+                                              const move_base_msgs::MoveBaseResultConstPtr&) {
               // Callbacks of a superseded goal must not touch the current command.
               if (active_ && active_->id == id && active_->goal_index == index) {
                 active_->goal_done = s;

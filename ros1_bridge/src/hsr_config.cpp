@@ -83,8 +83,9 @@ void GripperConfig::Read(core::ConfigReader& r) {
   r.Get("grasp_check", &grasp_check);
   r.Get("empty_threshold", &empty_threshold);
   if (grasp_check && (empty_threshold - closed_position) * (open_position - empty_threshold) <= 0)
-    r.Fail("empty_threshold", "must lie strictly between gripper.closed_position and "
-                              "gripper.open_position");
+    r.Fail("empty_threshold",
+           "must lie strictly between gripper.closed_position and "
+           "gripper.open_position");
   r.Get("grasp_check_wait_s", &grasp_check_wait_s, Range::NonNegative());
 }
 

@@ -67,8 +67,8 @@ void MasterWatchdog::Check(bool connected, const std::function<void()>& disconne
   const double now = core::MonotonicSeconds();
   if (now < next_check_s_) return;
   next_check_s_ = now + retry_s_;
-  const int pid = TcpReachable(ros::master::getHost(), ros::master::getPort(), 500) ? MasterPid()
-                                                                                  : -1;
+  const int pid =
+      TcpReachable(ros::master::getHost(), ros::master::getPort(), 500) ? MasterPid() : -1;
   if (pid < 0) {
     // First failure and then every ~30 s, so a long outage does not flood the log.
     const int every = std::max(1, static_cast<int>(30.0 / retry_s_));

@@ -129,7 +129,8 @@ trajectory_msgs::JointTrajectory GripperTrajectory(const GripperConfig& cfg, dou
 
 std::string GraspMissReason(const GripperConfig& cfg, double position) {
   const bool closes_down = cfg.closed_position < cfg.open_position;
-  const bool empty = closes_down ? position <= cfg.empty_threshold : position >= cfg.empty_threshold;
+  const bool empty =
+      closes_down ? position <= cfg.empty_threshold : position >= cfg.empty_threshold;
   if (!empty) return "";
   char buf[192];
   std::snprintf(buf, sizeof(buf),
@@ -176,12 +177,12 @@ bool HeadReached(double pan, double tilt, double target_pan, double target_tilt,
 }
 
 std::vector<move_base_msgs::MoveBaseGoal> MoveBaseGoals(const std::vector<core::Pose2>& path,
-                                                       bool send_intermediate_waypoints,
-                                                       const std::string& map_frame) {
+                                                        bool send_intermediate_waypoints,
+                                                        const std::string& map_frame) {
   if (path.empty()) throw std::invalid_argument("move_base: the path has no waypoints");
   std::vector<move_base_msgs::MoveBaseGoal> goals;
-  const size_t first = send_intermediate_waypoints ? std::min<size_t>(1, path.size() - 1)
-                                                   : path.size() - 1;
+  const size_t first =
+      send_intermediate_waypoints ? std::min<size_t>(1, path.size() - 1) : path.size() - 1;
   for (size_t i = first; i < path.size(); ++i) {
     move_base_msgs::MoveBaseGoal g;
     g.target_pose = PoseStampedFromPose2(path[i], map_frame, ros::Time(0));

@@ -16,8 +16,8 @@ TEST(Grasp, HandAtTheClosedLimitHoldsNothing) {
   EXPECT_EQ(GraspMissReason(g, -0.1),
             "grasp missed: hand_motor_joint at -0.100 rad after closing (at or below -0.050 rad: "
             "nothing held)");
-  EXPECT_NE(GraspMissReason(g, -0.05), "");  // at the threshold: empty
-  EXPECT_NE(GraspMissReason(g, -0.3), "");   // beyond the closed command: empty
+  EXPECT_NE(GraspMissReason(g, -0.05), "");   // at the threshold: empty
+  EXPECT_NE(GraspMissReason(g, -0.3), "");    // beyond the closed command: empty
   EXPECT_EQ(GraspMissReason(g, -0.049), "");  // fingers stopped on something
   EXPECT_EQ(GraspMissReason(g, 0.35), "");
 }

@@ -48,19 +48,23 @@ std::vector<double> ParseNumbers(const std::string& s, size_t n, const std::stri
 
 const char* OutcomeName(int8_t o) {
   switch (o) {
-    case 1: return "running";
-    case 2: return "succeeded";
-    case 3: return "failed";
-    case 4: return "preempted";
-    case 5: return "rejected";
+    case 1:
+      return "running";
+    case 2:
+      return "succeeded";
+    case 3:
+      return "failed";
+    case 4:
+      return "preempted";
+    case 5:
+      return "rejected";
   }
   return "unknown";
 }
 
 void PrintState(const coco_lcm::robot_state_t& s, const char* what = "state") {
-  std::printf("%s x=%.3f y=%.3f yaw=%.3f pan=%.3f tilt=%.3f height=%.3f held=%s\n", what,
-              s.base[0], s.base[1], s.base[2], s.head_pan, s.head_tilt, s.head_height,
-              s.held_object.c_str());
+  std::printf("%s x=%.3f y=%.3f yaw=%.3f pan=%.3f tilt=%.3f height=%.3f held=%s\n", what, s.base[0],
+              s.base[1], s.base[2], s.head_pan, s.head_tilt, s.head_height, s.held_object.c_str());
 }
 
 }  // namespace
@@ -74,8 +78,8 @@ int main(int argc, char** argv) {
   bool no_wait = false;
   app.add_option("mode", mode, "wait-world, wait-state, move-base, move-head, detect, pick, place")
       ->required()
-      ->check(CLI::IsMember({"wait-world", "wait-state", "move-base", "move-head", "detect", "pick",
-                             "place"}));
+      ->check(CLI::IsMember(
+          {"wait-world", "wait-state", "move-base", "move-head", "detect", "pick", "place"}));
   app.add_option("--url", url, "LCM URL (default: $LCM_DEFAULT_URL)");
   app.add_option("--id", id, "command_id (> 0)");
   app.add_option("--to", to, "move-base goal x,y,yaw (path starts at the current pose)");
@@ -127,11 +131,12 @@ int main(int argc, char** argv) {
     });
     bus.Subscribe<observation_t>(transport::kObservation, [&](const observation_t& m) {
       if (m.command_id != id) return;
-      std::printf("observation id=%lld surface=%s detections=%d camera=%.3f,%.3f,%.3f "
-                  "yaw=%.3f pitch=%.3f\n",
-                  static_cast<long long>(m.command_id), m.looked_at_surface.c_str(),
-                  m.num_detections, m.camera.position[0], m.camera.position[1],
-                  m.camera.position[2], m.camera.yaw, m.camera.pitch);
+      std::printf(
+          "observation id=%lld surface=%s detections=%d camera=%.3f,%.3f,%.3f "
+          "yaw=%.3f pitch=%.3f\n",
+          static_cast<long long>(m.command_id), m.looked_at_surface.c_str(), m.num_detections,
+          m.camera.position[0], m.camera.position[1], m.camera.position[2], m.camera.yaw,
+          m.camera.pitch);
       for (const auto& d : m.detections) {
         std::printf("detection class=%s id=%s conf=%.2f pos=%.3f,%.3f,%.3f surface=%s\n",
                     d.object_class.c_str(), d.object_id.c_str(), d.confidence, d.position[0],

@@ -30,7 +30,8 @@ rooms:
 surfaces:
   - {name: coffee_table, room: living_room, center: [2, 2], size: [1.0, 0.6, 0.45]}
   - {name: shelf, room: kitchen, center: [6, 2], size: [0.8, 0.4, 1.2]}
-)", "tiny.yaml");
+)",
+                                                        "tiny.yaml");
   return core::ParseLayout(r);
 }
 
@@ -165,12 +166,9 @@ TEST(RosCodec, GoalStatesBecomeActionResults) {
   r = ActionResultFromGoalState(S(S::ABORTED, "no path"), 1.0);
   EXPECT_EQ(r.outcome, core::ActionOutcome::kFailed);
   EXPECT_EQ(r.reason, "move_base aborted: no path");
-  EXPECT_EQ(ActionResultFromGoalState(S(S::PREEMPTED), 1).outcome,
-            core::ActionOutcome::kPreempted);
-  EXPECT_EQ(ActionResultFromGoalState(S(S::RECALLED), 1).outcome,
-            core::ActionOutcome::kPreempted);
-  EXPECT_EQ(ActionResultFromGoalState(S(S::REJECTED), 1).outcome,
-            core::ActionOutcome::kRejected);
+  EXPECT_EQ(ActionResultFromGoalState(S(S::PREEMPTED), 1).outcome, core::ActionOutcome::kPreempted);
+  EXPECT_EQ(ActionResultFromGoalState(S(S::RECALLED), 1).outcome, core::ActionOutcome::kPreempted);
+  EXPECT_EQ(ActionResultFromGoalState(S(S::REJECTED), 1).outcome, core::ActionOutcome::kRejected);
   EXPECT_EQ(ActionResultFromGoalState(S(S::LOST), 1).outcome, core::ActionOutcome::kFailed);
   EXPECT_EQ(ActionResultFromGoalState(S(S::ACTIVE), 1).outcome, core::ActionOutcome::kRunning);
 }
@@ -259,7 +257,7 @@ TEST(RosCodec, SurfaceUnderADetection) {
   // coffee_table: footprint [1.5,2.5] x [1.7,2.3], top 0.45; shelf top 1.2.
   EXPECT_EQ(SurfaceUnder(h, {2.3, 2.1, 0.5}, 0.1, 0.4), "coffee_table");
   EXPECT_EQ(SurfaceUnder(h, {2.55, 2.1, 0.5}, 0.1, 0.4), "coffee_table");  // within margin
-  EXPECT_EQ(SurfaceUnder(h, {2.3, 2.1, 1.0}, 0.1, 0.4), "");  // 0.55 m above the top
+  EXPECT_EQ(SurfaceUnder(h, {2.3, 2.1, 1.0}, 0.1, 0.4), "");               // 0.55 m above the top
   EXPECT_EQ(SurfaceUnder(h, {6.0, 2.0, 1.25}, 0.1, 0.4), "shelf");
   EXPECT_EQ(SurfaceUnder(h, {5.0, 3.0, 0.5}, 0.1, 0.4), "");
 }
@@ -270,12 +268,11 @@ TEST(RosCodec, ObservationUsesTheMeasuredHeadAndFiltersWeakDetections) {
   robot.head_pan = 0.3;
   robot.head_tilt = -0.4;
   robot.head_height_m = 1.25;  // torso half lifted (from arm_lift_joint)
-  core::CameraConfig cam;  // forward 0.05 m
-  PerceptionConfig cfg;    // min_confidence 0.3
-  const core::Observation o =
-      MakeObservation(42, robot, cam, "coffee_table",
-                      {Det("apple", 0.95, {2.2, 2.0, 0.5}), Det("banana", 0.1, {2.0, 2.0, 0.5})},
-                      Tiny(), cfg);
+  core::CameraConfig cam;      // forward 0.05 m
+  PerceptionConfig cfg;        // min_confidence 0.3
+  const core::Observation o = MakeObservation(
+      42, robot, cam, "coffee_table",
+      {Det("apple", 0.95, {2.2, 2.0, 0.5}), Det("banana", 0.1, {2.0, 2.0, 0.5})}, Tiny(), cfg);
   EXPECT_EQ(o.command_id, 42);
   EXPECT_EQ(o.looked_at_surface, "coffee_table");
   // Camera: base + 0.05 m along yaw 90 deg, at the measured 1.25 m; yaw = base yaw + pan;

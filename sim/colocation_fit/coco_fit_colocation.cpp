@@ -31,8 +31,7 @@ int main(int argc, char** argv) {
   namespace gen = coco::generator;
   namespace est = coco::estimator;
   CLI::App app{"coco_fit_colocation: fit sim' of the co-location model on training households"};
-  std::string housekeep, splits, source = "name", out, csv,
-                                 layouts_s;
+  std::string housekeep, splits, source = "name", out, csv, layouts_s;
   int households = 100, eval_households = 50, bins = 50;
   uint64_t seed = 20261216;
   bool exclude_spread = false;
@@ -152,10 +151,11 @@ int main(int argc, char** argv) {
                   est::SameSurfaceAuc(pairs), held.size(), est::SameSurfaceAuc(held), top_val.top,
                   top_val.all, m.Surface(top_raw), m.Room(top_raw), m.surface.back(),
                   m.room.back());
-    std::cout << "| source | fit pairs | fit AUC | val pairs | val AUC | val P(same surface), "
-                 "top decile | all pairs | sim' surface at the top decile | sim' room there | "
-                 "max sim' surface | max sim' room |\n|---|---|---|---|---|---|---|---|---|---|---|\n"
-              << row;
+    std::cout
+        << "| source | fit pairs | fit AUC | val pairs | val AUC | val P(same surface), "
+           "top decile | all pairs | sim' surface at the top decile | sim' room there | "
+           "max sim' surface | max sim' room |\n|---|---|---|---|---|---|---|---|---|---|---|\n"
+        << row;
     if (!out.empty()) {
       std::ostringstream hdr;
       hdr << "Calibrated co-location map (estimator.similarity_transform: calibrated), fitted by\n"

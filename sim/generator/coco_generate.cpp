@@ -5,8 +5,8 @@
 //                 [--splits ../shared/housekeep/splits.yaml]
 #include <CLI/CLI.hpp>
 
-#include "coco/core/cli.h"
 #include <spdlog/spdlog.h>
+#include "coco/core/cli.h"
 
 #include <iostream>
 
@@ -41,8 +41,8 @@ int main(int argc, char** argv) {
     if (!splits.empty()) cfg.splits_yaml = splits;
     const auto spec = coco::generator::LayoutSpec::Parse(layout);
     const auto data = coco::generator::LoadGeneratorData(cfg);
-    const auto h = coco::generator::Generate(data.model, data.Splits(), cfg, spec, seed,
-                                             adversarial);
+    const auto h =
+        coco::generator::Generate(data.model, data.Splits(), cfg, spec, seed, adversarial);
     coco::core::SaveLayout(h, out);
     spdlog::info("wrote {} ({} rooms, {} surfaces, {} obstacles, {} objects; task {} -> {})", out,
                  h.rooms.size(), h.surfaces.size(), h.obstacles.size(), h.objects.size(),

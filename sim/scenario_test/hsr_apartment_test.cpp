@@ -56,7 +56,8 @@ TEST(HsrApartment, AppleHiddenFromTheDoorwaySideVisibleFromTheFarSide) {
   sim.set_state(s);
   auto r = sim.Execute(LookAt(cam, s.base, table_top));
   ASSERT_TRUE(r.observation.has_value());
-  EXPECT_EQ(r.result.outcome, core::ActionOutcome::kSucceeded) << r.result.reason;  // a look, even if a miss
+  EXPECT_EQ(r.result.outcome, core::ActionOutcome::kSucceeded)
+      << r.result.reason;  // a look, even if a miss
   EXPECT_FALSE(Detected(*r.observation, "apple"));
   EXPECT_TRUE(Detected(*r.observation, "banana"));
   EXPECT_TRUE(Detected(*r.observation, "cereal_box"));

@@ -57,7 +57,8 @@ TEST(ActionTable, ADummyRowIsAcceptedOrRejectedByTheCodecThePlannerAndTheNarrato
     EXPECT_EQ(static_cast<int>(back.kind), kWave);
   } catch (const transport::InvalidMessage& e) {
     codec = false;
-    EXPECT_NE(std::string(e.what()).find("kind has unknown value 6"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("kind has unknown value 6"), std::string::npos)
+        << e.what();
   }
 
   bool extraction = true;
@@ -74,8 +75,9 @@ TEST(ActionTable, ADummyRowIsAcceptedOrRejectedByTheCodecThePlannerAndTheNarrato
 
   // The planner's domain check: the repository domain plus a PDDL action "wave".
   std::string text = Slurp(std::string(COCO_SOURCE_DIR) + "/config/pddl/domain.pddl");
-  text = text.substr(0, text.rfind(')')) +
-         "(:action wave :parameters (?o) :precondition (and (IsItem ?o)) :effect (and (Found ?o))))";
+  text =
+      text.substr(0, text.rfind(')')) +
+      "(:action wave :parameters (?o) :precondition (and (IsItem ?o)) :effect (and (Found ?o))))";
   bool domain = true;
   try {
     planner::CheckDomainActions(planner::ParseDomain(text, "domain+wave.pddl"));

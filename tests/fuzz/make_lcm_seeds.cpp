@@ -14,7 +14,8 @@ template <class Msg>
 void Write(const std::string& dir, const std::string& name, const Msg& m) {
   std::vector<char> buf(m.getEncodedSize());
   m.encode(buf.data(), 0, static_cast<int>(buf.size()));
-  std::ofstream(dir + "/" + name, std::ios::binary).write(buf.data(), static_cast<std::streamsize>(buf.size()));
+  std::ofstream(dir + "/" + name, std::ios::binary)
+      .write(buf.data(), static_cast<std::streamsize>(buf.size()));
 }
 
 int main(int argc, char** argv) {
@@ -29,7 +30,8 @@ object_classes: [apple]
 rooms: [{name: kitchen, min: [0, 0], max: [4, 4]}]
 surfaces: [{name: table, room: kitchen, center: [2, 2], size: [1, 1, 0.7]}]
 walls: [{from: [0, 0], to: [4, 0]}]
-)", "seed.yaml");
+)",
+                                                        "seed.yaml");
   const core::Household h = core::ParseLayout(r);
   Write(dir, "world", transport::EncodeWorld(h, 1));
   core::RobotState rs;

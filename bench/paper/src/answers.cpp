@@ -15,7 +15,7 @@ namespace {
 // surface of the task object (one-hot; the estimator then applies prior_floor). Every other
 // query (similarity, toggle, LGBU) goes to the gateway as for the other methods.
 coco::stack::AnswerFn OracleAnswers(const coco::core::Household& truth,
-                                       coco::stack::AnswerFn inner) {
+                                    coco::stack::AnswerFn inner) {
   return [truth, inner](const coco::estimator::LlmQuery& q, std::string* fallback) {
     using coco::estimator::QueryKind;
     if (q.kind != QueryKind::kPriorRoom && q.kind != QueryKind::kPriorSurface)
@@ -29,9 +29,11 @@ coco::stack::AnswerFn OracleAnswers(const coco::core::Household& truth,
     if (!obj) throw std::runtime_error("oracle: no object '" + q.object + "' in the ground truth");
     const int s = truth.SurfaceIndex(obj->surface);
     const int idx = q.kind == QueryKind::kPriorRoom ? truth.RoomOfSurface(s) : s;
-    const size_t expect = q.kind == QueryKind::kPriorRoom ? truth.rooms.size() : truth.surfaces.size();
+    const size_t expect =
+        q.kind == QueryKind::kPriorRoom ? truth.rooms.size() : truth.surfaces.size();
     if (s < 0 || idx < 0 || q.options.size() != expect)
-      throw std::logic_error("oracle: options of the prior query do not follow the household order");
+      throw std::logic_error(
+          "oracle: options of the prior query do not follow the household order");
     coco::estimator::LlmAnswer a;
     a.distribution.assign(q.options.size(), 0.0);
     a.distribution[idx] = 1.0;
@@ -47,12 +49,13 @@ coco::stack::AnswerFn OracleAnswers(const coco::core::Household& truth,
 // the annotations alone (PlacementModel::AnnotationSimilarity), so the co-location mechanism is
 // measured apart from the embedding model's quality.
 coco::stack::AnswerFn HumanPriorAnswers(const coco::generator::PlacementModel* model,
-                                           const coco::generator::ObjectSplits* splits,
-                                           const coco::generator::GeneratorConfig& gcfg,
-                                           const coco::core::Household& truth,
-                                           bool annotation_similarity, bool room_from_surfaces,
-                                           coco::stack::AnswerFn inner) {
-  if (!model) throw std::invalid_argument("human_prior needs the Housekeep model: give --housekeep");
+                                        const coco::generator::ObjectSplits* splits,
+                                        const coco::generator::GeneratorConfig& gcfg,
+                                        const coco::core::Household& truth,
+                                        bool annotation_similarity, bool room_from_surfaces,
+                                        coco::stack::AnswerFn inner) {
+  if (!model)
+    throw std::invalid_argument("human_prior needs the Housekeep model: give --housekeep");
   return [model, splits, gcfg, truth, annotation_similarity, room_from_surfaces, inner](
              const coco::estimator::LlmQuery& q, std::string* fallback) {
     using coco::estimator::QueryKind;
@@ -63,7 +66,8 @@ coco::stack::AnswerFn HumanPriorAnswers(const coco::generator::PlacementModel* m
     }
     if (q.kind != QueryKind::kPriorRoom && q.kind != QueryKind::kPriorSurface)
       return inner(q, fallback);
-    std::vector<double> p = coco::generator::TargetPosterior(*model, gcfg, truth, q.object, false, splits);
+    std::vector<double> p =
+        coco::generator::TargetPosterior(*model, gcfg, truth, q.object, false, splits);
     double total = 0.0;
     for (double x : p) total += x;
     if (!(total > 0.0)) {  // implausible everywhere (not placeable): uniform
@@ -99,9 +103,10 @@ coco::stack::AnswerFn HumanPriorAnswers(const coco::generator::PlacementModel* m
 // surfaces one block per room, each with mass 1 / rooms, as the gateway then asks per room).
 // The stand-in model server at quality 1 gives the same answers through the real protocol.
 coco::stack::AnswerFn HumanAnswers(const coco::generator::PlacementModel* model,
-                                      const coco::core::Household& truth,
-                                      coco::stack::AnswerFn inner) {
-  if (!model) throw std::invalid_argument("human_answers needs the Housekeep model: give --housekeep");
+                                   const coco::core::Household& truth,
+                                   coco::stack::AnswerFn inner) {
+  if (!model)
+    throw std::invalid_argument("human_answers needs the Housekeep model: give --housekeep");
   return [model, truth, inner](const coco::estimator::LlmQuery& q, std::string* fallback) {
     using coco::estimator::QueryKind;
     if (q.kind != QueryKind::kPriorRoom && q.kind != QueryKind::kPriorSurface)
@@ -110,8 +115,9 @@ coco::stack::AnswerFn HumanAnswers(const coco::generator::PlacementModel* model,
     if (q.kind == QueryKind::kPriorRoom) {
       std::vector<std::string> types;
       for (const auto& r : truth.rooms) types.push_back(r.type.empty() ? r.name : r.type);
-      a.distribution = model->Known(q.object) ? model->RoomTypeDistribution(q.object, types)
-                                              : std::vector<double>(types.size(), 1.0 / types.size());
+      a.distribution = model->Known(q.object)
+                           ? model->RoomTypeDistribution(q.object, types)
+                           : std::vector<double>(types.size(), 1.0 / types.size());
     } else {
       const int R = static_cast<int>(truth.rooms.size());
       const int S = static_cast<int>(truth.surfaces.size());
@@ -124,7 +130,8 @@ coco::stack::AnswerFn HumanAnswers(const coco::generator::PlacementModel* model,
           const int sr = truth.RoomOfSurface(s);
           if (per_room && sr != r) continue;
           group.push_back(s);
-          const std::string& type = truth.rooms[sr].type.empty() ? truth.rooms[sr].name : truth.rooms[sr].type;
+          const std::string& type =
+              truth.rooms[sr].type.empty() ? truth.rooms[sr].name : truth.rooms[sr].type;
           const auto* e = model->Find(type, truth.surfaces[s].type, q.object);
           sum += a.distribution[s] = e ? e->weight : 0.0;  // dropped: weight 0
         }
@@ -145,11 +152,11 @@ coco::stack::AnswerFn HumanAnswers(const coco::generator::PlacementModel* model,
 // Who answers a method's LLM queries: the gateway, with the references' priors (and
 // human_comodel's similarity) answered by this tool.
 coco::stack::AnswerFn AnswersFor(const std::string& method, const coco::core::Household& truth,
-                                    coco::llm::Gateway* gateway,
-                                    const coco::generator::PlacementModel* model,
-                                    const coco::generator::ObjectSplits* splits,
-                                    const coco::generator::GeneratorConfig& gcfg,
-                                    bool room_from_surfaces, std::shared_ptr<bool> asked_model) {
+                                 coco::llm::Gateway* gateway,
+                                 const coco::generator::PlacementModel* model,
+                                 const coco::generator::ObjectSplits* splits,
+                                 const coco::generator::GeneratorConfig& gcfg,
+                                 bool room_from_surfaces, std::shared_ptr<bool> asked_model) {
   coco::stack::AnswerFn answers = coco::stack::GatewayAnswers(gateway);
   if (asked_model) {
     // The questions the completions model answers (similarity is the embedding model's).

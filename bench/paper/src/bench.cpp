@@ -58,9 +58,7 @@ std::string DisplayName(const std::string& method) {
   return at == std::string::npos ? name : name + " [" + method.substr(at + 1) + "]";
 }
 
-bool IsStandinLlm(const std::string& llm) {
-  return llm.rfind("annotator-standin", 0) == 0;
-}
+bool IsStandinLlm(const std::string& llm) { return llm.rfind("annotator-standin", 0) == 0; }
 
 std::set<std::string> ReferenceLabels(const std::vector<EpisodeRow>& rows) {
   std::set<std::string> refs;
@@ -158,7 +156,8 @@ std::string VersusBaselineTable(const Samples& s, const std::vector<std::string>
       const MeanCi d = PairedDifference(lit->second.at(m), lit->second.at("baseline"));
       // A difference below the table's resolution (identical episodes whose planning wall
       // times differ by milliseconds) is not called slower or faster.
-      const bool ci = std::isfinite(d.half_width) && std::abs(d.mean) >= 0.5 * std::pow(10.0, -digits);
+      const bool ci =
+          std::isfinite(d.half_width) && std::abs(d.mean) >= 0.5 * std::pow(10.0, -digits);
       o << " " << Fmt(d.mean, digits) << " ± " << Fmt(d.half_width, digits)
         << (ci && d.mean - d.half_width > 0.0 ? " slower" : "")
         << (ci && d.mean + d.half_width < 0.0 ? " faster" : "") << " |";
@@ -169,8 +168,8 @@ std::string VersusBaselineTable(const Samples& s, const std::vector<std::string>
 }
 
 std::string PairedTable(const Samples& s, const std::vector<std::string>& layouts,
-                        const std::vector<std::string>& methods,
-                        const std::set<std::string>& refs, int digits) {
+                        const std::vector<std::string>& methods, const std::set<std::string>& refs,
+                        int digits) {
   std::ostringstream o;
   LayoutHeader(layouts, &o);
   // The best method is chosen among the paper's six methods as they are (no @variant:
@@ -215,8 +214,8 @@ std::string PairedTable(const Samples& s, const std::vector<std::string>& layout
 }
 
 std::string MeansTable(const Samples& s, const std::vector<std::string>& layouts,
-                       const std::vector<std::string>& methods,
-                       const std::set<std::string>& refs, int digits) {
+                       const std::vector<std::string>& methods, const std::set<std::string>& refs,
+                       int digits) {
   std::ostringstream o;
   LayoutHeader(layouts, &o);
   for (const auto& m : methods) {
@@ -250,8 +249,11 @@ std::string SummaryMarkdown(const std::vector<EpisodeRow>& rows,
   o << "# CoCo-TAMP benchmark summary\n\n";
   o << rows.size() << " episodes" << (adversarial ? " (adversarial placements)" : "")
     << ". Each cell: mean ± 95% confidence interval (Student t) of the paired difference to "
-       "the best method (lowest mean among the paper's six; Oracle is a reference) of that layout, over the households both ran; 0 marks "
-       "the best method; * marks mean - CI > 0 (the best method is statistically superior) for a mean that shows at the table's precision. Time = planning_s (wall) + execution_s (simulated).\n\n";
+       "the best method (lowest mean among the paper's six; Oracle is a reference) of that layout, "
+       "over the households both ran; 0 marks "
+       "the best method; * marks mean - CI > 0 (the best method is statistically superior) for a "
+       "mean that shows at the table's precision. Time = planning_s (wall) + execution_s "
+       "(simulated).\n\n";
   o << "## Table II: cumulative planning and execution time [s] relative to the best method\n\n"
     << PairedTable(time, layouts, methods, refs, 1) << "\n";
   o << "## Table III: number of replans relative to the best method\n\n"
@@ -286,7 +288,8 @@ std::string SummaryMarkdown(const std::vector<EpisodeRow>& rows,
   o << "## Mean replans (mean ± 95% CI of the mean)\n\n"
     << MeansTable(replans, layouts, methods, refs, 2) << "\n";
 
-  o << "## Success and LLM fallbacks\n\n| layout | method | episodes | success | fallback replies |\n"
+  o << "## Success and LLM fallbacks\n\n| layout | method | episodes | success | fallback replies "
+       "|\n"
        "|---|---|---|---|---|\n";
   for (const auto& l : layouts)
     for (const auto& m : methods) {
@@ -297,8 +300,9 @@ std::string SummaryMarkdown(const std::vector<EpisodeRow>& rows,
           ok += r.success ? 1 : 0;
           fb += r.fallbacks;
         }
-      if (n) o << "| " << l << " | " << TableName(m, refs) << " | " << n << " | " << ok << " | " << fb
-               << " |\n";
+      if (n)
+        o << "| " << l << " | " << TableName(m, refs) << " | " << n << " | " << ok << " | " << fb
+          << " |\n";
     }
   return o.str();
 }
@@ -353,9 +357,10 @@ std::string SummaryCsv(const std::vector<EpisodeRow>& rows_in,
       for (const auto& kv : tl->second.at(m)) t.push_back(kv.second);
       for (const auto& kv : replans.at(l).at(m)) rp.push_back(kv.second);
       const MeanCi ct = MeanWithCi(t), cr = MeanWithCi(rp);
-      o << l << "," << m << "," << DisplayName(m) << "," << (refs.count(m) || IsReference(m) ? 1 : 0) << ","
-        << ct.n << "," << ok << "," << fb << "," << num(ct.mean) << "," << num(ct.half_width) << ","
-        << num(cr.mean) << "," << num(cr.half_width) << ",";
+      o << l << "," << m << "," << DisplayName(m) << ","
+        << (refs.count(m) || IsReference(m) ? 1 : 0) << "," << ct.n << "," << ok << "," << fb << ","
+        << num(ct.mean) << "," << num(ct.half_width) << "," << num(cr.mean) << ","
+        << num(cr.half_width) << ",";
       if (m != "baseline" && tl->second.count("baseline")) {
         const MeanCi dt = PairedDifference(tl->second.at(m), tl->second.at("baseline"));
         const MeanCi dr = PairedDifference(replans.at(l).at(m), replans.at(l).at("baseline"));
@@ -392,8 +397,9 @@ std::string PairedCsv(const std::vector<EpisodeRow>& rows, const std::vector<std
         for (const auto& m : methods) {
           if (m == ref || !lit->second.count(m)) continue;
           const MeanCi d = PairedDifference(lit->second.at(m), lit->second.at(ref));
-          o << l << "," << ref << "," << m << "," << (metric == Metric::kTime ? "time_s" : "replans")
-            << "," << d.n << "," << num(d.mean) << "," << num(d.half_width) << "\n";
+          o << l << "," << ref << "," << m << ","
+            << (metric == Metric::kTime ? "time_s" : "replans") << "," << d.n << "," << num(d.mean)
+            << "," << num(d.half_width) << "\n";
         }
       }
     }

@@ -20,8 +20,8 @@ constexpr size_t kFieldsV1 = 10, kFields = 16;
 }  // namespace
 
 const std::string& CsvHeader() {
-  static const std::string h = std::string(kHeaderV1) +
-                               ",llm,task_index,memory,target,target_known,moves_before_found";
+  static const std::string h =
+      std::string(kHeaderV1) + ",llm,task_index,memory,target,target_known,moves_before_found";
   return h;
 }
 
@@ -123,8 +123,10 @@ EpisodeWriter::EpisodeWriter(const std::string& path) {
       need_header = content.empty();
       const std::string first = content.substr(0, content.find('\n'));
       if (!need_header && first != CsvHeader())
-        throw std::runtime_error(path + ":1: header is '" + first + "' (an earlier version's?), "
-                                 "expected '" + CsvHeader() + "': write to a new --out folder");
+        throw std::runtime_error(path + ":1: header is '" + first +
+                                 "' (an earlier version's?), "
+                                 "expected '" +
+                                 CsvHeader() + "': write to a new --out folder");
     }
   }
   out_.open(path, std::ios::app);
@@ -138,6 +140,5 @@ void EpisodeWriter::Append(const EpisodeRow& r) {
   out_ << ToCsvLine(r) << '\n';
   out_.flush();
 }
-
 
 }  // namespace coco::bench

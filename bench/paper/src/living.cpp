@@ -43,8 +43,9 @@ namespace {
 
 // Object k of `objects` put down again by a person: a surface from the generator's placement
 // distribution for its class (uniform with --adversarial), a clear spot on it.
-core::ObjectPlacement PutDown(const core::Household& h, const std::vector<core::ObjectPlacement>& objects,
-                              size_t k, const generator::PlacementModel& model,
+core::ObjectPlacement PutDown(const core::Household& h,
+                              const std::vector<core::ObjectPlacement>& objects, size_t k,
+                              const generator::PlacementModel& model,
                               const generator::GeneratorConfig& gcfg, bool adversarial,
                               core::Rng& rng) {
   const core::ObjectPlacement& obj = objects[k];
@@ -71,8 +72,8 @@ std::set<std::string> MovePeople(sim::Simulator* sim, const generator::Placement
   std::vector<core::ObjectPlacement> objects = h.objects;
   for (size_t k = 0; k < objects.size(); ++k) {
     if (objects[k].name == held) continue;
-    core::Rng rng(core::DeriveSeed(seed, "living:move:" + std::to_string(task_index) + ":" +
-                                             objects[k].name));
+    core::Rng rng(core::DeriveSeed(
+        seed, "living:move:" + std::to_string(task_index) + ":" + objects[k].name));
     if (generator::Uniform01(rng) >= o.move_prob) continue;
     objects[k] = PutDown(h, objects, k, model, gcfg, o.adversarial, rng);
     moved.insert(objects[k].cls);
@@ -100,9 +101,10 @@ int KeepFindable(sim::Simulator* sim, const std::string& target,
         PutDown(sim->truth(), objects, static_cast<size_t>(k), model, gcfg, o.adversarial, rng);
     sim->SetObjects(std::move(objects));
   }
-  spdlog::warn("living: task {}: '{}' is hidden from every view after {} placements; the task "
-               "runs as it is",
-               task_index, target, kFindableAttempts);
+  spdlog::warn(
+      "living: task {}: '{}' is hidden from every view after {} placements; the task "
+      "runs as it is",
+      task_index, target, kFindableAttempts);
   return -1;
 }
 
@@ -114,8 +116,8 @@ std::vector<EpisodeRow> RunHousehold(const core::Household& truth, const stack::
                                      const generator::GeneratorConfig& gcfg,
                                      const BenchSettings* bench) {
   if (static_cast<int>(targets.size()) != living.tasks)
-    throw std::invalid_argument("RunHousehold: " + std::to_string(targets.size()) + " targets for " +
-                                std::to_string(living.tasks) + " tasks");
+    throw std::invalid_argument("RunHousehold: " + std::to_string(targets.size()) +
+                                " targets for " + std::to_string(living.tasks) + " tasks");
   const stack::StackConfig cfg = JobConfig(base, job, bench);
   stack::HouseholdRun run(truth, cfg, RunsAs(job.method));
   sim::Simulator& sim = run.simulator();
@@ -151,10 +153,10 @@ std::vector<EpisodeRow> RunHousehold(const core::Household& truth, const stack::
     opt.replan_limit = replan_limit;
     auto fallbacks = std::make_shared<int>(0);
     auto asked = std::make_shared<bool>(false);
-    const stack::AnswerFn answers = CountedAnswers(
-        AnswersFor(job.method, now, gateway, &model, splits, gcfg, cfg.prior.room_from_surfaces,
-                   asked),
-        fallbacks);
+    const stack::AnswerFn answers =
+        CountedAnswers(AnswersFor(job.method, now, gateway, &model, splits, gcfg,
+                                  cfg.prior.room_from_surfaces, asked),
+                       fallbacks);
     const stack::InProcessResult res = run.RunTask(opt, answers);
     EpisodeRow r = RowOf(job, cfg, res, *fallbacks, *asked);
     r.task_index = t;

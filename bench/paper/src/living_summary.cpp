@@ -28,7 +28,8 @@ std::string Fixed(double v, int digits) {
 }
 
 // (layout, method, memory, task) -> household seed -> row.
-using Cells = std::map<std::tuple<std::string, std::string, bool, int>, std::map<uint64_t, const EpisodeRow*>>;
+using Cells = std::map<std::tuple<std::string, std::string, bool, int>,
+                       std::map<uint64_t, const EpisodeRow*>>;
 
 Cells Index(const std::vector<EpisodeRow>& rows) {
   Cells c;
@@ -43,8 +44,8 @@ int MaxTask(const std::vector<EpisodeRow>& rows) {
 }
 
 // Per household the mean time over tasks [from, to] (households that ran all of them).
-std::map<uint64_t, double> HouseholdMeans(const Cells& c, const std::string& l, const std::string& m,
-                                          bool mem, int from, int to) {
+std::map<uint64_t, double> HouseholdMeans(const Cells& c, const std::string& l,
+                                          const std::string& m, bool mem, int from, int to) {
   std::map<uint64_t, double> sum;
   std::map<uint64_t, int> n;
   for (int t = from; t <= to; ++t) {
@@ -62,7 +63,7 @@ std::map<uint64_t, double> HouseholdMeans(const Cells& c, const std::string& l, 
 }
 
 struct Paired {
-  MeanCi off, on, diff;  ///< diff = on - off per household
+  MeanCi off, on, diff;                                         ///< diff = on - off per household
   double reduction = std::numeric_limits<double>::quiet_NaN();  ///< 1 - mean on / mean off
 };
 
@@ -107,7 +108,8 @@ std::string LivingCsv(const std::vector<EpisodeRow>& rows, const std::vector<std
   std::ostringstream o;
   o << "layout,method,display_name,reference,memory,tasks,n,successes,time_mean_s,time_ci_s,"
        "replans_mean,detects_mean,moves_before_found_mean,no_memory_time_mean_s,"
-       "diff_vs_no_memory_mean_s,diff_vs_no_memory_ci_s,reduction_vs_no_memory,oracle_time_mean_s\n";
+       "diff_vs_no_memory_mean_s,diff_vs_no_memory_ci_s,reduction_vs_no_memory,oracle_time_mean_"
+       "s\n";
   for (const auto& l : layouts)
     for (const auto& m : methods)
       for (const bool mem : {false, true}) {
@@ -179,7 +181,8 @@ std::string LivingMarkdown(const std::vector<EpisodeRow>& rows,
       const Paired p = Compare(off, on);
       std::vector<double> ov;
       for (const auto& kv : HouseholdMeans(c, l, "oracle", false, late, K)) ov.push_back(kv.second);
-      const double oracle = ov.empty() ? std::numeric_limits<double>::quiet_NaN() : MeanWithCi(ov).mean;
+      const double oracle =
+          ov.empty() ? std::numeric_limits<double>::quiet_NaN() : MeanWithCi(ov).mean;
       int ok_off = 0, ok_on = 0, n = 0;
       for (int t = late; t <= K; ++t)
         for (const bool mem : {false, true}) {
@@ -190,15 +193,17 @@ std::string LivingMarkdown(const std::vector<EpisodeRow>& rows,
             n += mem ? 0 : 1;
           }
         }
-      const bool sig = std::isfinite(p.diff.half_width) && std::abs(p.diff.mean) > p.diff.half_width;
+      const bool sig =
+          std::isfinite(p.diff.half_width) && std::abs(p.diff.mean) > p.diff.half_width;
       o << "| " << l << " | " << DisplayName(m) << (refs.count(m) ? " (reference)" : "") << " | "
-        << Fixed(p.off.mean, 1) << " ± " << Fixed(p.off.half_width, 1) << " | " << Fixed(p.on.mean, 1)
-        << " ± " << Fixed(p.on.half_width, 1) << " | " << Fixed(p.diff.mean, 1) << " ± "
-        << Fixed(p.diff.half_width, 1) << (sig ? (p.diff.mean < 0 ? " faster" : " slower") : "")
-        << " | " << Fixed(100.0 * p.reduction, 1) << " % ± "
+        << Fixed(p.off.mean, 1) << " ± " << Fixed(p.off.half_width, 1) << " | "
+        << Fixed(p.on.mean, 1) << " ± " << Fixed(p.on.half_width, 1) << " | "
+        << Fixed(p.diff.mean, 1) << " ± " << Fixed(p.diff.half_width, 1)
+        << (sig ? (p.diff.mean < 0 ? " faster" : " slower") : "") << " | "
+        << Fixed(100.0 * p.reduction, 1) << " % ± "
         << Fixed(100.0 * p.diff.half_width / p.off.mean, 1) << " | " << Fixed(oracle, 1) << " | "
-        << (std::isfinite(p.on.mean / oracle) ? Fixed(p.on.mean / oracle, 2) + "x" : "n/a")
-        << " | " << ok_off << " / " << ok_on << " of " << n << " |\n";
+        << (std::isfinite(p.on.mean / oracle) ? Fixed(p.on.mean / oracle, 2) + "x" : "n/a") << " | "
+        << ok_off << " / " << ok_on << " of " << n << " |\n";
     }
   o << "\n## Mean time per task index [s]\n\n";
   for (const auto& l : layouts) {
@@ -232,8 +237,9 @@ std::string LivingMarkdown(const std::vector<EpisodeRow>& rows,
           ++n;
           direct += r.success && r.moves_before_found <= 1 && r.detects <= 1;
         }
-      if (n) o << "| " << l << " | " << DisplayName(m) << " | " << n << " | " << direct << " | "
-               << Fixed(100.0 * direct / n, 1) << " % |\n";
+      if (n)
+        o << "| " << l << " | " << DisplayName(m) << " | " << n << " | " << direct << " | "
+          << Fixed(100.0 * direct / n, 1) << " % |\n";
     }
   return o.str();
 }

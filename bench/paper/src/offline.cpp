@@ -19,9 +19,9 @@ namespace coco::bench {
 // an idealised search (perfect looks, surfaces in belief order, ties broken at random) needs.
 // Fast enough to choose a prior on val households before running the benchmark.
 int PriorRanks(const coco::stack::StackConfig& cfg, const coco::generator::GeneratorData& data,
-               const coco::generator::GeneratorConfig& gcfg, const std::vector<std::string>& layouts,
-               const std::vector<std::string>& methods, int problems, uint64_t seed,
-               bool adversarial, int64_t max_fallbacks) {
+               const coco::generator::GeneratorConfig& gcfg,
+               const std::vector<std::string>& layouts, const std::vector<std::string>& methods,
+               int problems, uint64_t seed, bool adversarial, int64_t max_fallbacks) {
   coco::llm::Gateway gateway(cfg.llm);
   struct Acc {
     double rank = 0, uniform = 0;
@@ -39,7 +39,7 @@ int PriorRanks(const coco::stack::StackConfig& cfg, const coco::generator::Gener
       for (const auto& m : methods) {
         const auto spec = coco::estimator::ParseMethod(RunsAs(m));
         const auto answers = AnswersFor(m, truth, &gateway, &data.model, data.Splits(), gcfg,
-                                      cfg.prior.room_from_surfaces);
+                                        cfg.prior.room_from_surfaces);
         coco::estimator::SemanticInputs in;
         for (const auto& q : coco::estimator::RequiredQueries(known, {target}, spec))
           if (q.kind == coco::estimator::QueryKind::kPriorRoom ||
@@ -53,7 +53,8 @@ int PriorRanks(const coco::stack::StackConfig& cfg, const coco::generator::Gener
         est.Initialize({target}, in);
         const auto b = est.Export().objects.at(0);
         std::vector<double> joint(known.surfaces.size());
-        for (size_t s = 0; s < joint.size(); ++s) joint[s] = b.SurfaceJoint(known, static_cast<int>(s));
+        for (size_t s = 0; s < joint.size(); ++s)
+          joint[s] = b.SurfaceJoint(known, static_cast<int>(s));
         Acc& a = acc[m][l];
         a.rank += coco::housekeep::SearchLooks(joint, t, 0.5);
         a.uniform += 0.5 * (static_cast<double>(known.surfaces.size()) + 1.0);
@@ -98,8 +99,7 @@ int PriorRanks(const coco::stack::StackConfig& cfg, const coco::generator::Gener
 // household the model's answers to the estimator's own room and surface questions, the train
 // split's base rate over the same options, and the true room (room level) and the true
 // surface among its room's surfaces (surface level: the estimator keeps bel(x_s | x_r)).
-int FitCalibration(const coco::stack::StackConfig& cfg,
-                   const coco::generator::GeneratorData& data,
+int FitCalibration(const coco::stack::StackConfig& cfg, const coco::generator::GeneratorData& data,
                    const coco::generator::GeneratorConfig& gcfg,
                    const std::vector<std::string>& layouts, int problems, uint64_t seed,
                    const std::string& out, const std::string& command) {
@@ -123,8 +123,8 @@ int FitCalibration(const coco::stack::StackConfig& cfg,
   for (const auto& l : layouts) {
     for (int i = 0; i < problems; ++i) {
       const uint64_t hs = coco::core::DeriveSeed(seed, l + ":" + std::to_string(i));
-      const auto truth = coco::generator::Generate(data.model, data.Splits(), gcfg,
-                                                   coco::generator::LayoutSpec::Parse(l), hs, false);
+      const auto truth = coco::generator::Generate(
+          data.model, data.Splits(), gcfg, coco::generator::LayoutSpec::Parse(l), hs, false);
       const auto known = truth.KnownLayout();
       const std::string target = truth.task.target;
       Household h;
@@ -135,8 +135,9 @@ int FitCalibration(const coco::stack::StackConfig& cfg,
       for (const auto& q : coco::estimator::RequiredQueries(known, {target}, spec)) {
         const bool room = q.kind == coco::estimator::QueryKind::kPriorRoom;
         if (!room && q.kind != coco::estimator::QueryKind::kPriorSurface) continue;
-        const coco::llm::Reply r = gw.ModelPrior(
-            room ? coco::llm::PriorKind::kRoom : coco::llm::PriorKind::kSurface, q.object, q.options);
+        const coco::llm::Reply r =
+            gw.ModelPrior(room ? coco::llm::PriorKind::kRoom : coco::llm::PriorKind::kSurface,
+                          q.object, q.options);
         if (r.status == coco::llm::ReplyStatus::kError)
           throw std::runtime_error("--fit-calibration: " + q.object + ": " + r.reason);
         if (!r.ok() && fallbacks++ == 0) first_fallback = q.object + ": " + r.reason;
@@ -169,8 +170,8 @@ int FitCalibration(const coco::stack::StackConfig& cfg,
   const coco::llm::LevelFit fs = coco::llm::FitLevel(surfaces, mc.prob_floor);
   std::vector<coco::llm::CalibrationItem> rooms;
   for (const Household& h : hh) {
-    coco::llm::CalibrationItem it{h.room_model, h.room_base,
-                                  std::vector<double>(h.room_model.size(), 0.0), {}};
+    coco::llm::CalibrationItem it{
+        h.room_model, h.room_base, std::vector<double>(h.room_model.size(), 0.0), {}};
     it.reference[h.true_room] = 1.0;
     if (from_surfaces) {
       const std::vector<double> p = fs.cal.Apply(h.surface_model, h.surface_base, mc.prob_floor);

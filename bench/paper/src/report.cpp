@@ -90,14 +90,17 @@ void WriteSummary(const std::string& out, const std::vector<EpisodeRow>& rows,
     std::vector<EpisodeRow> first;
     for (const auto& r : rows)
       if (r.task_index == 1 && !r.memory) first.push_back(r);
-    coco::core::WriteFileAtomic(out + "/summary.csv", coco::bench::SummaryCsv(first, layouts, methods));
-    coco::core::WriteFileAtomic(out + "/paired.csv", coco::bench::PairedCsv(first, layouts, methods));
+    coco::core::WriteFileAtomic(out + "/summary.csv",
+                                coco::bench::SummaryCsv(first, layouts, methods));
+    coco::core::WriteFileAtomic(out + "/paired.csv",
+                                coco::bench::PairedCsv(first, layouts, methods));
     coco::core::WriteFileAtomic(out + "/summary.md",
                                 coco::bench::SummaryMarkdown(first, layouts, methods, adversarial));
     if (figures) RunPlots(out, adversarial, true);
     return;
   }
-  coco::core::WriteFileAtomic(out + "/summary.csv", coco::bench::SummaryCsv(rows, layouts, methods));
+  coco::core::WriteFileAtomic(out + "/summary.csv",
+                              coco::bench::SummaryCsv(rows, layouts, methods));
   coco::core::WriteFileAtomic(out + "/paired.csv", coco::bench::PairedCsv(rows, layouts, methods));
   coco::core::WriteFileAtomic(out + "/summary.md",
                               coco::bench::SummaryMarkdown(rows, layouts, methods, adversarial));

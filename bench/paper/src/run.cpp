@@ -15,8 +15,8 @@ namespace coco::bench {
 
 const std::vector<std::string> kAllLayouts = {"4r8s", "4r16s", "6r12s", "6r24s", "8r16s", "8r32s"};
 const std::vector<std::string> kAllMethods = {
-    "baseline", "comodel",   "mcqa",   "mcqa_comodel", "lgbu",
-    "mcqa_lgbu", "oracle", "human_prior", "human_comodel", "human_answers"};
+    "baseline",  "comodel", "mcqa",        "mcqa_comodel",  "lgbu",
+    "mcqa_lgbu", "oracle",  "human_prior", "human_comodel", "human_answers"};
 
 std::string RunsAs(const std::string& method) {
   if (method == "oracle" || method == "human_prior" || method == "human_answers") return "mcqa";
@@ -50,26 +50,27 @@ stack::StackConfig JobConfig(const stack::StackConfig& base, const Job& job,
 }
 
 stack::AnswerFn CountedAnswers(stack::AnswerFn inner, std::shared_ptr<int> fallbacks) {
-  return [inner = std::move(inner), fallbacks](const estimator::LlmQuery& q, std::string* fallback) {
-    std::string reason;
-    auto counted = [&](const estimator::LlmQuery& query) {
-      estimator::LlmAnswer a = inner(query, &reason);
-      if (!reason.empty()) ++*fallbacks;
-      if (fallback) *fallback = reason;
-      return a;
-    };
-    if (q.kind != estimator::QueryKind::kLgbu) return counted(q);
-    estimator::LlmAnswer a = counted(q);
-    if (a.distribution.size() != q.options.size()) {
-      // The gateway refused the query (kError, e.g. more than 26 options for the lettered
-      // LGBU prompt: 8r32s surface level). Answer as its fallback would: uniform, counted.
-      if (reason.empty()) ++*fallbacks;
-      if (fallback && fallback->empty()) *fallback = "LGBU " + q.object + ": gateway error";
-      a.options.clear();
-      a.distribution.assign(q.options.size(), 1.0 / static_cast<double>(q.options.size()));
-    }
-    return a;
-  };
+  return
+      [inner = std::move(inner), fallbacks](const estimator::LlmQuery& q, std::string* fallback) {
+        std::string reason;
+        auto counted = [&](const estimator::LlmQuery& query) {
+          estimator::LlmAnswer a = inner(query, &reason);
+          if (!reason.empty()) ++*fallbacks;
+          if (fallback) *fallback = reason;
+          return a;
+        };
+        if (q.kind != estimator::QueryKind::kLgbu) return counted(q);
+        estimator::LlmAnswer a = counted(q);
+        if (a.distribution.size() != q.options.size()) {
+          // The gateway refused the query (kError, e.g. more than 26 options for the lettered
+          // LGBU prompt: 8r32s surface level). Answer as its fallback would: uniform, counted.
+          if (reason.empty()) ++*fallbacks;
+          if (fallback && fallback->empty()) *fallback = "LGBU " + q.object + ": gateway error";
+          a.options.clear();
+          a.distribution.assign(q.options.size(), 1.0 / static_cast<double>(q.options.size()));
+        }
+        return a;
+      };
 }
 
 bool AsksCompletionsModel(const std::string& method) {
@@ -110,10 +111,10 @@ EpisodeRow RunOne(const core::Household& truth, const stack::StackConfig& base, 
   opt.replan_limit = replan_limit;
   auto fallbacks = std::make_shared<int>(0);  // replies the gateway marked as fallbacks
   auto asked = std::make_shared<bool>(false);
-  const stack::AnswerFn answers = CountedAnswers(
-      AnswersFor(job.method, truth, gateway, model, splits, gcfg, cfg.prior.room_from_surfaces,
-                 asked),
-      fallbacks);
+  const stack::AnswerFn answers =
+      CountedAnswers(AnswersFor(job.method, truth, gateway, model, splits, gcfg,
+                                cfg.prior.room_from_surfaces, asked),
+                     fallbacks);
   const auto res = stack::RunInProcess(truth, cfg, opt, answers);
   if (detects) *detects = res.report.detects;
   return RowOf(job, cfg, res, *fallbacks, *asked);
@@ -132,8 +133,8 @@ void Progress::Done() {
   else
     std::snprintf(tail, sizeof(tail), "ETA %.0f s", eta);
   char buf[200];
-  std::snprintf(buf, sizeof(buf), "coco_bench: %d/%d episodes (%.0f%%), %.3f episodes/s, %s",
-                done_, total_, total_ ? 100.0 * done_ / total_ : 100.0, rate, tail);
+  std::snprintf(buf, sizeof(buf), "coco_bench: %d/%d episodes (%.0f%%), %.3f episodes/s, %s", done_,
+                total_, total_ ? 100.0 * done_ / total_ : 100.0, rate, tail);
   if (tty_) {
     std::fprintf(stderr, "\r%s   %s", buf, done_ == total_ ? "\n" : "");
   } else {

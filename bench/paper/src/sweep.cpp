@@ -28,9 +28,9 @@ core::Household LivingHousehold(const generator::GeneratorData& data,
                                 std::vector<std::string>* targets) {
   uint64_t s = *seed;
   for (int attempt = 0; attempt < 50; ++attempt) {
-    core::Household h = generator::Generate(data.model, data.Splits(), gcfg,
-                                            generator::LayoutSpec::Parse(layout), s,
-                                            living.adversarial);
+    core::Household h =
+        generator::Generate(data.model, data.Splits(), gcfg, generator::LayoutSpec::Parse(layout),
+                            s, living.adversarial);
     *targets = LivingTargets(h, living.tasks, data.Splits(), gcfg, s);
     if (!targets->empty()) {
       *seed = s;
@@ -71,10 +71,10 @@ int RunSweep(const SweepOptions& o, const stack::StackConfig& cfg,
           // Living: the worker checks for the last task's row once it knows the household's
           // seed (a re-drawn household has another); rows already written are not repeated.
           const bool have = !living && done.count({l, hs, label, 1, mem}) > 0;
-          const std::string export_dir =
-              o.export_tasks.empty() ? ""
-                                     : o.export_tasks + "/" + l + "/" + std::to_string(hs) + "/" +
-                                           label + (mem ? "+memory" : "");
+          const std::string export_dir = o.export_tasks.empty()
+                                             ? ""
+                                             : o.export_tasks + "/" + l + "/" + std::to_string(hs) +
+                                                   "/" + label + (mem ? "+memory" : "");
           if (mine && wanted && !have) todo.push_back({l, i, hs, m, label, mem, export_dir});
         }
     }
@@ -104,7 +104,8 @@ int RunSweep(const SweepOptions& o, const stack::StackConfig& cfg,
           bool all_there;
           {
             std::lock_guard<std::mutex> lock(done_mu);
-            all_there = done.count({job.layout, job.seed, job.label, o.living.tasks, job.memory}) > 0;
+            all_there =
+                done.count({job.layout, job.seed, job.label, o.living.tasks, job.memory}) > 0;
           }
           if (!all_there)
             rows = RunHousehold(truth, cfg, job, o.living, targets, o.replan_limit, &gateway,

@@ -155,7 +155,6 @@ TEST(BenchSummary, CsvHasTheNumbersBehindTheTables) {
   EXPECT_NE(md.find("| MCQA [standin_q1] (reference) | -4.0 ± 5.0 |"), std::string::npos) << md;
 }
 
-
 // A row answered by the stand-in is a reference by the model that answered it, whatever its
 // label: plain "mcqa" rows of a stand-in run are never the best method and are marked.
 TEST(BenchSummary, AStandinRowIsAReferenceByItsModelNotItsLabel) {

@@ -11,8 +11,9 @@ void CameraConfig::Read(ConfigReader& r) {
   r.Get("min_range_m", &min_range_m, Range::NonNegative());
   r.Get("max_range_m", &max_range_m, Range::Positive());
   if (r.Has("height_m"))
-    r.Fail("height_m", "replaced by min_height_m and max_height_m (the head rises with the "
-                       "torso; docs/simulator.md)");
+    r.Fail("height_m",
+           "replaced by min_height_m and max_height_m (the head rises with the "
+           "torso; docs/simulator.md)");
   r.Get("min_height_m", &min_height_m, Range::Positive());
   r.Get("max_height_m", &max_height_m, Range::Positive());
   r.Get("forward_m", &forward_m);

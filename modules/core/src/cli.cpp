@@ -14,7 +14,8 @@ const char* VersionString() { return COCO_VERSION_STRING; }
 
 int ParseCli(CLI::App& app, int argc, char** argv) {
   std::string tool = argc > 0 ? argv[0] : "coco";
-  if (const size_t slash = tool.rfind('/'); slash != std::string::npos) tool = tool.substr(slash + 1);
+  if (const size_t slash = tool.rfind('/'); slash != std::string::npos)
+    tool = tool.substr(slash + 1);
   app.name(tool);
   app.set_version_flag("--version", tool + " " + VersionString(),
                        "print the build's git description and exit");

@@ -70,7 +70,6 @@ using detail::MarkText;
 using detail::ShowValue;
 using detail::Suggest;
 
-
 bool Range::Contains(double v) const {
   if (std::isnan(v)) return false;
   if (min_open ? !(v > min) : !(v >= min)) return false;
@@ -264,9 +263,7 @@ void ConfigReader::Fail(const std::string& key, const std::string& what) const {
   throw ConfigError(Where(key) + what);
 }
 
-bool ConfigReader::Has(const std::string& key) const {
-  return static_cast<bool>(node_[key]);
-}
+bool ConfigReader::Has(const std::string& key) const { return static_cast<bool>(node_[key]); }
 
 std::optional<YAML::Node> ConfigReader::Lookup(const std::string& key, Presence presence) {
   used_->insert(key);
@@ -293,7 +290,6 @@ double ConfigReader::ReadNumber(const std::string& key, const YAML::Node& n, con
   if (!range.Contains(v)) Fail(key, expected + ", got " + ShowValue(n));
   return v;
 }
-
 
 ConfigReader ConfigReader::Section(const std::string& key) {
   auto n = Lookup(key, Presence::kRequired);
@@ -385,4 +381,3 @@ const std::vector<std::string>& KnownConfigSections() {
 }
 
 }  // namespace coco::core
-

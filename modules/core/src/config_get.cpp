@@ -176,8 +176,8 @@ void ConfigReader::Get(const std::string& key, std::vector<double>* value, size_
   const auto n = Lookup(key, presence);
   Noted note(this, key, n, value);
   if (n) {
-    const std::string expected =
-        size ? "expected a list of " + std::to_string(size) + " numbers" : "expected a list of numbers";
+    const std::string expected = size ? "expected a list of " + std::to_string(size) + " numbers"
+                                      : "expected a list of numbers";
     if (!n->IsSequence()) Fail(key, expected + ", got " + ShowValue(*n));
     if (size && n->size() != size) {
       Fail(key, expected + ", got " + std::to_string(n->size()) + " elements");
@@ -190,20 +190,19 @@ void ConfigReader::Get(const std::string& key, std::vector<double>* value, size_
   }
 }
 
-void ConfigReader::Get(const std::string& key, std::vector<std::string>* value,
-                       Presence presence) {
+void ConfigReader::Get(const std::string& key, std::vector<std::string>* value, Presence presence) {
   const auto n = Lookup(key, presence);
   Noted note(this, key, n, value);
   if (n) {
     if (!n->IsSequence()) Fail(key, "expected a list of strings, got " + ShowValue(*n));
     std::vector<std::string> out;
     for (size_t i = 0; i < n->size(); ++i) {
-      if (!(*n)[i].IsScalar()) Fail(key, "expected a list of strings, got an element " + ShowValue((*n)[i]));
+      if (!(*n)[i].IsScalar())
+        Fail(key, "expected a list of strings, got an element " + ShowValue((*n)[i]));
       out.push_back((*n)[i].Scalar());
     }
     *value = std::move(out);
   }
 }
-
 
 }  // namespace coco::core

@@ -4,12 +4,18 @@ namespace coco::core {
 
 const char* ToString(QueryKind k) {
   switch (k) {
-    case QueryKind::kPriorRoom: return "PRIOR_ROOM";
-    case QueryKind::kPriorSurface: return "PRIOR_SURFACE";
-    case QueryKind::kSimilarity: return "SIMILARITY";
-    case QueryKind::kToggle: return "TOGGLE";
-    case QueryKind::kLgbu: return "LGBU";
-    case QueryKind::kEmbedding: return "EMBEDDING";
+    case QueryKind::kPriorRoom:
+      return "PRIOR_ROOM";
+    case QueryKind::kPriorSurface:
+      return "PRIOR_SURFACE";
+    case QueryKind::kSimilarity:
+      return "SIMILARITY";
+    case QueryKind::kToggle:
+      return "TOGGLE";
+    case QueryKind::kLgbu:
+      return "LGBU";
+    case QueryKind::kEmbedding:
+      return "EMBEDDING";
   }
   return "?";
 }

@@ -12,11 +12,16 @@ double DetectCost(double bel, double c_a, double max_cost) {
 
 const char* ToString(ActionOutcome o) {
   switch (o) {
-    case ActionOutcome::kRunning: return "running";
-    case ActionOutcome::kSucceeded: return "succeeded";
-    case ActionOutcome::kFailed: return "failed";
-    case ActionOutcome::kPreempted: return "preempted";
-    case ActionOutcome::kRejected: return "rejected";
+    case ActionOutcome::kRunning:
+      return "running";
+    case ActionOutcome::kSucceeded:
+      return "succeeded";
+    case ActionOutcome::kFailed:
+      return "failed";
+    case ActionOutcome::kPreempted:
+      return "preempted";
+    case ActionOutcome::kRejected:
+      return "rejected";
   }
   return "unknown";
 }
@@ -27,10 +32,14 @@ CameraPose CameraOf(const CameraConfig& cam, const RobotState& s) {
 
 const char* ToString(PlanStatus s) {
   switch (s) {
-    case PlanStatus::kSolved: return "solved";
-    case PlanStatus::kNoPlan: return "no plan";
-    case PlanStatus::kTimeout: return "timeout";
-    case PlanStatus::kInvalidInput: return "invalid input";
+    case PlanStatus::kSolved:
+      return "solved";
+    case PlanStatus::kNoPlan:
+      return "no plan";
+    case PlanStatus::kTimeout:
+      return "timeout";
+    case PlanStatus::kInvalidInput:
+      return "invalid input";
   }
   return "unknown";
 }

@@ -173,8 +173,8 @@ const char* kBase =
     "  method: comodel\n";
 
 TEST(ConfigStack, LaterFilesOverrideKeyByKey) {
-  auto root = ConfigReader::FromStrings(
-      {{"base.yaml", kBase}, {"lab.yaml", "estimator:\n  p_fp: 0.2\n"}});
+  auto root =
+      ConfigReader::FromStrings({{"base.yaml", kBase}, {"lab.yaml", "estimator:\n  p_fp: 0.2\n"}});
   DemoEstimatorConfig cfg;
   ReadSection(root, "estimator", &cfg);
   EXPECT_DOUBLE_EQ(cfg.p_fn, 0.05);  // the base's: a mapping merges
@@ -190,7 +190,8 @@ TEST(ConfigStack, LaterFilesOverrideKeyByKey) {
 TEST(ConfigStack, AnOverlayAddsKeysAndSectionsTheFirstFileLacks) {
   auto root = ConfigReader::FromStrings(
       {{"standin.yaml", "seed: 3\nprior:\n  calibration: x\n"},
-       {"bench.yaml", "prior:\n  world: benchmark\nestimator:\n  p_fn: 0.05\n  p_fp: 0.2\n  method: comodel\n"},
+       {"bench.yaml",
+        "prior:\n  world: benchmark\nestimator:\n  p_fn: 0.05\n  p_fp: 0.2\n  method: comodel\n"},
        {"shrink.yaml", "prior:\n  calibration: y\n"}});
   ConfigReader prior = root.Section("prior");
   std::string world = "housekeep", calibration;
@@ -244,8 +245,8 @@ TEST(ConfigStack, NoFileIsEveryDefault) {
 }
 
 TEST(ConfigRecord, ListsEachValueWithTheFileThatSetItOrDefault) {
-  auto root = ConfigReader::FromStrings(
-      {{"base.yaml", kBase}, {"lab.yaml", "estimator:\n  p_fp: 0.25\n"}});
+  auto root =
+      ConfigReader::FromStrings({{"base.yaml", kBase}, {"lab.yaml", "estimator:\n  p_fp: 0.25\n"}});
   auto record = std::make_shared<ConfigRecord>();
   root.Record(record);
   uint64_t seed = 0;

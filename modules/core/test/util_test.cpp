@@ -65,7 +65,8 @@ TEST(WriteFileAtomic, AnUncreatableFileNamesItAndTheReason) {
     WriteFileAtomic("/proc/no/such/dir/state.bin", "x");
     FAIL() << "no error";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("/proc/no/such/dir/state.bin"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("/proc/no/such/dir/state.bin"), std::string::npos)
+        << e.what();
     EXPECT_NE(std::string(e.what()).find("No such file"), std::string::npos) << e.what();
   }
 }

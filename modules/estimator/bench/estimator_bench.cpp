@@ -29,8 +29,8 @@ core::Household BenchHouse() {
     h.rooms.push_back(room);
     for (int s = 0; s < 4; ++s) {
       const double x = x0 + 1.25 + 2.5 * (s % 2), y = y0 + 1.25 + 2.5 * (s / 2);
-      h.surfaces.push_back(test::MakeSurface(room.name + "_table_" + std::to_string(s),
-                                             room.name, x, y));
+      h.surfaces.push_back(
+          test::MakeSurface(room.name + "_table_" + std::to_string(s), room.name, x, y));
       core::Box o;
       o.name = h.surfaces.back().name + "_box";
       o.center = {x + 0.1, y, 0.85};
@@ -40,7 +40,6 @@ core::Household BenchHouse() {
   }
   return h;
 }
-
 
 void RunUpdate(benchmark::State& state, const core::Household& h, const core::CameraConfig& cam,
                core::VisibilityModel& vis);

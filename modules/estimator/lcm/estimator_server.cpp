@@ -43,27 +43,30 @@ EstimatorServer::EstimatorServer(Session* session, const EstimatorConfig& cfg,
     session_->OnObservation(obs);
     After();
   });
-  bus->Subscribe<coco_lcm::action_command_t>(kActionCommand, [this](const coco_lcm::action_command_t& m) {
-    const core::ActionSpec* spec = core::FindActionByWire(m.kind);
-    if (!spec || !spec->Has(core::kFlagPlaces)) return;  // the memory learns from places
-    if (places_.size() >= kMaxPlaces) places_.erase(places_.begin());
-    places_[m.command_id] = DecodeAction(m);
-  });
-  bus->Subscribe<coco_lcm::action_status_t>(kActionStatus, [this](const coco_lcm::action_status_t& m) {
-    const auto it = places_.find(m.command_id);
-    if (it == places_.end()) return;
-    const core::ActionResult r = DecodeActionStatus(m);
-    if (r.outcome == core::ActionOutcome::kRunning) return;
-    last_time_s_ = std::max(last_time_s_, static_cast<double>(m.utime) * 1e-6);
-    session_->OnActionResult(it->second, r, static_cast<double>(m.utime) * 1e-6);
-    places_.erase(it);
-    After();
-  });
-  bus->Subscribe<coco_lcm::memory_command_t>(kMemoryCommand, [this](const coco_lcm::memory_command_t& m) {
-    CheckMemoryCommand(m);  // throws naming the field
-    session_->Forget(m.reason);
-    After();
-  });
+  bus->Subscribe<coco_lcm::action_command_t>(
+      kActionCommand, [this](const coco_lcm::action_command_t& m) {
+        const core::ActionSpec* spec = core::FindActionByWire(m.kind);
+        if (!spec || !spec->Has(core::kFlagPlaces)) return;  // the memory learns from places
+        if (places_.size() >= kMaxPlaces) places_.erase(places_.begin());
+        places_[m.command_id] = DecodeAction(m);
+      });
+  bus->Subscribe<coco_lcm::action_status_t>(
+      kActionStatus, [this](const coco_lcm::action_status_t& m) {
+        const auto it = places_.find(m.command_id);
+        if (it == places_.end()) return;
+        const core::ActionResult r = DecodeActionStatus(m);
+        if (r.outcome == core::ActionOutcome::kRunning) return;
+        last_time_s_ = std::max(last_time_s_, static_cast<double>(m.utime) * 1e-6);
+        session_->OnActionResult(it->second, r, static_cast<double>(m.utime) * 1e-6);
+        places_.erase(it);
+        After();
+      });
+  bus->Subscribe<coco_lcm::memory_command_t>(kMemoryCommand,
+                                             [this](const coco_lcm::memory_command_t& m) {
+                                               CheckMemoryCommand(m);  // throws naming the field
+                                               session_->Forget(m.reason);
+                                               After();
+                                             });
   bus->Subscribe<coco_lcm::llm_reply_t>(kLlmReply, [this](const coco_lcm::llm_reply_t& m) {
     if (m.status == coco_lcm::llm_reply_t::ERROR) {
       spdlog::warn("LLM request {} failed ({}); it will be re-asked", m.request_id, m.reason);
@@ -95,7 +98,8 @@ void EstimatorServer::After() {
     // the commit is retried every node_publish_period_s. The previous snapshot stays whole.
     if (durable_) {
       unsaved_since_s_ = core::MonotonicSeconds();
-      spdlog::error("snapshot not written: {}; publishing the last saved belief until it is", e.what());
+      spdlog::error("snapshot not written: {}; publishing the last saved belief until it is",
+                    e.what());
     }
     durable_ = false;
     unsaved_reason_ = e.what();
@@ -166,9 +170,9 @@ void EstimatorServer::PublishMemory() {
 
 void EstimatorServer::SendPending() {
   for (const auto& o : session_->Pending())
-    bus_->Publish(transport::kLlmRequest,
-                  transport::EncodeLlmRequest(o.query, o.request_id, "coco_estimator",
-                                              core::NowUtime()));
+    bus_->Publish(
+        transport::kLlmRequest,
+        transport::EncodeLlmRequest(o.query, o.request_id, "coco_estimator", core::NowUtime()));
 }
 
 }  // namespace coco::estimator

@@ -148,8 +148,8 @@ ColocationMap ColocationMap::Parse(const std::string& yaml, const std::string& s
 
 ColocationMap FitColocation(std::vector<PairSample> pairs, const FitOptions& o) {
   if (o.bins < 1 || static_cast<int64_t>(pairs.size()) < o.bins)
-    throw std::invalid_argument("FitColocation: " + std::to_string(pairs.size()) +
-                                " pairs for " + std::to_string(o.bins) + " bins");
+    throw std::invalid_argument("FitColocation: " + std::to_string(pairs.size()) + " pairs for " +
+                                std::to_string(o.bins) + " bins");
   std::stable_sort(pairs.begin(), pairs.end(),
                    [](const PairSample& a, const PairSample& b) { return a.raw < b.raw; });
   std::vector<Pool> surf(static_cast<size_t>(o.bins)), room(static_cast<size_t>(o.bins));
@@ -187,8 +187,7 @@ double SameSurfaceAuc(const std::vector<PairSample>& pairs) {
   std::vector<std::pair<double, bool>> v;
   v.reserve(pairs.size());
   for (const auto& p : pairs) v.push_back({p.raw, p.same_surface});
-  std::sort(v.begin(), v.end(),
-            [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::sort(v.begin(), v.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   // Rank sum of the positives with average ranks for ties (Mann-Whitney U).
   double rank_sum = 0.0;
   int64_t pos = 0;

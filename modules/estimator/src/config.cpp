@@ -6,17 +6,19 @@ namespace coco::estimator {
 
 const char* ToString(PriorSource p) {
   switch (p) {
-    case PriorSource::kUniform: return "uniform";
-    case PriorSource::kLlm: return "llm";
-    case PriorSource::kGiven: return "given";
+    case PriorSource::kUniform:
+      return "uniform";
+    case PriorSource::kLlm:
+      return "llm";
+    case PriorSource::kGiven:
+      return "given";
   }
   return "?";
 }
 
 const std::vector<std::string>& MethodNames() {
-  static const std::vector<std::string> k = {"baseline", "comodel",      "lgbu",
-                                             "mcqa",     "mcqa_comodel", "mcqa_lgbu",
-                                             "oracle",   "human_prior"};
+  static const std::vector<std::string> k = {"baseline",     "comodel",   "lgbu",   "mcqa",
+                                             "mcqa_comodel", "mcqa_lgbu", "oracle", "human_prior"};
   return k;
 }
 

@@ -27,7 +27,6 @@ void SnapFlatToUniform(std::vector<double>* p) {
 }
 }  // namespace
 
-
 namespace {
 
 // Particles further than this beyond the depth range cannot be visible; such surfaces skip the
@@ -51,8 +50,10 @@ using detail::NormalizeInPlace;
 
 const char* ToString(UpdateStatus s) {
   switch (s) {
-    case UpdateStatus::kApplied: return "applied";
-    case UpdateStatus::kDuplicate: return "duplicate";
+    case UpdateStatus::kApplied:
+      return "applied";
+    case UpdateStatus::kDuplicate:
+      return "duplicate";
   }
   return "?";
 }
@@ -126,11 +127,10 @@ void Estimator::Initialize(const std::vector<std::string>& task_objects,
         throw std::invalid_argument("Initialize: method " + method_.name +
                                     " needs room_prior and surface_prior for '" + k + "'");
       if (static_cast<int>(rp->second.size()) != R || static_cast<int>(sp->second.size()) != S)
-        throw std::invalid_argument("Initialize: prior for '" + k + "' has " +
-                                    std::to_string(rp->second.size()) + " rooms / " +
-                                    std::to_string(sp->second.size()) +
-                                    " surfaces, household has " +
-                                    std::to_string(R) + " / " + std::to_string(S));
+        throw std::invalid_argument(
+            "Initialize: prior for '" + k + "' has " + std::to_string(rp->second.size()) +
+            " rooms / " + std::to_string(sp->second.size()) + " surfaces, household has " +
+            std::to_string(R) + " / " + std::to_string(S));
       const double floor = method_.prior == PriorSource::kLlm ? cfg_.prior_floor : 0.0;
       o.room_prob = rp->second;
       for (double& p : o.room_prob)
@@ -139,8 +139,7 @@ void Estimator::Initialize(const std::vector<std::string>& task_objects,
       o.surface_given_room = sp->second;
       for (double& p : o.surface_given_room)
         if (!std::isfinite(p) || p < 0.0)
-          throw std::invalid_argument("Initialize: surface prior of '" + k +
-                                      "' not a probability");
+          throw std::invalid_argument("Initialize: surface prior of '" + k + "' not a probability");
       if (cfg_.prior.room_from_surfaces) {
         // The surface answer's mass in each room is evidence about the room too.
         std::vector<double> mass(R, 0.0);

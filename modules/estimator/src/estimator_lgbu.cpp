@@ -76,16 +76,16 @@ std::vector<LlmQuery> Estimator::LgbuQueries(const ObjectState& o, const core::O
       ctx["observation_location"] = "nowhere";
       ctx["visibility"] = 0.0;
     } else {
-      ctx["observation_location"] = room ? RoomOption(known_.rooms[loc_room])
-                                         : SurfaceOption(known_, loc);
+      ctx["observation_location"] =
+          room ? RoomOption(known_.rooms[loc_room]) : SurfaceOption(known_, loc);
       ctx["visibility"] = room ? v_room : o.visibility[loc];
     }
     ctx["result"] = found_here ? "found" : "not found";
     nlohmann::json co = nlohmann::json::array();
     for (const auto& r : dets) {
       if (r.d->object_class == o.name) continue;
-      const bool same = room ? (loc_room >= 0 && known_.RoomOfSurface(r.surface) == loc_room)
-                             : r.surface == loc;
+      const bool same =
+          room ? (loc_room >= 0 && known_.RoomOfSurface(r.surface) == loc_room) : r.surface == loc;
       if (same) co.push_back(r.d->object_class);
     }
     ctx["co_detected"] = co;
@@ -121,9 +121,12 @@ void Estimator::ApplyLgbu(const LlmQuery& query, const LlmAnswer& answer) {
   try {
     const auto ctx = nlohmann::json::parse(query.context);
     const std::string l = ctx.at("level").get<std::string>();
-    if (l == "room") level = LgbuLevel::kRoom;
-    else if (l == "surface") level = LgbuLevel::kSurface;
-    else throw std::invalid_argument("level '" + l + "'");
+    if (l == "room")
+      level = LgbuLevel::kRoom;
+    else if (l == "surface")
+      level = LgbuLevel::kSurface;
+    else
+      throw std::invalid_argument("level '" + l + "'");
     if (level == LgbuLevel::kSurface) {
       const std::string name = ctx.at("room").get<std::string>();
       room = known_.RoomIndex(name);
@@ -142,8 +145,8 @@ void Estimator::ApplyLgbu(const LlmQuery& query, const LlmAnswer& answer) {
     std::string text;
     for (size_t i = 0; i < dist.size(); ++i)
       text += (i ? ", " : "") + query.options[i] + " " + std::to_string(dist[i]);
-    spdlog::debug("estimator: LGBU {} answer for '{}': {}", level == LgbuLevel::kRoom ? "room" : "surface",
-                  query.object, text);
+    spdlog::debug("estimator: LGBU {} answer for '{}': {}",
+                  level == LgbuLevel::kRoom ? "room" : "surface", query.object, text);
   }
   if (level == LgbuLevel::kRoom) return ApplyLgbu(query.object, level, dist);
   // Surface level: the inspected room's surfaces only; other rooms' conditionals stay.

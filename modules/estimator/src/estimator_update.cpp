@@ -73,8 +73,7 @@ UpdateReport Estimator::Update(const core::Observation& obs) {
   // Detected objects become dynamic occluders, for this look and later ones.
   if (!dets.empty()) {
     for (const auto& r : dets) {
-      const std::string id =
-          r.d->object_id.empty() ? r.d->object_class : r.d->object_id;
+      const std::string id = r.d->object_id.empty() ? r.d->object_class : r.d->object_id;
       core::Box b;
       b.name = "detected:" + id;
       b.center = r.d->position;
@@ -237,9 +236,10 @@ void Estimator::UpdatePose(ObjectState& o, int det_s, const Eigen::Vector3d& det
     }
     if (!changed) continue;
     if (!f.Normalize()) {
-      spdlog::info("estimator: every particle of '{}' on '{}' vanished; re-initialising "
-                   "uniformly on the surface",
-                   o.name, known_.surfaces[s].name);
+      spdlog::info(
+          "estimator: every particle of '{}' on '{}' vanished; re-initialising "
+          "uniformly on the surface",
+          o.name, known_.surfaces[s].name);
       f.InitUniform(rng_);
       report->reinitialised.push_back(o.name + "/" + known_.surfaces[s].name);
       continue;

@@ -30,8 +30,8 @@ double CoLocation(double sim, bool same_location, int n) {
   if (n == 1) return 1.0;
   const double delta = same_location ? 1.0 : 0.0;
   const double u = 1.0 / n;
-  if (sim >= 0.0) return sim * delta + (1.0 - sim) * u;                        // eq. 9, first
-  return std::abs(sim) * (1.0 - delta) / (n - 1) + (1.0 + sim) * u;            // eq. 9, second
+  if (sim >= 0.0) return sim * delta + (1.0 - sim) * u;              // eq. 9, first
+  return std::abs(sim) * (1.0 - delta) / (n - 1) + (1.0 + sim) * u;  // eq. 9, second
 }
 
 double CoDetectionLikelihood(double sim, bool same_location, int n, double p_fn, double p_fp) {

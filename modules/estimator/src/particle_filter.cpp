@@ -42,7 +42,10 @@ void SurfaceParticleFilter::InitFromCells(core::Rng& rng, int nx, int ny,
   const double lx = 2.0 * surface_.half.x() / nx, ly = 2.0 * surface_.half.y() / ny;
   const double z = surface_.half.z() + height_m_;
   for (int i = 0; i < n_; ++i) {
-    const size_t c = std::min(cum.size() - 1, static_cast<size_t>(std::upper_bound(cum.begin(), cum.end(), u01(rng) * sum) - cum.begin()));
+    const size_t c =
+        std::min(cum.size() - 1,
+                 static_cast<size_t>(std::upper_bound(cum.begin(), cum.end(), u01(rng) * sum) -
+                                     cum.begin()));
     const int cx = static_cast<int>(c) % nx, cy = static_cast<int>(c) / nx;
     const double x = -surface_.half.x() + (cx + u01(rng)) * lx;
     const double y = -surface_.half.y() + (cy + u01(rng)) * ly;

@@ -75,12 +75,18 @@ std::vector<LlmQuery> RequiredQueries(const core::Household& known,
 
 bool Answered(const SemanticInputs& in, const LlmQuery& q) {
   switch (q.kind) {
-    case QueryKind::kPriorRoom: return in.room_prior.count(q.object) > 0;
-    case QueryKind::kPriorSurface: return in.surface_prior.count(q.object) > 0;
-    case QueryKind::kSimilarity: return in.Similarity(q.object, q.other_object).has_value();
-    case QueryKind::kToggle: return in.toggle.count(q.object) > 0;
-    case QueryKind::kLgbu: return false;
-    case QueryKind::kEmbedding: return false;  // never asked by the estimator
+    case QueryKind::kPriorRoom:
+      return in.room_prior.count(q.object) > 0;
+    case QueryKind::kPriorSurface:
+      return in.surface_prior.count(q.object) > 0;
+    case QueryKind::kSimilarity:
+      return in.Similarity(q.object, q.other_object).has_value();
+    case QueryKind::kToggle:
+      return in.toggle.count(q.object) > 0;
+    case QueryKind::kLgbu:
+      return false;
+    case QueryKind::kEmbedding:
+      return false;  // never asked by the estimator
   }
   return false;
 }
@@ -126,12 +132,16 @@ std::vector<double> Align(const LlmQuery& q, const LlmAnswer& a) {
 
 void StoreAnswer(const LlmQuery& q, const LlmAnswer& a, SemanticInputs* in) {
   switch (q.kind) {
-    case QueryKind::kPriorRoom: in->room_prior[q.object] = Align(q, a); return;
-    case QueryKind::kPriorSurface: in->surface_prior[q.object] = Align(q, a); return;
+    case QueryKind::kPriorRoom:
+      in->room_prior[q.object] = Align(q, a);
+      return;
+    case QueryKind::kPriorSurface:
+      in->surface_prior[q.object] = Align(q, a);
+      return;
     case QueryKind::kSimilarity:
       if (!std::isfinite(a.value) || a.value < -1.0 - 1e-9 || a.value > 1.0 + 1e-9)
-        throw std::invalid_argument("SIMILARITY answer for '" + q.object + "', '" +
-                                    q.other_object + "': value outside [-1,1]");
+        throw std::invalid_argument("SIMILARITY answer for '" + q.object + "', '" + q.other_object +
+                                    "': value outside [-1,1]");
       in->similarity[{q.object, q.other_object}] = std::clamp(a.value, -1.0, 1.0);
       return;
     case QueryKind::kToggle:

@@ -60,8 +60,8 @@ void Session::SetWorld(const core::Household& known) {
   TryInitialize();
 }
 
-void Session::SetTask(const std::vector<std::string>& task_objects,
-                      const std::string& episode_id, double time_s) {
+void Session::SetTask(const std::vector<std::string>& task_objects, const std::string& episode_id,
+                      double time_s) {
   if (task_objects.empty()) throw std::invalid_argument("task: no target object");
   if (task_objects == task_objects_ && episode_id == episode_) return;
   if (!task_objects_.empty())
@@ -119,8 +119,8 @@ void Session::RestoreSnapshot() {
     if (memory_ && !mem.is_null()) {
       try {
         memory_->FromJson(mem);
-        spdlog::info("estimator: restored household memory of {} entries from {}",
-                     memory_->size(), source);
+        spdlog::info("estimator: restored household memory of {} entries from {}", memory_->size(),
+                     source);
       } catch (const std::exception& e) {
         // A corrupt memory costs the memory, never the process or the belief.
         memory_error_ = "snapshot " + source + ": household memory not restored: " + e.what();
@@ -133,16 +133,15 @@ void Session::RestoreSnapshot() {
   auto est = std::make_unique<Estimator>(*known_, cfg_, camera_, vis_.get(), seed_);
   try {
     est->RestoreJson(belief);
-    if (!task_objects_.empty() &&
-        (est->task_objects() != task_objects_ || est->tag() != episode_))
+    if (!task_objects_.empty() && (est->task_objects() != task_objects_ || est->tag() != episode_))
       throw std::invalid_argument("it is of episode '" + est->tag() + "', the task is '" +
                                   episode_ + "'");
     est_ = std::move(est);
     task_objects_ = est_->task_objects();
     episode_ = est_->tag();
     inputs_ = est_->semantics();
-    detail_ = "restored belief seq=" + std::to_string(est_->seq()) + " of episode '" +
-              est_->tag() + "' from " + source;
+    detail_ = "restored belief seq=" + std::to_string(est_->seq()) + " of episode '" + est_->tag() +
+              "' from " + source;
     spdlog::info("estimator: {}", detail_);
     ++changes_;
   } catch (const std::exception& e) {

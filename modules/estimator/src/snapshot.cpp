@@ -83,8 +83,12 @@ nlohmann::json Estimator::SnapshotJson() const {
   j["inputs"] = in;
   nlohmann::json det = nlohmann::json::array();
   for (const auto& [id, d] : detected_)
-    det.push_back({{"id", id}, {"name", d.box.name}, {"center", Vec3(d.box.center)},
-                   {"half", Vec3(d.box.half)}, {"yaw", d.box.yaw}, {"class", d.cls}});
+    det.push_back({{"id", id},
+                   {"name", d.box.name},
+                   {"center", Vec3(d.box.center)},
+                   {"half", Vec3(d.box.half)},
+                   {"yaw", d.box.yaw},
+                   {"class", d.cls}});
   j["detected"] = det;
   nlohmann::json objs = nlohmann::json::array();
   for (const auto& o : objects_) {
@@ -164,8 +168,7 @@ void Estimator::RestoreJson(const nlohmann::json& j) {
         auto w = Unblob(fs[s].at("w"), n, what + ".w");
         std::vector<Eigen::Vector3d> p(n);
         for (size_t i = 0; i < n; ++i) p[i] = {x[i], y[i], z[i]};
-        SurfaceParticleFilter f(known_.surfaces[s].box, cfg_.num_particles,
-                                cfg_.particle_height_m);
+        SurfaceParticleFilter f(known_.surfaces[s].box, cfg_.num_particles, cfg_.particle_height_m);
         f.Set(std::move(p), std::move(w));
         o.filters.push_back(std::move(f));
       }

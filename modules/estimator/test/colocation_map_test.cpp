@@ -45,7 +45,8 @@ bool NonDecreasing(const std::vector<double>& v) {
 
 TEST(ColocationFit, NoSignalFitsZeroEverywhere) {
   for (int n : {8, 16, 32}) {
-    const auto pairs = Toy(200000, n, [](double) { return 0.0; }, 11 + n);
+    const auto pairs = Toy(
+        200000, n, [](double) { return 0.0; }, 11 + n);
     const ColocationMap m = FitColocation(pairs);
     for (size_t i = 0; i < m.raw.size(); ++i) {
       EXPECT_NEAR(m.surface[i], 0.0, 0.02) << "n=" << n << " knot " << i;
@@ -57,7 +58,8 @@ TEST(ColocationFit, NoSignalFitsZeroEverywhere) {
 
 TEST(ColocationFit, APerfectPredictorFitsTheCap) {
   // raw > 0: always the same surface; raw <= 0: independent.
-  const auto pairs = Toy(100000, 16, [](double r) { return r > 0 ? 1.0 : 0.0; }, 5);
+  const auto pairs = Toy(
+      100000, 16, [](double r) { return r > 0 ? 1.0 : 0.0; }, 5);
   const ColocationMap m = FitColocation(pairs);
   EXPECT_NEAR(m.Surface(0.9), 0.9, 1e-12);  // capped at c = 0.9
   EXPECT_NEAR(m.Room(0.9), 0.9, 1e-12);
@@ -84,7 +86,8 @@ TEST(ColocationFit, NegativeOnlyWhereTheDataShowIt) {
   // Repulsion: pairs with raw < -0.5 are never on the same surface (sim' = -1/(n-1) for n = 8:
   // P(same) 0 instead of 1/8, estimate (0 - 1/8)/(7/8) = -1/7).
   core::Rng rng(3);
-  std::vector<PairSample> pairs = Toy(200000, 8, [](double) { return 0.0; }, 4);
+  std::vector<PairSample> pairs = Toy(
+      200000, 8, [](double) { return 0.0; }, 4);
   for (auto& p : pairs)
     if (p.raw < -0.5) p.same_surface = false;
   const ColocationMap m = FitColocation(pairs);
@@ -98,7 +101,8 @@ TEST(ColocationFit, NegativeOnlyWhereTheDataShowIt) {
 }
 
 TEST(ColocationMap, YamlRoundTripAndErrorsNameTheKey) {
-  const auto pairs = Toy(20000, 8, [](double r) { return r > 0.5 ? 0.5 : 0.0; }, 2);
+  const auto pairs = Toy(
+      20000, 8, [](double r) { return r > 0.5 ? 0.5 : 0.0; }, 2);
   const ColocationMap m = FitColocation(pairs);
   const ColocationMap back = ColocationMap::Parse(m.ToYaml("fitted by a test"), "m.yaml");
   ASSERT_EQ(back.raw.size(), m.raw.size());

@@ -12,9 +12,9 @@ namespace {
 
 using test::kBench;
 using test::kCoffee;
-using test::kTable;
 using test::kKitchen;
 using test::kLiving;
+using test::kTable;
 constexpr double kTol = 1e-9;
 
 struct Fixture {

@@ -104,7 +104,8 @@ TEST(HouseholdMemory, TheMoveRateConvergesToTheTrueRate) {
   h.rooms = {r};
   const int S = 8, N = 20;
   for (int s = 0; s < S; ++s)
-    h.surfaces.push_back(test::MakeSurface("s" + std::to_string(s), "hall", 1.0 + 2.0 * s, 1.0, 0.1, 0.1));
+    h.surfaces.push_back(
+        test::MakeSurface("s" + std::to_string(s), "hall", 1.0 + 2.0 * s, 1.0, 0.1, 0.1));
   for (const double truth : {0.05, 0.3, 1.5}) {
     MemoryConfig cfg;
     cfg.move_rate_grid = 121;  // 20 points per decade
@@ -166,7 +167,8 @@ TEST(HouseholdMemory, BoundedByFoldingTheOldestIntoTheNextLookThere) {
   };
   EXPECT_TRUE(has_mug());
   // ... until a newer look sees its cell well and not the mug: folded, that look wins.
-  for (int t = 50; t < 60; ++t) m.RecordLook(60.0 * t, "task" + std::to_string(t), {{0, {0.9}}}, {});
+  for (int t = 50; t < 60; ++t)
+    m.RecordLook(60.0 * t, "task" + std::to_string(t), {{0, {0.9}}}, {});
   EXPECT_EQ(m.size(), 4u);
   EXPECT_FALSE(has_mug());
 }
@@ -258,7 +260,8 @@ TEST(SessionMemory, ACorruptMemoryIsNamedAndTheEstimatorStartsWithoutIt) {
   EXPECT_TRUE(r.ready());  // the belief came back
   ASSERT_NE(r.memory(), nullptr);
   EXPECT_TRUE(r.memory()->empty());
-  EXPECT_NE(r.memory_error().find("state/estimator.snapshot"), std::string::npos) << r.memory_error();
+  EXPECT_NE(r.memory_error().find("state/estimator.snapshot"), std::string::npos)
+      << r.memory_error();
   EXPECT_NE(r.memory_error().find("memory.entries[0].coverage"), std::string::npos)
       << r.memory_error();
   HouseholdMemory m(test::TwoRoomHouse(), MemoryConfig{}, 0.01, 0.01, 0.04);

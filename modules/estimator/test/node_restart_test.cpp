@@ -40,8 +40,8 @@ pid_t StartNode(const std::string& snapshot) {
   const std::string bin = std::string(COCO_BINARY_DIR) + "/bin/coco_estimator";
   const pid_t pid = fork();
   if (pid == 0) {
-    execl(bin.c_str(), bin.c_str(), "--config", "config/coco.yaml", "--lcm-url", kUrl,
-          "--snapshot", snapshot.c_str(), "--method", "comodel", static_cast<char*>(nullptr));
+    execl(bin.c_str(), bin.c_str(), "--config", "config/coco.yaml", "--lcm-url", kUrl, "--snapshot",
+          snapshot.c_str(), "--method", "comodel", static_cast<char*>(nullptr));
     std::_Exit(127);
   }
   return pid;
@@ -143,10 +143,12 @@ TEST(EstimatorNode, RestartReproducesTheBelief) {
   std::remove(snapshot.c_str());
   Harness h;
   pid_t node = StartNode(snapshot);
-  ASSERT_TRUE(h.Until([&] { return h.Seq() == 0; }, 20.0, [&] {
-    h.PublishWorld();
-    h.PublishTask();
-  })) << "no initial belief (requests answered: " << h.requests << ")";
+  ASSERT_TRUE(h.Until([&] { return h.Seq() == 0; }, 20.0,
+                      [&] {
+                        h.PublishWorld();
+                        h.PublishTask();
+                      }))
+      << "no initial belief (requests answered: " << h.requests << ")";
   EXPECT_GT(h.requests, 0);  // comodel asked for similarities and toggles
   EXPECT_NEAR(h.last_belief->objects.at(0).room_prob.at(1), 0.5, 1e-12);
 
@@ -173,7 +175,9 @@ TEST(EstimatorNode, RestartReproducesTheBelief) {
       EXPECT_EQ(after.objects[0].particles[s][i].position,
                 before.objects[0].particles[s][i].position);
   ASSERT_TRUE(h.Until([&] { return h.last_hb.has_value(); }, 5.0));
-  EXPECT_NE(h.last_hb->detail.find("restored belief seq=1 of episode 'restart-test' from " + snapshot), std::string::npos)
+  EXPECT_NE(
+      h.last_hb->detail.find("restored belief seq=1 of episode 'restart-test' from " + snapshot),
+      std::string::npos)
       << h.last_hb->detail;
 
   // The simulator resends command 1: not applied twice. Command 2 is.

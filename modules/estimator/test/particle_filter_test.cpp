@@ -8,8 +8,8 @@
 #include <tuple>
 
 #include "coco/estimator/estimator.h"
-#include "test_support.h"
 #include "coco/visibility/bullet_visibility.h"
+#include "test_support.h"
 
 namespace coco::estimator {
 namespace {
@@ -82,8 +82,10 @@ TEST_P(MissTest, EmptiesExactlyTheVisibleUnoccludedRegion) {
       continue;
     }
     hidden.insert({before[i].x(), before[i].y(), before[i].z()});
-    if (core::InFrustum(cam, obs.camera, before[i])) ++occluded;
-    else ++outside;
+    if (core::InFrustum(cam, obs.camera, before[i]))
+      ++occluded;
+    else
+      ++outside;
   }
   // The scene has all three kinds (otherwise the test proves nothing).
   ASSERT_GT(visible, 50);

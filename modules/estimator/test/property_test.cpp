@@ -131,9 +131,8 @@ TEST_P(RandomSequences, BeliefsStayNormalisedAndNonNegative) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllMethods, RandomSequences,
-                         ::testing::Values("baseline", "comodel", "lgbu", "mcqa",
-                                           "mcqa_comodel", "mcqa_lgbu", "oracle",
-                                           "human_prior"));
+                         ::testing::Values("baseline", "comodel", "lgbu", "mcqa", "mcqa_comodel",
+                                           "mcqa_lgbu", "oracle", "human_prior"));
 
 TEST(RandomSequences, AnalyticVisibilityKeepsBeliefsValid) {
   const core::Household h = GridHouse(3, 2);

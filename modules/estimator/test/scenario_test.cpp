@@ -5,8 +5,8 @@
 #include <gtest/gtest.h>
 
 #include "coco/estimator/estimator.h"
-#include "test_support.h"
 #include "coco/visibility/bullet_visibility.h"
+#include "test_support.h"
 
 namespace coco::estimator {
 namespace {
@@ -149,7 +149,8 @@ TEST(Occluders, ADetectionsSizeIsItsOccluderAndTheBeliefCarriesIt) {
   ASSERT_EQ(sized.occluders.size(), 1u);
   EXPECT_EQ(sized.occluders[0].name, "detected:cereal_box");
   EXPECT_EQ(sized.occluders[0].half, Eigen::Vector3d(0.04, 0.3, 0.15));
-  EXPECT_EQ(cube.occluders[0].half, Eigen::Vector3d::Constant(EstimatorConfig{}.detected_object_half_m));
+  EXPECT_EQ(cube.occluders[0].half,
+            Eigen::Vector3d::Constant(EstimatorConfig{}.detected_object_half_m));
   // The measured box hides more of the table: less of it was seen, more belief stays there.
   EXPECT_LT(sized.objects[0].surface_visibility[kTable] + 0.1,
             cube.objects[0].surface_visibility[kTable]);

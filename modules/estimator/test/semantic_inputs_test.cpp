@@ -10,8 +10,8 @@ namespace coco::estimator {
 namespace {
 
 int Count(const std::vector<LlmQuery>& qs, QueryKind k) {
-  return static_cast<int>(std::count_if(qs.begin(), qs.end(),
-                                        [&](const LlmQuery& q) { return q.kind == k; }));
+  return static_cast<int>(
+      std::count_if(qs.begin(), qs.end(), [&](const LlmQuery& q) { return q.kind == k; }));
 }
 
 TEST(SurfaceOption, SaysWhatTheSurfaceIsNotItsName) {

@@ -69,8 +69,10 @@ TEST(EstimatorServer, BeliefIsPublishedOnlyOnceItIsInTheSnapshot) {
   EstimatorServer server(&session, cfg, snap, &bus, &loop, &heartbeat);
   std::vector<int64_t> seqs;
   std::optional<coco_lcm::heartbeat_t> hb;
-  bus.Subscribe<coco_lcm::belief_t>(transport::kBelief, [&](const coco_lcm::belief_t& b) { seqs.push_back(b.seq); });
-  bus.Subscribe<coco_lcm::heartbeat_t>(transport::kHeartbeat, [&](const coco_lcm::heartbeat_t& m) { hb = m; });
+  bus.Subscribe<coco_lcm::belief_t>(transport::kBelief,
+                                    [&](const coco_lcm::belief_t& b) { seqs.push_back(b.seq); });
+  bus.Subscribe<coco_lcm::heartbeat_t>(transport::kHeartbeat,
+                                       [&](const coco_lcm::heartbeat_t& m) { hb = m; });
   const core::Household house = test::TwoRoomHouse();
   bus.Publish(transport::kWorld, transport::EncodeWorld(house, core::NowUtime()));
   coco_lcm::task_t t;
@@ -80,7 +82,8 @@ TEST(EstimatorServer, BeliefIsPublishedOnlyOnceItIsInTheSnapshot) {
   t.goal_surface = "coffee_table";
   bus.Publish(transport::kTask, t);
   bus.Drain();
-  bus.Publish(transport::kObservation, transport::EncodeObservation(BananaOnTable(1), cam, core::NowUtime()));
+  bus.Publish(transport::kObservation,
+              transport::EncodeObservation(BananaOnTable(1), cam, core::NowUtime()));
   bus.Drain();
   ASSERT_FALSE(seqs.empty());
   EXPECT_EQ(seqs.back(), 1);
@@ -89,8 +92,12 @@ TEST(EstimatorServer, BeliefIsPublishedOnlyOnceItIsInTheSnapshot) {
 
   // The disk refuses writes: the state folder is replaced by a file.
   std::filesystem::rename(state, state + ".away");
-  { std::FILE* f = std::fopen(state.c_str(), "w"); std::fclose(f); }
-  bus.Publish(transport::kObservation, transport::EncodeObservation(BananaOnTable(2), cam, core::NowUtime()));
+  {
+    std::FILE* f = std::fopen(state.c_str(), "w");
+    std::fclose(f);
+  }
+  bus.Publish(transport::kObservation,
+              transport::EncodeObservation(BananaOnTable(2), cam, core::NowUtime()));
   bus.Drain();
   seqs.clear();
   for (int i = 0; i < 3; ++i) server.Periodic();  // the re-publish timer

@@ -11,8 +11,7 @@
 namespace coco::estimator {
 namespace {
 
-core::Observation Look(const core::Household& h, const core::CameraConfig& cam, int s,
-                       int64_t id) {
+core::Observation Look(const core::Household& h, const core::CameraConfig& cam, int s, int64_t id) {
   const auto& box = h.surfaces[s].box;
   const core::Pose2 base{box.center.x() - 1.2, box.center.y() - 0.2, 0.1};
   double pan, tilt;

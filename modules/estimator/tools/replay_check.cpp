@@ -7,8 +7,8 @@
 // mismatch (seq, object, field) and exits 1.
 #include <CLI/CLI.hpp>
 
-#include "coco/core/cli.h"
 #include <lcm/lcm-cpp.hpp>
+#include "coco/core/cli.h"
 
 #include <cmath>
 #include <iostream>
@@ -50,7 +50,8 @@ std::string Compare(const coco_lcm::belief_t& want, const coco_lcm::belief_t& go
     const std::string o = "objects[" + std::to_string(k) + "] (" + a.object + ")";
     if (a.object != b.object) return o + ".object";
     for (int i = 0; i < a.num_rooms; ++i)
-      if (std::abs(a.room_prob[i] - b.room_prob[i]) > 1e-12) return o + ".room_prob[" + std::to_string(i) + "]";
+      if (std::abs(a.room_prob[i] - b.room_prob[i]) > 1e-12)
+        return o + ".room_prob[" + std::to_string(i) + "]";
     for (int i = 0; i < a.num_surfaces; ++i)
       if (std::abs(a.surface_prob_given_room[i] - b.surface_prob_given_room[i]) > 1e-12)
         return o + ".surface_prob_given_room[" + std::to_string(i) + "]";
@@ -59,7 +60,8 @@ std::string Compare(const coco_lcm::belief_t& want, const coco_lcm::belief_t& go
       for (int j = 0; j < 3; ++j)
         if (a.particles[i].position[j] != b.particles[i].position[j])
           return o + ".particles[" + std::to_string(i) + "].position";
-      if (a.particles[i].weight != b.particles[i].weight) return o + ".particles[" + std::to_string(i) + "].weight";
+      if (a.particles[i].weight != b.particles[i].weight)
+        return o + ".particles[" + std::to_string(i) + "].weight";
     }
     if (a.found != b.found) return o + ".found";
   }
@@ -120,13 +122,14 @@ int main(int argc, char** argv) {
       throw std::runtime_error(log_path + ": needs COCO_WORLD, COCO_TASK and COCO_BELIEF messages");
     }
     cfg.method = beliefs.front().method;
-    const uint64_t seed = cfg.seed > 0 ? static_cast<uint64_t>(cfg.seed)
-                                       : core::DeriveSeed(base_seed, "estimator");
+    const uint64_t seed =
+        cfg.seed > 0 ? static_cast<uint64_t>(cfg.seed) : core::DeriveSeed(base_seed, "estimator");
 
     // Pass 2: a fresh estimator, the same inputs in the same order.
-    est::Session session(cfg, cam, seed, [&cam](const core::Household& h) -> std::unique_ptr<core::VisibilityModel> {
-      return std::make_unique<coco::visibility::BulletVisibility>(h, cam);
-    });
+    est::Session session(
+        cfg, cam, seed, [&cam](const core::Household& h) -> std::unique_ptr<core::VisibilityModel> {
+          return std::make_unique<coco::visibility::BulletVisibility>(h, cam);
+        });
     session.SetWorld(*known);
     session.SetTask({task.target_object}, task.episode_id);
     auto answer_all = [&] {
@@ -137,10 +140,12 @@ int main(int argc, char** argv) {
           auto it = answers.find(AnswerKey(static_cast<int>(p.query.kind), p.query.object,
                                            p.query.other_object, p.query.options));
           if (it == answers.end()) {
-            throw std::runtime_error("the log has no answer to " + std::string(est::ToString(p.query.kind)) +
-                                     " " + p.query.object + " " + p.query.other_object);
+            throw std::runtime_error("the log has no answer to " +
+                                     std::string(est::ToString(p.query.kind)) + " " +
+                                     p.query.object + " " + p.query.other_object);
           }
-          session.OnAnswer(p.request_id, p.query.kind, p.query.object, p.query.other_object, it->second);
+          session.OnAnswer(p.request_id, p.query.kind, p.query.object, p.query.other_object,
+                           it->second);
         }
       }
     };

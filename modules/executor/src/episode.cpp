@@ -1,7 +1,7 @@
 #include "coco/executor/episode.h"
 
-#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
+#include <nlohmann/json.hpp>
 
 #include <stdexcept>
 
@@ -26,11 +26,16 @@ void ExecutorConfig::Read(core::ConfigReader& r) {
 
 const char* Episode::ToString(State s) {
   switch (s) {
-    case State::kIdle: return "idle";
-    case State::kPlanning: return "planning";
-    case State::kExecuting: return "executing";
-    case State::kWaitingBelief: return "waiting_belief";
-    case State::kDone: return "done";
+    case State::kIdle:
+      return "idle";
+    case State::kPlanning:
+      return "planning";
+    case State::kExecuting:
+      return "executing";
+    case State::kWaitingBelief:
+      return "waiting_belief";
+    case State::kDone:
+      return "done";
   }
   return "unknown";
 }
@@ -39,7 +44,9 @@ Episode::Episode(const ExecutorConfig& cfg, EpisodePort* port) : cfg_(cfg), port
   if (!port_) throw std::invalid_argument("Episode needs an EpisodePort");
 }
 
-int Episode::Limit() const { return task_.replan_limit > 0 ? task_.replan_limit : cfg_.replan_limit; }
+int Episode::Limit() const {
+  return task_.replan_limit > 0 ? task_.replan_limit : cfg_.replan_limit;
+}
 
 void Episode::Start(const Task& task, const core::RobotState& robot, int64_t belief_seq,
                     double now_s) {
@@ -82,8 +89,8 @@ void Episode::OnPlan(const core::Plan& plan, double now_s) {
         std::string("planner: ") + core::ToString(plan.status) + ": " + plan.reason;
     if (cfg_.no_plan_limit > 0 && ++no_plan_streak_ >= cfg_.no_plan_limit) {
       ++report_.replans;
-      Finish(false, "stuck: no plan " + std::to_string(no_plan_streak_) +
-                        " times in a row; last: " + why);
+      Finish(false,
+             "stuck: no plan " + std::to_string(no_plan_streak_) + " times in a row; last: " + why);
       return;
     }
     Replan(why, now_s);
@@ -221,7 +228,8 @@ void Episode::Tick(double now_s) {
         spdlog::warn("no belief including detect {} after {:.0f} s, replanning on the latest",
                      wait_for_command_, cfg_.belief_timeout_s);
         OnBelief(belief_seq_, wait_for_command_, now_s);
-      } else if (now_s - resent_at_s_ > cfg_.belief_resend_s && in_flight_id_ == wait_for_command_) {
+      } else if (now_s - resent_at_s_ > cfg_.belief_resend_s &&
+                 in_flight_id_ == wait_for_command_) {
         // A lost observation is never re-published by itself; the robot replays a finished
         // command's look when its id comes again, and the estimator applies each look once.
         spdlog::info("no belief including detect {} after {:.1f} s: sending the detect again",
@@ -259,17 +267,25 @@ namespace {
 json ActionToJson(const core::Action& a) {
   json path = json::array();
   for (const auto& p : a.path) path.push_back({p.x, p.y, p.yaw});
-  return {{"kind", static_cast<int>(a.kind)}, {"object", a.object}, {"surface", a.surface},
-          {"room", a.room}, {"path", path}, {"head", {a.head_pan, a.head_tilt}}, {"head_height", a.head_height_m},
-          {"target", {a.target.x(), a.target.y(), a.target.z()}}, {"cost", a.cost},
-          {"belief", a.belief}, {"timeout_s", a.timeout_s}};
+  return {{"kind", static_cast<int>(a.kind)},
+          {"object", a.object},
+          {"surface", a.surface},
+          {"room", a.room},
+          {"path", path},
+          {"head", {a.head_pan, a.head_tilt}},
+          {"head_height", a.head_height_m},
+          {"target", {a.target.x(), a.target.y(), a.target.z()}},
+          {"cost", a.cost},
+          {"belief", a.belief},
+          {"timeout_s", a.timeout_s}};
 }
 
 core::Action ActionFromJson(const json& j) {
   core::Action a;
   const core::ActionSpec* spec = core::FindActionByWire(j.at("kind").get<int>());
-  if (!spec) throw std::invalid_argument("action kind " + std::to_string(j.at("kind").get<int>()) +
-                                         " is not in the action table (coco/core/actions.h)");
+  if (!spec)
+    throw std::invalid_argument("action kind " + std::to_string(j.at("kind").get<int>()) +
+                                " is not in the action table (coco/core/actions.h)");
   a.kind = spec->kind;
   a.object = j.at("object");
   a.surface = j.at("surface");
@@ -292,22 +308,35 @@ core::Action ActionFromJson(const json& j) {
 std::string Episode::Snapshot() const {
   json detects = json::array();
   for (const auto& d : report_.detects) {
-    detects.push_back({{"object", d.object}, {"surface", d.surface}, {"room", d.room},
-                       {"found", d.found}, {"belief", d.belief}, {"co", d.co_detected}});
+    detects.push_back({{"object", d.object},
+                       {"surface", d.surface},
+                       {"room", d.room},
+                       {"found", d.found},
+                       {"belief", d.belief},
+                       {"co", d.co_detected}});
   }
   json queue = json::array();
   for (const auto& a : queue_) queue.push_back(ActionToJson(a));
   json j = {
       {"version", 1},
-      {"task", {{"episode_id", task_.episode_id}, {"target", task_.target_object},
-                {"goal", task_.goal_surface}, {"method", task_.method},
-                {"replan_limit", task_.replan_limit}}},
+      {"task",
+       {{"episode_id", task_.episode_id},
+        {"target", task_.target_object},
+        {"goal", task_.goal_surface},
+        {"method", task_.method},
+        {"replan_limit", task_.replan_limit}}},
       {"state", static_cast<int>(state_)},
-      {"report", {{"replans", report_.replans}, {"plans", report_.plans},
-                  {"planning_s", report_.planning_s}, {"execution_s", report_.execution_s},
-                  {"base_distance", report_.base_distance}, {"detects", detects},
-                  {"fallbacks", report_.fallbacks}, {"finished", report_.finished},
-                  {"success", report_.success}, {"reason", report_.reason}}},
+      {"report",
+       {{"replans", report_.replans},
+        {"plans", report_.plans},
+        {"planning_s", report_.planning_s},
+        {"execution_s", report_.execution_s},
+        {"base_distance", report_.base_distance},
+        {"detects", detects},
+        {"fallbacks", report_.fallbacks},
+        {"finished", report_.finished},
+        {"success", report_.success},
+        {"reason", report_.reason}}},
       {"in_flight", ActionToJson(in_flight_)},
       {"in_flight_id", in_flight_id_},
       {"queue", queue},
@@ -383,7 +412,8 @@ void Episode::Resume(const core::RobotState& robot, int64_t belief_seq, double n
     case State::kWaitingBelief:
       wait_since_s_ = resent_at_s_ = now_s;
       // The belief that folds in the look may have come while we were paused.
-      if (last_belief_command_ >= wait_for_command_) OnBelief(belief_seq_, last_belief_command_, now_s);
+      if (last_belief_command_ >= wait_for_command_)
+        OnBelief(belief_seq_, last_belief_command_, now_s);
       break;
     case State::kPlanning:
       RequestPlan(now_s);

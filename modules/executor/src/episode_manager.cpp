@@ -12,8 +12,9 @@ namespace coco::executor {
 
 void EpisodeManager::HoldingPort::RequestPlan(const core::PlanRequest& r) {
   if (holding)
-    held_.erase(std::remove_if(held_.begin(), held_.end(), [](const Out& o) { return o.kind == 0; }),
-                held_.end());
+    held_.erase(
+        std::remove_if(held_.begin(), held_.end(), [](const Out& o) { return o.kind == 0; }),
+        held_.end());
   Out o;
   o.kind = 0;
   o.request = r;
@@ -33,8 +34,9 @@ void EpisodeManager::HoldingPort::SendAction(int64_t id, const core::Action& a) 
 
 void EpisodeManager::HoldingPort::Report(const core::EpisodeReport& r) {
   if (holding)
-    held_.erase(std::remove_if(held_.begin(), held_.end(), [](const Out& o) { return o.kind == 2; }),
-                held_.end());
+    held_.erase(
+        std::remove_if(held_.begin(), held_.end(), [](const Out& o) { return o.kind == 2; }),
+        held_.end());
   Out o;
   o.kind = 2;
   o.report = r;
@@ -52,11 +54,11 @@ void EpisodeManager::HoldingPort::Flush() {
   }
 }
 
-EpisodeManager::EpisodeManager(const ExecutorConfig& cfg, EpisodePort* port,
-                               std::string state_path)
+EpisodeManager::EpisodeManager(const ExecutorConfig& cfg, EpisodePort* port, std::string state_path)
     : cfg_(cfg), hold_(port), state_path_(std::move(state_path)) {
   const std::filesystem::path p(state_path_);
-  if (!state_path_.empty() && p.has_parent_path()) std::filesystem::create_directories(p.parent_path());
+  if (!state_path_.empty() && p.has_parent_path())
+    std::filesystem::create_directories(p.parent_path());
   Load();
 }
 
@@ -165,8 +167,9 @@ bool EpisodeManager::Save(double now_s) {
     ++failed_saves_;
     if (durable_) {
       unsaved_since_s_ = last_save_log_s_ = now_s;
-      spdlog::error("cannot save episode state: {}; holding what the episode sends until it is saved",
-                    e.what());
+      spdlog::error(
+          "cannot save episode state: {}; holding what the episode sends until it is saved",
+          e.what());
     } else if (now_s - last_save_log_s_ >= 30.0) {
       last_save_log_s_ = now_s;
       spdlog::error("episode state still not saved after {:.0f} s ({} attempts): {}",
@@ -177,8 +180,9 @@ bool EpisodeManager::Save(double now_s) {
     return false;
   }
   if (!durable_)
-    spdlog::info("episode state saved again after {:.1f} s ({} failed attempts); sending what was held",
-                 now_s - unsaved_since_s_, failed_saves_);
+    spdlog::info(
+        "episode state saved again after {:.1f} s ({} failed attempts); sending what was held",
+        now_s - unsaved_since_s_, failed_saves_);
   durable_ = true;
   failed_saves_ = 0;
   unsaved_reason_.clear();
@@ -196,8 +200,9 @@ void EpisodeManager::Commit(double now_s) {
 
 std::string EpisodeManager::durability() const {
   if (durable_) return "";
-  return "episode state not saved for " + std::to_string(static_cast<int>(last_now_s_ - unsaved_since_s_)) +
-         " s (" + unsaved_reason_ + "); commands held";
+  return "episode state not saved for " +
+         std::to_string(static_cast<int>(last_now_s_ - unsaved_since_s_)) + " s (" +
+         unsaved_reason_ + "); commands held";
 }
 
 void EpisodeManager::Load() {

@@ -78,8 +78,8 @@ void Narrator::OnCommand(int64_t id, const core::Action& a) {
 void Narrator::OnStatus(int64_t id, const core::ActionResult& r) {
   if (r.outcome == core::ActionOutcome::kRunning) return;
   auto it = commands_.find(id);
-  const std::string what = it == commands_.end() ? "command " + std::to_string(id)
-                                                 : core::ToString(it->second.kind);
+  const std::string what =
+      it == commands_.end() ? "command " + std::to_string(id) : core::ToString(it->second.kind);
   *out_ << "[step " << step_ << "]    " << what << " " << core::ToString(r.outcome) << " in "
         << Fixed(r.duration_s, 1) << " s";
   if (!r.reason.empty()) *out_ << ": " << r.reason;
@@ -93,8 +93,9 @@ void Narrator::OnObservation(const core::Observation& o) {
     if (d.object_class == target_) found = true;
     seen.push_back(d.object_class + (d.surface.empty() ? "" : "@" + d.surface));
   }
-  *out_ << "[step " << step_ << "]    detect on " << (o.looked_at_surface.empty() ? "?" : o.looked_at_surface)
-        << ": " << (found ? "FOUND " + target_ : target_ + " not seen") << "; saw ";
+  *out_ << "[step " << step_ << "]    detect on "
+        << (o.looked_at_surface.empty() ? "?" : o.looked_at_surface) << ": "
+        << (found ? "FOUND " + target_ : target_ + " not seen") << "; saw ";
   if (seen.empty()) *out_ << "nothing";
   for (size_t i = 0; i < seen.size(); ++i) *out_ << (i ? ", " : "") << seen[i];
   *out_ << std::endl;
@@ -105,8 +106,8 @@ void Narrator::OnBelief(const core::BeliefState& b) {
   last_belief_seq_ = b.seq;
   const core::ObjectBelief* ob = b.Find(target_);
   if (!ob) return;
-  *out_ << "[step " << step_ << "]    belief " << target_ << " (seq " << b.seq << "): "
-        << TopOfBelief(*world_, *ob, 3);
+  *out_ << "[step " << step_ << "]    belief " << target_ << " (seq " << b.seq
+        << "): " << TopOfBelief(*world_, *ob, 3);
   if (render_ && !artifacts_.empty()) {
     char name[64];
     std::snprintf(name, sizeof(name), "belief_%03lld.png", static_cast<long long>(b.seq));
@@ -147,7 +148,8 @@ void Narrator::OnMemory(const core::MemorySummary& m) {
 std::string Narrator::MemoryLine(const core::MemorySummary& m, int n) {
   std::vector<const core::MemorySummary::Object*> objs;
   for (const auto& o : m.objects) objs.push_back(&o);
-  std::stable_sort(objs.begin(), objs.end(), [](auto* a, auto* b) { return a->p_there > b->p_there; });
+  std::stable_sort(objs.begin(), objs.end(),
+                   [](auto* a, auto* b) { return a->p_there > b->p_there; });
   std::ostringstream os;
   os << "memory: " << m.entries << " entries, " << m.objects.size() << " objects remembered";
   if (!objs.empty()) {

@@ -163,7 +163,10 @@ TEST(EpisodeManager, NothingGoesOutBeforeTheStateThatSentItIsSaved) {
   EXPECT_TRUE(m.durable());
   // The disk refuses writes (the state folder replaced by a file).
   std::filesystem::rename(state, state + ".away");
-  { std::FILE* f = std::fopen(state.c_str(), "w"); std::fclose(f); }
+  {
+    std::FILE* f = std::fopen(state.c_str(), "w");
+    std::fclose(f);
+  }
   m.OnPlan(PlaceOnly(port.requests.back().request_id), 1);
   EXPECT_TRUE(port.actions.empty()) << "a command went out that the state file does not know";
   EXPECT_FALSE(m.durable());

@@ -72,8 +72,9 @@ TEST(Episode, MissThenFindThenFetch) {
   ep.Start(AppleTask(), {}, 0, 0.0);
   ASSERT_EQ(port.requests.size(), 1u);
   // Plan 1: move, detect (table), then pick/move/place which must NOT be sent yet.
-  ep.OnPlan(Solved(1, {Move(2), Detect("table", 0.5), Simple(core::ActionKind::kPick),
-                       Move(1), Simple(core::ActionKind::kPlace)}), 0.1);
+  ep.OnPlan(Solved(1, {Move(2), Detect("table", 0.5), Simple(core::ActionKind::kPick), Move(1),
+                       Simple(core::ActionKind::kPlace)}),
+            0.1);
   ASSERT_EQ(port.actions.size(), 1u);
   ep.OnActionStatus(port.actions[0].first, Ok(7.0), 1);
   ASSERT_EQ(port.actions.size(), 2u);
@@ -95,7 +96,8 @@ TEST(Episode, MissThenFindThenFetch) {
   ep.OnBelief(2, port.actions[3].first, 7);
   EXPECT_EQ(ep.report().replans, 1);  // finding it is not a failure
   // Plan 3: fetch.
-  ep.OnPlan(Solved(3, {Simple(core::ActionKind::kPick), Move(3), Simple(core::ActionKind::kPlace)}), 8);
+  ep.OnPlan(Solved(3, {Simple(core::ActionKind::kPick), Move(3), Simple(core::ActionKind::kPlace)}),
+            8);
   ep.OnActionStatus(port.actions[4].first, Ok(8), 9);
   ep.OnActionStatus(port.actions[5].first, Ok(10), 10);
   ep.OnActionStatus(port.actions[6].first, Ok(8), 11);
@@ -124,7 +126,8 @@ TEST(Episode, FailedActionReplansAndLimitStops) {
   ep.Start(t, {}, 0, 0.0);
   for (int i = 0; i < 3; ++i) {
     ep.OnPlan(Solved(port.requests.back().request_id, {Move(1), Detect("table", 0.5)}), i);
-    ep.OnActionStatus(port.actions.back().first, {core::ActionOutcome::kFailed, "path collides", 1.0}, i);
+    ep.OnActionStatus(port.actions.back().first,
+                      {core::ActionOutcome::kFailed, "path collides", 1.0}, i);
   }
   ASSERT_TRUE(ep.finished());
   EXPECT_FALSE(ep.report().success);
@@ -236,7 +239,7 @@ TEST(Episode, LostMessagesAreSentAgainSoon) {
   EXPECT_EQ(port.actions[4].first, detect);
   EXPECT_EQ(port.actions[4].second.kind, core::ActionKind::kDetect);
   EXPECT_EQ(ep.report().replans, 0);
-  ep.OnBelief(1, detect, 18);  // the replayed look made it: plan on
+  ep.OnBelief(1, detect, 18);         // the replayed look made it: plan on
   EXPECT_EQ(ep.report().replans, 1);  // not found on the table
 }
 
@@ -251,7 +254,8 @@ TEST(ExecutorConfig, PlanTimeoutMustExceedThePlannerBudget) {
     FAIL() << "plan_timeout_s == plan_budget_s was accepted";
   } catch (const core::ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("executor.plan_timeout_s"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("must exceed plan_budget_s"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("must exceed plan_budget_s"), std::string::npos)
+        << e.what();
   }
   auto repo = core::ConfigReader::FromFile(std::string(COCO_SOURCE_DIR) + "/config/coco.yaml");
   core::ReadSection(repo, "executor", &c);

@@ -27,7 +27,8 @@ surfaces:
   - {name: coffee_table, room: living_room, center: [2, 2], size: [1, 1, 0.4]}
   - {name: bench, room: living_room, center: [1, 3], size: [1, 0.4, 0.4]}
   - {name: table, room: kitchen, center: [6, 2], size: [1, 1, 0.7]}
-)", "t.yaml");
+)",
+                                                        "t.yaml");
   const core::Household h = core::ParseLayout(r);
   core::ObjectBelief b;
   b.room_prob = {0.4, 0.6};
@@ -41,9 +42,9 @@ surfaces:
   b.object = "apple";
   bs.objects = {b};
   n.OnBelief(bs);
-  EXPECT_NE(out.str().find("belief apple (seq 3): table/kitchen 0.600"), std::string::npos) << out.str();
+  EXPECT_NE(out.str().find("belief apple (seq 3): table/kitchen 0.600"), std::string::npos)
+      << out.str();
 }
-
 
 // A detect line shows the belief the plan charged DetectCost for: with c_a = 8 and
 // bel(x_r, x_s) = 0.25 the cost is 32 and the line says bel=0.250 (1 / cost would be 0.031);

@@ -8,8 +8,8 @@
 // (COCO_SIM_SCENARIO) and waits for its answer, so a running stack gets a new household.
 #include <CLI/CLI.hpp>
 
-#include "coco/core/cli.h"
 #include <spdlog/spdlog.h>
+#include "coco/core/cli.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -51,7 +51,8 @@ int main(int argc, char** argv) {
                "clear the estimator's household memory first (alone: only that, no task)");
   COCO_CLI_PARSE(app, argc, argv);
   if (load_layout && layout.empty()) {
-    std::cerr << "coco_run_task: --load-layout: needs --layout (--help lists the options)" << std::endl;
+    std::cerr << "coco_run_task: --load-layout: needs --layout (--help lists the options)"
+              << std::endl;
     return 2;
   }
   if (!layout.empty()) {
@@ -62,7 +63,8 @@ int main(int argc, char** argv) {
       // The robot fetches an object class (what the detector reports), not an instance name:
       // a target no look can report would search until the replan limit.
       const auto& cls = h.object_classes;
-      if (!cls.empty() && !target.empty() && std::find(cls.begin(), cls.end(), target) == cls.end()) {
+      if (!cls.empty() && !target.empty() &&
+          std::find(cls.begin(), cls.end(), target) == cls.end()) {
         std::string all;
         for (const auto& c : cls) all += (all.empty() ? "" : ", ") + c;
         std::cerr << "coco_run_task: --target: '" << target << "' is not an object class of "
@@ -118,7 +120,8 @@ int main(int argc, char** argv) {
     std::cerr << "coco_run_task: give --target and --goal, or a --layout with a task" << std::endl;
     return 2;
   }
-  if (episode_id.empty()) episode_id = target + "-" + goal + "-" + std::to_string(coco::core::NowUtime() / 1000000);
+  if (episode_id.empty())
+    episode_id = target + "-" + goal + "-" + std::to_string(coco::core::NowUtime() / 1000000);
   try {
     coco::core::InitLogging("coco_run_task", "warn");
     coco::transport::Bus bus(url);
@@ -132,7 +135,8 @@ int main(int argc, char** argv) {
     }
     coco::render::RenderOptions ropt;
     std::optional<coco::core::MemorySummary> memory;  // COCO_MEMORY, drawn with the belief
-    narrator.set_renderer([&](const coco::core::Household& known, const coco::core::RobotState& robot,
+    narrator.set_renderer([&](const coco::core::Household& known,
+                              const coco::core::RobotState& robot,
                               const coco::core::BeliefState& belief, const std::string& object,
                               const std::string& path) {
       coco::render::SavePng(coco::render::Render(truth ? *truth : known, ropt, &robot, &belief,
@@ -142,19 +146,21 @@ int main(int argc, char** argv) {
     int exit_code = 3;  // timeout, unless an episode report comes
     bool acknowledged = false;
     using namespace coco::transport;
-    bus.Subscribe<coco_lcm::world_layout_t>(kWorld, [&](const coco_lcm::world_layout_t& m) {
-      narrator.OnWorld(DecodeWorld(m));
-    });
+    bus.Subscribe<coco_lcm::world_layout_t>(
+        kWorld, [&](const coco_lcm::world_layout_t& m) { narrator.OnWorld(DecodeWorld(m)); });
     bus.Subscribe<coco_lcm::robot_state_t>(kRobotState, [&](const coco_lcm::robot_state_t& m) {
       narrator.OnRobotState(DecodeRobotState(m));
     });
-    bus.Subscribe<coco_lcm::plan_t>(kPlan, [&](const coco_lcm::plan_t& m) { narrator.OnPlan(DecodePlan(m)); });
-    bus.Subscribe<coco_lcm::action_command_t>(kActionCommand, [&](const coco_lcm::action_command_t& m) {
-      narrator.OnCommand(m.command_id, DecodeAction(m));
-    });
-    bus.Subscribe<coco_lcm::action_status_t>(kActionStatus, [&](const coco_lcm::action_status_t& m) {
-      narrator.OnStatus(m.command_id, DecodeActionStatus(m));
-    });
+    bus.Subscribe<coco_lcm::plan_t>(
+        kPlan, [&](const coco_lcm::plan_t& m) { narrator.OnPlan(DecodePlan(m)); });
+    bus.Subscribe<coco_lcm::action_command_t>(kActionCommand,
+                                              [&](const coco_lcm::action_command_t& m) {
+                                                narrator.OnCommand(m.command_id, DecodeAction(m));
+                                              });
+    bus.Subscribe<coco_lcm::action_status_t>(
+        kActionStatus, [&](const coco_lcm::action_status_t& m) {
+          narrator.OnStatus(m.command_id, DecodeActionStatus(m));
+        });
     bus.Subscribe<coco_lcm::observation_t>(kObservation, [&](const coco_lcm::observation_t& m) {
       narrator.OnObservation(DecodeObservation(m));
     });
@@ -165,16 +171,17 @@ int main(int argc, char** argv) {
     bus.Subscribe<coco_lcm::belief_t>(kBelief, [&](const coco_lcm::belief_t& m) {
       if (narrator.world()) narrator.OnBelief(DecodeBelief(m, *narrator.world()));
     });
-    bus.Subscribe<coco_lcm::episode_report_t>(kEpisodeReport, [&](const coco_lcm::episode_report_t& m) {
-      if (m.episode_id != episode_id) return;
-      acknowledged = true;
-      const coco::core::EpisodeReport r = DecodeEpisodeReport(m);
-      if (r.finished) {
-        narrator.OnFinished(r);
-        exit_code = r.success ? 0 : 1;
-        loop.Stop();
-      }
-    });
+    bus.Subscribe<coco_lcm::episode_report_t>(
+        kEpisodeReport, [&](const coco_lcm::episode_report_t& m) {
+          if (m.episode_id != episode_id) return;
+          acknowledged = true;
+          const coco::core::EpisodeReport r = DecodeEpisodeReport(m);
+          if (r.finished) {
+            narrator.OnFinished(r);
+            exit_code = r.success ? 0 : 1;
+            loop.Stop();
+          }
+        });
     coco_lcm::task_t task;
     task.episode_id = episode_id;
     task.target_object = target;
@@ -188,21 +195,22 @@ int main(int argc, char** argv) {
     scenario.request_id = coco::core::NowUtime();
     scenario.layout_path = std::filesystem::absolute(layout).string();
     if (load_layout) {
-      bus.Subscribe<coco_lcm::sim_scenario_t>(kSimScenarioStatus, [&](const coco_lcm::sim_scenario_t& m) {
-        const coco::transport::SimScenario a = DecodeSimScenario(m);
-        if (a.request_id != scenario.request_id || household_ready || exit_code != 3) return;
-        if (a.status != coco::transport::SimScenario::Status::kLoaded) {
-          std::cout << "episode: household not loaded: " << a.reason << std::endl;
-          exit_code = 1;
-          loop.Stop();
-          return;
-        }
-        household_ready = true;
-        std::cout << "household " << a.layout_name << " loaded (" << scenario.layout_path << ")"
-                  << std::endl;
-        task.utime = coco::core::NowUtime();
-        bus.Publish(kTask, task);
-      });
+      bus.Subscribe<coco_lcm::sim_scenario_t>(
+          kSimScenarioStatus, [&](const coco_lcm::sim_scenario_t& m) {
+            const coco::transport::SimScenario a = DecodeSimScenario(m);
+            if (a.request_id != scenario.request_id || household_ready || exit_code != 3) return;
+            if (a.status != coco::transport::SimScenario::Status::kLoaded) {
+              std::cout << "episode: household not loaded: " << a.reason << std::endl;
+              exit_code = 1;
+              loop.Stop();
+              return;
+            }
+            household_ready = true;
+            std::cout << "household " << a.layout_name << " loaded (" << scenario.layout_path << ")"
+                      << std::endl;
+            task.utime = coco::core::NowUtime();
+            bus.Publish(kTask, task);
+          });
     }
     auto send = [&] {
       if (!household_ready) {
@@ -225,7 +233,8 @@ int main(int argc, char** argv) {
     }
     send();
     loop.AddTimer(1.0, send);
-    std::cout << "task " << episode_id << ": bring the " << target << " to the " << goal << std::endl;
+    std::cout << "task " << episode_id << ": bring the " << target << " to the " << goal
+              << std::endl;
     loop.Run();
     return exit_code;
   } catch (const std::exception& e) {

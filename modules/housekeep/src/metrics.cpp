@@ -31,8 +31,10 @@ double SearchLooks(const std::vector<double>& belief, int truth, double tie_shar
   double looks = 1.0;
   for (size_t s = 0; s < belief.size(); ++s) {
     if (static_cast<int>(s) == truth) continue;
-    if (belief[s] > pt * (1 + 1e-12)) looks += 1.0;
-    else if (belief[s] >= pt * (1 - 1e-12)) looks += tie_share;
+    if (belief[s] > pt * (1 + 1e-12))
+      looks += 1.0;
+    else if (belief[s] >= pt * (1 - 1e-12))
+      looks += tie_share;
   }
   return looks;
 }

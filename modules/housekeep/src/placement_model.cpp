@@ -21,10 +21,14 @@ Normalisation ParseNormalisation(const std::string& s) {
 
 const char* ToString(Normalisation n) {
   switch (n) {
-    case Normalisation::kAbsolute: return "absolute";
-    case Normalisation::kRoomMinMax: return "room_minmax";
-    case Normalisation::kPositive: return "positive";
-    case Normalisation::kShare: return "share";
+    case Normalisation::kAbsolute:
+      return "absolute";
+    case Normalisation::kRoomMinMax:
+      return "room_minmax";
+    case Normalisation::kPositive:
+      return "positive";
+    case Normalisation::kShare:
+      return "share";
   }
   return "?";
 }
@@ -72,7 +76,8 @@ PlacementModel PlacementModel::Load(const std::string& path, Normalisation norm,
                                     IncorrectOrder order) {
   std::string text;
   if (!core::ReadFile(path, &text))
-    throw std::runtime_error(path + ": cannot read the Housekeep rankings CSV (set "
+    throw std::runtime_error(path +
+                             ": cannot read the Housekeep rankings CSV (set "
                              "generator.housekeep_csv or pass --housekeep)");
   return Parse(text, path, norm, order);
 }
@@ -83,13 +88,16 @@ PlacementModel PlacementModel::Parse(const std::string& text, const std::string&
   std::string line;
   // Line 1: object,room,receptacle,<one column per annotator> (a0..a9 in the public data).
   if (!std::getline(in, line))
-    throw std::runtime_error(source + ": empty file (expected header "
+    throw std::runtime_error(source +
+                             ": empty file (expected header "
                              "object,room,receptacle,a0,...)");
   const std::vector<std::string> header = SplitCsv(line);
   if (header.size() < 4 || header[0] != "object" || header[1] != "room" ||
       header[2] != "receptacle")
-    throw std::runtime_error(source + ":1: expected header object,room,receptacle,a0,... "
-                             "(one column per annotator), got '" + line + "'");
+    throw std::runtime_error(source +
+                             ":1: expected header object,room,receptacle,a0,... "
+                             "(one column per annotator), got '" +
+                             line + "'");
   const int annotators = static_cast<int>(header.size()) - 3;
 
   int line_no = 1;
@@ -120,8 +128,8 @@ PlacementModel PlacementModel::Parse(const std::string& text, const std::string&
                                  header[3 + a] + ": expected an integer rank, got '" + v + "'");
       }
     }
-    const auto [it, inserted] = first_line.emplace(
-        std::make_tuple(r.object, r.room, r.receptacle), line_no);
+    const auto [it, inserted] =
+        first_line.emplace(std::make_tuple(r.object, r.room, r.receptacle), line_no);
     if (!inserted)
       throw std::runtime_error(source + ":" + std::to_string(line_no) + ": duplicate row for (" +
                                r.object + ", " + r.room + ", " + r.receptacle +
@@ -135,8 +143,7 @@ PlacementModel PlacementModel::Parse(const std::string& text, const std::string&
   m.annotators_ = annotators;
   for (const auto& r : rows) {
     auto& order_of_room = m.file_order_[r.room];
-    if (std::find(order_of_room.begin(), order_of_room.end(), r.receptacle) ==
-        order_of_room.end())
+    if (std::find(order_of_room.begin(), order_of_room.end(), r.receptacle) == order_of_room.end())
       order_of_room.push_back(r.receptacle);
   }
 

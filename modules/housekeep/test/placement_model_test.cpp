@@ -1,6 +1,6 @@
 #include "coco/housekeep/placement_model.h"
-#include "coco/housekeep/splits.h"
 #include "coco/core/config.h"
+#include "coco/housekeep/splits.h"
 
 #include <gtest/gtest.h>
 
@@ -67,8 +67,10 @@ TEST(PlacementModel, HouseholdDistribution) {
   core::Household h;
   h.rooms.push_back({"bath", "bathroom", {{0, 0}, {4, 4}}});
   h.rooms.push_back({"lab", "laboratory", {{4, 0}, {8, 4}}});
-  for (auto [name, type, room] : {std::tuple{"t", "table", "bath"}, {"s", "sink", "bath"},
-                                  {"w", "toilet", "bath"}, {"x", "bench", "lab"}}) {
+  for (auto [name, type, room] : {std::tuple{"t", "table", "bath"},
+                                  {"s", "sink", "bath"},
+                                  {"w", "toilet", "bath"},
+                                  {"x", "bench", "lab"}}) {
     core::Surface s;
     s.name = name;
     s.type = type;
@@ -93,9 +95,10 @@ TEST(PlacementModel, HouseholdDistribution) {
 
 TEST(PlacementModel, BadCsvNamesFileAndLine) {
   try {
-    PlacementModel::Parse("object,room,receptacle,a0,a1,a2,a3,a4,a5,a6,a7,a8,a9\n"
-                          "apple,bathroom,sink,2,2,x,2,2,1,1,1,-2,-1\n",
-                          "bad.csv");
+    PlacementModel::Parse(
+        "object,room,receptacle,a0,a1,a2,a3,a4,a5,a6,a7,a8,a9\n"
+        "apple,bathroom,sink,2,2,x,2,2,1,1,1,-2,-1\n",
+        "bad.csv");
     FAIL();
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("bad.csv:2: annotator a2"), std::string::npos) << e.what();
@@ -111,9 +114,9 @@ TEST(PlacementModel, PositiveNormalisationByHand) {
   EXPECT_DOUBLE_EQ(m.Find("bathroom", "sink", "apple")->weight, 14.0 / 30.0);
   EXPECT_DOUBLE_EQ(m.Find("bathroom", "toilet", "apple")->weight, 0.0);
   // A net-incorrect receptacle gets 0: S = -3 (one annotator, incorrect rank 1 of N = 3).
-  const PlacementModel neg = PlacementModel::Parse(
-      "object,room,receptacle,a0\nx,r,s1,-1\nx,r,s2,1\nx,r,s3,2\n", "neg.csv",
-      Normalisation::kPositive);
+  const PlacementModel neg =
+      PlacementModel::Parse("object,room,receptacle,a0\nx,r,s1,-1\nx,r,s2,1\nx,r,s3,2\n", "neg.csv",
+                            Normalisation::kPositive);
   EXPECT_DOUBLE_EQ(neg.Find("r", "s1", "x")->score, -3);
   EXPECT_DOUBLE_EQ(neg.Find("r", "s1", "x")->weight, 0.0);
   EXPECT_DOUBLE_EQ(neg.Find("r", "s2", "x")->weight, 1.0);
@@ -121,8 +124,8 @@ TEST(PlacementModel, PositiveNormalisationByHand) {
 }
 
 TEST(PlacementModel, NormalisationNames) {
-  for (const auto n : {Normalisation::kAbsolute, Normalisation::kRoomMinMax,
-                       Normalisation::kPositive})
+  for (const auto n :
+       {Normalisation::kAbsolute, Normalisation::kRoomMinMax, Normalisation::kPositive})
     EXPECT_EQ(ParseNormalisation(ToString(n)), n);
   EXPECT_THROW(ParseNormalisation("range"), std::invalid_argument);
   EXPECT_EQ(ParseIncorrectOrder("least_likely"), IncorrectOrder::kRank1LeastLikely);
@@ -132,8 +135,8 @@ TEST(PlacementModel, NormalisationNames) {
 
 TEST(PlacementModel, AnnotatorCountFromHeader) {
   // Two annotators: the drop rule is "more than half" of them, the range 2N.
-  const PlacementModel m = PlacementModel::Parse(
-      "object,room,receptacle,a0,a1\nx,r,s1,1,0\nx,r,s2,0,0\n", "two.csv");
+  const PlacementModel m =
+      PlacementModel::Parse("object,room,receptacle,a0,a1\nx,r,s1,1,0\nx,r,s2,0,0\n", "two.csv");
   EXPECT_EQ(m.annotators(), 2);
   EXPECT_FALSE(m.Find("r", "s1", "x")->dropped);  // 1 of 2 is not more than half
   EXPECT_TRUE(m.Find("r", "s2", "x")->dropped);
@@ -143,8 +146,8 @@ TEST(PlacementModel, AnnotatorCountFromHeader) {
 
 TEST(PlacementModel, OutOfRangeRanksAreClamped) {
   // N = 2: rank 5 is clamped to 2 (score 1), rank -3 to -2 (score -2 + 1 = -1).
-  const PlacementModel m = PlacementModel::Parse(
-      "object,room,receptacle,a0,a1\nx,r,s1,5,-3\nx,r,s2,1,1\n", "clamp.csv");
+  const PlacementModel m =
+      PlacementModel::Parse("object,room,receptacle,a0,a1\nx,r,s1,5,-3\nx,r,s2,1,1\n", "clamp.csv");
   EXPECT_EQ(m.clamped_labels(), 2);
   EXPECT_DOUBLE_EQ(m.Find("r", "s1", "x")->score, 1 + -1);
   EXPECT_DOUBLE_EQ(m.Find("r", "s2", "x")->score, 4);

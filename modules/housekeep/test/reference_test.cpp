@@ -31,8 +31,7 @@ std::string WriteCsv(const std::string& name, const std::string& text) {
 TEST(HousekeepReference, ScoresByHand) {
   // Through Load (a file), the way coco_prior_eval reads it.
   const PlacementModel d = PlacementModel::Load(WriteCsv("hk", kThree));
-  const PlacementModel pos =
-      PlacementModel::Load(WriteCsv("hk", kThree), Normalisation::kPositive);
+  const PlacementModel pos = PlacementModel::Load(WriteCsv("hk", kThree), Normalisation::kPositive);
   EXPECT_EQ(d.annotators(), 3);
   EXPECT_EQ(d.Objects(), (std::vector<std::string>{"x", "y"}));
   EXPECT_EQ(d.RoomTypes(), (std::vector<std::string>{"r1", "r2"}));
@@ -89,8 +88,8 @@ TEST(HousekeepReference, AllZeroFallsBackToUniform) {
 }
 
 TEST(HousekeepReference, FileOrderAndUnknownNames) {
-  const PlacementModel m = PlacementModel::Parse(
-      "object,room,receptacle,a0\nx,r,zeta,1\nx,r,alpha,2\n", "order.csv");
+  const PlacementModel m =
+      PlacementModel::Parse("object,room,receptacle,a0\nx,r,zeta,1\nx,r,alpha,2\n", "order.csv");
   EXPECT_EQ(m.ReceptaclesInFileOrder("r"), (std::vector<std::string>{"zeta", "alpha"}));
   EXPECT_EQ(m.Receptacles("r"), (std::vector<std::string>{"alpha", "zeta"}));
   EXPECT_TRUE(m.ReceptaclesInFileOrder("attic").empty());

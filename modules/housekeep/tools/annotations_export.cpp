@@ -70,8 +70,7 @@ int main(int argc, char** argv) {
   app.add_option("--out", out_path, "output file (default: stdout)");
   COCO_CLI_PARSE(app, argc, argv);
   try {
-    const PlacementModel m =
-        PlacementModel::Load(csv, coco::housekeep::ParseNormalisation(norm));
+    const PlacementModel m = PlacementModel::Load(csv, coco::housekeep::ParseNormalisation(norm));
     const std::string text = Export(m, csv).dump(1) + "\n";
     if (out_path.empty()) {
       std::cout << text;
@@ -91,8 +90,8 @@ int main(int argc, char** argv) {
         throw std::runtime_error(out_path + ": cannot move " + tmp + " into place");
       }
       std::cerr << "coco_annotations: " << m.Objects().size() << " objects, "
-                << m.RoomTypes().size() << " room types (" << norm << ") from " << csv
-                << " -> " << out_path << "\n";
+                << m.RoomTypes().size() << " room types (" << norm << ") from " << csv << " -> "
+                << out_path << "\n";
     }
     return 0;
   } catch (const std::exception& e) {

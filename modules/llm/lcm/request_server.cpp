@@ -31,16 +31,20 @@ llm_reply_t Skeleton(const llm_request_t& req) {
 
 // Lower case in the log ("prior_room"), as operators and tests grep it.
 std::string KindName(int8_t k) {
-  std::string s = core::ValidQueryKind(k) ? core::ToString(static_cast<core::QueryKind>(k)) : "unknown";
+  std::string s =
+      core::ValidQueryKind(k) ? core::ToString(static_cast<core::QueryKind>(k)) : "unknown";
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return s;
 }
 
 int8_t ToLcmStatus(ReplyStatus s) {
   switch (s) {
-    case ReplyStatus::kOk: return llm_reply_t::OK;
-    case ReplyStatus::kFallback: return llm_reply_t::FALLBACK;
-    case ReplyStatus::kError: return llm_reply_t::ERROR;
+    case ReplyStatus::kOk:
+      return llm_reply_t::OK;
+    case ReplyStatus::kFallback:
+      return llm_reply_t::FALLBACK;
+    case ReplyStatus::kError:
+      return llm_reply_t::ERROR;
   }
   return llm_reply_t::ERROR;
 }
@@ -52,8 +56,8 @@ bool Blank(const std::string& s) { return s.find_first_not_of(" \t") == std::str
 std::string ValidateRequest(const llm_request_t& req) {
   if (req.request_id <= 0) return "field 'request_id' must be > 0";
   if (req.num_options < 0 || static_cast<size_t>(req.num_options) != req.options.size())
-    return "field 'num_options' (" + std::to_string(req.num_options) + ") does not match 'options' (" +
-           std::to_string(req.options.size()) + ")";
+    return "field 'num_options' (" + std::to_string(req.num_options) +
+           ") does not match 'options' (" + std::to_string(req.options.size()) + ")";
   if (Blank(req.object)) return "field 'object' is empty";
   switch (req.kind) {
     case llm_request_t::PRIOR_ROOM:
@@ -87,7 +91,8 @@ llm_reply_t Answer(Gateway* gw, const llm_request_t& req) {
   out.options = req.options;
   out.num_options = static_cast<int32_t>(req.options.size());
   out.distribution.assign(req.options.size(), 0.0);
-  if (r.distribution.size() == req.options.size()) out.distribution = r.distribution;
+  if (r.distribution.size() == req.options.size())
+    out.distribution = r.distribution;
   else if (!req.options.empty())  // an ERROR reply still carries a valid (uniform) distribution
     out.distribution.assign(req.options.size(), 1.0 / req.options.size());
   out.value = r.value;
@@ -99,8 +104,7 @@ llm_reply_t Answer(Gateway* gw, const llm_request_t& req) {
 RequestServer::RequestServer(Gateway* gw, transport::Bus* bus, int workers,
                              std::string request_channel, std::string reply_channel)
     : gw_(gw), bus_(bus), reply_channel_(std::move(reply_channel)) {
-  bus_->Subscribe<llm_request_t>(request_channel,
-                                 [this](const llm_request_t& m) { OnRequest(m); });
+  bus_->Subscribe<llm_request_t>(request_channel, [this](const llm_request_t& m) { OnRequest(m); });
   for (int i = 0; i < std::max(1, workers); ++i) workers_.emplace_back([this] { Work(); });
 }
 
@@ -165,11 +169,11 @@ void RequestServer::Work() {
     // The reason of every fallback and error is in the gateway's log as well as in the reply
     // (the executor lists the replies' reasons in the episode report).
     if (rep.status == llm_reply_t::FALLBACK)
-      spdlog::warn("llm: request {} ({} '{}'): fallback: {}", req.request_id,
-                   KindName(req.kind), req.object, rep.reason);
+      spdlog::warn("llm: request {} ({} '{}'): fallback: {}", req.request_id, KindName(req.kind),
+                   req.object, rep.reason);
     else if (rep.status == llm_reply_t::ERROR)
-      spdlog::warn("llm: request {} ({} '{}'): error: {}", req.request_id,
-                   KindName(req.kind), req.object, rep.reason);
+      spdlog::warn("llm: request {} ({} '{}'): error: {}", req.request_id, KindName(req.kind),
+                   req.object, rep.reason);
     std::lock_guard<std::mutex> lock(mu_);
     if (rep.status == llm_reply_t::FALLBACK) ++stats_.fallbacks;
     if (rep.status == llm_reply_t::ERROR) ++stats_.errors;

@@ -9,8 +9,8 @@
 #include <deque>
 #include <mutex>
 #include <set>
-#include <utility>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "coco/llm/gateway.h"
@@ -26,9 +26,9 @@ struct RequestServerStats {
   int64_t answered = 0;   ///< replies published
   int64_t fallbacks = 0;
   int64_t errors = 0;
-  int64_t queued = 0;     ///< waiting for a worker now
-  int64_t duplicates = 0; ///< re-sent while already queued or being answered: dropped
-  int64_t busy = 0;       ///< refused (ERROR "busy") because kMaxQueued were waiting
+  int64_t queued = 0;      ///< waiting for a worker now
+  int64_t duplicates = 0;  ///< re-sent while already queued or being answered: dropped
+  int64_t busy = 0;        ///< refused (ERROR "busy") because kMaxQueued were waiting
 };
 
 /// "" if the request is well formed, else a reason naming the field.

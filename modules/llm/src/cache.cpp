@@ -38,8 +38,9 @@ ResponseCache::ResponseCache(const std::string& path) : path_(path) {
   }
   sqlite3_busy_timeout(db_, 5000);  // [ms] another process may hold the write lock briefly
   Exec("PRAGMA journal_mode=WAL");
-  Exec("CREATE TABLE IF NOT EXISTS responses (key TEXT PRIMARY KEY, endpoint TEXT NOT NULL, "
-       "model TEXT NOT NULL, response TEXT NOT NULL, created_utc INTEGER NOT NULL)");
+  Exec(
+      "CREATE TABLE IF NOT EXISTS responses (key TEXT PRIMARY KEY, endpoint TEXT NOT NULL, "
+      "model TEXT NOT NULL, response TEXT NOT NULL, created_utc INTEGER NOT NULL)");
 }
 
 ResponseCache::~ResponseCache() { sqlite3_close(db_); }
@@ -138,8 +139,8 @@ int64_t ResponseCache::Import(const std::string& path) {
           if (!j.contains(f) || !j[f].is_string())
             throw std::runtime_error(std::string("missing string field '") + f + "'");
       } catch (const std::exception& e) {
-        throw std::runtime_error("llm cache import: " + path + ":" + std::to_string(lineno) +
-                                 ": " + e.what());
+        throw std::runtime_error("llm cache import: " + path + ":" + std::to_string(lineno) + ": " +
+                                 e.what());
       }
       sqlite3_reset(st.s);
       st.Bind(1, j["key"].get<std::string>());

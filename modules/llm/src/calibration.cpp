@@ -141,7 +141,8 @@ PriorCalibration LoadPriorCalibration(const std::string& path, const std::string
                         "objects that are reported (test, or all, which holds them)");
   if (c.fit.model != expected_model)
     f.Fail("model", "the calibration was fitted for '" + c.fit.model + "', but the config asks " +
-                        "'" + expected_model + "' (llm.model, llm.prior_mode, llm.prior_examples): " +
+                        "'" + expected_model +
+                        "' (llm.model, llm.prior_mode, llm.prior_examples): " +
                         "fit one for this model (coco_bench --fit-calibration, coco_prior_eval " +
                         "--fit-calibration) or point prior.calibration at its file");
   return c;
@@ -170,7 +171,8 @@ std::string PriorCalibrationToYaml(const PriorCalibration& c) {
        "# mixed with uniform by w. Written by the fitting tool; `fit` says on what.\n";
   level("room", c.room);
   level("surface", c.surface);
-  o << "shrink: " << Num(c.shrink) << "   # lambda: final mix with uniform, chosen on val episodes\n"
+  o << "shrink: " << Num(c.shrink)
+    << "   # lambda: final mix with uniform, chosen on val episodes\n"
     << "shrink_note: " << quoted(c.shrink_note.empty() ? "not chosen yet (0)" : c.shrink_note)
     << "\n";
   const CalibrationProvenance& f = c.fit;
@@ -222,11 +224,10 @@ LevelFit FitLevel(const std::vector<CalibrationItem>& items, double floor) {
     if (it.model.empty() || it.model.size() != it.base.size() ||
         it.model.size() != it.reference.size() ||
         (!it.evidence.empty() && it.evidence.size() != it.model.size()))
-      throw std::invalid_argument("FitLevel: question " + std::to_string(k) +
-                                  " has model/base/reference of sizes " +
-                                  std::to_string(it.model.size()) + "/" +
-                                  std::to_string(it.base.size()) + "/" +
-                                  std::to_string(it.reference.size()));
+      throw std::invalid_argument(
+          "FitLevel: question " + std::to_string(k) + " has model/base/reference of sizes " +
+          std::to_string(it.model.size()) + "/" + std::to_string(it.base.size()) + "/" +
+          std::to_string(it.reference.size()));
     double rs = 0.0;
     for (double v : it.reference) rs += v;
     if (!(rs > 0.0)) continue;  // nothing to explain (e.g. implausible everywhere)
@@ -292,7 +293,8 @@ LevelFit FitLevel(const std::vector<CalibrationItem>& items, double floor) {
   return f;
 }
 
-PriorCalibration FromFits(const LevelFit& room, const LevelFit& surface, CalibrationProvenance fit) {
+PriorCalibration FromFits(const LevelFit& room, const LevelFit& surface,
+                          CalibrationProvenance fit) {
   PriorCalibration c;
   c.room = room.cal;
   c.surface = surface.cal;

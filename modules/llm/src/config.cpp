@@ -57,7 +57,8 @@ void LlmConfig::Read(core::ConfigReader& r) {
 }
 
 void LlmConfig::Validate() const {
-  if (completions_base_url.rfind("http://", 0) != 0 && completions_base_url.rfind("https://", 0) != 0)
+  if (completions_base_url.rfind("http://", 0) != 0 &&
+      completions_base_url.rfind("https://", 0) != 0)
     throw std::invalid_argument("llm.completions_base_url: expected http:// or https://, got '" +
                                 completions_base_url + "'");
   if (embeddings_base_url.rfind("http://", 0) != 0 && embeddings_base_url.rfind("https://", 0) != 0)
@@ -74,7 +75,8 @@ void LlmConfig::Validate() const {
   if (prior.room_weights.size() != 2 || prior.surface_weights.size() != 2)
     throw std::invalid_argument("prior.*_weights: expected [model, base_rate] exponents");
   if (prior.source == "calibrated" && prior.calibration().empty())
-    throw std::invalid_argument("prior.calibration." + prior.world + ": prior.source calibrated "
+    throw std::invalid_argument("prior.calibration." + prior.world +
+                                ": prior.source calibrated "
                                 "needs a calibration file (config/priors/, docs/priors.md)");
   if (backoff_max_s < backoff_initial_s)
     throw std::invalid_argument("llm.backoff_max_s: must be >= llm.backoff_initial_s");

@@ -21,16 +21,18 @@
 
 #include "gateway_detail.h"
 
-
 namespace coco::llm {
 
 using nlohmann::json;
 
 const char* ToString(ReplyStatus s) {
   switch (s) {
-    case ReplyStatus::kOk: return "ok";
-    case ReplyStatus::kFallback: return "fallback";
-    case ReplyStatus::kError: return "error";
+    case ReplyStatus::kOk:
+      return "ok";
+    case ReplyStatus::kFallback:
+      return "fallback";
+    case ReplyStatus::kError:
+      return "error";
   }
   return "?";
 }
@@ -59,9 +61,9 @@ Gateway::Gateway(LlmConfig cfg, CacheMode mode) : cfg_(std::move(cfg)), cache_mo
   if (cfg_.NeedsPriorData())
     prior_data_ = LoadPriorData(cfg_);  // llm.prior_data_file, or the annotations
   if (cfg_.prior.source == "calibrated")
-    calibration_ = std::make_unique<const PriorCalibration>(
-        LoadPriorCalibration(cfg_.prior.calibration(),
-                             CalibrationModelTag(cfg_.model, cfg_.prior_mode, cfg_.prior_examples)));
+    calibration_ = std::make_unique<const PriorCalibration>(LoadPriorCalibration(
+        cfg_.prior.calibration(),
+        CalibrationModelTag(cfg_.model, cfg_.prior_mode, cfg_.prior_examples)));
 }
 
 Gateway::~Gateway() = default;
@@ -203,7 +205,8 @@ Gateway::CallResult Gateway::Call(const std::string& base_url, const std::string
       std::lock_guard<std::mutex> lock(cache_mu_);
       const double now = core::MonotonicSeconds();
       if (cache_write_error_.empty() || now - cache_write_logged_s_ >= 60.0) {
-        spdlog::warn("{} (answer not cached; {} such in all)", e.what(), cache_write_errors_.load());
+        spdlog::warn("{} (answer not cached; {} such in all)", e.what(),
+                     cache_write_errors_.load());
         cache_write_logged_s_ = now;
       }
       cache_write_error_ = e.what();
@@ -230,16 +233,21 @@ std::vector<double> Gateway::BaseRate(PriorKind kind,
                                   : prior_data_->SurfaceBaseRate(options);
 }
 
-
 Reply Gateway::Ask(const core::LlmQuery& q) {
   using core::QueryKind;
   switch (q.kind) {
-    case QueryKind::kPriorRoom: return Prior(PriorKind::kRoom, q.object, q.options);
-    case QueryKind::kPriorSurface: return Prior(PriorKind::kSurface, q.object, q.options);
-    case QueryKind::kSimilarity: return Similarity(q.object, q.other_object);
-    case QueryKind::kToggle: return Toggle(q.object);
-    case QueryKind::kLgbu: return Lgbu(q.object, q.options, q.context);
-    case QueryKind::kEmbedding: return Embedding(q.object);
+    case QueryKind::kPriorRoom:
+      return Prior(PriorKind::kRoom, q.object, q.options);
+    case QueryKind::kPriorSurface:
+      return Prior(PriorKind::kSurface, q.object, q.options);
+    case QueryKind::kSimilarity:
+      return Similarity(q.object, q.other_object);
+    case QueryKind::kToggle:
+      return Toggle(q.object);
+    case QueryKind::kLgbu:
+      return Lgbu(q.object, q.options, q.context);
+    case QueryKind::kEmbedding:
+      return Embedding(q.object);
   }
   Reply r;
   r.status = ReplyStatus::kError;

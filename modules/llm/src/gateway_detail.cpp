@@ -6,7 +6,8 @@ namespace coco::llm::detail {
 
 std::string ClassKey(const std::string& s) {
   std::string k;
-  for (char c : s) k += c == ' ' ? '_' : static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  for (char c : s)
+    k += c == ' ' ? '_' : static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return k;
 }
 

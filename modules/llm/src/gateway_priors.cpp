@@ -22,10 +22,10 @@
 
 namespace coco::llm {
 
-using nlohmann::json;
-using detail::Uniform;
-using detail::Error;
 using detail::CheckQuestion;
+using detail::Error;
+using detail::Uniform;
+using nlohmann::json;
 
 Reply Gateway::Prior(PriorKind kind, const std::string& object,
                      const std::vector<std::string>& options) {
@@ -45,7 +45,8 @@ Reply Gateway::Prior(PriorKind kind, const std::string& object,
     return r;
   }
   if (calibration_) {
-    const LevelCalibration& c = kind == PriorKind::kRoom ? calibration_->room : calibration_->surface;
+    const LevelCalibration& c =
+        kind == PriorKind::kRoom ? calibration_->room : calibration_->surface;
     Reply m;
     if (c.model_exponent != 0.0) {  // a = 0: the fit says the model carries no evidence
       m = ModelPrior(kind, object, options);
@@ -67,8 +68,8 @@ Reply Gateway::Prior(PriorKind kind, const std::string& object,
   const auto& w = kind == PriorKind::kRoom ? cfg_.prior.room_weights : cfg_.prior.surface_weights;
   m.model += " x base rate";
   // A model fallback (server down): the base rate alone is still a prior.
-  m.distribution = FloorNormalise(
-      m.ok() ? ProductPrior(m.distribution, base, w[0], w[1]) : base, cfg_.prob_floor);
+  m.distribution = FloorNormalise(m.ok() ? ProductPrior(m.distribution, base, w[0], w[1]) : base,
+                                  cfg_.prob_floor);
   return m;
 }
 
@@ -154,8 +155,11 @@ double Gateway::ClozeOptionLogprob(const std::string& prefix, const std::string&
     // One request per distinct prompt: all options of a prior share the first one.
     auto hit = memo->find(prompt);
     if (hit == memo->end()) {
-      json req = {{"model", cfg_.model},     {"prompt", prompt},     {"max_tokens", 1},
-                  {"temperature", 0.0},       {"logprobs", cfg_.cloze_logprobs},
+      json req = {{"model", cfg_.model},
+                  {"prompt", prompt},
+                  {"max_tokens", 1},
+                  {"temperature", 0.0},
+                  {"logprobs", cfg_.cloze_logprobs},
                   {"seed", cfg_.seed}};
       CallResult c = Call(cfg_.completions_base_url, "completions", req.dump());
       t->Note(c);
@@ -270,14 +274,18 @@ Reply Gateway::McqaOverOrders(
       json msgs = json::array();
       if (!system_prompt.empty()) msgs.push_back({{"role", "system"}, {"content", system_prompt}});
       msgs.push_back({{"role", "user"}, {"content", prompt}});
-      req = {{"model", cfg_.model}, {"messages", msgs},  {"max_tokens", 1},
+      req = {{"model", cfg_.model}, {"messages", msgs}, {"max_tokens", 1},
              {"temperature", 0.0},  {"logprobs", true}, {"top_logprobs", cfg_.mcqa_top_logprobs},
              {"seed", cfg_.seed}};
       endpoint = "chat/completions";
     } else {
       const std::string full = system_prompt.empty() ? prompt : system_prompt + "\n\n" + prompt;
-      req = {{"model", cfg_.model},  {"prompt", full + " "}, {"max_tokens", 1},
-             {"temperature", 0.0},   {"logprobs", cfg_.mcqa_top_logprobs}, {"seed", cfg_.seed}};
+      req = {{"model", cfg_.model},
+             {"prompt", full + " "},
+             {"max_tokens", 1},
+             {"temperature", 0.0},
+             {"logprobs", cfg_.mcqa_top_logprobs},
+             {"seed", cfg_.seed}};
       endpoint = "completions";
     }
     if (!cfg_.letter_token_ids.empty()) {
@@ -377,10 +385,9 @@ Reply Gateway::Lgbu(const std::string& object, const std::vector<std::string>& o
     return ClozeOverOptions(surfaces ? PriorKind::kSurface : PriorKind::kRoom, options,
                             [&](const std::string&) { return prefix; });
   }
-  return McqaOverOrders(LgbuSystemPrompt(), options, cfg_.lgbu_orders,
-                        [&](const std::vector<std::string>& shown) {
-                          return LgbuUserPrompt(object, ctx, shown);
-                        });
+  return McqaOverOrders(
+      LgbuSystemPrompt(), options, cfg_.lgbu_orders,
+      [&](const std::vector<std::string>& shown) { return LgbuUserPrompt(object, ctx, shown); });
 }
 
 }  // namespace coco::llm

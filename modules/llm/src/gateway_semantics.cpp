@@ -22,9 +22,9 @@
 
 namespace coco::llm {
 
-using nlohmann::json;
 using detail::ClassKey;
 using detail::Error;
+using nlohmann::json;
 
 // ---------------------------------------------------------------- toggler
 
@@ -46,7 +46,7 @@ Reply Gateway::Toggle(const std::string& cls) {
   r.model = cfg_.model;
   json msgs = json::array({{{"role", "system"}, {"content", ToggleSystemPrompt()}},
                            {{"role", "user"}, {"content", ToggleUserPrompt(cls)}}});
-  json req = {{"model", cfg_.model}, {"messages", msgs},  {"max_tokens", 1},
+  json req = {{"model", cfg_.model}, {"messages", msgs}, {"max_tokens", 1},
               {"temperature", 0.0},  {"logprobs", true}, {"top_logprobs", cfg_.toggle_top_logprobs},
               {"seed", cfg_.seed}};
   Tally t;
@@ -75,8 +75,11 @@ Reply Gateway::Description(const std::string& object) {
     return Error(r, "field 'object' is empty");
   }
   json msgs = json::array({{{"role", "user"}, {"content", DescriptionPrompt(object)}}});
-  json req = {{"model", cfg_.model},  {"messages", msgs}, {"max_tokens", cfg_.description_max_tokens},
-              {"temperature", 0.0},   {"seed", cfg_.seed}};
+  json req = {{"model", cfg_.model},
+              {"messages", msgs},
+              {"max_tokens", cfg_.description_max_tokens},
+              {"temperature", 0.0},
+              {"seed", cfg_.seed}};
   Tally t;
   CallResult c = Call(cfg_.completions_base_url, "chat/completions", req.dump());
   t.Note(c);

@@ -64,12 +64,18 @@ bool Connected(CURL* h) {
 
 const char* ToString(HttpStatus s) {
   switch (s) {
-    case HttpStatus::kOk: return "ok";
-    case HttpStatus::kHttpError: return "http_error";
-    case HttpStatus::kConnectFailed: return "connect_failed";
-    case HttpStatus::kTimeout: return "timeout";
-    case HttpStatus::kTransportError: return "transport_error";
-    case HttpStatus::kReplyTooLarge: return "reply_too_large";
+    case HttpStatus::kOk:
+      return "ok";
+    case HttpStatus::kHttpError:
+      return "http_error";
+    case HttpStatus::kConnectFailed:
+      return "connect_failed";
+    case HttpStatus::kTimeout:
+      return "timeout";
+    case HttpStatus::kTransportError:
+      return "transport_error";
+    case HttpStatus::kReplyTooLarge:
+      return "reply_too_large";
   }
   return "?";
 }
@@ -147,8 +153,7 @@ HttpResponse HttpClient::PostOnce(const std::string& url, const std::string& bod
       r.status = HttpStatus::kOk;
     } else {
       r.status = HttpStatus::kHttpError;
-      r.reason = "HTTP " + std::to_string(r.code) + " from " + url + ": " +
-                 r.body.substr(0, 200);
+      r.reason = "HTTP " + std::to_string(r.code) + " from " + url + ": " + r.body.substr(0, 200);
     }
   } else {
     const std::string detail = errbuf[0] ? errbuf : curl_easy_strerror(rc);
@@ -167,8 +172,8 @@ HttpResponse HttpClient::PostOnce(const std::string& url, const std::string& bod
                  std::to_string(cfg_.connect_timeout_s) + " s: " + detail;
     } else if (rc == CURLE_OPERATION_TIMEDOUT) {
       r.status = HttpStatus::kTimeout;
-      r.reason = "timeout after " + std::to_string(cfg_.request_timeout_s) + " s on " + url +
-                 " (" + detail + ")";
+      r.reason = "timeout after " + std::to_string(cfg_.request_timeout_s) + " s on " + url + " (" +
+                 detail + ")";
     } else if (rc == CURLE_COULDNT_CONNECT || rc == CURLE_COULDNT_RESOLVE_HOST) {
       r.status = HttpStatus::kConnectFailed;
       r.reason = "cannot connect to " + url + " (server down?): " + detail;

@@ -15,8 +15,7 @@ ParseResult Envelope(const std::string& body, json* j, const char* list = "choic
   try {
     *j = json::parse(body);
   } catch (const std::exception& e) {
-    return Fail(ParseStatus::kMalformedJson,
-                std::string("malformed JSON in reply: ") + e.what());
+    return Fail(ParseStatus::kMalformedJson, std::string("malformed JSON in reply: ") + e.what());
   }
   if (!j->is_object()) return Fail(ParseStatus::kMalformedJson, "reply is not a JSON object");
   if (j->contains("error")) {
@@ -49,7 +48,8 @@ ParseResult ParseTopLogprobs(const std::string& body, std::vector<TopLogprobs>* 
   const json& lp = c0["logprobs"];
   if (lp.contains("content") && lp["content"].is_array()) {
     for (const json& pos : lp["content"]) {
-      if (!pos.is_object()) return Fail(ParseStatus::kMissingField, "logprobs.content[] not objects");
+      if (!pos.is_object())
+        return Fail(ParseStatus::kMissingField, "logprobs.content[] not objects");
       TopLogprobs top;
       if (pos.contains("top_logprobs") && pos["top_logprobs"].is_array()) {
         for (const json& t : pos["top_logprobs"]) {
@@ -122,7 +122,8 @@ ParseResult ParseEmbedding(const std::string& body, std::vector<float>* vec) {
       d0["embedding"].empty())
     return Fail(ParseStatus::kMissingField, "reply has no data[0].embedding");
   for (const json& v : d0["embedding"]) {
-    if (!v.is_number()) return Fail(ParseStatus::kMissingField, "data[0].embedding has non-numbers");
+    if (!v.is_number())
+      return Fail(ParseStatus::kMissingField, "data[0].embedding has non-numbers");
     vec->push_back(v.get<float>());
   }
   return {};

@@ -38,8 +38,8 @@ std::shared_ptr<const PriorData> PriorData::Load(const std::string& csv_path,
                                                  const std::string& splits_path,
                                                  const std::string& split,
                                                  const std::string& normalisation) {
-  const housekeep::PlacementModel model = housekeep::PlacementModel::Load(
-      csv_path, housekeep::ParseNormalisation(normalisation));
+  const housekeep::PlacementModel model =
+      housekeep::PlacementModel::Load(csv_path, housekeep::ParseNormalisation(normalisation));
   const housekeep::ObjectSplits splits = housekeep::LoadSplits(splits_path);
   auto d = std::make_shared<PriorData>(model, splits.Get(split));
   d->provenance_ = {csv_path, splits_path, split, d->provenance_.normalisation, ""};
@@ -51,7 +51,8 @@ PriorData::PriorData(const housekeep::PlacementModel& model, std::vector<std::st
   objects_.erase(std::remove_if(objects_.begin(), objects_.end(),
                                 [&](const std::string& o) { return !model.Known(o); }),
                  objects_.end());
-  if (objects_.empty()) throw std::invalid_argument("PriorData: none of the objects is in the data");
+  if (objects_.empty())
+    throw std::invalid_argument("PriorData: none of the objects is in the data");
   provenance_.normalisation = housekeep::ToString(model.normalisation());
   auto t = std::make_shared<Tables>();
   const double n = static_cast<double>(objects_.size());
@@ -177,7 +178,8 @@ std::vector<double> ProductPrior(const std::vector<double>& model, const std::ve
   std::vector<double> logp(model.size());
   double mx = -INFINITY;
   for (size_t i = 0; i < model.size(); ++i) {
-    logp[i] = alpha * std::log(std::max(model[i], 1e-12)) + beta * std::log(std::max(base[i], 1e-12));
+    logp[i] =
+        alpha * std::log(std::max(model[i], 1e-12)) + beta * std::log(std::max(base[i], 1e-12));
     mx = std::max(mx, logp[i]);
   }
   double total = 0.0;
@@ -201,10 +203,10 @@ std::string PriorDataNumber(double v) {
 // A YAML scalar for a name or a path: plain when it is a simple identifier YAML reads as that
 // string, double-quoted (escaped) otherwise.
 std::string PriorDataScalar(const std::string& s) {
-  static const char* const kReserved[] = {"null", "true", "false", "yes", "no", "on", "off", "y", "n"};
+  static const char* const kReserved[] = {"null", "true", "false", "yes", "no",
+                                          "on",   "off",  "y",     "n"};
   bool plain = !s.empty() && std::isalpha(static_cast<unsigned char>(s[0]));
-  for (char ch : s)
-    plain = plain && (std::isalnum(static_cast<unsigned char>(ch)) || ch == '_');
+  for (char ch : s) plain = plain && (std::isalnum(static_cast<unsigned char>(ch)) || ch == '_');
   std::string lower = s;
   std::transform(lower.begin(), lower.end(), lower.begin(),
                  [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
@@ -247,12 +249,14 @@ std::string PriorData::ToYaml(const PriorDataProvenance& provenance) const {
     << "  split: " << PriorDataScalar(p.split) << "\n"
     << "  normalisation: " << PriorDataScalar(p.normalisation) << "\n"
     << "  command: " << PriorDataScalar(p.command) << "\n"
-    << "# The split's objects the data know, in this order (the examples are drawn by shuffling it).\n"
+    << "# The split's objects the data know, in this order (the examples are drawn by shuffling "
+       "it).\n"
     << "objects:\n";
   for (const std::string& obj : objects_) o << "  - " << PriorDataScalar(obj) << "\n";
   o << "# Room type -> mean over the objects of the room's mean weight over its kept receptacles.\n"
        "room_rates:\n";
-  for (const auto& [room, v] : t.room) o << "  " << PriorDataScalar(room) << ": " << PriorDataNumber(v) << "\n";
+  for (const auto& [room, v] : t.room)
+    o << "  " << PriorDataScalar(room) << ": " << PriorDataNumber(v) << "\n";
   o << "# Room type -> receptacle type -> mean over the objects of the placement weight.\n"
        "receptacle_rates:\n";
   std::string last_room;
@@ -264,7 +268,8 @@ std::string PriorData::ToYaml(const PriorDataProvenance& provenance) const {
     o << "    " << PriorDataScalar(key.second) << ": " << PriorDataNumber(v) << "\n";
   }
   o << "# Object -> its human-preferred room type (\"\" = none) and, per room type, its\n"
-       "# human-preferred receptacle there (room types without one left out): the examples' answers.\n"
+       "# human-preferred receptacle there (room types without one left out): the examples' "
+       "answers.\n"
        "examples:\n";
   for (const auto& [obj, a] : t.answers) {
     o << "  " << PriorDataScalar(obj) << ":\n    room: " << PriorDataScalar(a.room)
@@ -292,10 +297,9 @@ std::shared_ptr<const PriorData> PriorData::LoadDerived(const std::string& path,
   return ParseDerived(text, path, expected_split, expected_normalisation);
 }
 
-std::shared_ptr<const PriorData> PriorData::ParseDerived(const std::string& yaml_text,
-                                                         const std::string& source,
-                                                         const std::string& expected_split,
-                                                         const std::string& expected_normalisation) {
+std::shared_ptr<const PriorData> PriorData::ParseDerived(
+    const std::string& yaml_text, const std::string& source, const std::string& expected_split,
+    const std::string& expected_normalisation) {
   using core::Presence;
   const auto kRequired = Presence::kRequired;
   core::ConfigReader r = core::ConfigReader::FromString(yaml_text, source);
@@ -317,8 +321,10 @@ std::shared_ptr<const PriorData> PriorData::ParseDerived(const std::string& yaml
     s.Get("command", &p.command, kRequired);
     s.Finish();
     if (!expected_split.empty() && p.split != expected_split)
-      s.Fail("split", "the file was derived from split '" + p.split + "', but llm.prior_data_split "
-                      "is '" + expected_split + "': derive it again (coco_prior_data)");
+      s.Fail("split", "the file was derived from split '" + p.split +
+                          "', but llm.prior_data_split "
+                          "is '" +
+                          expected_split + "': derive it again (coco_prior_data)");
     if (!expected_normalisation.empty() && p.normalisation != expected_normalisation)
       s.Fail("normalisation", "the file was derived with normalisation '" + p.normalisation +
                                   "', but llm.prior_data_normalisation is '" +
@@ -329,7 +335,8 @@ std::shared_ptr<const PriorData> PriorData::ParseDerived(const std::string& yaml
   auto t = std::make_shared<Tables>();
   {
     core::ConfigReader s = r.Section("room_rates");
-    for (const std::string& room : s.Keys()) s.Get(room, &t->room[room], core::Range::Unit(), kRequired);
+    for (const std::string& room : s.Keys())
+      s.Get(room, &t->room[room], core::Range::Unit(), kRequired);
     if (t->room.empty()) r.Fail("room_rates", "empty: the data hold no room type");
   }
   {
@@ -347,7 +354,8 @@ std::shared_ptr<const PriorData> PriorData::ParseDerived(const std::string& yaml
       core::ConfigReader e = s.Section(obj);
       Tables::Answers& a = t->answers[obj];
       e.Get("room", &a.room, kRequired);
-      if (!a.room.empty() && !t->room.count(a.room)) e.Fail("room", "not a room type of room_rates");
+      if (!a.room.empty() && !t->room.count(a.room))
+        e.Fail("room", "not a room type of room_rates");
       core::ConfigReader rs = e.Section("receptacles");
       for (const std::string& room : rs.Keys()) {
         std::string& rec = a.receptacle[room];

@@ -82,7 +82,8 @@ LgbuContext ParseLgbuContext(const std::string& json_text) {
   if (!j.is_object()) throw std::invalid_argument("field 'context': not a JSON object");
   LgbuContext c;
   auto need = [&](const char* f) -> const json& {
-    if (!j.contains(f)) throw std::invalid_argument(std::string("field 'context.") + f + "' missing");
+    if (!j.contains(f))
+      throw std::invalid_argument(std::string("field 'context.") + f + "' missing");
     return j[f];
   };
   const json& b = need("belief");
@@ -101,7 +102,8 @@ LgbuContext ParseLgbuContext(const std::string& json_text) {
     throw std::invalid_argument("field 'context.belief': expected an object or a string");
   }
   const json& loc = need("observation_location");
-  if (!loc.is_string()) throw std::invalid_argument("field 'context.observation_location': not a string");
+  if (!loc.is_string())
+    throw std::invalid_argument("field 'context.observation_location': not a string");
   c.observation_location = Humanize(loc.get<std::string>());
   const json& vis = need("visibility");
   if (!vis.is_number() || vis.get<double>() < 0 || vis.get<double>() > 1)
@@ -124,7 +126,8 @@ LgbuContext ParseLgbuContext(const std::string& json_text) {
     } else if (cd.is_array()) {
       std::string t;
       for (const json& o : cd) {
-        if (!o.is_string()) throw std::invalid_argument("field 'context.co_detected[]': not a string");
+        if (!o.is_string())
+          throw std::invalid_argument("field 'context.co_detected[]': not a string");
         if (!t.empty()) t += ", ";
         t += Humanize(o.get<std::string>());
       }
@@ -149,12 +152,11 @@ std::string LgbuUserPrompt(const std::string& object, const LgbuContext& ctx,
 
 std::string LgbuClozePrefix(const std::string& object, const LgbuContext& ctx, bool surfaces) {
   const std::string name = Humanize(object);
-  return LgbuSystemPrompt() + "\n\n- Current belief about " + name + ": " + ctx.belief_text +
-         "\n" + "- observation_location: " + ctx.observation_location + "\n" +
+  return LgbuSystemPrompt() + "\n\n- Current belief about " + name + ": " + ctx.belief_text + "\n" +
+         "- observation_location: " + ctx.observation_location + "\n" +
          "- visibility: " + ctx.visibility + "\n" + "- result: " + ctx.result + "\n" +
-         "- co_detected: " + ctx.co_detected_text + "\n" +
-         "Given this information, the " + name + " is most likely " +
-         (surfaces ? "on the" : "in the");
+         "- co_detected: " + ctx.co_detected_text + "\n" + "Given this information, the " + name +
+         " is most likely " + (surfaces ? "on the" : "in the");
 }
 
 std::string FillTemplate(std::string tmpl, const std::string& object, const std::string& room) {

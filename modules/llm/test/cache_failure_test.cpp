@@ -33,7 +33,8 @@ LlmConfig CachedConfig(const std::string& url, const std::string& cache) {
 }
 
 test::FakeResponse CacheCloze(const test::FakeRequest&) {
-  return {200, test::ContentFormReply({{" kitchen", -1.0}, {" bath", -3.0}, {" garage", -5.0}}), "", 0};
+  return {200, test::ContentFormReply({{" kitchen", -1.0}, {" bath", -3.0}, {" garage", -5.0}}), "",
+          0};
 }
 
 const std::vector<std::string> kCacheRooms = {"kitchen", "bathroom", "garage"};
@@ -61,7 +62,8 @@ TEST(CacheFailure, AGatewayWhoseCacheCannotBeOpenedAnswersWithoutItAndOpensItLat
 
 TEST(CacheFailure, AFailedCacheWriteIsCountedAndReportedNotAFailedAnswer) {
   test::FakeServer srv([](const test::FakeRequest&) {  // 200 kB: more than the disk has left
-    std::string body = test::ContentFormReply({{" kitchen", -1.0}, {" bath", -3.0}, {" garage", -5.0}});
+    std::string body =
+        test::ContentFormReply({{" kitchen", -1.0}, {" bath", -3.0}, {" garage", -5.0}});
     body.insert(body.rfind('}'), ", \"pad\": \"" + std::string(200000, 'x') + "\"");
     return test::FakeResponse{200, body, "", 0};
   });
@@ -78,9 +80,12 @@ TEST(CacheFailure, AFailedCacheWriteIsCountedAndReportedNotAFailedAnswer) {
     Gateway gw(CachedConfig(srv.base_url(), path), Gateway::CacheMode::kOptional);
     const Reply r = gw.Prior(PriorKind::kRoom, "toaster", kCacheRooms);
     int code = 0;
-    if (r.status != ReplyStatus::kOk) code = 10;
-    else if (gw.stats().cache_write_errors < 1) code = 11;
-    else if (gw.cache_problem().find("cache writes failing") == std::string::npos) code = 12;
+    if (r.status != ReplyStatus::kOk)
+      code = 10;
+    else if (gw.stats().cache_write_errors < 1)
+      code = 11;
+    else if (gw.cache_problem().find("cache writes failing") == std::string::npos)
+      code = 12;
     std::_Exit(code);
   }
   int status = 0;

@@ -32,11 +32,13 @@ TEST(Cache, MissPutHitAndPersistence) {
   ASSERT_TRUE(v.has_value());
   EXPECT_EQ(*v, R"({"choices":[]})");
   // A different body (e.g. another parameter) is a different key.
-  EXPECT_FALSE(again.Get(ResponseCache::MakeKey("http://127.0.0.1:1/v1/completions", R"({"a":2})")));
+  EXPECT_FALSE(
+      again.Get(ResponseCache::MakeKey("http://127.0.0.1:1/v1/completions", R"({"a":2})")));
 }
 
 TEST(Cache, ExportImportRoundTrip) {
-  const std::string db1 = TempPath("c1.sqlite"), db2 = TempPath("c2.sqlite"), file = TempPath("c.jsonl");
+  const std::string db1 = TempPath("c1.sqlite"), db2 = TempPath("c2.sqlite"),
+                    file = TempPath("c.jsonl");
   std::remove(db1.c_str());
   std::remove(db2.c_str());
   ResponseCache a(db1);
@@ -48,7 +50,10 @@ TEST(Cache, ExportImportRoundTrip) {
   EXPECT_EQ(b.Size(), 2);
   EXPECT_EQ(*b.Get("k1"), "v1\nwith newline");
   // Malformed import names file and line, and leaves the cache unchanged (one transaction).
-  { std::ofstream(file) << R"({"key":"k3","endpoint":"e","model":"m","response":"r"})" << "\n{bad\n"; }
+  {
+    std::ofstream(file) << R"({"key":"k3","endpoint":"e","model":"m","response":"r"})"
+                        << "\n{bad\n";
+  }
   try {
     b.Import(file);
     FAIL() << "expected an error";

@@ -43,8 +43,8 @@ TEST(Calibration, GroupsOptionsByRoom) {
 }
 
 // Synthetic questions: model and base rate random, the truth p ~ m^a b^b mixed with uniform.
-std::vector<CalibrationItem> Synthetic(const LevelCalibration& truth, int n_questions,
-                                       bool sample, uint64_t seed) {
+std::vector<CalibrationItem> Synthetic(const LevelCalibration& truth, int n_questions, bool sample,
+                                       uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::vector<CalibrationItem> items;
@@ -165,8 +165,11 @@ TEST(Calibration, FileRoundTripsAndBadFilesNameFileLineAndKey) {
   const std::string good_surface =
       "surface: {model_exponent: 1, base_rate_exponent: 0, uniform_weight: 0}\n";
   try {
-    ParsePriorCalibration("room:\n  model_exponent: high\n  base_rate_exponent: 0\n"
-                          "  uniform_weight: 0\n" + good_surface, "priors/bad.yaml");
+    ParsePriorCalibration(
+        "room:\n  model_exponent: high\n  base_rate_exponent: 0\n"
+        "  uniform_weight: 0\n" +
+            good_surface,
+        "priors/bad.yaml");
     FAIL() << "a word for a number was accepted";
   } catch (const core::ConfigError& e) {
     const std::string m = e.what();
@@ -174,9 +177,11 @@ TEST(Calibration, FileRoundTripsAndBadFilesNameFileLineAndKey) {
     EXPECT_NE(m.find("room.model_exponent"), std::string::npos) << m;
   }
   try {
-    ParsePriorCalibration("room:\n  model_exponent: 1\n  base_rate_exponent: 0\n"
-                          "  uniform_weight: 0\n  temperature: 3\n" + good_surface,
-                          "priors/bad.yaml");
+    ParsePriorCalibration(
+        "room:\n  model_exponent: 1\n  base_rate_exponent: 0\n"
+        "  uniform_weight: 0\n  temperature: 3\n" +
+            good_surface,
+        "priors/bad.yaml");
     FAIL() << "an unknown key was accepted";
   } catch (const core::ConfigError& e) {
     const std::string m = e.what();
@@ -184,11 +189,12 @@ TEST(Calibration, FileRoundTripsAndBadFilesNameFileLineAndKey) {
     EXPECT_NE(m.find("room.temperature"), std::string::npos) << m;
   }
   EXPECT_THROW(ParsePriorCalibration("room: {model_exponent: 1, base_rate_exponent: 0, "
-                                     "uniform_weight: 1.5}\n" + good_surface, "b.yaml"),
+                                     "uniform_weight: 1.5}\n" +
+                                         good_surface,
+                                     "b.yaml"),
                core::ConfigError);
   EXPECT_THROW(ParsePriorCalibration(good_surface, "b.yaml"), core::ConfigError);  // no room
 }
-
 
 // Loading a calibration checks what it was fitted on against the config that uses it: a
 // file fitted on test (or all, which holds test) or for another model is an error naming the
@@ -197,10 +203,11 @@ TEST(Calibration, LoadingChecksTheSplitAndTheModel) {
   const std::string dir = ::testing::TempDir();
   auto write = [&](const std::string& name, const std::string& split, const std::string& model) {
     const std::string path = dir + "/" + name;
-    std::ofstream(path) << "room: {model_exponent: 1, base_rate_exponent: 0, uniform_weight: 0}\n"
-                           "surface: {model_exponent: 1, base_rate_exponent: 0, uniform_weight: 0}\n"
-                           "fit:\n  world: benchmark\n  split: \"" << split << "\"\n  model: \""
-                        << model << "\"\n";
+    std::ofstream(path)
+        << "room: {model_exponent: 1, base_rate_exponent: 0, uniform_weight: 0}\n"
+           "surface: {model_exponent: 1, base_rate_exponent: 0, uniform_weight: 0}\n"
+           "fit:\n  world: benchmark\n  split: \""
+        << split << "\"\n  model: \"" << model << "\"\n";
     return path;
   };
   const std::string tag = CalibrationModelTag("gemma-3-270m-q4_k_m", "cloze", 4);

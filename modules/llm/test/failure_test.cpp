@@ -29,7 +29,7 @@ LlmConfig TestConfig(const std::string& url) {
   LlmConfig c;
   c.completions_base_url = url;
   c.embeddings_base_url = url;
-  c.cache_path = "";  // no cache unless a test wants one
+  c.cache_path = "";          // no cache unless a test wants one
   c.cloze_temperature = 1.0;  // the hand-worked numbers use raw scores
   c.prior.source = "model";   // ... of the model's answer alone, zero-shot, calibrated
   c.prior_examples = 0;
@@ -100,7 +100,8 @@ TEST(Failure, Http500ThenOkIsRetried) {
 TEST(Failure, Http429HonoursRetryAfter) {
   std::atomic<int> n{0};
   FakeServer srv([&](const FakeRequest& r) {
-    if (n++ == 0) return FakeResponse{429, R"({"error":{"message":"slow down"}})", "Retry-After: 1\r\n", 0};
+    if (n++ == 0)
+      return FakeResponse{429, R"({"error":{"message":"slow down"}})", "Retry-After: 1\r\n", 0};
     return GoodCloze(r);
   });
   HttpConfig hc;
@@ -147,7 +148,8 @@ TEST(Failure, NoneOfTheOptionTokens) {
   LlmConfig c = TestConfig(srv.base_url());
   c.prior_mode = "mcqa";
   Gateway mc(c);
-  ExpectUniformFallback(mc.Prior(PriorKind::kRoom, "toaster", kRooms), "none of the option letters");
+  ExpectUniformFallback(mc.Prior(PriorKind::kRoom, "toaster", kRooms),
+                        "none of the option letters");
 }
 
 TEST(Failure, ToggleFallsBackToTheConfigList) {
@@ -169,7 +171,9 @@ TEST(Failure, ApiKeyIsSentButNeverInErrorsOrCache) {
   const std::string key = "sk-test-SECRET-0123456789";
   setenv("COCO_LLM_TEST_KEY", key.c_str(), 1);
   // The server echoes the request headers back in a 401 body, as a careless proxy might.
-  FakeServer srv([](const FakeRequest& r) { return FakeResponse{401, "{\"error\":\"" + r.headers + "\"}", "", 0}; });
+  FakeServer srv([](const FakeRequest& r) {
+    return FakeResponse{401, "{\"error\":\"" + r.headers + "\"}", "", 0};
+  });
   LlmConfig c = TestConfig(srv.base_url());
   c.api_key_env = "COCO_LLM_TEST_KEY";
   c.cache_path = testing::TempDir() + "/llm_key_" + std::to_string(getpid()) + ".sqlite";
@@ -258,7 +262,8 @@ TEST(Gateway, McqaAveragesCyclicOrdersByHand) {
   EXPECT_NEAR(r.distribution[2], 0.045561, 1e-6);
   EXPECT_EQ(srv.requests(), 2);
   // The first prompt is the paper's lettered prompt.
-  EXPECT_NE(srv.received()[0].body.find("(A) Kitchen\\n(B) Bathroom\\n(C) Garage"), std::string::npos)
+  EXPECT_NE(srv.received()[0].body.find("(A) Kitchen\\n(B) Bathroom\\n(C) Garage"),
+            std::string::npos)
       << srv.received()[0].body;
 }
 
@@ -278,7 +283,7 @@ TEST(Gateway, LgbuClozeByHand) {
   EXPECT_NEAR(r.distribution[0], 0.736125, 1e-6);
   EXPECT_NEAR(r.distribution[1], 0.164252, 1e-6);
   EXPECT_NEAR(r.distribution[2], 0.099624, 1e-6);
-  EXPECT_EQ(srv.requests(), 2);  // one context prompt, one content-free prompt
+  EXPECT_EQ(srv.requests(), 2);                     // one context prompt, one content-free prompt
   const std::string body = srv.received()[0].body;  // a copy: received() returns by value
   EXPECT_NE(body.find("- result: not found\\n- co_detected: none\\nGiven this information, "
                       "the toaster is most likely in the\""),
@@ -312,11 +317,16 @@ TEST(Gateway, SimilarityFromDescriptionsAndEmbeddings) {
   FakeServer srv([](const FakeRequest& r) {
     if (r.path == "/v1/chat/completions") {
       const bool toaster = r.body.find("toaster") != std::string::npos;
-      return FakeResponse{200, std::string(R"({"choices":[{"message":{"content":")") +
-                                   (toaster ? "Toasts bread." : "Boils water.") + "\"}}]}", "", 0};
+      return FakeResponse{200,
+                          std::string(R"({"choices":[{"message":{"content":")") +
+                              (toaster ? "Toasts bread." : "Boils water.") + "\"}}]}",
+                          "", 0};
     }
     const bool toast = r.body.find("Toasts") != std::string::npos;
-    return FakeResponse{200, toast ? R"({"data":[{"embedding":[1,0,0]}]})" : R"({"data":[{"embedding":[0.6,0.8,0]}]})", "", 0};
+    return FakeResponse{
+        200,
+        toast ? R"({"data":[{"embedding":[1,0,0]}]})" : R"({"data":[{"embedding":[0.6,0.8,0]}]})",
+        "", 0};
   });
   LlmConfig c = TestConfig(srv.base_url());
   c.similarity_source = "description";
@@ -337,7 +347,9 @@ TEST(Gateway, EmbeddingPriorByHand) {
   // Object "cup" -> [1,0]; "kitchen" -> [1,0] (cos 1); "garage" -> [0,1] (cos 0).
   test::FakeServer srv([](const test::FakeRequest& r) {
     const bool garage = r.body.find("garage") != std::string::npos;
-    return test::FakeResponse{200, garage ? R"({"data":[{"embedding":[0,1]}]})" : R"({"data":[{"embedding":[1,0]}]})", "", 0};
+    return test::FakeResponse{
+        200, garage ? R"({"data":[{"embedding":[0,1]}]})" : R"({"data":[{"embedding":[1,0]}]})", "",
+        0};
   });
   LlmConfig c = TestConfig(srv.base_url());
   c.prior_mode = "embedding";

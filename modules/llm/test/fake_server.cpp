@@ -16,12 +16,18 @@ namespace {
 
 const char* StatusText(int code) {
   switch (code) {
-    case 200: return "OK";
-    case 401: return "Unauthorized";
-    case 429: return "Too Many Requests";
-    case 500: return "Internal Server Error";
-    case 503: return "Service Unavailable";
-    default: return "Status";
+    case 200:
+      return "OK";
+    case 401:
+      return "Unauthorized";
+    case 429:
+      return "Too Many Requests";
+    case 500:
+      return "Internal Server Error";
+    case 503:
+      return "Service Unavailable";
+    default:
+      return "Status";
   }
 }
 
@@ -67,7 +73,8 @@ FakeServer::FakeServer(Handler h) : handler_(std::move(h)) {
   a.sin_family = AF_INET;
   a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
   a.sin_port = 0;
-  if (bind(listen_fd_, reinterpret_cast<sockaddr*>(&a), sizeof(a)) != 0 || listen(listen_fd_, 16) != 0)
+  if (bind(listen_fd_, reinterpret_cast<sockaddr*>(&a), sizeof(a)) != 0 ||
+      listen(listen_fd_, 16) != 0)
     throw std::runtime_error("FakeServer: cannot bind 127.0.0.1");
   socklen_t len = sizeof(a);
   getsockname(listen_fd_, reinterpret_cast<sockaddr*>(&a), &len);
@@ -81,7 +88,9 @@ FakeServer::~FakeServer() {
   close(listen_fd_);
 }
 
-std::string FakeServer::base_url() const { return "http://127.0.0.1:" + std::to_string(port_) + "/v1"; }
+std::string FakeServer::base_url() const {
+  return "http://127.0.0.1:" + std::to_string(port_) + "/v1";
+}
 
 std::vector<FakeRequest> FakeServer::received() {
   std::lock_guard<std::mutex> lock(mu_);
@@ -103,13 +112,14 @@ void FakeServer::Run() {
       }
       FakeResponse r = handler_(req);
       // Sleep in slices so the destructor is not held up by a long delay.
-      const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(r.delay_s);
+      const auto until =
+          std::chrono::steady_clock::now() + std::chrono::duration<double>(r.delay_s);
       while (!stop_ && std::chrono::steady_clock::now() < until)
         std::this_thread::sleep_for(std::chrono::milliseconds(10));
-      const std::string out = "HTTP/1.1 " + std::to_string(r.code) + " " + StatusText(r.code) +
-                              "\r\nContent-Type: application/json\r\nContent-Length: " +
-                              std::to_string(r.body.size()) + "\r\nConnection: close\r\n" +
-                              r.extra_headers + "\r\n" + r.body;
+      const std::string out =
+          "HTTP/1.1 " + std::to_string(r.code) + " " + StatusText(r.code) +
+          "\r\nContent-Type: application/json\r\nContent-Length: " + std::to_string(r.body.size()) +
+          "\r\nConnection: close\r\n" + r.extra_headers + "\r\n" + r.body;
       send(fd, out.data(), out.size(), MSG_NOSIGNAL);
     }
     close(fd);
@@ -131,25 +141,34 @@ int UnusedPort() {
 std::string ContentFormReply(const std::vector<std::pair<std::string, double>>& top) {
   nlohmann::json tl = nlohmann::json::array();
   int id = 100;
-  for (const auto& [tok, lp] : top) tl.push_back({{"id", id++}, {"token", tok}, {"bytes", nlohmann::json::array()}, {"logprob", lp}});
-  nlohmann::json j = {
-      {"object", "text_completion"},
-      {"choices", {{{"index", 0}, {"text", top.empty() ? "" : top[0].first}, {"finish_reason", "length"},
-                    {"logprobs", {{"content", {{{"id", 100}, {"token", top.empty() ? "" : top[0].first},
-                                                {"logprob", top.empty() ? 0.0 : top[0].second},
-                                                {"top_logprobs", tl}}}}}}}}}};
+  for (const auto& [tok, lp] : top)
+    tl.push_back(
+        {{"id", id++}, {"token", tok}, {"bytes", nlohmann::json::array()}, {"logprob", lp}});
+  nlohmann::json j = {{"object", "text_completion"},
+                      {"choices",
+                       {{{"index", 0},
+                         {"text", top.empty() ? "" : top[0].first},
+                         {"finish_reason", "length"},
+                         {"logprobs",
+                          {{"content",
+                            {{{"id", 100},
+                              {"token", top.empty() ? "" : top[0].first},
+                              {"logprob", top.empty() ? 0.0 : top[0].second},
+                              {"top_logprobs", tl}}}}}}}}}};
   return j.dump();
 }
 
 std::string DictFormReply(const std::vector<std::pair<std::string, double>>& top) {
   nlohmann::json d = nlohmann::json::object();
   for (const auto& [tok, lp] : top) d[tok] = lp;
-  nlohmann::json j = {
-      {"object", "text_completion"},
-      {"choices", {{{"index", 0}, {"text", top.empty() ? "" : top[0].first},
-                    {"logprobs", {{"tokens", {top.empty() ? "" : top[0].first}},
-                                  {"token_logprobs", {top.empty() ? 0.0 : top[0].second}},
-                                  {"top_logprobs", {d}}}}}}}};
+  nlohmann::json j = {{"object", "text_completion"},
+                      {"choices",
+                       {{{"index", 0},
+                         {"text", top.empty() ? "" : top[0].first},
+                         {"logprobs",
+                          {{"tokens", {top.empty() ? "" : top[0].first}},
+                           {"token_logprobs", {top.empty() ? 0.0 : top[0].second}},
+                           {"top_logprobs", {d}}}}}}}};
   return j.dump();
 }
 

@@ -49,7 +49,9 @@ class HostileServer {
     ::close(fd_);
     thread_.join();
   }
-  std::string url() const { return "http://127.0.0.1:" + std::to_string(port_) + "/v1/completions"; }
+  std::string url() const {
+    return "http://127.0.0.1:" + std::to_string(port_) + "/v1/completions";
+  }
   int64_t sent() const { return sent_; }
 
  private:
@@ -66,9 +68,12 @@ class HostileServer {
       ::recv(c, buf, sizeof buf, 0);  // the request (small); its content does not matter
       if (mode_ == Mode::kEmptyOnce) {
         if (connections_++ > 0)  // the first connection is closed without a reply
-          Send(c, "HTTP/1.1 200 OK\r\nContent-Type: application/json\r\nContent-Length: 2\r\n\r\n{}");
+          Send(c,
+               "HTTP/1.1 200 OK\r\nContent-Type: application/json\r\nContent-Length: 2\r\n\r\n{}");
       } else if (mode_ == Mode::kEndless) {
-        Send(c, "HTTP/1.1 200 OK\r\nContent-Type: application/json\r\nTransfer-Encoding: chunked\r\n\r\n");
+        Send(c,
+             "HTTP/1.1 200 OK\r\nContent-Type: application/json\r\nTransfer-Encoding: "
+             "chunked\r\n\r\n");
         const std::string chunk(64 << 10, ' ');
         char head[32];
         std::snprintf(head, sizeof head, "%zx\r\n", chunk.size());
@@ -76,7 +81,9 @@ class HostileServer {
         for (int i = 0; i < 4096 && !stop_; ++i)
           if (!Send(c, head + chunk + "\r\n")) break;
       } else if (mode_ == Mode::kHugeLength) {
-        Send(c, "HTTP/1.1 200 OK\r\nContent-Type: application/json\r\nContent-Length: 10000000000\r\n\r\n{");
+        Send(c,
+             "HTTP/1.1 200 OK\r\nContent-Type: application/json\r\nContent-Length: "
+             "10000000000\r\n\r\n{");
       } else {
         const std::string body = "{\"choices\": [{\"text\": \"" + std::string(2000, 'a') + "\"}]}";
         Send(c, "HTTP/1.1 200 OK\r\nContent-Type: application/json\r\nContent-Length: " +
@@ -179,7 +186,8 @@ TEST(HostileServer, AHandshakeThatDoesNotFinishIsAConnectFailureAndRetried) {
   c.max_retries = 2;
   c.backoff_initial_s = 0.01;
   HttpClient http(c);
-  const std::string url = "http://127.0.0.1:" + std::to_string(ntohs(a.sin_port)) + "/v1/completions";
+  const std::string url =
+      "http://127.0.0.1:" + std::to_string(ntohs(a.sin_port)) + "/v1/completions";
   const HttpResponse r = http.PostJson(url, "{}");
   EXPECT_EQ(r.status, HttpStatus::kConnectFailed) << ToString(r.status) << ": " << r.reason;
   EXPECT_NE(r.reason.find("within connect_timeout_s"), std::string::npos) << r.reason;

@@ -14,7 +14,8 @@ namespace {
 using coco_lcm::llm_reply_t;
 using coco_lcm::llm_request_t;
 
-llm_request_t Request(int64_t id, int8_t kind, std::string object, std::vector<std::string> options) {
+llm_request_t Request(int64_t id, int8_t kind, std::string object,
+                      std::vector<std::string> options) {
   llm_request_t r;
   r.utime = 0;
   r.request_id = id;
@@ -29,8 +30,10 @@ llm_request_t Request(int64_t id, int8_t kind, std::string object, std::vector<s
 TEST(Node, AnswersPriorsAndRejectsMalformedRequests) {
   test::FakeServer srv([](const test::FakeRequest& r) {
     if (r.body.find("toaster") != std::string::npos)
-      return test::FakeResponse{200, test::ContentFormReply({{" kitchen", -1.0}, {" bath", -3.0}}), "", 0};
-    return test::FakeResponse{200, test::ContentFormReply({{" kitchen", -2.0}, {" bath", -2.0}}), "", 0};
+      return test::FakeResponse{200, test::ContentFormReply({{" kitchen", -1.0}, {" bath", -3.0}}),
+                                "", 0};
+    return test::FakeResponse{200, test::ContentFormReply({{" kitchen", -2.0}, {" bath", -2.0}}),
+                              "", 0};
   });
   LlmConfig c;
   c.completions_base_url = c.embeddings_base_url = srv.base_url();
@@ -85,7 +88,8 @@ TEST(Node, AnswersPriorsAndRejectsMalformedRequests) {
 // the gateway's memory) grew without bound. A re-send of a queued request is dropped now.
 TEST(Node, ResentRequestIsQueuedOnce) {
   test::FakeServer srv([](const test::FakeRequest&) {
-    return test::FakeResponse{200, test::ContentFormReply({{" kitchen", -1.0}, {" bath", -3.0}}), "", 0.3};
+    return test::FakeResponse{200, test::ContentFormReply({{" kitchen", -1.0}, {" bath", -3.0}}),
+                              "", 0.3};
   });
   LlmConfig c;
   c.completions_base_url = c.embeddings_base_url = srv.base_url();

@@ -56,7 +56,8 @@ void ExpectIdentical(const PriorData& a, const PriorData& b, const std::vector<s
                      const std::vector<std::string>& excludes, int seeds) {
   EXPECT_EQ(a.objects(), b.objects());
   EXPECT_EQ(a.RoomBaseRate(rooms), b.RoomBaseRate(rooms));
-  for (const auto& opts : surface_options) EXPECT_EQ(a.SurfaceBaseRate(opts), b.SurfaceBaseRate(opts));
+  for (const auto& opts : surface_options)
+    EXPECT_EQ(a.SurfaceBaseRate(opts), b.SurfaceBaseRate(opts));
   std::vector<std::string> asked = rooms;
   asked.push_back("");
   int nonempty = 0;
@@ -111,7 +112,8 @@ void ExpectModelsExamples(const housekeep::PlacementModel& m, const PriorData& d
   for (const std::string& room : asked)
     for (uint64_t seed = 0; seed < static_cast<uint64_t>(seeds); ++seed)
       for (const std::string& ex : excludes)
-        EXPECT_EQ(Pairs(d.Examples(room, 4, seed, ex)), ModelExamples(m, d.objects(), room, 4, seed, ex))
+        EXPECT_EQ(Pairs(d.Examples(room, 4, seed, ex)),
+                  ModelExamples(m, d.objects(), room, 4, seed, ex))
             << "room '" << room << "' seed " << seed << " exclude " << ex;
 }
 
@@ -146,7 +148,8 @@ TEST(PriorDataFile, SavedAndLoadedGivesBitIdenticalRatesAndExamples) {
 TEST(PriorDataFile, AMissingOrCorruptFileNamesTheFileAndTheField) {
   const auto m = housekeep::PlacementModel::Parse(DerivedTestCsv(), "t.csv",
                                                   housekeep::Normalisation::kPositive);
-  const std::string text = PriorData(m, {"a", "b", "c"}).ToYaml({"t.csv", "s.yaml", "train", "", "t"});
+  const std::string text =
+      PriorData(m, {"a", "b", "c"}).ToYaml({"t.csv", "s.yaml", "train", "", "t"});
   auto expect_refused = [](const std::string& yaml, const std::vector<std::string>& words) {
     try {
       PriorData::ParseDerived(yaml, "derived.yaml");
@@ -171,7 +174,8 @@ TEST(PriorDataFile, AMissingOrCorruptFileNamesTheFileAndTheField) {
   };
   expect_refused(without("  split: train\n"), {"provenance.split", "missing"});
   expect_refused(without("format_version: 1\n"), {"format_version", "missing"});
-  expect_refused(replaced("format_version: 1", "format_version: 2"), {"format_version", "version 2"});
+  expect_refused(replaced("format_version: 1", "format_version: 2"),
+                 {"format_version", "version 2"});
   expect_refused(replaced("  kitchen: 0.", "  kitchen: lots #"), {"room_rates.kitchen"});
   expect_refused(replaced("  kitchen: 0.", "  kitchen: 7 #"), {"room_rates.kitchen"});
   expect_refused(replaced("  a:\n    room: ", "  a:\n    room: cellar #"), {"examples.a.room"});
@@ -187,7 +191,8 @@ TEST(PriorDataFile, AMissingOrCorruptFileNamesTheFileAndTheField) {
     PriorData::LoadDerived(DerivedPath("absent.yaml"));
     ADD_FAILURE() << "an absent file was accepted";
   } catch (const std::exception& e) {
-    EXPECT_NE(std::string(e.what()).find(DerivedPath("absent.yaml")), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(DerivedPath("absent.yaml")), std::string::npos)
+        << e.what();
   }
 }
 
@@ -215,7 +220,8 @@ TEST(PriorDataFile, TheConfigsFileIsReadInsteadOfTheAnnotationsAndMustMatchItsSp
       LoadPriorData(cfg);
       ADD_FAILURE() << "accepted " << cfg.prior_data_file;
     } catch (const std::exception& e) {
-      for (const auto& w : words) EXPECT_NE(std::string(e.what()).find(w), std::string::npos) << e.what();
+      for (const auto& w : words)
+        EXPECT_NE(std::string(e.what()).find(w), std::string::npos) << e.what();
     }
   };
   LlmConfig val = c;
@@ -239,7 +245,8 @@ TEST(PriorDataFile, TheRealTrainSplitsDerivedFileGivesWhatTheAnnotationsGive) {
   const std::string csv = root + c.prior_data_csv, splits = root + c.prior_data_splits;
   std::string probe;
   if (!core::ReadFile(csv, &probe)) GTEST_SKIP() << "no Housekeep annotations at " << csv;
-  const auto from_csv = PriorData::Load(csv, splits, c.prior_data_split, c.prior_data_normalisation);
+  const auto from_csv =
+      PriorData::Load(csv, splits, c.prior_data_split, c.prior_data_normalisation);
   const std::string path = DerivedPath("train.yaml");
   from_csv->Save(path, {csv, splits, c.prior_data_split, c.prior_data_normalisation, "test"});
   const auto derived = PriorData::LoadDerived(path, c.prior_data_split, c.prior_data_normalisation);

@@ -19,15 +19,19 @@ std::string Csv(int c_sink_label) {
          "a,bathroom,sink,1\na,bathroom,bathtub,-1\n"
          "b,kitchen,counter,1\nb,kitchen,sink,-1\nb,kitchen,fridge,2\n"
          "b,bathroom,sink,-1\nb,bathroom,bathtub,1\n"
-         "c,kitchen,counter,-1\nc,kitchen,sink," + std::to_string(c_sink_label) +
+         "c,kitchen,counter,-1\nc,kitchen,sink," +
+         std::to_string(c_sink_label) +
          "\nc,kitchen,fridge,-1\nc,bathroom,sink,1\nc,bathroom,bathtub,-1\n";
 }
 
 TEST(PriorData, TheBaseRateReadsTrainObjectsOnly) {
-  const auto m1 = housekeep::PlacementModel::Parse(Csv(1), "t.csv", housekeep::Normalisation::kPositive);
-  const auto m2 = housekeep::PlacementModel::Parse(Csv(-1), "t.csv", housekeep::Normalisation::kPositive);
+  const auto m1 =
+      housekeep::PlacementModel::Parse(Csv(1), "t.csv", housekeep::Normalisation::kPositive);
+  const auto m2 =
+      housekeep::PlacementModel::Parse(Csv(-1), "t.csv", housekeep::Normalisation::kPositive);
   const PriorData d1(m1, {"a", "b"}), d2(m2, {"a", "b"});
-  const std::vector<std::string> opts = {"counter in kitchen", "sink in kitchen", "fridge in kitchen"};
+  const std::vector<std::string> opts = {"counter in kitchen", "sink in kitchen",
+                                         "fridge in kitchen"};
   // Positive weights (N = 3, A = 1): a counter 1, sink 2/3, fridge 0; b counter 1, sink 0,
   // fridge 2/3. Means: counter 1, sink 1/3, fridge 1/3 -> 0.6, 0.2, 0.2.
   const auto p = d1.SurfaceBaseRate(opts);
@@ -48,7 +52,8 @@ TEST(PriorData, TheBaseRateReadsTrainObjectsOnly) {
 }
 
 TEST(PriorData, FewShotExamplesNeverContainTheAskedObject) {
-  const auto m = housekeep::PlacementModel::Parse(Csv(1), "t.csv", housekeep::Normalisation::kPositive);
+  const auto m =
+      housekeep::PlacementModel::Parse(Csv(1), "t.csv", housekeep::Normalisation::kPositive);
   const PriorData d(m, {"a", "b", "c"});
   for (uint64_t seed = 0; seed < 20; ++seed)
     for (const std::string asked : {"a", "b", "c"}) {
@@ -61,7 +66,8 @@ TEST(PriorData, FewShotExamplesNeverContainTheAskedObject) {
   for (const auto& e : d.Examples("kitchen", 3, 1, "x"))
     EXPECT_EQ(e.answer, e.object == "c" ? "sink" : "counter") << e.object;
   // The same examples for every asked object of one room (the prompt prefix repeats).
-  EXPECT_EQ(d.Examples("bathroom", 1, 5, "zzz")[0].object, d.Examples("bathroom", 1, 5, "yyy")[0].object);
+  EXPECT_EQ(d.Examples("bathroom", 1, 5, "zzz")[0].object,
+            d.Examples("bathroom", 1, 5, "yyy")[0].object);
 }
 
 TEST(ProductPrior, NormalisedAndTheModelWhenTheBaseRateIsUniform) {

@@ -28,7 +28,8 @@ TEST(Prompts, SurfaceOptionsAndArticles) {
 }
 
 TEST(Prompts, AppendixPrompts) {
-  EXPECT_EQ(DescriptionPrompt("toaster"), "Explain the common use of a toaster in three sentences.");
+  EXPECT_EQ(DescriptionPrompt("toaster"),
+            "Explain the common use of a toaster in three sentences.");
   EXPECT_EQ(ToggleUserPrompt("light_switch"), "The following is the object: light switch");
   EXPECT_NE(ToggleSystemPrompt().find("such as doorknobs and light switches."), std::string::npos);
   EXPECT_NE(LgbuSystemPrompt().find("co_detected: other objects found at the same location."),
@@ -49,7 +50,8 @@ TEST(Prompts, LgbuUserPromptFromContext) {
 
 TEST(Prompts, LgbuContextErrorsNameTheField) {
   try {
-    ParseLgbuContext(R"({"belief": "x", "observation_location": "k", "visibility": 2, "result": true})");
+    ParseLgbuContext(
+        R"({"belief": "x", "observation_location": "k", "visibility": 2, "result": true})");
     FAIL() << "expected an error";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("context.visibility"), std::string::npos) << e.what();

@@ -34,8 +34,8 @@ class RealModel : public testing::Test {
       return;
     }
     const std::string script = root + "/modules/llm/model_servers/run_model_servers.sh";
-    std::vector<std::string> args = {script, "--llm-port", std::to_string(kLlmPort),
-                                     "--embed-port", std::to_string(kEmbedPort)};
+    std::vector<std::string> args = {script, "--llm-port", std::to_string(kLlmPort), "--embed-port",
+                                     std::to_string(kEmbedPort)};
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
@@ -80,7 +80,8 @@ class RealModel : public testing::Test {
 TEST_F(RealModel, PriorIsANormalisedDistributionOverExactlyTheOptions) {
   std::remove(cfg_.cache_path.c_str());
   Gateway gw(cfg_);
-  const std::vector<std::string> rooms = {"kitchen", "bathroom", "bedroom", "garage", "living_room"};
+  const std::vector<std::string> rooms = {"kitchen", "bathroom", "bedroom", "garage",
+                                          "living_room"};
   Reply r = gw.Prior(PriorKind::kRoom, "toaster", rooms);
   ASSERT_TRUE(r.ok()) << r.reason;
   EXPECT_EQ(r.options, rooms);
@@ -91,7 +92,8 @@ TEST_F(RealModel, PriorIsANormalisedDistributionOverExactlyTheOptions) {
     sum += p;
   }
   EXPECT_NEAR(sum, 1.0, 1e-9);
-  Reply s = gw.Prior(PriorKind::kSurface, "toaster", {"counter in kitchen", "sink in kitchen", "fridge in kitchen"});
+  Reply s = gw.Prior(PriorKind::kSurface, "toaster",
+                     {"counter in kitchen", "sink in kitchen", "fridge in kitchen"});
   ASSERT_TRUE(s.ok()) << s.reason;
   EXPECT_EQ(s.distribution.size(), 3u);
   // A repeat is a cache hit with zero HTTP calls.

@@ -29,7 +29,12 @@ TEST(Scoring, McqaLettersSoftmaxFloorByHand) {
 
 TEST(Scoring, LetterVariantsAreCombined) {
   // "A" and "(A" are both answer A: log(e^-1 + e^-1) = -1 + log 2.
-  const auto l = LetterLogprobs({{"A", -1.0}, {"(A", -1.0}, {"\xE2\x96\x81" "B", -2.0}}, 2);
+  const auto l = LetterLogprobs({{"A", -1.0},
+                                 {"(A", -1.0},
+                                 {"\xE2\x96\x81"
+                                  "B",
+                                  -2.0}},
+                                2);
   EXPECT_NEAR(l[0], -1.0 + std::log(2.0), 1e-12);
   EXPECT_DOUBLE_EQ(l[1], -2.0);
 }
@@ -57,8 +62,13 @@ TEST(Scoring, ClozeCalibratedByHand) {
 }
 
 TEST(Scoring, FirstTokenMatching) {
-  const TopLogprobs top = {{" the", -0.5}, {" l", -4.0}, {"\xE2\x96\x81" "living", -2.0},
-                           {" Kitchen", -1.0}, {" kitchen", -1.5}};
+  const TopLogprobs top = {{" the", -0.5},
+                           {" l", -4.0},
+                           {"\xE2\x96\x81"
+                            "living",
+                            -2.0},
+                           {" Kitchen", -1.0},
+                           {" kitchen", -1.5}};
   std::string m;
   EXPECT_DOUBLE_EQ(FirstTokenLogprob(top, " living room", &m), -2.0);  // longest prefix wins
   EXPECT_EQ(m, " living");

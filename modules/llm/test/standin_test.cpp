@@ -2,10 +2,10 @@
 // model (modules/llm/model_servers/standin_server.py) on 127.0.0.1: the server is started on a free
 // port with a synthetic annotation table written to the test's temp dir, and stopped by its
 // pid at the end. Skips, saying why, only if /usr/bin/python3 is missing.
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
-#include <fcntl.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -53,15 +53,17 @@ class Standin : public testing::Test {
     const std::string table = dir_ + "/annotations.json";
     std::ofstream(table) << kTable;
     log_ = dir_ + "/server.log";
-    const std::string script = std::string(COCO_SOURCE_DIR) + "/modules/llm/model_servers/standin_server.py";
-    std::vector<std::string> args = {kPython, script, "--host", "127.0.0.1", "--port", "0",
-                                     "--table", table, "--verbose"};
+    const std::string script =
+        std::string(COCO_SOURCE_DIR) + "/modules/llm/model_servers/standin_server.py";
+    std::vector<std::string> args = {kPython, script,    "--host", "127.0.0.1", "--port",
+                                     "0",     "--table", table,    "--verbose"};
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
     posix_spawn_file_actions_t fa;
     posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, STDERR_FILENO, log_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_addopen(&fa, STDERR_FILENO, log_.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
+                                     0644);
     const int rc = posix_spawn(&pid_, kPython, &fa, nullptr, argv.data(), environ);
     posix_spawn_file_actions_destroy(&fa);
     if (rc != 0) {
@@ -179,8 +181,10 @@ TEST_F(Standin, IntermediateQualityIsADeterministicDistribution) {
     double sum = 0;
     for (double p : r.distribution) sum += p;
     EXPECT_NEAR(sum, 1.0, 1e-9);
-    if (run == 0) first = r.distribution;
-    else EXPECT_EQ(r.distribution, first);
+    if (run == 0)
+      first = r.distribution;
+    else
+      EXPECT_EQ(r.distribution, first);
   }
 }
 

@@ -27,10 +27,13 @@ int main(int argc, char** argv) {
     if (db.empty() || copts.print) db = coco::llm::LoadLlmConfig(copts.files).cache_path;
     if (coco::core::PrintConfigIfAsked(copts)) return 0;
     if (db.empty()) throw std::runtime_error("llm.cache_path is empty in the config and no --db");
-    if (command != "size" && file.empty()) throw std::runtime_error(command + " needs a file argument");
+    if (command != "size" && file.empty())
+      throw std::runtime_error(command + " needs a file argument");
     coco::llm::ResponseCache cache(db);
-    if (command == "export") std::cout << "exported " << cache.Export(file) << " entries to " << file << "\n";
-    if (command == "import") std::cout << "imported " << cache.Import(file) << " entries from " << file << "\n";
+    if (command == "export")
+      std::cout << "exported " << cache.Export(file) << " entries to " << file << "\n";
+    if (command == "import")
+      std::cout << "imported " << cache.Import(file) << " entries from " << file << "\n";
     if (command == "size") std::cout << cache.Size() << "\n";
     return 0;
   } catch (const std::exception& e) {

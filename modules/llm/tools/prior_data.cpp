@@ -8,8 +8,8 @@
 // stdout: one line (what was written); stderr: the log.
 #include <CLI/CLI.hpp>
 
-#include "coco/core/cli.h"
 #include <spdlog/spdlog.h>
+#include "coco/core/cli.h"
 
 #include <iostream>
 
@@ -18,8 +18,9 @@
 #include "coco/llm/prior_data.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"coco_prior_data: derive the prior data file (llm.prior_data_file) from the "
-               "Housekeep annotations the config names"};
+  CLI::App app{
+      "coco_prior_data: derive the prior data file (llm.prior_data_file) from the "
+      "Housekeep annotations the config names"};
   std::string out;
   coco::core::ConfigOptions copts;  // llm.prior_data_csv, _splits, _split, _normalisation
   coco::core::AddConfigOptions(app, &copts);
@@ -31,8 +32,9 @@ int main(int argc, char** argv) {
     if (coco::core::PrintConfigIfAsked(copts)) return 0;
     spdlog::info("reading {} (normalisation {}) and split {} of {}", cfg.prior_data_csv,
                  cfg.prior_data_normalisation, cfg.prior_data_split, cfg.prior_data_splits);
-    const auto data = coco::llm::PriorData::Load(cfg.prior_data_csv, cfg.prior_data_splits,
-                                                 cfg.prior_data_split, cfg.prior_data_normalisation);
+    const auto data =
+        coco::llm::PriorData::Load(cfg.prior_data_csv, cfg.prior_data_splits, cfg.prior_data_split,
+                                   cfg.prior_data_normalisation);
     coco::llm::PriorDataProvenance prov = data->provenance();
     prov.command = "coco_prior_data";
     for (int a = 1; a < argc; ++a) prov.command += std::string(" ") + argv[a];

@@ -17,8 +17,8 @@
 // `room_gain_share: Y`); stderr: progress.
 #include <CLI/CLI.hpp>
 
-#include "coco/core/cli.h"
 #include <spdlog/spdlog.h>
+#include "coco/core/cli.h"
 
 #include <algorithm>
 #include <cmath>
@@ -96,8 +96,8 @@ Result Evaluate(Gateway& gw, const std::vector<Question>& qs, const std::string&
         }
         (q.kind == PriorKind::kRoom ? res.room : res.surface).Add(q.human, r.distribution);
         if ((i + 1) % 200 == 0)
-          std::fprintf(stderr, "[prior_eval] %s: %zu/%zu questions, %.0f s\n", label.c_str(),
-                       i + 1, qs.size(), coco::core::MonotonicSeconds() - t0);
+          std::fprintf(stderr, "[prior_eval] %s: %zu/%zu questions, %.0f s\n", label.c_str(), i + 1,
+                       qs.size(), coco::core::MonotonicSeconds() - t0);
       }
     }
     const double per = (coco::core::MonotonicSeconds() - t0) / std::max<size_t>(1, qs.size());
@@ -155,26 +155,27 @@ std::string TableRow(const std::string& name, const Result& r) {
   o << "| " << name << " | " << Fmt(r.surface.Share()) << " | "
     << Fmt(r.surface.top1 / std::max(1, r.surface.n)) << " | "
     << Fmt(r.surface.kl / std::max(1, r.surface.n), 3) << " | " << Fmt(r.room.Share()) << " | "
-    << Fmt(r.room.top1 / std::max(1, r.room.n)) << " | " << Fmt(r.room.kl / std::max(1, r.room.n), 3)
-    << " | " << Fmt(r.cold_s, 3) << " | " << Fmt(r.warm_s, 4) << " | " << r.http_calls << " | "
-    << r.fallbacks << " |\n";
+    << Fmt(r.room.top1 / std::max(1, r.room.n)) << " | "
+    << Fmt(r.room.kl / std::max(1, r.room.n), 3) << " | " << Fmt(r.cold_s, 3) << " | "
+    << Fmt(r.warm_s, 4) << " | " << r.http_calls << " | " << r.fallbacks << " |\n";
   return o.str();
 }
 
 // Fits the calibration (coco/llm/calibration.h) of the model's answer on these questions,
 // against the annotators' distribution; writes it to `out` and returns a report.
-std::string FitCalibration(Gateway& model_gw, const PriorData& data, const std::vector<Question>& qs,
-                           const std::string& split, const std::string& out,
-                           const std::string& command) {
+std::string FitCalibration(Gateway& model_gw, const PriorData& data,
+                           const std::vector<Question>& qs, const std::string& split,
+                           const std::string& out, const std::string& command) {
   std::vector<CalibrationItem> rooms, surfaces;
   int fallbacks = 0;
   for (const auto& q : qs) {
     const Reply r = model_gw.ModelPrior(q.kind, q.object, q.options);
     fallbacks += r.ok() ? 0 : 1;
-    CalibrationItem it{r.distribution,
-                       q.kind == PriorKind::kRoom ? data.RoomBaseRate(q.options)
-                                                  : data.SurfaceBaseRate(q.options),
-                       q.human, {}};
+    CalibrationItem it{
+        r.distribution,
+        q.kind == PriorKind::kRoom ? data.RoomBaseRate(q.options) : data.SurfaceBaseRate(q.options),
+        q.human,
+        {}};
     (q.kind == PriorKind::kRoom ? rooms : surfaces).push_back(std::move(it));
   }
   const LlmConfig& mc = model_gw.config();
@@ -191,8 +192,8 @@ std::string FitCalibration(Gateway& model_gw, const PriorData& data, const std::
     o << "fitted_" << name << ": model_exponent " << Fmt(f.cal.model_exponent, 3)
       << ", base_rate_exponent " << Fmt(f.cal.base_rate_exponent, 3) << ", uniform_weight "
       << Fmt(f.cal.uniform_weight, 3) << " (mean log-likelihood " << Fmt(f.ll, 4)
-      << " nats; the model as it is " << Fmt(f.ll_model, 4) << ", uniform "
-      << Fmt(f.ll_uniform, 4) << "; " << f.questions << " questions)\n";
+      << " nats; the model as it is " << Fmt(f.ll_model, 4) << ", uniform " << Fmt(f.ll_uniform, 4)
+      << "; " << f.questions << " questions)\n";
   };
   line("room", fr);
   line("surface", fs);
@@ -205,9 +206,9 @@ std::string FitCalibration(Gateway& model_gw, const PriorData& data, const std::
 int main(int argc, char** argv) {
   CLI::App app{"coco_prior_eval: room and surface priors against the Housekeep annotators"};
   std::string housekeep, out, candidates_path,
-                         toggle_labels = "modules/llm/data/toggle_labels.yaml",
-                         splits = "../shared/housekeep/splits.yaml", split = "test",
-                         human_norm = "positive", cache_override;
+      toggle_labels = "modules/llm/data/toggle_labels.yaml",
+      splits = "../shared/housekeep/splits.yaml", split = "test", human_norm = "positive",
+      cache_override;
   int max_objects = 0, surface_rooms = 3;
   bool skip_toggle = false;
   std::string fit_calibration;
@@ -228,7 +229,8 @@ int main(int argc, char** argv) {
                  "annotators and write it to this YAML file (prior.calibration.housekeep)");
   app.add_option("--out", out, "also write the report as Markdown (docs/priors.md)");
   std::string csv_out;
-  app.add_option("--csv", csv_out, "also write every row (the default, references, candidates) as CSV");
+  app.add_option("--csv", csv_out,
+                 "also write every row (the default, references, candidates) as CSV");
   app.add_option("--toggle-labels", toggle_labels, "labelled toggler classes (YAML, '' = none)");
   app.add_flag("--skip-toggle", skip_toggle, "no toggler evaluation");
   app.add_option("--cache", cache_override, "cache file (overrides llm.cache_path)");
@@ -297,7 +299,8 @@ int main(int argc, char** argv) {
 
     if (!fit_calibration.empty()) {
       if (!IsFitSplit(split))
-        throw std::invalid_argument("--fit-calibration: --split " + split + ": fit on val (or "
+        throw std::invalid_argument("--fit-calibration: --split " + split +
+                                    ": fit on val (or "
                                     "train) objects, never on test or all (which holds test)");
       LlmConfig mc = cfg;
       mc.prior.source = "model";
@@ -393,10 +396,12 @@ int main(int argc, char** argv) {
       md << "# Prior quality against the Housekeep annotations\n\n"
          << "Generated by `coco_prior_eval` (modules/llm/tools/prior_eval.cpp); rerun it to\n"
          << "refresh. Command:\n\n    build/bin/coco_prior_eval --housekeep " << housekeep
-         << " --split " << split << (candidates_path.empty() ? "" : " --candidates " + candidates_path)
-         << " --out " << out << "\n\n"
+         << " --split " << split
+         << (candidates_path.empty() ? "" : " --candidates " + candidates_path) << " --out " << out
+         << "\n\n"
          << (table.empty() ? "" : "## Every candidate (" + split + " split)\n\n" + table + "\n")
-         << "## The tool's report\n\n```\n" << rep.str() << "```\n";
+         << "## The tool's report\n\n```\n"
+         << rep.str() << "```\n";
       coco::core::WriteFileAtomic(out, md.str());
       std::cerr << "wrote " << out << "\n";
     }

@@ -48,7 +48,7 @@ core::Household GridHouse(int cols, int rows, int per_room) {
       wall({(i + 0.5) * w + 0.5, j * w}, {(i + 1) * w, j * w});
     }
   // Box slots: the 4 corners, then the middles of the sides between corners and doorways.
-  const Eigen::Vector2d slots[] = {{0.6, 0.6}, {3.4, 0.6}, {3.4, 3.4}, {0.6, 3.4},
+  const Eigen::Vector2d slots[] = {{0.6, 0.6},  {3.4, 0.6},  {3.4, 3.4},  {0.6, 3.4},
                                    {1.2, 0.45}, {2.8, 3.55}, {0.45, 2.8}, {3.55, 1.2}};
   for (int j = 0; j < rows; ++j)
     for (int i = 0; i < cols; ++i) {
@@ -97,7 +97,8 @@ core::ObjectBelief MidEpisodeBelief(const core::Household& h, uint64_t seed) {
     std::uniform_real_distribution<double> v(-1.0, 1.0);
     for (int i = 0; i < 64; ++i) {
       core::Particle p;
-      p.position = s.box.ToWorld({v(rng) * s.box.half.x(), v(rng) * s.box.half.y(), s.box.half.z() + 0.04});
+      p.position =
+          s.box.ToWorld({v(rng) * s.box.half.x(), v(rng) * s.box.half.y(), s.box.half.z() + 0.04});
       p.weight = u(rng);
       ps.push_back(p);
     }

@@ -21,7 +21,7 @@ CollisionWorld::CollisionWorld(const core::Household& known, double robot_height
                                double drive_over_m)
     : impl_(std::make_unique<Impl>()), bounds_(known.Bounds()), height_(robot_height_m) {
   auto add = [&](const core::Box& b) {
-    if (b.BottomZ() >= height_) return;  // above the robot: cannot touch the base
+    if (b.BottomZ() >= height_) return;    // above the robot: cannot touch the base
     if (b.TopZ() <= drive_over_m) return;  // flat on the floor: driven over
     auto shape = std::make_shared<fcl::Box<double>>(2 * b.half.x(), 2 * b.half.y(), 2 * b.half.z());
     fcl::Transform3<double> tf = fcl::Transform3<double>::Identity();

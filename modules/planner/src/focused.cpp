@@ -66,8 +66,8 @@ size_t FocusedSolver::KeyHash::operator()(const std::vector<int>& v) const {
   return static_cast<size_t>(h);
 }
 
-FocusedSolver::FocusedSolver(const Domain& domain, const StreamSet& streams,
-                             ObjectTable* objects, StreamEvaluator* evaluator)
+FocusedSolver::FocusedSolver(const Domain& domain, const StreamSet& streams, ObjectTable* objects,
+                             StreamEvaluator* evaluator)
     : domain_(domain), streams_(streams), objects_(objects), eval_(evaluator) {
   for (const auto& s : streams_.streams)
     for (const auto& in : s.inputs) {
@@ -161,7 +161,8 @@ void FocusedSolver::Instantiate(const FocusedOptions& options) {
       std::vector<int> bind(sd.inputs.size(), -1);
       Query(sd.domain, sd.inputs, by_pred, 0, &bind, [&](const std::vector<int>& b) {
         int level = 0;
-        for (int o : b) level = std::max(level, o < static_cast<int>(level_.size()) ? level_[o] : 0);
+        for (int o : b)
+          level = std::max(level, o < static_cast<int>(level_.size()) ? level_[o] : 0);
         if (level + 1 > options.max_level) return;
         if (!eval_->Relevant(sd, b)) return;
         std::vector<int> key{static_cast<int>(s)};
@@ -220,11 +221,11 @@ FocusedResult FocusedSolver::Solve(const std::vector<Fact>& init, const std::vec
     const SearchResult sr = Search(task, so);
     res.ground_s += t_ground - t_inst;
     res.search_s += core::MonotonicSeconds() - t_ground;
-    spdlog::debug("focused it {}: instantiate {:.1f} ms ({} instances), ground {:.1f} ms, search "
-                  "{:.1f} ms ({} expanded)",
-                  res.iterations, 1e3 * (t_inst - t_start), instances_.size(),
-                  1e3 * (t_ground - t_inst), 1e3 * (core::MonotonicSeconds() - t_ground),
-                  sr.expanded);
+    spdlog::debug(
+        "focused it {}: instantiate {:.1f} ms ({} instances), ground {:.1f} ms, search "
+        "{:.1f} ms ({} expanded)",
+        res.iterations, 1e3 * (t_inst - t_start), instances_.size(), 1e3 * (t_ground - t_inst),
+        1e3 * (core::MonotonicSeconds() - t_ground), sr.expanded);
     if (sr.status == SearchStatus::kTimeout) break;
     if (sr.status == SearchStatus::kNoPlan) {
       bool reenabled = false;
@@ -250,8 +251,7 @@ FocusedResult FocusedSolver::Solve(const std::vector<Fact>& init, const std::vec
                     res.iterations, task.actions.size(), task.num_facts(), sr.cost, best_cost,
                     names);
     }
-    if (sr.cost * (1.0 + options.cost_slack) >= best_cost - 1e-9)
-      return finish_best("");
+    if (sr.cost * (1.0 + options.cost_slack) >= best_cost - 1e-9) return finish_best("");
     bool all_real = true;
     std::set<int> needed;
     std::vector<int> stack;
@@ -267,12 +267,14 @@ FocusedResult FocusedSolver::Solve(const std::vector<Fact>& init, const std::vec
       searched_facts_ = iter_facts;
       searched_plan_.clear();
       for (int a : sr.plan)
-        searched_plan_.push_back({task.actions[a].schema, task.actions[a].args, task.actions[a].cost});
+        searched_plan_.push_back(
+            {task.actions[a].schema, task.actions[a].args, task.actions[a].cost});
     };
     if (all_real) {
       keep_searched();
       best.clear();
-      for (int a : sr.plan) best.push_back({task.actions[a].schema, task.actions[a].args, task.actions[a].cost});
+      for (int a : sr.plan)
+        best.push_back({task.actions[a].schema, task.actions[a].args, task.actions[a].cost});
       best_cost = sr.cost;
       return finish_best("");
     }
@@ -305,7 +307,8 @@ FocusedResult FocusedSolver::Solve(const std::vector<Fact>& init, const std::vec
         in.opt_enabled = false;
         ++res.stream_calls;
         const int call = in.calls++;
-        const bool got = eval_->Evaluate(streams_.streams[in.stream], inputs, call, objects_, &outs);
+        const bool got =
+            eval_->Evaluate(streams_.streams[in.stream], inputs, call, objects_, &outs);
         producer_.resize(objects_->size(), -1);
         level_.resize(objects_->size(), 0);
         Instance& in2 = instances_[j];

@@ -56,7 +56,8 @@ const std::vector<float>& GeodesicMap::Field(int target) {
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> q;
   d[target] = 0.0f;
   q.push({0.0f, target});
-  const float diag = static_cast<float>(cell_ * std::sqrt(2.0)), straight = static_cast<float>(cell_);
+  const float diag = static_cast<float>(cell_ * std::sqrt(2.0)),
+              straight = static_cast<float>(cell_);
   while (!q.empty()) {
     auto [dc, c] = q.top();
     q.pop();

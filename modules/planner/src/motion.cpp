@@ -22,12 +22,18 @@ namespace og = ompl::geometric;
 
 const char* ToString(MotionStatus s) {
   switch (s) {
-    case MotionStatus::kStraight: return "straight";
-    case MotionStatus::kGridPath: return "grid path";
-    case MotionStatus::kPlanned: return "planned";
-    case MotionStatus::kStartInvalid: return "start in collision";
-    case MotionStatus::kGoalInvalid: return "goal in collision";
-    case MotionStatus::kFailed: return "no path found";
+    case MotionStatus::kStraight:
+      return "straight";
+    case MotionStatus::kGridPath:
+      return "grid path";
+    case MotionStatus::kPlanned:
+      return "planned";
+    case MotionStatus::kStartInvalid:
+      return "start in collision";
+    case MotionStatus::kGoalInvalid:
+      return "goal in collision";
+    case MotionStatus::kFailed:
+      return "no path found";
   }
   return "?";
 }
@@ -52,7 +58,8 @@ namespace {
 // (OMPL's samplers draw from the process-global seed sequence instead).
 class SeededSE2Sampler : public ob::StateSampler {
  public:
-  SeededSE2Sampler(const ob::StateSpace* space, uint64_t seed) : ob::StateSampler(space), rng_(seed) {}
+  SeededSE2Sampler(const ob::StateSpace* space, uint64_t seed)
+      : ob::StateSampler(space), rng_(seed) {}
   void sampleUniform(ob::State* state) override {
     const auto* se2 = space_->as<ob::SE2StateSpace>();
     const ob::RealVectorBounds& b = se2->getBounds();
@@ -104,9 +111,8 @@ std::vector<core::Pose2> Shortcut(const CollisionWorld& world, const std::vector
 }
 }  // namespace
 
-MotionStatus BaseMotionPlanner::Plan(const core::Pose2& a, const core::Pose2& b,
-                                     double deadline_s, uint64_t seed,
-                                     std::vector<core::Pose2>* path) const {
+MotionStatus BaseMotionPlanner::Plan(const core::Pose2& a, const core::Pose2& b, double deadline_s,
+                                     uint64_t seed, std::vector<core::Pose2>* path) const {
   path->clear();
   // The start may sit closer to geometry than the clearance (e.g. a real robot after a pick);
   // then this one motion is planned with the bare footprint.
@@ -125,9 +131,9 @@ MotionStatus BaseMotionPlanner::Plan(const core::Pose2& a, const core::Pose2& b,
     if (grid_->Path(a.xy(), b.xy(), &pts)) {
       std::vector<core::Pose2> raw;
       for (size_t i = 0; i < pts.size(); ++i) {
-        const double yaw = i + 1 < pts.size()
-                               ? std::atan2(pts[i + 1].y() - pts[i].y(), pts[i + 1].x() - pts[i].x())
-                               : b.yaw;
+        const double yaw = i + 1 < pts.size() ? std::atan2(pts[i + 1].y() - pts[i].y(),
+                                                           pts[i + 1].x() - pts[i].x())
+                                              : b.yaw;
         raw.push_back({pts[i].x(), pts[i].y(), yaw});
       }
       raw.front() = a;

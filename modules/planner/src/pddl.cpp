@@ -18,8 +18,7 @@ using pddl_detail::Interp;
 using pddl_detail::Node;
 using pddl_detail::Reader;
 
-std::set<std::string> Scope(const std::vector<TypedName>& a,
-                            const std::vector<TypedName>& b = {}) {
+std::set<std::string> Scope(const std::vector<TypedName>& a, const std::vector<TypedName>& b = {}) {
   std::set<std::string> s;
   for (const auto& p : a) s.insert(p.name);
   for (const auto& p : b) s.insert(p.name);
@@ -146,8 +145,8 @@ Domain ParseDomain(const std::string& text, const std::string& source) {
         "':action'";
     const std::string& kw = SectionKey(in, sec, expected).text;
     if (kw == ":requirements") {
-      static const std::set<std::string> kSupported = {
-          ":strips", ":typing", ":negative-preconditions", ":action-costs"};
+      static const std::set<std::string> kSupported = {":strips", ":typing",
+                                                       ":negative-preconditions", ":action-costs"};
       for (size_t j = 1; j < sec.kids.size(); ++j) {
         const std::string& req = in.Symbol(sec.kids[j], "a requirement");
         if (!kSupported.count(req))
@@ -167,8 +166,7 @@ Domain ParseDomain(const std::string& text, const std::string& source) {
     } else if (kw == ":predicates") {
       for (size_t j = 1; j < sec.kids.size(); ++j) {
         const Node& p = in.List(sec.kids[j], "a predicate '(<name> ?x ...)'");
-        const std::string& name =
-            in.Symbol(in.Kid(p, 0, "a predicate name"), "a predicate name");
+        const std::string& name = in.Symbol(in.Kid(p, 0, "a predicate name"), "a predicate name");
         if (d.predicates.count(name)) in.Fail(p.kids[0], "a new predicate name");
         d.predicates[name] = static_cast<int>(in.TypedList(p, 1, true, &d).size());
       }
@@ -181,8 +179,7 @@ Domain ParseDomain(const std::string& text, const std::string& source) {
           continue;
         }
         in.List(f, "a function '(<name> ?x ...)'");
-        const std::string& name =
-            in.Symbol(in.Kid(f, 0, "a function name"), "a function name");
+        const std::string& name = in.Symbol(in.Kid(f, 0, "a function name"), "a function name");
         d.functions[name] = static_cast<int>(in.TypedList(f, 1, true, &d).size());
       }
     } else if (kw == ":action") {
@@ -194,8 +191,7 @@ Domain ParseDomain(const std::string& text, const std::string& source) {
   return d;
 }
 
-StreamSet ParseStreams(const std::string& text, const std::string& source,
-                       const Domain* domain) {
+StreamSet ParseStreams(const std::string& text, const std::string& source, const Domain* domain) {
   Reader r(text, source);
   Interp in(&r);
   const Node top = r.ParseTop();
@@ -223,7 +219,8 @@ StreamSet ParseStreams(const std::string& text, const std::string& source,
         s.outputs = in.TypedList(val, 0, true, domain);
         for (const auto& o : s.outputs)
           for (const auto& i : s.inputs)
-            if (o.name == i.name) in.FailGot(val, "outputs distinct from inputs", "'" + o.name + "'");
+            if (o.name == i.name)
+              in.FailGot(val, "outputs distinct from inputs", "'" + o.name + "'");
         have_out = true;
       } else if (kw2 == ":domain" || kw2 == ":dom") {
         const auto scope = Scope(s.inputs);
@@ -266,8 +263,9 @@ Problem ParseProblem(const std::string& text, const std::string& source, const D
       for (size_t j = 1; j < sec.kids.size(); ++j) {
         const Node& n = sec.kids[j];
         if (n.is_list && !n.kids.empty() && !n.kids[0].is_list && n.kids[0].text == "=") {
-          if (n.kids.size() != 3) in.FailGot(n, "'(= (<function> ...) <number>)'",
-                                             std::to_string(n.kids.size() - 1) + " arguments");
+          if (n.kids.size() != 3)
+            in.FailGot(n, "'(= (<function> ...) <number>)'",
+                       std::to_string(n.kids.size() - 1) + " arguments");
           const Node& f = in.List(n.kids[1], "a function term '(<function> ...)'");
           FunctionValue fv;
           fv.function = in.Symbol(in.Kid(f, 0, "a function name"), "a function name");

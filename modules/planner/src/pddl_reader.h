@@ -16,8 +16,8 @@ namespace coco::planner::pddl_detail {
 // S-expression node with the position of its first character.
 struct Node {
   bool is_list = false;
-  std::string text;   // lower-cased symbol (atoms)
-  std::string raw;    // as written (for messages)
+  std::string text;  // lower-cased symbol (atoms)
+  std::string raw;   // as written (for messages)
   std::vector<Node> kids;
   int line = 0, col = 0;
 };
@@ -155,8 +155,7 @@ class Interp {
   }
 
   // Typed list: a b - t c ?x - u ... `vars`: names must start with '?'.
-  std::vector<TypedName> TypedList(const Node& n, size_t from, bool vars,
-                                   const Domain* d) const {
+  std::vector<TypedName> TypedList(const Node& n, size_t from, bool vars, const Domain* d) const {
     std::vector<TypedName> out;
     size_t pending = 0;
     for (size_t k = from; k < n.kids.size(); ++k) {
@@ -183,14 +182,14 @@ class Interp {
 
   // An atom "(p a b)" or "(not (p a b))" checked against the declared predicates and the
   // variables in scope.
-  Atom ParseAtom(const Node& n, const Domain* d, const std::set<std::string>* scope,
-                 bool allow_neg, const std::set<std::string>* objects = nullptr) const {
+  Atom ParseAtom(const Node& n, const Domain* d, const std::set<std::string>* scope, bool allow_neg,
+                 const std::set<std::string>* objects = nullptr) const {
     List(n, "an atom '(<predicate> ...)'");
     if (n.kids.empty()) FailGot(n, "an atom '(<predicate> ...)'", "'()'");
     if (!n.kids[0].is_list && n.kids[0].text == "not") {
       if (!allow_neg) Fail(n.kids[0], "a positive atom");
-      if (n.kids.size() != 2) FailGot(n, "one atom in '(not ...)'",
-                                      std::to_string(n.kids.size() - 1) + " arguments");
+      if (n.kids.size() != 2)
+        FailGot(n, "one atom in '(not ...)'", std::to_string(n.kids.size() - 1) + " arguments");
       Atom a = ParseAtom(n.kids[1], d, scope, false, objects);
       a.negated = true;
       return a;
@@ -220,8 +219,8 @@ class Interp {
   }
 
   // A conjunction "(and a b ...)", a single atom, or "()".
-  std::vector<Atom> Conjunction(const Node& n, const Domain* d,
-                                const std::set<std::string>* scope, bool allow_neg,
+  std::vector<Atom> Conjunction(const Node& n, const Domain* d, const std::set<std::string>* scope,
+                                bool allow_neg,
                                 const std::set<std::string>* objects = nullptr) const {
     List(n, "'(and ...)' or an atom");
     std::vector<Atom> out;

@@ -3,11 +3,11 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <cmath>
 #include <stdexcept>
 
 #include "coco/core/util.h"
@@ -48,20 +48,20 @@ void WriteExport(const std::string& dir, const PlanRequest& req, const PlanResul
   std::string reason;
   for (char c : res.reason) reason += (c == '"' || c == '\\') ? '\'' : c;
   char meta[1024];
-  std::snprintf(meta, sizeof(meta),
-                "{\"request_id\": %lld, \"seed\": %llu, \"status\": \"%s\", \"reason\": \"%s\", "
-                "\"actions\": %zu, \"plan_cost\": %lld, \"total_cost\": %.9g, "
-                "\"cost_scale\": %g, \"planning_time_s\": %.9g, \"search_s\": %.9g, "
-                "\"ground_s\": %.9g, \"iterations\": %d, \"stream_calls\": %d, "
-                "\"objects\": %d, \"facts\": %d, \"cost_values\": %d, \"ground_actions\": %d, "
-                "\"search_plan_cost\": %lld, \"search_objects\": %d, \"search_ground_actions\": %d}\n",
-                static_cast<long long>(req.request_id), static_cast<unsigned long long>(req.seed),
-                core::ToString(res.status), reason.c_str(), res.actions.size(),
-                static_cast<long long>(t.plan_cost), res.total_cost, kExportCostScale,
-                res.planning_time_s, res.search_s, res.ground_s, res.iterations, res.stream_calls,
-                t.num_objects, t.num_facts, t.num_cost_values, t.num_actions,
-                static_cast<long long>(searched.plan_cost), searched.num_objects,
-                searched.num_actions);
+  std::snprintf(
+      meta, sizeof(meta),
+      "{\"request_id\": %lld, \"seed\": %llu, \"status\": \"%s\", \"reason\": \"%s\", "
+      "\"actions\": %zu, \"plan_cost\": %lld, \"total_cost\": %.9g, "
+      "\"cost_scale\": %g, \"planning_time_s\": %.9g, \"search_s\": %.9g, "
+      "\"ground_s\": %.9g, \"iterations\": %d, \"stream_calls\": %d, "
+      "\"objects\": %d, \"facts\": %d, \"cost_values\": %d, \"ground_actions\": %d, "
+      "\"search_plan_cost\": %lld, \"search_objects\": %d, \"search_ground_actions\": %d}\n",
+      static_cast<long long>(req.request_id), static_cast<unsigned long long>(req.seed),
+      core::ToString(res.status), reason.c_str(), res.actions.size(),
+      static_cast<long long>(t.plan_cost), res.total_cost, kExportCostScale, res.planning_time_s,
+      res.search_s, res.ground_s, res.iterations, res.stream_calls, t.num_objects, t.num_facts,
+      t.num_cost_values, t.num_actions, static_cast<long long>(searched.plan_cost),
+      searched.num_objects, searched.num_actions);
   write(std::string(stem) + ".json", meta);
 }
 
@@ -94,7 +94,8 @@ Planner::Planner(const core::Household& known, const PlannerConfig& config,
       throw std::runtime_error("planner.export_dir: cannot create folder '" + cfg_.export_dir +
                                "': " + ec.message());
   }
-  world_ = std::make_unique<CollisionWorld>(known_, cfg_.robot_height_m, robot_.drive_over_height_m);
+  world_ =
+      std::make_unique<CollisionWorld>(known_, cfg_.robot_height_m, robot_.drive_over_height_m);
   MotionOptions mo;
   mo.radius_m = robot_.base_radius_m + cfg_.clearance_m;
   mo.footprint_radius_m = robot_.base_radius_m;
@@ -102,8 +103,8 @@ Planner::Planner(const core::Household& known, const PlannerConfig& config,
   mo.planner = cfg_.motion_planner;
   mo.max_time_s = cfg_.motion_time_s;
   geodesic_ = std::make_unique<GeodesicMap>(*world_, cfg_.geodesic_cell_m, robot_.base_radius_m);
-  motion_ = std::make_unique<BaseMotionPlanner>(*world_, mo,
-                                                cfg_.grid_paths ? geodesic_.get() : nullptr);
+  motion_ =
+      std::make_unique<BaseMotionPlanner>(*world_, mo, cfg_.grid_paths ? geodesic_.get() : nullptr);
   SeedOmplOnce(static_cast<uint64_t>(cfg_.ompl_seed));
 }
 
@@ -136,13 +137,13 @@ PlanResult Planner::Solve(const PlanRequest& req, const core::BeliefState& belie
         bel->surface_given_room.size() != h.surfaces.size())
       return invalid("belief for '" + req.target_object + "' has " +
                      std::to_string(bel->room_prob.size()) + " rooms and " +
-                     std::to_string(bel->surface_given_room.size()) +
-                     " surfaces; the layout has " + std::to_string(h.rooms.size()) + " and " +
-                     std::to_string(h.surfaces.size()));
+                     std::to_string(bel->surface_given_room.size()) + " surfaces; the layout has " +
+                     std::to_string(h.rooms.size()) + " and " + std::to_string(h.surfaces.size()));
     if (!bel->particles.empty() && bel->particles.size() != h.surfaces.size())
-      return invalid("belief particles for '" + req.target_object + "' are not one list per surface");
-    if (bel->found && (bel->found_surface < 0 ||
-                       bel->found_surface >= static_cast<int>(h.surfaces.size())))
+      return invalid("belief particles for '" + req.target_object +
+                     "' are not one list per surface");
+    if (bel->found &&
+        (bel->found_surface < 0 || bel->found_surface >= static_cast<int>(h.surfaces.size())))
       return invalid("belief says found but found_surface is out of range");
   }
   const Eigen::Vector2d start = req.robot.base.xy();
@@ -154,7 +155,7 @@ PlanResult Planner::Solve(const PlanRequest& req, const core::BeliefState& belie
   const double deadline = t0 + budget;
   const int64_t ompl_before = motion_->num_ompl_calls();
   FetchStreams ev(h, cfg_, cam_, robot_, vis_, *world_, *motion_, geodesic_.get(), bel,
-               req.robot.base, req.seed, deadline);
+                  req.robot.base, req.seed, deadline);
   ev.goal_surface = goal_s;
   ObjectTable objects;
   std::vector<Fact> init;
@@ -234,11 +235,11 @@ PlanResult Planner::Solve(const PlanRequest& req, const core::BeliefState& belie
       const CostFunction cost = [&ev](const std::string& fn, const std::vector<int>& args) {
         return ev.Cost(fn, args);
       };
-      WriteExport(cfg_.export_dir, req, res,
-                  ExportTask(domain_, objects, solver.real_facts(), goal, cost, fr.plan,
-                             "coco-request"),
-                  ExportTask(domain_, objects, solver.searched_facts(), goal, cost,
-                             solver.searched_plan(), "coco-search", true));
+      WriteExport(
+          cfg_.export_dir, req, res,
+          ExportTask(domain_, objects, solver.real_facts(), goal, cost, fr.plan, "coco-request"),
+          ExportTask(domain_, objects, solver.searched_facts(), goal, cost, solver.searched_plan(),
+                     "coco-search", true));
     }
     return res;
   };
@@ -254,8 +255,8 @@ PlanResult Planner::Solve(const PlanRequest& req, const core::BeliefState& belie
     return ev.At(id);
   };
   for (const auto& step : fr.plan)
-    res.actions.push_back(StepAction(domain_.actions[step.schema].name, step.args, step.cost, at,
-                                     h, req.target_object, bel));
+    res.actions.push_back(StepAction(domain_.actions[step.schema].name, step.args, step.cost, at, h,
+                                     req.target_object, bel));
   return finish();
 }
 

@@ -168,7 +168,7 @@ SearchResult Search(const GroundTask& task, const SearchOptions& options) {
     int parent;
     int action;
     double g;
-    double h;        // heuristic value, or the deferred estimate while !evaluated
+    double h;  // heuristic value, or the deferred estimate while !evaluated
     bool evaluated;
   };
   std::vector<Node> nodes;
@@ -216,7 +216,8 @@ SearchResult Search(const GroundTask& task, const SearchOptions& options) {
     if (is_goal(cur.state)) {
       res.status = SearchStatus::kSolved;
       res.cost = cur.g;
-      for (int n = e.node; nodes[n].parent >= 0; n = nodes[n].parent) res.plan.push_back(nodes[n].action);
+      for (int n = e.node; nodes[n].parent >= 0; n = nodes[n].parent)
+        res.plan.push_back(nodes[n].action);
       std::reverse(res.plan.begin(), res.plan.end());
       return res;
     }

@@ -8,7 +8,9 @@ namespace coco::planner {
 
 PlanService::PlanService(PlannerConfig cfg, core::CameraConfig camera, core::RobotConfig robot,
                          VisibilityFactory visibility)
-    : cfg_(std::move(cfg)), camera_(camera), robot_(robot),
+    : cfg_(std::move(cfg)),
+      camera_(camera),
+      robot_(robot),
       make_visibility_(std::move(visibility)) {
   const Domain d = LoadDomain(cfg_.domain_file);
   LoadStreams(cfg_.stream_file, &d);
@@ -85,8 +87,8 @@ std::optional<core::Plan> PlanService::Poll(double now_s) {
   if (!world_ok && waited < cfg_.world_wait_s) return std::nullopt;
   if (!fresh && waited < cfg_.belief_wait_s) return std::nullopt;
   if (!world_ok)
-    spdlog::warn("request {}: no world with goal surface '{}' within {:.2f} s", pending_->request_id,
-                 pending_->goal_surface, cfg_.world_wait_s);
+    spdlog::warn("request {}: no world with goal surface '{}' within {:.2f} s",
+                 pending_->request_id, pending_->goal_surface, cfg_.world_wait_s);
   else if (!fresh)
     spdlog::warn("request {}: belief {} not received within {:.2f} s; planning with {}",
                  pending_->request_id, pending_->belief_seq, cfg_.belief_wait_s,
@@ -114,9 +116,9 @@ core::Plan PlanService::Answer(const core::PlanRequest& req) {
   out.cost = r.total_cost;
   out.planning_time_s = r.planning_time_s;
   out.actions = r.actions;
-  spdlog::info("request {}: {} ({} actions, cost {:.2f}, {:.3f} s, belief {}){}{}",
-               req.request_id, core::ToString(r.status), r.actions.size(), r.total_cost,
-               r.planning_time_s, out.belief_seq, r.reason.empty() ? "" : ": ", r.reason);
+  spdlog::info("request {}: {} ({} actions, cost {:.2f}, {:.3f} s, belief {}){}{}", req.request_id,
+               core::ToString(r.status), r.actions.size(), r.total_cost, r.planning_time_s,
+               out.belief_seq, r.reason.empty() ? "" : ": ", r.reason);
   status_ = "last request " + std::to_string(req.request_id) + ": " + core::ToString(r.status);
   return out;
 }

@@ -55,8 +55,12 @@ void FetchStreams::OnOptimistic(const StreamDecl& s, const std::vector<int>& in,
       At(out[0]).kind = Payload::kHead;
       At(out[1]).kind = Payload::kHead;
       break;
-    case StreamKind::kGrasp: At(out[0]).kind = Payload::kGrasp; break;
-    case StreamKind::kIk: conf_near(out[0], in[1], Payload::kGraspConf, robot_.reach_m); break;
+    case StreamKind::kGrasp:
+      At(out[0]).kind = Payload::kGrasp;
+      break;
+    case StreamKind::kIk:
+      conf_near(out[0], in[1], Payload::kGraspConf, robot_.reach_m);
+      break;
     case StreamKind::kMotion: {
       Payload& t = At(out[0]);
       t.kind = Payload::kTraj;
@@ -67,8 +71,8 @@ void FetchStreams::OnOptimistic(const StreamDecl& s, const std::vector<int>& in,
   }
 }
 
-bool FetchStreams::Evaluate(const StreamDecl& s, const std::vector<int>& in, int call, ObjectTable* objects,
-                            std::vector<int>* out) {
+bool FetchStreams::Evaluate(const StreamDecl& s, const std::vector<int>& in, int call,
+                            ObjectTable* objects, std::vector<int>* out) {
   auto add = [&](const std::string& prefix) {
     const int id = objects->Add(prefix + std::to_string(objects->size()));
     out->push_back(id);
@@ -209,9 +213,8 @@ bool FetchStreams::BeliefPose(int si, int call, core::Rng* rng, Eigen::Vector3d*
     if (call >= static_cast<int>(parts->size())) return false;
     std::vector<int> order(parts->size());
     std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-      return (*parts)[a].weight > (*parts)[b].weight;
-    });
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int a, int b) { return (*parts)[a].weight > (*parts)[b].weight; });
     *point = (*parts)[order[call]].position;
     return true;
   }
@@ -228,8 +231,7 @@ const std::vector<core::Particle>& FetchStreams::Probes(int si) {
   auto it = probes_.find(si);
   if (it != probes_.end()) return it->second;
   std::vector<core::Particle>& out = probes_[si];
-  if (belief_ && static_cast<int>(belief_->particles.size()) > si)
-    out = belief_->particles[si];
+  if (belief_ && static_cast<int>(belief_->particles.size()) > si) out = belief_->particles[si];
   if (out.empty()) {
     const core::Box& b = h_.surfaces[si].box;
     for (int i = 0; i < 5; ++i)
@@ -242,7 +244,8 @@ const std::vector<core::Particle>& FetchStreams::Probes(int si) {
 }
 
 // Share of the probes' weight visible from `cp` (frustum + ray casts when a model is given).
-double FetchStreams::Coverage(const core::CameraPose& cp, const std::vector<core::Particle>& probes) {
+double FetchStreams::Coverage(const core::CameraPose& cp,
+                              const std::vector<core::Particle>& probes) {
   std::vector<Eigen::Vector3d> pts;
   pts.reserve(probes.size());
   for (const auto& p : probes) pts.push_back(p.position);
@@ -264,7 +267,8 @@ double FetchStreams::Coverage(const core::CameraPose& cp, const std::vector<core
 // (pan, tilt, camera height) that sees it. The height is chosen per base pose: the one whose
 // view covers the largest share of the surface's belief, the lowest unless a higher one
 // gains view_height_min_gain (a 1.3 m shelf top is invisible from a 1.0 m head).
-bool FetchStreams::InverseVisibility(const Payload& pb, core::Rng* rng, core::Pose2* base, Payload* head) {
+bool FetchStreams::InverseVisibility(const Payload& pb, core::Rng* rng, core::Pose2* base,
+                                     Payload* head) {
   std::uniform_real_distribution<double> ur(cfg_.vis_min_dist_m, cfg_.vis_max_dist_m);
   std::uniform_real_distribution<double> ua(-core::kPi, core::kPi);
   const int surface_room = h_.RoomOfSurface(pb.index);
@@ -280,8 +284,7 @@ bool FetchStreams::InverseVisibility(const Payload& pb, core::Rng* rng, core::Po
     double share = 0.0, distance = 0.0;
   };
   std::vector<Candidate> found;
-  for (int i = 0; i < cfg_.vis_attempts &&
-                  static_cast<int>(found.size()) < cfg_.sample_candidates;
+  for (int i = 0; i < cfg_.vis_attempts && static_cast<int>(found.size()) < cfg_.sample_candidates;
        ++i) {
     const double r = ur(*rng), th = ua(*rng);
     const Eigen::Vector2d xy = pb.point.head<2>() + r * Eigen::Vector2d(std::cos(th), std::sin(th));
@@ -296,8 +299,8 @@ bool FetchStreams::InverseVisibility(const Payload& pb, core::Rng* rng, core::Po
     double view_share = -1.0;
     for (int k = 0; k < nh; ++k) {
       const double hgt = nh == 1 ? cam_.min_height_m
-                                 : cam_.min_height_m + (cam_.max_height_m - cam_.min_height_m) *
-                                                           k / static_cast<double>(nh - 1);
+                                 : cam_.min_height_m + (cam_.max_height_m - cam_.min_height_m) * k /
+                                                           static_cast<double>(nh - 1);
       double p = 0, t = 0;
       core::AimHead(cam_, q, hgt, pb.point, &p, &t);
       if (p < robot_.pan_min_rad || p > robot_.pan_max_rad || t < robot_.tilt_min_rad ||
@@ -357,9 +360,10 @@ bool FetchStreams::InverseKinematics(const Payload& p, core::Rng* rng, core::Pos
   std::uniform_real_distribution<double> ua(-core::kPi, core::kPi);
   // Of the first sample_candidates valid samples keep the one nearest (by path) to where
   // the robot goes next: the goal surface for a pick, the robot's start for a place.
-  const Eigen::Vector2d toward = (p.index >= 0 && p.index != goal_surface)
-                                     ? Eigen::Vector2d(h_.surfaces[goal_surface].box.center.head<2>())
-                                     : start_;
+  const Eigen::Vector2d toward =
+      (p.index >= 0 && p.index != goal_surface)
+          ? Eigen::Vector2d(h_.surfaces[goal_surface].box.center.head<2>())
+          : start_;
   int found = 0;
   double best = kInfCost;
   for (int i = 0; i < cfg_.ik_attempts && found < cfg_.sample_candidates; ++i) {

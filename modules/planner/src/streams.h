@@ -50,8 +50,18 @@ class FetchStreams : public StreamEvaluator {
                const CollisionWorld& world, const BaseMotionPlanner& motion, GeodesicMap* geo,
                const core::ObjectBelief* belief, const core::Pose2& start, uint64_t seed,
                double deadline_s)
-      : h_(h), cfg_(cfg), cam_(cam), robot_(robot), vis_(vis), world_(world), motion_(motion),
-        geo_(geo), belief_(belief), start_(start.xy()), seed_(seed), deadline_(deadline_s) {}
+      : h_(h),
+        cfg_(cfg),
+        cam_(cam),
+        robot_(robot),
+        vis_(vis),
+        world_(world),
+        motion_(motion),
+        geo_(geo),
+        belief_(belief),
+        start_(start.xy()),
+        seed_(seed),
+        deadline_(deadline_s) {}
 
   std::deque<Payload> payload;  ///< deque: At() may grow it while references are held
   int goal_surface = -1;

@@ -27,19 +27,26 @@ int ObjectTable::Find(const std::string& name) const {
 
 const char* ToString(Heuristic h) {
   switch (h) {
-    case Heuristic::kBlind: return "blind";
-    case Heuristic::kHMax: return "hmax";
-    case Heuristic::kHAdd: return "hadd";
-    case Heuristic::kHff: return "hff";
+    case Heuristic::kBlind:
+      return "blind";
+    case Heuristic::kHMax:
+      return "hmax";
+    case Heuristic::kHAdd:
+      return "hadd";
+    case Heuristic::kHff:
+      return "hff";
   }
   return "?";
 }
 
 const char* ToString(SearchStatus s) {
   switch (s) {
-    case SearchStatus::kSolved: return "solved";
-    case SearchStatus::kNoPlan: return "no plan";
-    case SearchStatus::kTimeout: return "timeout";
+    case SearchStatus::kSolved:
+      return "solved";
+    case SearchStatus::kNoPlan:
+      return "no plan";
+    case SearchStatus::kTimeout:
+      return "timeout";
   }
   return "?";
 }
@@ -238,7 +245,9 @@ class Grounder {
       for (int o = 0; o < objects_.size(); ++o) ok[o] = d_.IsSubtype(objects_.type(o), p.type);
       cs.allowed.push_back(std::move(ok));
     }
-    auto compile = [&](const Atom& at) { return CAtom{Pred(at.pred), CompileRefs(at.args, a.params)}; };
+    auto compile = [&](const Atom& at) {
+      return CAtom{Pred(at.pred), CompileRefs(at.args, a.params)};
+    };
     for (const auto& at : a.pre) (at.negated ? cs.neg : cs.pos).push_back(compile(at));
     for (const auto& at : a.add) cs.add.push_back(compile(at));
     for (const auto& at : a.del) cs.del.push_back(compile(at));
@@ -247,7 +256,9 @@ class Grounder {
     return cs;
   }
 
-  static int Resolve(int ref, const std::vector<int>& bind) { return ref >= 0 ? bind[ref] : -(ref + 1); }
+  static int Resolve(int ref, const std::vector<int>& bind) {
+    return ref >= 0 ? bind[ref] : -(ref + 1);
+  }
 
   std::vector<int> Instantiate(const CAtom& a, const std::vector<int>& bind) const {
     std::vector<int> k{a.pred};
@@ -345,7 +356,8 @@ class Grounder {
       std::vector<int> args;
       for (int r : cs.cost_refs[i]) args.push_back(Resolve(r, bind));
       const double v = cost_ ? cost_(c.function, args) : kInfCost;
-      if (!(v >= 0.0)) throw std::invalid_argument("cost of '" + c.function + "' is negative or NaN");
+      if (!(v >= 0.0))
+        throw std::invalid_argument("cost of '" + c.function + "' is negative or NaN");
       cost += v;
     }
     if (!std::isfinite(cost)) return;

@@ -1,8 +1,8 @@
 #include "coco/planner/task_export.h"
 
 #include <cctype>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <map>
 #include <set>
 #include <sstream>
@@ -179,12 +179,12 @@ TaskExport ExportTask(const Domain& domain, const ObjectTable& objects,
     }
   }
   std::ostringstream o;
-  o << (with_optimistic
-            ? "; Written by coco_planner: the task its search ran on (real and optimistic objects;\n"
-              "; optimistic costs are the solver's estimates);"
-            : "; Written by coco_planner: the task after the streams (real objects and facts only);")
-    << "\n; costs are integers, round("
-    << kExportCostScale << " x cost).\n";
+  o << (with_optimistic ? "; Written by coco_planner: the task its search ran on (real and "
+                          "optimistic objects;\n"
+                          "; optimistic costs are the solver's estimates);"
+                        : "; Written by coco_planner: the task after the streams (real objects and "
+                          "facts only);")
+    << "\n; costs are integers, round(" << kExportCostScale << " x cost).\n";
   o << "(define (problem " << problem_name << ")\n  (:domain " << domain.name << ")\n";
   o << "  (:objects";
   for (int i = 0; i < real.size(); ++i) {
@@ -246,8 +246,8 @@ PlanCheck CheckPlan(const Domain& domain, const Problem& problem, const std::str
   int lineno = 0;
   auto fail = [&](const std::string& why) {
     res.valid = false;
-    res.reason = "step " + std::to_string(res.steps) + " (line " + std::to_string(lineno) +
-                 "): " + why;
+    res.reason =
+        "step " + std::to_string(res.steps) + " (line " + std::to_string(lineno) + "): " + why;
     return res;
   };
   while (std::getline(in, line)) {
@@ -267,7 +267,8 @@ PlanCheck CheckPlan(const Domain& domain, const Problem& problem, const std::str
     std::vector<std::string> args;
     while (ts >> tok) args.push_back(tok);
     if (name.empty())
-      throw PddlError(source + ":" + std::to_string(lineno) + ": expected an action name, got '()'");
+      throw PddlError(source + ":" + std::to_string(lineno) +
+                      ": expected an action name, got '()'");
     ++res.steps;
     const ActionSchema* a = nullptr;
     for (const auto& s : domain.actions)

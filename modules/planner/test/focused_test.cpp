@@ -35,7 +35,7 @@ const char* kStreams = R"(
 // gives x = 5. Optimistic point = region centre; len = |xa - xb|.
 class LineEvaluator : public StreamEvaluator {
  public:
-  std::map<int, double> x;          // object -> position (points and regions)
+  std::map<int, double> x;                  // object -> position (points and regions)
   std::map<int, std::pair<int, int>> traj;  // trajectory -> endpoints
   std::map<std::string, int> calls;
   int near = -1, far = -1;
@@ -79,9 +79,9 @@ TEST(Focused, FailedInstancesAreRememberedAndTheRealPlanIsReturned) {
   FocusedSolver solver(d, s, &objects, &ev);
   FocusedOptions o;
   o.max_failures = 2;
-  const FocusedResult r = solver.Solve(
-      {{"conf", {q0}}, {"at", {q0}}, {"region", {ev.near}}, {"region", {ev.far}}},
-      {{"reached", {}}}, o);
+  const FocusedResult r =
+      solver.Solve({{"conf", {q0}}, {"at", {q0}}, {"region", {ev.near}}, {"region", {ev.far}}},
+                   {{"reached", {}}}, o);
   ASSERT_EQ(r.status, SearchStatus::kSolved) << r.reason;
   // Hand-worked: the optimistic plan via "near" (cost 1) is tried first and its point
   // sampler fails; it is then retried only after the search runs out of alternatives, never
@@ -125,8 +125,10 @@ class WallEvaluator : public LineEvaluator {
     ++calls[s.name];
     if (s.name == "motion" && x.at(in[1]) == 1.0) return false;
     const int id = objects->Add(s.name + std::to_string(objects->size()));
-    if (s.name == "sample-point") x[id] = x.at(in[0]);
-    else traj[id] = {in[0], in[1]};
+    if (s.name == "sample-point")
+      x[id] = x.at(in[0]);
+    else
+      traj[id] = {in[0], in[1]};
     out->push_back(id);
     return true;
   }

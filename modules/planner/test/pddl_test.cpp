@@ -57,7 +57,8 @@ TEST(Pddl, TypesNumbersAndPaperKeywords) {
   (:functions (len ?a ?b) - number)
   (:action go :param (?a - room ?b - room) :pre (at ?a ?b)
      :eff (and (not (at ?a ?b)) (increase (total-cost) 3.5))))
-)", "t.pddl");
+)",
+                               "t.pddl");
   EXPECT_TRUE(d.IsSubtype("ball", "place"));
   EXPECT_FALSE(d.IsSubtype("place", "ball"));
   EXPECT_EQ(d.actions[0].params[0].type, "room");
@@ -115,8 +116,7 @@ TEST(Pddl, StreamErrors) {
                     "  (:stream a :inp (?x) :dom (p ?x) :out (?y) :cert (p ?z)))",
                     false),
             "s.pddl:2:55: expected a declared parameter, got '?z'");
-  EXPECT_EQ(ErrorOf("(define (stream s) (:stream a :inputs (x) :outputs () :certified ()))",
-                    false),
+  EXPECT_EQ(ErrorOf("(define (stream s) (:stream a :inputs (x) :outputs () :certified ()))", false),
             "s.pddl:1:40: expected a variable '?name', got 'x'");
 }
 

@@ -42,7 +42,7 @@ inline PlannerConfig Config() {
 // 4 x 4 particles per surface on its top face, equal weights (heaviest-first order is then the
 // list order).
 inline core::ObjectBelief Belief(const core::Household& h, std::vector<double> rooms,
-                          std::vector<double> surfaces) {
+                                 std::vector<double> surfaces) {
   core::ObjectBelief b;
   b.object = "apple";
   b.room_prob = std::move(rooms);
@@ -68,7 +68,9 @@ struct TestRequest : core::PlanRequest {
   core::BeliefState belief;
 };
 
-inline PlanResult SolveReq(Planner& planner, const TestRequest& r) { return planner.Solve(r, r.belief); }
+inline PlanResult SolveReq(Planner& planner, const TestRequest& r) {
+  return planner.Solve(r, r.belief);
+}
 
 inline TestRequest Request(const core::Household& h, const core::ObjectBelief& b) {
   TestRequest r;
@@ -84,7 +86,7 @@ inline TestRequest Request(const core::Household& h, const core::ObjectBelief& b
 // Independent of the planner's CollisionWorld: one FCL box per wall / surface / obstacle and
 // an upright cylinder of the bare base radius, checked every 2 cm along every segment.
 inline void ExpectPathsCollisionFree(const core::Household& h, const core::RobotConfig& robot,
-                              const PlanResult& plan) {
+                                     const PlanResult& plan) {
   std::vector<std::unique_ptr<fcl::CollisionObject<double>>> boxes;
   auto add = [&](const core::Box& b) {
     if (b.TopZ() <= robot.drive_over_height_m) return;  // carpets are driven over
@@ -128,8 +130,8 @@ inline void ExpectPathsCollisionFree(const core::Household& h, const core::Robot
 // Plan shape and continuity: each move starts where the robot is; detect aims at its target;
 // pick/place targets are within the arm's reach of the base.
 inline void ExpectConsistent(const core::Household& h, const core::CameraConfig& cam,
-                      const core::RobotConfig& robot, const TestRequest& req,
-                      const PlanResult& plan) {
+                             const core::RobotConfig& robot, const TestRequest& req,
+                             const PlanResult& plan) {
   core::Pose2 at = req.robot.base;
   double sum = 0.0;
   for (const auto& a : plan.actions) {
@@ -202,7 +204,6 @@ class ApartmentTest : public ::testing::Test {
   core::RobotConfig robot;
   Planner planner{h, Config(), cam, robot, nullptr};
 };
-
 
 }  // namespace testing_apartment
 }  // namespace coco::planner

@@ -71,7 +71,7 @@ TEST(Collision, HandComputedContacts) {
   const core::Household h = Apartment();
   CollisionWorld w(h, 1.0);
   EXPECT_TRUE(w.Free({1.0, 1.0}, 0.22));
-  EXPECT_FALSE(w.Free({2.5, 2.0}, 0.22));   // on the coffee table
+  EXPECT_FALSE(w.Free({2.5, 2.0}, 0.22));  // on the coffee table
   // West wall: 0.1 m thick centred on x = 0 -> face at x = 0.05. Bounds need x >= r = 0.22.
   EXPECT_FALSE(w.Free({0.25, 1.0}, 0.22));  // disc edge at 0.03 < 0.05
   EXPECT_TRUE(w.Free({0.28, 1.0}, 0.22));   // edge at 0.06
@@ -178,7 +178,8 @@ walls:
   visibility::BulletVisibility vis(h, cam);
   Planner planner(h, Config(), cam, robot, &vis);
   for (const bool shelf : {true, false}) {
-    auto b = Belief(h, {1.0}, shelf ? std::vector<double>{1.0, 0.0} : std::vector<double>{0.0, 1.0});
+    auto b =
+        Belief(h, {1.0}, shelf ? std::vector<double>{1.0, 0.0} : std::vector<double>{0.0, 1.0});
     TestRequest req = Request(h, b);
     req.goal_surface = shelf ? "table" : "top_cabinet";
     const PlanResult p = SolveReq(planner, req);
@@ -207,8 +208,8 @@ walls:
       return n;
     };
     std::cout << d->surface << ": head " << d->head_height_m << " m sees " << seen(d->head_height_m)
-              << " of " << parts.size() << " particles, " << seen(cam.min_height_m)
-              << " from " << cam.min_height_m << " m\n";
+              << " of " << parts.size() << " particles, " << seen(cam.min_height_m) << " from "
+              << cam.min_height_m << " m\n";
     if (d->head_height_m > cam.min_height_m) {
       EXPECT_GT(seen(d->head_height_m), seen(cam.min_height_m)) << d->surface;
     }

@@ -102,7 +102,8 @@ TEST(Strips, UnreachableGoalIsNoPlan) {
   const Problem p = ParseProblem(R"(
 (define (problem r2) (:domain roads) (:objects a b e)
   (:init (at a) (road a b) (= (dist a b) 1) (road b a) (= (dist b a) 1))
-  (:goal (at e))))", "r2.pddl", d);
+  (:goal (at e))))",
+                                 "r2.pddl", d);
   const ClassicalResult r = SolveClassical(d, p, SearchOptions{});
   EXPECT_EQ(r.search.status, SearchStatus::kNoPlan);
   EXPECT_TRUE(r.task.goal_unreachable);
@@ -115,7 +116,8 @@ TEST(Strips, ActionWithoutCostValueIsNotGrounded) {
   const Problem p = ParseProblem(R"(
 (define (problem r3) (:domain roads) (:objects a b c)
   (:init (at a) (road a b) (= (dist a b) 1) (road b c) (road a c) (= (dist a c) 9))
-  (:goal (at c))))", "r3.pddl", d);
+  (:goal (at c))))",
+                                 "r3.pddl", d);
   const ClassicalResult r = SolveClassical(d, p, SearchOptions{});
   ASSERT_EQ(r.search.status, SearchStatus::kSolved);
   EXPECT_DOUBLE_EQ(r.search.cost, 9.0);

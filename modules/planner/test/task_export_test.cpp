@@ -24,8 +24,8 @@ std::string Slurp(const std::filesystem::path& p) {
 }
 
 struct ExportDir {
-  std::filesystem::path path = std::filesystem::temp_directory_path() /
-                               ("coco_task_export_" + std::to_string(getpid()));
+  std::filesystem::path path =
+      std::filesystem::temp_directory_path() / ("coco_task_export_" + std::to_string(getpid()));
   ExportDir() { std::filesystem::remove_all(path); }
   ~ExportDir() { std::filesystem::remove_all(path); }
 };
@@ -59,7 +59,8 @@ TEST(TaskExport, TheRequestsPlanIsValidOnItsTaskAtTheCostCharged) {
   const std::string meta = Slurp(dir.path / "req0003.json");
   EXPECT_NE(meta.find("\"status\": \"solved\""), std::string::npos) << meta;
   EXPECT_NE(meta.find("\"plan_cost\": " + std::to_string(static_cast<int64_t>(c.cost))),
-            std::string::npos) << meta;
+            std::string::npos)
+      << meta;
 
   // The exported task has only real objects, and its optimum (blind A*: admissible) is at
   // most the request's plan.

@@ -128,8 +128,8 @@ cv::Mat Render(const core::Household& h, const RenderOptions& opt, const core::R
   // Particles.
   if (ob)
     for (const auto& list : ob->particles)
-      for (const auto& p : list) cv::circle(c.img, c.Px(p.position.head<2>()), 1,
-                                            cv::Scalar(30, 30, 200), cv::FILLED);
+      for (const auto& p : list)
+        cv::circle(c.img, c.Px(p.position.head<2>()), 1, cv::Scalar(30, 30, 200), cv::FILLED);
   // Objects.
   if (opt.draw_objects)
     for (const auto& o : h.objects) {
@@ -155,8 +155,7 @@ cv::Mat Render(const core::Household& h, const RenderOptions& opt, const core::R
   if (robot) {
     const Eigen::Vector2d b = robot->base.xy();
     if (opt.draw_frustum) {
-      const core::CameraPose cam =
-          core::CameraOf(opt.camera, *robot);
+      const core::CameraPose cam = core::CameraOf(opt.camera, *robot);
       const double half = 0.5 * opt.camera.hfov_deg * core::kPi / 180.0;
       // Horizontal extent of the depth range along the optical axis.
       const double cp = std::max(0.05, std::cos(cam.pitch));
@@ -203,8 +202,9 @@ cv::Mat Render(const core::Household& h, const RenderOptions& opt, const core::R
       const auto& sf = h.surfaces[s];
       const cv::Point p = c.Px(sf.box.center.head<2>());
       c.Text(sf.name, p + cv::Point(0, ob ? -7 : 0), cv::Scalar(120, 50, 10), 1.0, true, true);
-      if (ob) c.Text(Num(ob->SurfaceJoint(h, static_cast<int>(s))), p + cv::Point(0, 9),
-                     cv::Scalar(0, 0, 0), 1.1, true, true);
+      if (ob)
+        c.Text(Num(ob->SurfaceJoint(h, static_cast<int>(s))), p + cv::Point(0, 9),
+               cv::Scalar(0, 0, 0), 1.1, true, true);
     }
     if (opt.draw_objects)
       for (const auto& o : h.objects)

@@ -68,8 +68,10 @@ void Bus::NoteError(const std::string& channel, const std::string& what) {
     return;
   }
   if (e.suppressed > 0) {
-    spdlog::warn("channel {}: flood of bad messages: {} more in {:.1f} s not logged one by one; "
-                 "latest: {}", channel, e.suppressed, now - e.last_log_s, what);
+    spdlog::warn(
+        "channel {}: flood of bad messages: {} more in {:.1f} s not logged one by one; "
+        "latest: {}",
+        channel, e.suppressed, now - e.last_log_s, what);
   } else {
     spdlog::warn("{}", stats_.last_error);
   }

@@ -161,8 +161,7 @@ core::RobotState DecodeRobotState(const coco_lcm::robot_state_t& m) {
   return s;
 }
 
-coco_lcm::action_command_t EncodeAction(const core::Action& a, int64_t command_id,
-                                        int64_t utime) {
+coco_lcm::action_command_t EncodeAction(const core::Action& a, int64_t command_id, int64_t utime) {
   coco_lcm::action_command_t m;
   m.utime = utime;
   m.command_id = command_id;
@@ -184,8 +183,10 @@ coco_lcm::action_command_t EncodeAction(const core::Action& a, int64_t command_i
 
 // The wire values are the action table's (coco/core/actions.h): one definition, checked here
 // against the message's constants.
-static_assert(static_cast<int>(core::ActionKind::kMoveBase) == coco_lcm::action_command_t::MOVE_BASE);
-static_assert(static_cast<int>(core::ActionKind::kMoveHead) == coco_lcm::action_command_t::MOVE_HEAD);
+static_assert(static_cast<int>(core::ActionKind::kMoveBase) ==
+              coco_lcm::action_command_t::MOVE_BASE);
+static_assert(static_cast<int>(core::ActionKind::kMoveHead) ==
+              coco_lcm::action_command_t::MOVE_HEAD);
 static_assert(static_cast<int>(core::ActionKind::kDetect) == coco_lcm::action_command_t::DETECT);
 static_assert(static_cast<int>(core::ActionKind::kPick) == coco_lcm::action_command_t::PICK);
 static_assert(static_cast<int>(core::ActionKind::kPlace) == coco_lcm::action_command_t::PLACE);
@@ -250,8 +251,8 @@ core::ActionResult DecodeActionStatus(const coco_lcm::action_status_t& m) {
   return r;
 }
 
-coco_lcm::observation_t EncodeObservation(const core::Observation& o,
-                                          const core::CameraConfig& cam, int64_t utime) {
+coco_lcm::observation_t EncodeObservation(const core::Observation& o, const core::CameraConfig& cam,
+                                          int64_t utime) {
   coco_lcm::observation_t m;
   m.utime = utime;
   m.command_id = o.command_id;
@@ -326,6 +327,5 @@ core::Observation DecodeObservation(const coco_lcm::observation_t& m) {
   }
   return o;
 }
-
 
 }  // namespace coco::transport

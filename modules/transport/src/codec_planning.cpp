@@ -2,8 +2,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "codec_detail.h"
 #include "coco/transport/codec.h"
+#include "codec_detail.h"
 
 namespace coco::transport {
 
@@ -13,8 +13,8 @@ using detail::CheckPositive;
 using detail::DecodeBox;
 using detail::EncodeBox;
 
-coco_lcm::belief_t EncodeBelief(const core::BeliefState& b, const core::Household& h,
-                                int64_t utime, int max_particles_per_surface) {
+coco_lcm::belief_t EncodeBelief(const core::BeliefState& b, const core::Household& h, int64_t utime,
+                                int max_particles_per_surface) {
   coco_lcm::belief_t m;
   m.utime = utime;
   m.seq = b.seq;
@@ -34,7 +34,8 @@ coco_lcm::belief_t EncodeBelief(const core::BeliefState& b, const core::Househol
     om.surface_visibility.resize(h.surfaces.size(), 0.0);
     for (size_t s = 0; s < ob.particles.size(); ++s) {
       const auto& ps = ob.particles[s];
-      const size_t n = std::min(ps.size(), static_cast<size_t>(std::max(0, max_particles_per_surface)));
+      const size_t n =
+          std::min(ps.size(), static_cast<size_t>(std::max(0, max_particles_per_surface)));
       for (size_t i = 0; i < n; ++i) {
         coco_lcm::particle_t pm;
         pm.surface = static_cast<int32_t>(s);
@@ -74,7 +75,8 @@ core::BeliefState DecodeBelief(const coco_lcm::belief_t& m, const core::Househol
     if (om.rooms.size() != h.rooms.size() || om.surfaces.size() != h.surfaces.size()) {
       throw InvalidMessage("field " + f + " has " + std::to_string(om.rooms.size()) + " rooms / " +
                            std::to_string(om.surfaces.size()) + " surfaces, layout has " +
-                           std::to_string(h.rooms.size()) + " / " + std::to_string(h.surfaces.size()));
+                           std::to_string(h.rooms.size()) + " / " +
+                           std::to_string(h.surfaces.size()));
     }
     core::ObjectBelief ob;
     ob.object = om.object;
@@ -91,7 +93,8 @@ core::BeliefState DecodeBelief(const coco_lcm::belief_t& m, const core::Househol
     std::vector<int> surface_index(om.surfaces.size());
     for (size_t i = 0; i < om.surfaces.size(); ++i) {
       const int s = h.SurfaceIndex(om.surfaces[i]);
-      if (s < 0) throw InvalidMessage("field " + f + ".surfaces: unknown surface '" + om.surfaces[i] + "'");
+      if (s < 0)
+        throw InvalidMessage("field " + f + ".surfaces: unknown surface '" + om.surfaces[i] + "'");
       surface_index[i] = s;
       if (i < om.surface_prob_given_room.size()) {
         CheckFinite(om.surface_prob_given_room[i], f + ".surface_prob_given_room");
@@ -183,6 +186,5 @@ core::Plan DecodePlan(const coco_lcm::plan_t& m) {
   }
   return p;
 }
-
 
 }  // namespace coco::transport

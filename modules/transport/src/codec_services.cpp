@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "codec_detail.h"
 #include "coco/transport/codec.h"
+#include "codec_detail.h"
 
 namespace coco::transport {
 
@@ -187,6 +187,5 @@ SimScenario DecodeSimScenario(const coco_lcm::sim_scenario_t& m) {
     throw InvalidMessage("field layout_path: empty in a request");
   return s;
 }
-
 
 }  // namespace coco::transport

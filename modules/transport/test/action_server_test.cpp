@@ -77,17 +77,14 @@ struct Msg {
 
 class ActionServerTest : public ::testing::Test {
  protected:
-  explicit ActionServerTest(bool synchronous)
-      : bus_("memq://"), backend_(&bus_, synchronous) {
+  explicit ActionServerTest(bool synchronous) : bus_("memq://"), backend_(&bus_, synchronous) {
     server_ = std::make_unique<ActionServer>(&bus_, &backend_, core::CameraConfig{});
     backend_.server = server_.get();
-    bus_.Subscribe<coco_lcm::action_status_t>(kActionStatus,
-                                              [this](const coco_lcm::action_status_t& m) {
-                                                const auto r = DecodeActionStatus(m);
-                                                got_.push_back({kActionStatus, m.command_id,
-                                                                r.outcome, r.reason,
-                                                                r.duration_s, ""});
-                                              });
+    bus_.Subscribe<coco_lcm::action_status_t>(
+        kActionStatus, [this](const coco_lcm::action_status_t& m) {
+          const auto r = DecodeActionStatus(m);
+          got_.push_back({kActionStatus, m.command_id, r.outcome, r.reason, r.duration_s, ""});
+        });
     bus_.Subscribe<coco_lcm::observation_t>(kObservation, [this](const coco_lcm::observation_t& m) {
       const auto o = DecodeObservation(m);
       Msg g;
@@ -165,8 +162,8 @@ TEST_F(SyncActionServerTest, NonPositiveIdsAreRejectedWithoutRunningOrMemory) {
 TEST_F(SyncActionServerTest, NewCommandIsRunningObservationStateFinal) {
   Send(7, ActionKind::kDetect);
   const auto got = Take();
-  ASSERT_EQ(Channels(got), (std::vector<std::string>{kActionStatus, kObservation, kRobotState,
-                                                      kActionStatus}));
+  ASSERT_EQ(Channels(got),
+            (std::vector<std::string>{kActionStatus, kObservation, kRobotState, kActionStatus}));
   EXPECT_EQ(got[0].id, 7);
   EXPECT_EQ(got[0].outcome, ActionOutcome::kRunning);
   EXPECT_EQ(got[1].id, 7);  // the observation carries the command id

@@ -16,7 +16,8 @@ namespace {
 TEST(Bus, TypedPublishSubscribeOverMemq) {
   Bus bus("memq://");
   std::vector<std::string> got;
-  bus.Subscribe<coco_lcm::task_t>("T", [&](const coco_lcm::task_t& t) { got.push_back(t.target_object); });
+  bus.Subscribe<coco_lcm::task_t>(
+      "T", [&](const coco_lcm::task_t& t) { got.push_back(t.target_object); });
   coco_lcm::task_t t;
   t.utime = 1;
   t.target_object = "apple";
@@ -51,7 +52,8 @@ TEST(Bus, GarbageIsCountedWithChannelNotThrown) {
 TEST(Bus, MessageAboveTheSizeBoundIsRefusedNamingTheChannel) {
   Bus bus("memq://");
   std::vector<size_t> got;
-  bus.Subscribe<coco_lcm::task_t>("COCO_TASK", [&](const coco_lcm::task_t& t) { got.push_back(t.target_object.size()); });
+  bus.Subscribe<coco_lcm::task_t>(
+      "COCO_TASK", [&](const coco_lcm::task_t& t) { got.push_back(t.target_object.size()); });
   coco_lcm::task_t t;
   t.utime = 1;
   t.goal_surface = "table";
@@ -64,8 +66,10 @@ TEST(Bus, MessageAboveTheSizeBoundIsRefusedNamingTheChannel) {
   ASSERT_EQ(got.size(), 1u);
   EXPECT_EQ(got[0], Bus::kMaxMessageBytes - 1000);
   EXPECT_EQ(bus.stats().decode_errors, 1);
-  EXPECT_NE(bus.stats().last_error.find("channel COCO_TASK"), std::string::npos) << bus.stats().last_error;
-  EXPECT_NE(bus.stats().last_error.find("kMaxMessageBytes"), std::string::npos) << bus.stats().last_error;
+  EXPECT_NE(bus.stats().last_error.find("channel COCO_TASK"), std::string::npos)
+      << bus.stats().last_error;
+  EXPECT_NE(bus.stats().last_error.find("kMaxMessageBytes"), std::string::npos)
+      << bus.stats().last_error;
 }
 
 // A flood of bad messages (coco_flood) is counted one by one but logged at most once per
@@ -84,7 +88,7 @@ TEST(Bus, FloodOfBadMessagesIsLoggedInBoundedLines) {
   }
   EXPECT_EQ(bus.stats().decode_errors, 500);
   EXPECT_EQ(sink->last_formatted().size(), 1u);  // the first one, in full
-  bus.FlushErrorLog();  // within the period: nothing yet
+  bus.FlushErrorLog();                           // within the period: nothing yet
   EXPECT_EQ(sink->last_formatted().size(), 1u);
   std::this_thread::sleep_for(std::chrono::duration<double>(Bus::kErrorLogPeriodS + 0.05));
   bus.FlushErrorLog();  // the heartbeat's call: one line sums up the rest
@@ -105,8 +109,7 @@ TEST(Bus, HandlerExceptionIsCountedAsInvalid) {
   bus.Publish("T", t);
   bus.Drain();
   EXPECT_EQ(bus.stats().invalid, 1);
-  EXPECT_EQ(bus.stats().last_error,
-            "channel T: rejected message: field target_object is empty");
+  EXPECT_EQ(bus.stats().last_error, "channel T: rejected message: field target_object is empty");
 }
 
 TEST(Bus, LoopRunsTimersAndStops) {

@@ -24,7 +24,8 @@ obstacles:
   - {name: box1, center: [6, 2, 0.85], size: [0.2, 0.1, 0.2]}
 objects:
   - {name: apple, surface: table, position: [6.2, 2.1, 0.79]}
-)", "tiny.yaml");
+)",
+                                                        "tiny.yaml");
   return core::ParseLayout(r);
 }
 
@@ -151,8 +152,9 @@ TEST(Codec, MemoryRoundTripAndValidation) {
 TEST(Codec, ObservationTimeIsItsUtime) {
   core::Observation o;
   o.camera.position = {1, 2, 1.1};
-  EXPECT_DOUBLE_EQ(DecodeObservation(EncodeObservation(o, core::CameraConfig{}, 1'700'000'000'250'000)).time_s,
-                   1'700'000'000.25);
+  EXPECT_DOUBLE_EQ(
+      DecodeObservation(EncodeObservation(o, core::CameraConfig{}, 1'700'000'000'250'000)).time_s,
+      1'700'000'000.25);
 }
 
 TEST(Codec, BeliefRoundTrip) {

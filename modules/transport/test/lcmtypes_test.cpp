@@ -24,8 +24,8 @@
 #include "coco_lcm/plan_t.hpp"
 #include "coco_lcm/robot_state_t.hpp"
 #include "coco_lcm/room_t.hpp"
-#include "coco_lcm/surface_t.hpp"
 #include "coco_lcm/sim_scenario_t.hpp"
+#include "coco_lcm/surface_t.hpp"
 #include "coco_lcm/task_t.hpp"
 #include "coco_lcm/world_layout_t.hpp"
 

@@ -7,13 +7,13 @@
 // A valid copy is sent only once one real message has been seen (never fabricated content: a
 // node cannot be expected to survive made-up observations); the flood starts once one real
 // message has been seen or --learn-s has passed (during the flood the flooder's own LCM queue
-// is full of its own copies, so it rarely sees a newer real message). One line on stderr at the start
-// and one at the end say what was flooded; stdout gets one summary line:
+// is full of its own copies, so it rarely sees a newer real message). One line on stderr at the
+// start and one at the end say what was flooded; stdout gets one summary line:
 //   flood: channel=COCO_X seconds=S sent=N valid=V junk=J truncated=T wrong=W rate_hz=R
 //
 //   coco_flood --channel COCO_OBSERVATION --duration-s 10 --seed 3
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include <cstdio>
 #include <functional>
@@ -80,19 +80,21 @@ int main(int argc, char** argv) {
   double duration_s = 5.0, max_rate_hz = 0.0, learn_s = 20.0;
   uint64_t seed = 1;
   app.add_option("--channel", channel, "channel to flood (a COCO_* channel)")->required();
-  app.add_option("--duration-s", duration_s, "how long to flood [s]")->check(CLI::Range(0.0, 3600.0));
+  app.add_option("--duration-s", duration_s, "how long to flood [s]")
+      ->check(CLI::Range(0.0, 3600.0));
   app.add_option("--learn-s", learn_s, "wait at most this long for a real message to copy [s]")
       ->check(CLI::Range(0.0, 3600.0));
   app.add_option("--kinds", kinds_list, "comma list of: valid, junk, truncated, wrong");
-  app.add_option("--max-rate-hz", max_rate_hz, "messages per second at most (0 = as fast as possible)")
+  app.add_option("--max-rate-hz", max_rate_hz,
+                 "messages per second at most (0 = as fast as possible)")
       ->check(CLI::Range(0.0, 1e9));
   app.add_option("--seed", seed, "seed for the random bytes and lengths");
   app.add_option("--lcm-url", url, "LCM URL (default: $LCM_DEFAULT_URL)");
   COCO_CLI_PARSE(app, argc, argv);
   const auto& types = ChannelTypes();
   if (!types.count(channel)) {
-    std::cerr << "coco_flood: --channel: unknown channel '" << channel << "' (--help lists the options)"
-              << std::endl;
+    std::cerr << "coco_flood: --channel: unknown channel '" << channel
+              << "' (--help lists the options)" << std::endl;
     return 2;
   }
   bool use[4] = {false, false, false, false};
@@ -128,12 +130,15 @@ int main(int argc, char** argv) {
     int64_t sent[4] = {0, 0, 0, 0};
     std::vector<uint8_t> junk;
     const double learn_start = coco::core::MonotonicSeconds();
-    while (use[0] && valid.empty() && coco::core::MonotonicSeconds() - learn_start < learn_s) bus.Handle(100);
+    while (use[0] && valid.empty() && coco::core::MonotonicSeconds() - learn_start < learn_s)
+      bus.Handle(100);
     if (use[0] && valid.empty())
-      spdlog::warn("no real message on {} in {:.1f} s: flooding without valid copies", channel, learn_s);
-    spdlog::warn("FLOOD start: channel {} for {:.1f} s, kinds {}, {} (a misbehaving publisher)", channel,
-                 duration_s, kinds_list,
-                 max_rate_hz > 0 ? "at most " + std::to_string(max_rate_hz) + " msg/s" : "as fast as possible");
+      spdlog::warn("no real message on {} in {:.1f} s: flooding without valid copies", channel,
+                   learn_s);
+    spdlog::warn("FLOOD start: channel {} for {:.1f} s, kinds {}, {} (a misbehaving publisher)",
+                 channel, duration_s, kinds_list,
+                 max_rate_hz > 0 ? "at most " + std::to_string(max_rate_hz) + " msg/s"
+                                 : "as fast as possible");
     const double start = coco::core::MonotonicSeconds();
     double now = start;
     int64_t total = 0;
@@ -172,15 +177,18 @@ int main(int argc, char** argv) {
       ++total;
     }
     const double took = coco::core::MonotonicSeconds() - start;
-    spdlog::warn("FLOOD end: channel {}: {} messages in {:.1f} s ({:.0f}/s; valid {}, junk {}, truncated {}, "
-                 "wrong type {}); {} real messages seen on it meanwhile",
-                 channel, total, took, total / std::max(took, 1e-9), sent[0], sent[1], sent[2], sent[3],
-                 real_seen);
-    std::printf("flood: channel=%s seconds=%.1f sent=%lld valid=%lld junk=%lld truncated=%lld wrong=%lld "
-                "rate_hz=%.0f\n",
-                channel.c_str(), took, static_cast<long long>(total), static_cast<long long>(sent[0]),
-                static_cast<long long>(sent[1]), static_cast<long long>(sent[2]),
-                static_cast<long long>(sent[3]), total / std::max(took, 1e-9));
+    spdlog::warn(
+        "FLOOD end: channel {}: {} messages in {:.1f} s ({:.0f}/s; valid {}, junk {}, truncated "
+        "{}, "
+        "wrong type {}); {} real messages seen on it meanwhile",
+        channel, total, took, total / std::max(took, 1e-9), sent[0], sent[1], sent[2], sent[3],
+        real_seen);
+    std::printf(
+        "flood: channel=%s seconds=%.1f sent=%lld valid=%lld junk=%lld truncated=%lld wrong=%lld "
+        "rate_hz=%.0f\n",
+        channel.c_str(), took, static_cast<long long>(total), static_cast<long long>(sent[0]),
+        static_cast<long long>(sent[1]), static_cast<long long>(sent[2]),
+        static_cast<long long>(sent[3]), total / std::max(took, 1e-9));
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "coco_flood: " << e.what() << std::endl;

@@ -7,14 +7,14 @@
 // Exit 0: every expected process kept publishing heartbeats and its decode_errors rose.
 #include <CLI/CLI.hpp>
 
-#include "coco/core/cli.h"
 #include <spdlog/spdlog.h>
+#include "coco/core/cli.h"
 
-#include <iostream>
 #include <chrono>
+#include <iostream>
 #include <map>
-#include <thread>
 #include <random>
+#include <thread>
 
 #include "coco/core/util.h"
 #include "coco/transport/bus.h"
@@ -41,7 +41,8 @@ int main(int argc, char** argv) {
   int rounds = 20;
   double settle_s = 3.0;
   uint64_t seed = 1;
-  app.add_option("--expect", expect_list, "comma list of process names that must survive")->required();
+  app.add_option("--expect", expect_list, "comma list of process names that must survive")
+      ->required();
   app.add_option("--rounds", rounds, "malformed messages per channel and kind");
   app.add_option("--settle-s", settle_s, "wait for heartbeats after sending [s]");
   app.add_option("--seed", seed, "seed for the random bytes");
@@ -65,9 +66,10 @@ int main(int argc, char** argv) {
       ++s.beats;
       s.detail = hb.detail;
     });
-    const std::vector<std::string> channels = {
-        t::kWorld, t::kRobotState, t::kActionCommand, t::kActionStatus, t::kObservation,
-        t::kBelief, t::kPlanRequest, t::kPlan, t::kLlmRequest, t::kLlmReply, t::kTask};
+    const std::vector<std::string> channels = {t::kWorld,        t::kRobotState,  t::kActionCommand,
+                                               t::kActionStatus, t::kObservation, t::kBelief,
+                                               t::kPlanRequest,  t::kPlan,        t::kLlmRequest,
+                                               t::kLlmReply,     t::kTask};
     coco::core::Rng rng(seed);
     // A valid message of some type, used truncated and as the wrong type elsewhere.
     coco_lcm::llm_request_t rq;
@@ -94,7 +96,8 @@ int main(int argc, char** argv) {
             for (auto& b : junk) b = static_cast<uint8_t>(rng());
             bus.PublishRaw(ch, junk.data(), static_cast<int>(junk.size()));
             bus.PublishRaw(ch, valid.data(), static_cast<int>(rng() % valid.size()));  // truncated
-            if (ch != t::kLlmRequest) bus.PublishRaw(ch, valid.data(), static_cast<int>(valid.size()));
+            if (ch != t::kLlmRequest)
+              bus.PublishRaw(ch, valid.data(), static_cast<int>(valid.size()));
             sent += 3;
             // Paced: every process's socket receives every packet of the group, and a burst
             // of hundreds overflows the kernel's receive buffers (dropped, never seen).

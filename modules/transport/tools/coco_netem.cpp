@@ -13,7 +13,8 @@
 // stdin takes new parameters, one line each ("delay_ms=200 jitter_ms=0"); stdout gets a
 // line every --stats-period-s and at the end:
 //   netem: t_s=T packets=N held=H held_max=M delay_mean_ms=D delay_max_ms=X duplicated=U
-//          reordered=R dup_errors=E params: delay_ms=... jitter_ms=... duplicate_pct=... reorder_pct=...
+//          reordered=R dup_errors=E params: delay_ms=... jitter_ms=... duplicate_pct=...
+//          reorder_pct=...
 // SIGINT/SIGTERM: every held packet is let through, the last line printed, exit 0.
 #include <arpa/inet.h>
 #include <libnetfilter_queue/libnetfilter_queue.h>
@@ -87,12 +88,13 @@ struct Netem {
   }
 
   void Print(double t_s) const {
-    std::printf("netem: t_s=%.1f packets=%lld held=%zu held_max=%zu delay_mean_ms=%.2f "
-                "delay_max_ms=%.2f duplicated=%lld reordered=%lld dup_errors=%lld params: %s\n",
-                t_s, static_cast<long long>(packets), held.size(), held_max,
-                released ? 1e3 * delay_sum_s / released : 0.0, 1e3 * delay_max_s,
-                static_cast<long long>(duplicated), static_cast<long long>(reordered),
-                static_cast<long long>(dup_errors), Describe(schedule.params()).c_str());
+    std::printf(
+        "netem: t_s=%.1f packets=%lld held=%zu held_max=%zu delay_mean_ms=%.2f "
+        "delay_max_ms=%.2f duplicated=%lld reordered=%lld dup_errors=%lld params: %s\n",
+        t_s, static_cast<long long>(packets), held.size(), held_max,
+        released ? 1e3 * delay_sum_s / released : 0.0, 1e3 * delay_max_s,
+        static_cast<long long>(duplicated), static_cast<long long>(reordered),
+        static_cast<long long>(dup_errors), Describe(schedule.params()).c_str());
     std::fflush(stdout);
   }
 };
@@ -139,8 +141,10 @@ int main(int argc, char** argv) {
   app.add_option("--queue", queue, "NFQUEUE number")->check(CLI::Range(0, 65535));
   app.add_option("--delay-ms", delay_ms, "mean delay [ms]")->check(coco::core::AtLeast(0));
   app.add_option("--jitter-ms", jitter_ms, "uniform +- jitter [ms]")->check(coco::core::AtLeast(0));
-  app.add_option("--duplicate-pct", dup_pct, "duplicated packets [%]")->check(CLI::Range(0.0, 100.0));
-  app.add_option("--reorder-pct", reorder_pct, "packets sent ahead of their flow [%]")->check(CLI::Range(0.0, 100.0));
+  app.add_option("--duplicate-pct", dup_pct, "duplicated packets [%]")
+      ->check(CLI::Range(0.0, 100.0));
+  app.add_option("--reorder-pct", reorder_pct, "packets sent ahead of their flow [%]")
+      ->check(CLI::Range(0.0, 100.0));
   app.add_option("--seed", seed, "random seed");
   app.add_option("--stats-period-s", stats_s, "stats line period [s]")->check(coco::core::Above(0));
   if (const int rc = coco::core::ParseCli(app, argc, argv); rc >= 0) return rc;
@@ -156,13 +160,15 @@ int main(int argc, char** argv) {
 
   nfq_handle* h = nfq_open();
   if (!h) {
-    std::fprintf(stderr, "coco_netem: nfq_open failed: %s (root? CONFIG_NETFILTER_NETLINK_QUEUE?)\n",
+    std::fprintf(stderr,
+                 "coco_netem: nfq_open failed: %s (root? CONFIG_NETFILTER_NETLINK_QUEUE?)\n",
                  std::strerror(errno));
     return 1;
   }
   n.qh = nfq_create_queue(h, static_cast<uint16_t>(queue), &OnPacket, &n);
   if (!n.qh) {
-    std::fprintf(stderr, "coco_netem: cannot bind NFQUEUE %d: %s (in use?)\n", queue, std::strerror(errno));
+    std::fprintf(stderr, "coco_netem: cannot bind NFQUEUE %d: %s (in use?)\n", queue,
+                 std::strerror(errno));
     return 1;
   }
   nfq_set_mode(n.qh, NFQNL_COPY_PACKET, 0xffff);
@@ -207,7 +213,10 @@ int main(int argc, char** argv) {
       const ssize_t got = ::read(0, c, sizeof c);
       if (got <= 0) stdin_open = false;
       for (ssize_t i = 0; i < got; ++i) {
-        if (c[i] != '\n') { line += c[i]; continue; }
+        if (c[i] != '\n') {
+          line += c[i];
+          continue;
+        }
         try {
           coco::transport::NetemParams q = n.schedule.params();
           coco::transport::ParseNetemParams(line, &q);

@@ -5,8 +5,8 @@
 //   coco_ping --mode sub --channel COCO_PING --count 5      # exits 0 after 5 messages
 #include <CLI/CLI.hpp>
 
-#include "coco/core/cli.h"
 #include <spdlog/spdlog.h>
+#include "coco/core/cli.h"
 
 #include <unistd.h>
 

@@ -52,8 +52,7 @@ NetemDecision NetemSchedule::Decide(uint64_t flow, double now_s) {
     d.release_s = now_s;
     return d;
   }
-  const double delay =
-      std::max(0.0, params_.delay_s + params_.jitter_s * (2.0 * u(rng_) - 1.0));
+  const double delay = std::max(0.0, params_.delay_s + params_.jitter_s * (2.0 * u(rng_) - 1.0));
   double& last = last_release_[flow];
   d.release_s = std::max(now_s + delay, last);
   last = d.release_s;

@@ -22,10 +22,10 @@
 namespace coco::transport {
 
 struct NetemParams {
-  double delay_s = 0.0;   ///< mean one-way delay [s]
-  double jitter_s = 0.0;  ///< half-width of the uniform delay distribution [s]
-  double duplicate = 0.0; ///< probability a packet is duplicated [0, 1]
-  double reorder = 0.0;   ///< probability a packet skips ahead of its flow [0, 1]
+  double delay_s = 0.0;    ///< mean one-way delay [s]
+  double jitter_s = 0.0;   ///< half-width of the uniform delay distribution [s]
+  double duplicate = 0.0;  ///< probability a packet is duplicated [0, 1]
+  double reorder = 0.0;    ///< probability a packet skips ahead of its flow [0, 1]
 };
 
 /// Parses "key=value ..." (keys delay_ms, jitter_ms, duplicate_pct, reorder_pct) onto `p`.

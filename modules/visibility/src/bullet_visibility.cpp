@@ -9,8 +9,7 @@ namespace coco::visibility {
 namespace {
 
 btVector3 Bt(const Eigen::Vector3d& v) {
-  return {static_cast<btScalar>(v.x()), static_cast<btScalar>(v.y()),
-          static_cast<btScalar>(v.z())};
+  return {static_cast<btScalar>(v.x()), static_cast<btScalar>(v.y()), static_cast<btScalar>(v.z())};
 }
 
 // Exact segment-vs-oriented-box test (slab method, double precision) for one broadphase
@@ -84,8 +83,7 @@ struct BulletVisibility::World {
 
   Entry Make(const core::Box& b) {
     if (!(b.half.x() > 0 && b.half.y() > 0 && b.half.z() > 0))
-      throw std::invalid_argument("visibility: box '" + b.name +
-                                  "' needs positive half extents");
+      throw std::invalid_argument("visibility: box '" + b.name + "' needs positive half extents");
     Entry e;
     e.name = b.name;
     e.shape = std::make_unique<btBoxShape>(Bt(b.half));
@@ -215,8 +213,7 @@ std::vector<Eigen::Vector3d> BoxSamplePoints(const core::Box& box, double shrink
   const Eigen::Vector3d h = box.half * shrink;
   for (int sx : {-1, 1})
     for (int sy : {-1, 1})
-      for (int sz : {-1, 1})
-        out.push_back(box.ToWorld({sx * h.x(), sy * h.y(), sz * h.z()}));
+      for (int sz : {-1, 1}) out.push_back(box.ToWorld({sx * h.x(), sy * h.y(), sz * h.z()}));
   out.push_back(box.center);
   for (int axis = 0; axis < 3; ++axis)
     for (int s : {-1, 1}) {

@@ -42,8 +42,7 @@ Box MakeBox(const std::string& name, Eigen::Vector3d c, Eigen::Vector3d half) {
   return b;
 }
 
-bool VisibleOne(const BulletVisibility& v, const core::CameraPose& pose,
-                const Eigen::Vector3d& p) {
+bool VisibleOne(const BulletVisibility& v, const core::CameraPose& pose, const Eigen::Vector3d& p) {
   std::vector<uint8_t> mask;
   v.Visible(pose, {p}, &mask);
   return mask.at(0) == 1;

@@ -41,11 +41,11 @@ Intrinsics IntrinsicsFromCameraInfo(const sensor_msgs::CameraInfo& info) {
   if (k.width == 0 || k.height == 0) {
     throw std::invalid_argument("camera_info has size " + Size(k.width, k.height));
   }
-  const bool finite = std::isfinite(k.fx) && std::isfinite(k.fy) && std::isfinite(k.cx) &&
-                      std::isfinite(k.cy);
+  const bool finite =
+      std::isfinite(k.fx) && std::isfinite(k.fy) && std::isfinite(k.cx) && std::isfinite(k.cy);
   if (!finite || k.fx <= 0.0 || k.fy <= 0.0) {
-    throw std::invalid_argument("camera_info K has fx=" + Fmt("%g", k.fx) + " fy=" +
-                                Fmt("%g", k.fy) + " (uncalibrated camera?)");
+    throw std::invalid_argument("camera_info K has fx=" + Fmt("%g", k.fx) +
+                                " fy=" + Fmt("%g", k.fy) + " (uncalibrated camera?)");
   }
   return k;
 }
@@ -69,8 +69,8 @@ DepthFrame MakeDepthFrame(const sensor_msgs::ImageConstPtr& depth,
   }
   if (im.step < im.width * bytes || im.data.size() < static_cast<size_t>(im.step) * im.height) {
     throw std::invalid_argument("depth image " + Size(im.width, im.height) + " has step " +
-                                std::to_string(im.step) + " and " +
-                                std::to_string(im.data.size()) + " bytes of data");
+                                std::to_string(im.step) + " and " + std::to_string(im.data.size()) +
+                                " bytes of data");
   }
   if (info.width != im.width || info.height != im.height) {
     throw std::invalid_argument("depth image is " + Size(im.width, im.height) +
@@ -100,8 +100,8 @@ Clip ClipToImage(PixelBox* b, uint32_t width, uint32_t height) {
   b->ymin = std::max<int64_t>(b->ymin, 0);
   b->xmax = std::min<int64_t>(b->xmax, w - 1);
   b->ymax = std::min<int64_t>(b->ymax, h - 1);
-  const bool same = in.xmin == b->xmin && in.ymin == b->ymin && in.xmax == b->xmax &&
-                    in.ymax == b->ymax;
+  const bool same =
+      in.xmin == b->xmin && in.ymin == b->ymin && in.xmax == b->xmax && in.ymax == b->ymax;
   return same ? Clip::kInside : Clip::kClipped;
 }
 
@@ -120,8 +120,7 @@ PixelBox CentralRegion(const PixelBox& b, double fraction) {
   return r;
 }
 
-DepthSample MedianDepth(const cv::Mat& depth, const PixelBox& region, double min_m,
-                        double max_m) {
+DepthSample MedianDepth(const cv::Mat& depth, const PixelBox& region, double min_m, double max_m) {
   DepthSample s;
   if (depth.type() != CV_16UC1 && depth.type() != CV_32FC1) {
     throw std::invalid_argument("MedianDepth: image type must be CV_16UC1 or CV_32FC1");
@@ -319,8 +318,8 @@ void BoxesSync::Poll(double now_s, std::vector<Pair>* pairs, std::vector<Drop>* 
       }
     } else if (expired) {
       drops->push_back(
-          {w.boxes, "no depth frame within " + Fmt("%.3f", slop_s_) + " s of boxes at " +
-                        Stamp(t) + " after waiting " + Fmt("%.2f", wait_s_) + " s (" +
+          {w.boxes, "no depth frame within " + Fmt("%.3f", slop_s_) + " s of boxes at " + Stamp(t) +
+                        " after waiting " + Fmt("%.2f", wait_s_) + " s (" +
                         (frames_.empty() ? std::string("no depth frame yet")
                                          : "newest depth frame " + Stamp(frames_.back()->stamp)) +
                         ")"});

@@ -39,15 +39,14 @@ BoxesNode::BoxesNode(HsrConfig cfg)
   info_sub_.subscribe(nh_, c.camera_info_topic, 5);
   depth_sync_.connectInput(depth_sub_, info_sub_);
   depth_sync_.setMaxIntervalDuration(ros::Duration(c.sync_slop_s));
-  depth_sync_.registerCallback(boost::bind(&BoxesNode::OnDepth, this, boost::placeholders::_1,
-                                           boost::placeholders::_2));
+  depth_sync_.registerCallback(
+      boost::bind(&BoxesNode::OnDepth, this, boost::placeholders::_1, boost::placeholders::_2));
   poll_timer_ = nh_.createWallTimer(ros::WallDuration(0.02), [this](const ros::WallTimerEvent&) {
     Publish(pipeline_.Drain(core::MonotonicSeconds()));
   });
-  stats_timer_ = nh_.createWallTimer(ros::WallDuration(c.stats_period_s),
-                                     [this](const ros::WallTimerEvent&) {
-                                       spdlog::info("stats: {}", Summary());
-                                     });
+  stats_timer_ = nh_.createWallTimer(
+      ros::WallDuration(c.stats_period_s),
+      [this](const ros::WallTimerEvent&) { spdlog::info("stats: {}", Summary()); });
   spdlog::info("boxes '{}' + depth '{}' + camera_info '{}' -> '{}' in frame '{}' ({} classes)",
                c.boxes_topic, c.depth_topic, c.camera_info_topic, cfg_.perception.topic,
                cfg_.frames.map, c.classes.size());

@@ -31,15 +31,17 @@ BoxesPipeline::Arrays BoxesPipeline::OnDepth(const sensor_msgs::ImageConstPtr& d
     auto frame = std::make_shared<DepthFrame>(MakeDepthFrame(depth, info));
     if (!sync_.AddFrame(std::move(frame))) {
       ++stats_.dropped["depth_out_of_order"];
-      Warn("order", "depth frame at " + std::to_string(depth->header.stamp.toSec()) +
-                        " is not newer than the last one: dropped", now_s);
+      Warn("order",
+           "depth frame at " + std::to_string(depth->header.stamp.toSec()) +
+               " is not newer than the last one: dropped",
+           now_s);
       return {};
     }
     ++stats_.depth_frames;
   } catch (const std::invalid_argument& e) {
     ++stats_.dropped["bad_depth_frame"];
-    Warn("frame", std::string("dropping depth frame on ") + cfg_.boxes.depth_topic + ": " +
-                      e.what(), now_s);
+    Warn("frame",
+         std::string("dropping depth frame on ") + cfg_.boxes.depth_topic + ": " + e.what(), now_s);
     return {};
   }
   return Drain(now_s);
@@ -49,8 +51,9 @@ BoxesPipeline::Arrays BoxesPipeline::OnBoxes(const darknet_ros_msgs::BoundingBox
                                              double now_s) {
   ++stats_.box_sets;
   if (boxes->image_header.stamp.isZero()) {
-    Warn("stamp", cfg_.boxes.boxes_topic +
-                      " has no image_header stamp: pairing by its header stamp (publish time)",
+    Warn("stamp",
+         cfg_.boxes.boxes_topic +
+             " has no image_header stamp: pairing by its header stamp (publish time)",
          now_s);
   }
   sync_.AddBoxes(boxes, now_s);
@@ -73,8 +76,9 @@ BoxesPipeline::Arrays BoxesPipeline::Drain(double now_s) {
   sync_.Poll(now_s, &pairs, &drops);
   for (const auto& d : drops) {
     ++stats_.dropped["unpaired_boxes"];
-    Warn("unpaired", "dropping " + std::to_string(d.boxes->bounding_boxes.size()) +
-                         " box(es): " + d.why, now_s);
+    Warn("unpaired",
+         "dropping " + std::to_string(d.boxes->bounding_boxes.size()) + " box(es): " + d.why,
+         now_s);
   }
   Arrays out;
   for (const auto& p : pairs) {
@@ -86,10 +90,11 @@ BoxesPipeline::Arrays BoxesPipeline::Drain(double now_s) {
       ++stats_.dropped["no_tf"];
       char wait[32];
       std::snprintf(wait, sizeof(wait), "%.2f", cfg_.boxes.tf_wait_s);
-      Warn("tf", "dropping " + std::to_string(p.boxes->bounding_boxes.size()) +
-                     " box(es): no tf " + cfg_.frames.map + " <- " + f.frame_id + " at " +
-                     std::to_string(f.stamp.toSec()) + " after waiting " + wait + " s: " +
-                     e.what(), now_s);
+      Warn("tf",
+           "dropping " + std::to_string(p.boxes->bounding_boxes.size()) + " box(es): no tf " +
+               cfg_.frames.map + " <- " + f.frame_id + " at " + std::to_string(f.stamp.toSec()) +
+               " after waiting " + wait + " s: " + e.what(),
+           now_s);
       continue;
     }
     const std::vector<BoxResult> results = ConvertBoxes(*p.boxes, f, map_from_camera, cfg_.boxes);

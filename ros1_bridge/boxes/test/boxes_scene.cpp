@@ -34,12 +34,12 @@
 // least --min-arrays, each with one apple within 2 cm of P.
 #include <CLI/CLI.hpp>
 
-#include "coco/core/cli.h"
 #include <ros/ros.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
-#include <tf2_ros/static_transform_broadcaster.h>
 #include <tf2_msgs/TFMessage.h>
+#include <tf2_ros/static_transform_broadcaster.h>
+#include "coco/core/cli.h"
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -129,8 +129,8 @@ std::vector<double> RenderDepth(const Eigen::Isometry3d& map_from_opt, const Cub
   const Eigen::Vector3d o = map_from_opt.translation();
   for (int v = 0; v < kH; ++v) {
     for (int u = 0; u < kW; ++u) {
-      const Eigen::Vector3d d = map_from_opt.linear() * Eigen::Vector3d((u - kCx) / kFx,
-                                                                        (v - kCy) / kFy, 1.0);
+      const Eigen::Vector3d d =
+          map_from_opt.linear() * Eigen::Vector3d((u - kCx) / kFx, (v - kCy) / kFy, 1.0);
       double t = cube.Hit(o, d);
       if (d.z() < 0) {
         const double tt = (kTableZ - o.z()) / d.z();
@@ -202,9 +202,10 @@ int main(int argc, char** argv) {
   int frames = 8;
   double rate_hz = 10.0, connect_timeout_s = 15.0, listen_s = 0.0;
   int min_arrays = 1;
-  app.add_option("--case", case_name, "good, good_float, no_depth, nan_depth, outside, "
-                                      "unknown_class, bad_probability, size_mismatch, encoding, "
-                                      "no_tf, stale_tf, empty");
+  app.add_option("--case", case_name,
+                 "good, good_float, no_depth, nan_depth, outside, "
+                 "unknown_class, bad_probability, size_mismatch, encoding, "
+                 "no_tf, stale_tf, empty");
   app.add_option("--hsr-config", hsr_path, "topic names (boxes and perception sections)");
   app.add_option("--frames", frames, "depth frames to publish")->check(coco::core::AtLeast(1));
   app.add_option("--rate-hz", rate_hz, "frame rate")->check(coco::core::Above(0));
@@ -306,8 +307,8 @@ int main(int argc, char** argv) {
       ros::WallDuration(0.05).sleep();
     }
     tf2_msgs::TFMessage tf;
-    tf.transforms.push_back(ToMsg(map_from_opt, cfg.frames.map, frame_id,
-                                  ros::Time::now() - ros::Duration(3.0)));
+    tf.transforms.push_back(
+        ToMsg(map_from_opt, cfg.frames.map, frame_id, ros::Time::now() - ros::Duration(3.0)));
     tf_pub.publish(tf);
     ros::WallDuration(0.3).sleep();
   }
@@ -355,8 +356,8 @@ int main(int argc, char** argv) {
     for (int v = 0; v < kH; ++v) {
       for (int u = 0; u < kW; ++u) {
         double d = z[static_cast<size_t>(v) * kW + u];
-        const bool on_object = u >= apple.xmin + 3 && u <= apple.xmax - 3 &&
-                               v >= apple.ymin + 3 && v <= apple.ymax - 3 &&
+        const bool on_object = u >= apple.xmin + 3 && u <= apple.xmax - 3 && v >= apple.ymin + 3 &&
+                               v <= apple.ymax - 3 &&
                                std::fabs(d - (map_from_opt.inverse() * kP).z()) < 0.2;
         if (d > 0) d += noise(rng);
         if (drop01(rng) < 0.01) d = 0.0;
@@ -418,9 +419,9 @@ int main(int argc, char** argv) {
     }
   };
   if (!listen) {
-    // Warm up: good frames (at the frame rate) until the node answers one, so that its tf listener holds the
-    // static transform and the counted frames measure the node, not the start-up race (on a
-    // loaded machine 0.3 s was not always enough: two frames dropped as no_tf).
+    // Warm up: good frames (at the frame rate) until the node answers one, so that its tf listener
+    // holds the static transform and the counted frames measure the node, not the start-up race (on
+    // a loaded machine 0.3 s was not always enough: two frames dropped as no_tf).
     const Case& good = cases.at("good");
     const ros::WallTime warm_deadline = ros::WallTime::now() + ros::WallDuration(connect_timeout_s);
     bool warm = false;

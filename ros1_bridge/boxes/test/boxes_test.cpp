@@ -499,9 +499,9 @@ TEST(Boxes, RecordTopicsCoverTheBridgeAndTheDetector) {
   EXPECT_EQ(t, want);
   const auto with = RecordTopics(cfg, true);
   EXPECT_EQ(with.size(), want.size() + 2);
-  EXPECT_NE(std::find(with.begin(), with.end(),
-                      "/hsrb/head_rgbd_sensor/depth_registered/image_rect_raw"),
-            with.end());
+  EXPECT_NE(
+      std::find(with.begin(), with.end(), "/hsrb/head_rgbd_sensor/depth_registered/image_rect_raw"),
+      with.end());
 }
 
 TEST(Boxes, VendoredMessagesHaveTheUpstreamMd5sums) {
@@ -572,7 +572,6 @@ TEST(BoxesConfigTest, ClassesReplaceTheTableAndBadValuesNameTheKey) {
             std::string::npos);
 }
 
-
 // The node's work without a master: boxes wait for their frame, pair, convert to the map and
 // count; without tf they are dropped and counted; an ObjectCount of 0 is one empty array.
 TEST_F(BoxesScene, ThePipelinePairsConvertsAndCountsWithoutAMaster) {
@@ -600,7 +599,7 @@ TEST_F(BoxesScene, ThePipelinePairsConvertsAndCountsWithoutAMaster) {
   auto boxes2 = boost::make_shared<darknet_ros_msgs::BoundingBoxes>(*boxes);
   boxes2->image_header.stamp = later->header.stamp;
   EXPECT_TRUE(p.OnDepth(later, info, 0.02).empty());
-  EXPECT_TRUE(p.OnBoxes(boxes2, 0.03).empty());  // paired, but no tf: dropped
+  EXPECT_TRUE(p.OnBoxes(boxes2, 0.03).empty());        // paired, but no tf: dropped
   EXPECT_TRUE(p.OnDepth(image_, info, 0.04).empty());  // older than the newest frame
 
   darknet_ros_msgs::ObjectCount none, three;

@@ -128,8 +128,7 @@ const core::ObjectBelief* ObjectToShow(const core::BeliefState& belief,
 }
 
 MarkerArray BeliefMarkers(const core::Household& known, const core::ObjectBelief& b,
-                          const RvizConfig& cfg, const std::string& frame,
-                          const ros::Time& stamp) {
+                          const RvizConfig& cfg, const std::string& frame, const ros::Time& stamp) {
   MarkerArray a = StartArray(frame, stamp);
   const int n = static_cast<int>(known.surfaces.size());
   double max_joint_weight = 0.0;
@@ -139,7 +138,8 @@ MarkerArray BeliefMarkers(const core::Household& known, const core::ObjectBelief
     const double h = BarHeight(cfg, p);
     const double top = surf.box.TopZ();
     Marker bar = Base("bars", s, Marker::CYLINDER, frame, stamp);
-    bar.pose.position = Pt(Eigen::Vector3d(surf.box.center.x(), surf.box.center.y(), top + 0.5 * h));
+    bar.pose.position =
+        Pt(Eigen::Vector3d(surf.box.center.x(), surf.box.center.y(), top + 0.5 * h));
     bar.scale.x = bar.scale.y = cfg.bar_diameter_m;
     bar.scale.z = h;
     bar.color = ProbabilityColor(p);
@@ -215,14 +215,16 @@ MarkerArray DetectionMarkers(const core::Observation& o, const std::string& targ
     a.markers.push_back(m);
     char conf[16];
     std::snprintf(conf, sizeof(conf), " %.2f", d.confidence);
-    a.markers.push_back(Text("detection_labels", static_cast<int>(i), d.object_class + conf,
-                             d.position + Eigen::Vector3d(0, 0, cfg.detection_size_m + 0.6 * cfg.text_height_m),
-                             0.8 * cfg.text_height_m, frame, stamp));
+    a.markers.push_back(
+        Text("detection_labels", static_cast<int>(i), d.object_class + conf,
+             d.position + Eigen::Vector3d(0, 0, cfg.detection_size_m + 0.6 * cfg.text_height_m),
+             0.8 * cfg.text_height_m, frame, stamp));
   }
   Marker look = Base("look", 0, Marker::LINE_LIST, frame, stamp);
   look.scale.x = 0.01;
   look.color = Rgba(0.7, 0.7, 0.7, 0.8);
-  look.points = FrustumLines(o.camera, cam, cfg.view_range_m > 0 ? cfg.view_range_m : cam.max_range_m);
+  look.points =
+      FrustumLines(o.camera, cam, cfg.view_range_m > 0 ? cfg.view_range_m : cam.max_range_m);
   a.markers.push_back(look);
   return a;
 }
@@ -238,9 +240,10 @@ MarkerArray MemoryMarkers(const core::MemorySummary& mem, const RvizConfig& cfg,
     m.scale.x = m.scale.y = m.scale.z = cfg.detection_size_m;
     m.color = Rgba(0.8, 0.2, 0.85, 0.15 + 0.85 * p);
     a.markers.push_back(m);
-    a.markers.push_back(Text("remembered_labels", static_cast<int>(i), o.cls + " " + PercentText(p),
-                             o.position + Eigen::Vector3d(0, 0, cfg.detection_size_m + 0.6 * cfg.text_height_m),
-                             0.7 * cfg.text_height_m, frame, stamp));
+    a.markers.push_back(
+        Text("remembered_labels", static_cast<int>(i), o.cls + " " + PercentText(p),
+             o.position + Eigen::Vector3d(0, 0, cfg.detection_size_m + 0.6 * cfg.text_height_m),
+             0.7 * cfg.text_height_m, frame, stamp));
   }
   return a;
 }
@@ -255,7 +258,8 @@ nav_msgs::Path PlanPath(const core::Plan& plan, const std::string& frame, const 
       if (!path.poses.empty()) {
         const auto& last = path.poses.back().pose;
         if (last.position.x == w.x && last.position.y == w.y &&
-            last.orientation.z == std::sin(0.5 * w.yaw) && last.orientation.w == std::cos(0.5 * w.yaw))
+            last.orientation.z == std::sin(0.5 * w.yaw) &&
+            last.orientation.w == std::cos(0.5 * w.yaw))
           continue;
       }
       geometry_msgs::PoseStamped ps;
@@ -312,12 +316,13 @@ MarkerArray PlanMarkers(const core::Plan& plan, const std::optional<core::RobotS
     a.markers.push_back(Text("view_label", 0,
                              "next: detect " + detect->object + " on " + detect->surface + " (" +
                                  PercentText(detect->belief) + ")",
-                             view->position + Eigen::Vector3d(0, 0, 0.3), cfg.text_height_m,
-                             frame, stamp));
+                             view->position + Eigen::Vector3d(0, 0, 0.3), cfg.text_height_m, frame,
+                             stamp));
   }
   if (robot) {
     Marker body = Base("robot", 0, Marker::CYLINDER, frame, stamp);
-    body.pose.position = Pt(Eigen::Vector3d(robot->base.x, robot->base.y, 0.5 * robot->head_height_m));
+    body.pose.position =
+        Pt(Eigen::Vector3d(robot->base.x, robot->base.y, 0.5 * robot->head_height_m));
     body.scale.x = body.scale.y = 0.43;  // the HSR base is 0.43 m across
     body.scale.z = robot->head_height_m;
     body.color = Rgba(0.85, 0.85, 0.9, 0.6);
@@ -355,8 +360,8 @@ MarkerArray WorldMarkers(const core::Household& known, const RvizConfig& cfg,
     a.markers.push_back(Cube("surfaces", static_cast<int>(s), known.surfaces[s].box,
                              Rgba(0.6, 0.45, 0.3, 0.8), frame, stamp));
   for (size_t i = 0; i < known.walls.size(); ++i)
-    a.markers.push_back(
-        Cube("walls", static_cast<int>(i), known.walls[i], Rgba(0.5, 0.5, 0.55, 0.15), frame, stamp));
+    a.markers.push_back(Cube("walls", static_cast<int>(i), known.walls[i],
+                             Rgba(0.5, 0.5, 0.55, 0.15), frame, stamp));
   for (size_t i = 0; i < known.obstacles.size(); ++i)
     a.markers.push_back(Cube("obstacles", static_cast<int>(i), known.obstacles[i],
                              Rgba(0.4, 0.4, 0.4, 0.8), frame, stamp));

@@ -25,8 +25,7 @@ void RvizPublishers::Publish(const RvizOutputs& o) {
   if (o.memory) memory_.publish(*o.memory);
 }
 
-RvizView::RvizView(HsrConfig hsr, core::CameraConfig camera)
-    : hsr_(std::move(hsr)), cam_(camera) {}
+RvizView::RvizView(HsrConfig hsr, core::CameraConfig camera) : hsr_(std::move(hsr)), cam_(camera) {}
 
 std::string RvizView::Object() const {
   return hsr_.rviz.object.empty() ? target_ : hsr_.rviz.object;
@@ -87,8 +86,8 @@ RvizOutputs RvizView::Tick(const ros::Time& now) {
       if (const core::ObjectBelief* o = ObjectToShow(b, Object())) {
         out.belief = BeliefMarkers(*known_, *o, hsr_.rviz, frame, now);
         if (++beliefs_ == 1)
-          spdlog::info("first belief published on {} (object '{}', seq {})",
-                       hsr_.rviz.belief_topic, o->object, b.seq);
+          spdlog::info("first belief published on {} (object '{}', seq {})", hsr_.rviz.belief_topic,
+                       o->object, b.seq);
       }
     } catch (const std::exception& e) {
       // A belief from another layout until the new COCO_WORLD arrives.
@@ -106,7 +105,8 @@ RvizOutputs RvizView::Tick(const ros::Time& now) {
   }
   if (plan_markers_dirty_ && (plan_ || robot_)) {
     plan_markers_dirty_ = false;
-    out.plan_markers = PlanMarkers(plan_ ? *plan_ : core::Plan{}, robot_, cam_, hsr_.rviz, frame, now);
+    out.plan_markers =
+        PlanMarkers(plan_ ? *plan_ : core::Plan{}, robot_, cam_, hsr_.rviz, frame, now);
   }
   if (world_dirty_ && !world_published_) out.world = WorldTick(now);  // the first at once
   return out;

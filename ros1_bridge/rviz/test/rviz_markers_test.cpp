@@ -25,7 +25,8 @@ surfaces:
   - {name: coffee_table, room: living_room, center: [2, 2], size: [1.0, 0.6, 0.45]}
   - {name: shelf, room: kitchen, center: [6, 1], size: [0.8, 0.4, 1.2]}
   - {name: counter, room: kitchen, center: [6, 3], size: [1.2, 0.6, 0.9]}
-)", "tiny.yaml");
+)",
+                                                        "tiny.yaml");
   return core::ParseLayout(r);
 }
 
@@ -56,7 +57,8 @@ TEST(RvizMarkers, PercentAndColour) {
   EXPECT_EQ(PercentText(0.0), "0.0%");
   EXPECT_EQ(PercentText(1.0), "100%");
   // sqrt ramp: 0 blue, 1/16 -> t = 0.25 cyan, 0.25 -> t = 0.5 green, 1 red.
-  const auto blue = ProbabilityColor(0.0), cyan = ProbabilityColor(1.0 / 16), green = ProbabilityColor(0.25);
+  const auto blue = ProbabilityColor(0.0), cyan = ProbabilityColor(1.0 / 16),
+             green = ProbabilityColor(0.25);
   const auto red = ProbabilityColor(1.0);
   EXPECT_FLOAT_EQ(blue.b, 1.0f);
   EXPECT_FLOAT_EQ(blue.g, 0.0f);
@@ -256,8 +258,9 @@ TEST(RvizMarkers, PlanMarkersShowTheViewItsLabelAndTheRobot) {
   EXPECT_EQ(ns["view_label"][0]->text, "next: detect apple on counter (52%)");
   ASSERT_EQ(ns["robot"].size(), 2u);
   // No plan, no robot: only the clear.
-  EXPECT_EQ(PlanMarkers(core::Plan{}, std::nullopt, cam, RvizConfig{}, "map", ros::Time()).markers.size(),
-            1u);
+  EXPECT_EQ(
+      PlanMarkers(core::Plan{}, std::nullopt, cam, RvizConfig{}, "map", ros::Time()).markers.size(),
+      1u);
 }
 
 TEST(RvizMarkers, WorldHasRoomsAndSurfaces) {

@@ -14,9 +14,9 @@
 // array was seen); 1 at the first wrong array, or on timeout, naming what is missing.
 #include <CLI/CLI.hpp>
 
-#include "coco/core/cli.h"
 #include <ros/ros.h>
 #include <spdlog/spdlog.h>
+#include "coco/core/cli.h"
 
 #include <cmath>
 #include <cstdlib>
@@ -87,14 +87,15 @@ struct Probe {
     const int n = static_cast<int>(known->surfaces.size());
     if (static_cast<int>(bars.size()) != n || static_cast<int>(labels.size()) != n) {
       return Fail(topic + ": " + std::to_string(bars.size()) + " bars and " +
-                  std::to_string(labels.size()) + " labels for " + std::to_string(n) +
-                  " surfaces");
+                  std::to_string(labels.size()) + " labels for " + std::to_string(n) + " surfaces");
     }
     for (int s = 0; s < n; ++s)
-      if (!bars.count(s) || !labels.count(s)) return Fail(topic + ": no bar/label id " + std::to_string(s));
+      if (!bars.count(s) || !labels.count(s))
+        return Fail(topic + ": no bar/label id " + std::to_string(s));
     const auto& rc = hsr.rviz;
     std::vector<double> p_bar(n);
-    for (int s = 0; s < n; ++s) p_bar[s] = (bars.at(s)->scale.z - rc.bar_min_height_m) / rc.bar_max_height_m;
+    for (int s = 0; s < n; ++s)
+      p_bar[s] = (bars.at(s)->scale.z - rc.bar_min_height_m) / rc.bar_max_height_m;
     // The LCM belief these bars were drawn from (newest first).
     for (auto it = beliefs.rbegin(); it != beliefs.rend(); ++it) {
       core::BeliefState b;
@@ -140,7 +141,8 @@ struct Probe {
     for (int s = 0; s < n; ++s) {
       const core::Surface& sf = known->surfaces[s];
       const Marker& bar = *bars.at(s);
-      if (bar.type != Marker::CYLINDER || std::abs(bar.pose.position.x - sf.box.center.x()) > 1e-9 ||
+      if (bar.type != Marker::CYLINDER ||
+          std::abs(bar.pose.position.x - sf.box.center.x()) > 1e-9 ||
           std::abs(bar.pose.position.y - sf.box.center.y()) > 1e-9 ||
           std::abs(bar.pose.position.z - 0.5 * bar.scale.z - sf.box.TopZ()) > 1e-9)
         return Fail(topic + ": the bar of '" + sf.name + "' is not a cylinder on its top face");
@@ -162,18 +164,21 @@ struct Probe {
       return Fail(topic + ": " + std::to_string(got) + " particle points, belief has " +
                   std::to_string(want));
     if (belief_seqs.insert(seq).second) {
-      spdlog::info("belief seq {} ('{}'): {} bars and labels, tallest on the most believed '{}' "
-                   "({:.1f}%, {:.3f} m), {} particle points, {} markers in '{}'",
-                   seq, o.object, n, known->surfaces[best].name, 100.0 * p[best],
-                   bars.at(tallest)->scale.z, got, a.markers.size(), hsr.frames.map);
+      spdlog::info(
+          "belief seq {} ('{}'): {} bars and labels, tallest on the most believed '{}' "
+          "({:.1f}%, {:.3f} m), {} particle points, {} markers in '{}'",
+          seq, o.object, n, known->surfaces[best].name, 100.0 * p[best], bars.at(tallest)->scale.z,
+          got, a.markers.size(), hsr.frames.map);
     }
   }
 
   void OnDetections(const MarkerArray& a) {
     const std::string topic = hsr.rviz.detections_topic;
     if (!Frames(a, topic)) return;
-    const auto spheres = Ns(a, "detections"), labels = Ns(a, "detection_labels"), look = Ns(a, "look");
-    if (spheres.size() != labels.size() || look.size() != 1 || look.begin()->second->points.size() != 16)
+    const auto spheres = Ns(a, "detections"), labels = Ns(a, "detection_labels"),
+               look = Ns(a, "look");
+    if (spheres.size() != labels.size() || look.size() != 1 ||
+        look.begin()->second->points.size() != 16)
       return Fail(topic + ": " + std::to_string(spheres.size()) + " detections, " +
                   std::to_string(labels.size()) + " labels, " + std::to_string(look.size()) +
                   " camera frustum(s) of 16 points");
@@ -203,13 +208,15 @@ struct Probe {
     if (path.header.frame_id != hsr.frames.map)
       return Fail(topic + ": path in frame '" + path.header.frame_id + "'");
     for (const auto& ps : path.poses)
-      if (ps.header.frame_id != hsr.frames.map) return Fail(topic + ": a pose in '" + ps.header.frame_id + "'");
+      if (ps.header.frame_id != hsr.frames.map)
+        return Fail(topic + ": a pose in '" + ps.header.frame_id + "'");
     for (auto it = plans.rbegin(); it != plans.rend(); ++it) {
       std::vector<core::Pose2> want;
       for (const auto& act : it->actions)
         if (act.kind == core::ActionKind::kMoveBase)
           for (const auto& w : act.path)
-            if (want.empty() || want.back().x != w.x || want.back().y != w.y || want.back().yaw != w.yaw)
+            if (want.empty() || want.back().x != w.x || want.back().y != w.y ||
+                want.back().yaw != w.yaw)
               want.push_back(w);
       if (want.size() != path.poses.size()) continue;
       bool same = true;
@@ -237,7 +244,8 @@ struct Probe {
 
   void OnWorld(const MarkerArray& a) {
     if (!Frames(a, hsr.rviz.world_topic) || !known) return;
-    if (Ns(a, "surfaces").size() != known->surfaces.size() || Ns(a, "rooms").size() != known->rooms.size())
+    if (Ns(a, "surfaces").size() != known->surfaces.size() ||
+        Ns(a, "rooms").size() != known->rooms.size())
       return Fail(hsr.rviz.world_topic + ": surface/room counts differ from the layout");
     ++world_arrays;
   }
@@ -247,8 +255,8 @@ struct Probe {
     s << belief_seqs.size() << " beliefs matched (" << belief_arrays << " arrays, "
       << unmatched_beliefs << " not matched yet), " << detection_arrays << " detection arrays ("
       << detections_seen << " detections, " << unmatched_detections << " not matched), " << paths
-      << " plan paths (" << unmatched_paths << " not matched), " << views
-      << " next-detect views, " << world_arrays << " world arrays";
+      << " plan paths (" << unmatched_paths << " not matched), " << views << " next-detect views, "
+      << world_arrays << " world arrays";
     return s.str();
   }
 };
@@ -256,8 +264,8 @@ struct Probe {
 }  // namespace
 
 int main(int argc, char** argv) {
-  ros::init(argc, argv, "coco_rviz_probe", ros::init_options::NoSigintHandler |
-                                               ros::init_options::AnonymousName);
+  ros::init(argc, argv, "coco_rviz_probe",
+            ros::init_options::NoSigintHandler | ros::init_options::AnonymousName);
   CLI::App app{"coco_rviz_probe: checks coco_rviz's topics against the LCM side"};
   std::string hsr_path = "config/hsr.yaml", url;
   double timeout_s = 120.0;
@@ -276,19 +284,21 @@ int main(int argc, char** argv) {
     if (!ros::master::check()) throw std::runtime_error("ROS master unreachable");
     transport::Bus bus(url);
     transport::Loop loop(&bus);
-    bus.Subscribe<coco_lcm::world_layout_t>(transport::kWorld, [&](const coco_lcm::world_layout_t& m) {
-      pr.known = transport::DecodeWorld(m);
-    });
+    bus.Subscribe<coco_lcm::world_layout_t>(
+        transport::kWorld,
+        [&](const coco_lcm::world_layout_t& m) { pr.known = transport::DecodeWorld(m); });
     bus.Subscribe<coco_lcm::belief_t>(transport::kBelief, [&](const coco_lcm::belief_t& m) {
       pr.beliefs.push_back(m);
       if (pr.beliefs.size() > 50) pr.beliefs.pop_front();
     });
-    bus.Subscribe<coco_lcm::plan_request_t>(transport::kPlanRequest,
-                                            [&](const coco_lcm::plan_request_t& m) { pr.target = m.target_object; });
-    bus.Subscribe<coco_lcm::observation_t>(transport::kObservation, [&](const coco_lcm::observation_t& m) {
-      pr.observations.push_back(transport::DecodeObservation(m));
-      if (pr.observations.size() > 20) pr.observations.pop_front();
-    });
+    bus.Subscribe<coco_lcm::plan_request_t>(
+        transport::kPlanRequest,
+        [&](const coco_lcm::plan_request_t& m) { pr.target = m.target_object; });
+    bus.Subscribe<coco_lcm::observation_t>(
+        transport::kObservation, [&](const coco_lcm::observation_t& m) {
+          pr.observations.push_back(transport::DecodeObservation(m));
+          if (pr.observations.size() > 20) pr.observations.pop_front();
+        });
     bus.Subscribe<coco_lcm::plan_t>(transport::kPlan, [&](const coco_lcm::plan_t& m) {
       core::Plan p = transport::DecodePlan(m);
       if (p.status != core::PlanStatus::kSolved) return;
@@ -298,11 +308,21 @@ int main(int argc, char** argv) {
     ros::NodeHandle nh;
     using MA = MarkerArray::ConstPtr;
     const auto& rc = pr.hsr.rviz;
-    auto s1 = nh.subscribe<MarkerArray>(rc.belief_topic, 10, boost::function<void(const MA&)>([&](const MA& m) { pr.OnBelief(*m); }));
-    auto s2 = nh.subscribe<MarkerArray>(rc.detections_topic, 10, boost::function<void(const MA&)>([&](const MA& m) { pr.OnDetections(*m); }));
-    auto s3 = nh.subscribe<nav_msgs::Path>(rc.plan_topic, 10, boost::function<void(const nav_msgs::Path::ConstPtr&)>([&](const nav_msgs::Path::ConstPtr& m) { pr.OnPath(*m); }));
-    auto s4 = nh.subscribe<MarkerArray>(rc.plan_markers_topic, 10, boost::function<void(const MA&)>([&](const MA& m) { pr.OnPlanMarkers(*m); }));
-    auto s5 = nh.subscribe<MarkerArray>(rc.world_topic, 10, boost::function<void(const MA&)>([&](const MA& m) { pr.OnWorld(*m); }));
+    auto s1 = nh.subscribe<MarkerArray>(
+        rc.belief_topic, 10,
+        boost::function<void(const MA&)>([&](const MA& m) { pr.OnBelief(*m); }));
+    auto s2 = nh.subscribe<MarkerArray>(
+        rc.detections_topic, 10,
+        boost::function<void(const MA&)>([&](const MA& m) { pr.OnDetections(*m); }));
+    auto s3 = nh.subscribe<nav_msgs::Path>(
+        rc.plan_topic, 10,
+        boost::function<void(const nav_msgs::Path::ConstPtr&)>(
+            [&](const nav_msgs::Path::ConstPtr& m) { pr.OnPath(*m); }));
+    auto s4 = nh.subscribe<MarkerArray>(
+        rc.plan_markers_topic, 10,
+        boost::function<void(const MA&)>([&](const MA& m) { pr.OnPlanMarkers(*m); }));
+    auto s5 = nh.subscribe<MarkerArray>(
+        rc.world_topic, 10, boost::function<void(const MA&)>([&](const MA& m) { pr.OnWorld(*m); }));
     const double start = core::MonotonicSeconds();
     int rc_exit = 1;
     loop.AddTimer(0.01, [&] {

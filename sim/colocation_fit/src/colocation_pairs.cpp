@@ -35,8 +35,8 @@ std::vector<estimator::PairSample> CollectPairs(const generator::GeneratorData& 
           if (!o.require_one.empty() && !o.require_one.count(oa.cls) &&
               !o.require_one.count(ob.cls))
             continue;
-          const auto key = oa.cls < ob.cls ? std::make_pair(oa.cls, ob.cls)
-                                           : std::make_pair(ob.cls, oa.cls);
+          const auto key =
+              oa.cls < ob.cls ? std::make_pair(oa.cls, ob.cls) : std::make_pair(ob.cls, oa.cls);
           auto it = memo.find(key);
           if (it == memo.end()) it = memo.emplace(key, similarity(key.first, key.second)).first;
           if (classes_seen) {

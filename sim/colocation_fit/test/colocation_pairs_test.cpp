@@ -42,7 +42,8 @@ TEST(ColocationPairs, TrainHouseholdsNeverShowATestOrValObject) {
   for (int i = 0; i < 5; ++i) {
     const auto h = generator::Generate(Data().model, Data().Splits(), cfg,
                                        generator::LayoutSpec::Parse("6r24s"), 100 + i);
-    for (const auto& obj : h.objects) EXPECT_EQ(Data().splits->SplitOf(obj.cls), "train") << obj.cls;
+    for (const auto& obj : h.objects)
+      EXPECT_EQ(Data().splits->SplitOf(obj.cls), "train") << obj.cls;
   }
 }
 
@@ -57,9 +58,9 @@ TEST(ColocationPairs, EveryPairOfAHouseholdOnceWithItsFlags) {
     ++calls;
     return a < b ? 0.25 : -1.0;  // called with the classes in order
   });
-  const auto h = generator::Generate(Data().model, Data().Splits(), cfg,
-                                     generator::LayoutSpec::Parse("4r8s"),
-                                     core::DeriveSeed(7, "colocation/4r8s:0"));
+  const auto h =
+      generator::Generate(Data().model, Data().Splits(), cfg, generator::LayoutSpec::Parse("4r8s"),
+                          core::DeriveSeed(7, "colocation/4r8s:0"));
   size_t expect = 0, same_surface = 0;
   std::set<std::pair<std::string, std::string>> classes;
   for (size_t a = 0; a < h.objects.size(); ++a)

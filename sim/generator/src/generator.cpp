@@ -16,22 +16,22 @@ namespace coco::generator {
 SurfaceSize SizeOfSurfaceType(const std::string& type) {
   // Typical furniture sizes [m]: length along the wall, depth, height of the top.
   static const std::map<std::string, SurfaceSize> kSizes = {
-      {"table", {1.2, 0.8, 0.75}},          {"coffee_table", {1.0, 0.6, 0.45}},
-      {"console_table", {1.2, 0.4, 0.8}},   {"counter", {1.8, 0.6, 0.9}},
-      {"bed", {1.8, 0.9, 0.5}},             {"sofa", {1.8, 0.8, 0.45}},
-      {"sofa_chair", {0.8, 0.8, 0.45}},     {"chair", {0.5, 0.5, 0.45}},
-      {"office_chair", {0.6, 0.6, 0.5}},    {"stool", {0.4, 0.4, 0.6}},
-      {"shelf", {1.0, 0.4, 1.2}},           {"bottom_cabinet", {1.0, 0.5, 0.8}},
-      {"top_cabinet", {1.0, 0.35, 1.3}},    {"chest", {1.0, 0.5, 0.8}},
-      {"carpet", {1.6, 0.9, 0.02}},         {"basket", {0.5, 0.4, 0.4}},
-      {"sink", {0.6, 0.5, 0.85}},           {"bathtub", {1.7, 0.75, 0.55}},
-      {"toilet", {0.4, 0.7, 0.4}},          {"fridge", {0.8, 0.7, 1.3}},
-      {"microwave", {0.5, 0.4, 1.0}},       {"oven", {0.6, 0.6, 0.9}},
-      {"stove", {0.6, 0.6, 0.9}},           {"cooktop", {0.6, 0.6, 0.9}},
-      {"dishwasher", {0.6, 0.6, 0.85}},     {"coffee_machine", {0.4, 0.4, 1.0}},
-      {"washer", {0.6, 0.6, 0.85}},         {"dryer", {0.6, 0.6, 0.85}},
-      {"piano", {1.5, 0.6, 1.0}},           {"treadmill", {1.8, 0.8, 0.2}},
-      {"loudspeaker", {0.4, 0.4, 1.0}},     {"speaker_system", {0.8, 0.4, 0.8}},
+      {"table", {1.2, 0.8, 0.75}},        {"coffee_table", {1.0, 0.6, 0.45}},
+      {"console_table", {1.2, 0.4, 0.8}}, {"counter", {1.8, 0.6, 0.9}},
+      {"bed", {1.8, 0.9, 0.5}},           {"sofa", {1.8, 0.8, 0.45}},
+      {"sofa_chair", {0.8, 0.8, 0.45}},   {"chair", {0.5, 0.5, 0.45}},
+      {"office_chair", {0.6, 0.6, 0.5}},  {"stool", {0.4, 0.4, 0.6}},
+      {"shelf", {1.0, 0.4, 1.2}},         {"bottom_cabinet", {1.0, 0.5, 0.8}},
+      {"top_cabinet", {1.0, 0.35, 1.3}},  {"chest", {1.0, 0.5, 0.8}},
+      {"carpet", {1.6, 0.9, 0.02}},       {"basket", {0.5, 0.4, 0.4}},
+      {"sink", {0.6, 0.5, 0.85}},         {"bathtub", {1.7, 0.75, 0.55}},
+      {"toilet", {0.4, 0.7, 0.4}},        {"fridge", {0.8, 0.7, 1.3}},
+      {"microwave", {0.5, 0.4, 1.0}},     {"oven", {0.6, 0.6, 0.9}},
+      {"stove", {0.6, 0.6, 0.9}},         {"cooktop", {0.6, 0.6, 0.9}},
+      {"dishwasher", {0.6, 0.6, 0.85}},   {"coffee_machine", {0.4, 0.4, 1.0}},
+      {"washer", {0.6, 0.6, 0.85}},       {"dryer", {0.6, 0.6, 0.85}},
+      {"piano", {1.5, 0.6, 1.0}},         {"treadmill", {1.8, 0.8, 0.2}},
+      {"loudspeaker", {0.4, 0.4, 1.0}},   {"speaker_system", {0.8, 0.4, 0.8}},
   };
   auto it = kSizes.find(type);
   if (it != kSizes.end()) return it->second;
@@ -81,7 +81,8 @@ GeneratorData LoadGeneratorData(const GeneratorConfig& cfg) {
                   std::nullopt};
   if (cfg.Mode() == PlacementMode::kPaper) {
     if (std::string text; !core::ReadFile(cfg.splits_yaml, &text))
-      throw std::runtime_error(cfg.splits_yaml + ": cannot read the Housekeep splits (mode paper "
+      throw std::runtime_error(cfg.splits_yaml +
+                               ": cannot read the Housekeep splits (mode paper "
                                "draws the task object from generator.target_split; set "
                                "generator.splits_yaml or pass --splits)");
     d.splits = housekeep::LoadSplits(cfg.splits_yaml);
@@ -93,9 +94,9 @@ LayoutSpec LayoutSpec::Parse(const std::string& s) {
   LayoutSpec l;
   char r = 0, c = 0;
   int used = 0;
-  if (std::sscanf(s.c_str(), "%d%c%d%c%n", &l.rooms, &r, &l.surfaces, &c, &used) != 4 ||
-      r != 'r' || c != 's' || used != static_cast<int>(s.size()) || l.rooms <= 0 ||
-      l.surfaces <= 0 || l.surfaces % l.rooms != 0 || l.surfaces / l.rooms > 4)
+  if (std::sscanf(s.c_str(), "%d%c%d%c%n", &l.rooms, &r, &l.surfaces, &c, &used) != 4 || r != 'r' ||
+      c != 's' || used != static_cast<int>(s.size()) || l.rooms <= 0 || l.surfaces <= 0 ||
+      l.surfaces % l.rooms != 0 || l.surfaces / l.rooms > 4)
     throw std::invalid_argument("layout '" + s +
                                 "': expected <R>r<S>s with S a multiple of R and S/R <= 4, "
                                 "e.g. 4r8s, 4r16s, 6r12s, 6r24s, 8r16s, 8r32s");
@@ -131,8 +132,8 @@ core::Box WallBox(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Gene
 }
 
 // A wall from a to b with a centred doorway (two segments) or without (one).
-void AddWall(core::Household* h, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
-             bool doorway, const GeneratorConfig& c) {
+void AddWall(core::Household* h, const Eigen::Vector2d& a, const Eigen::Vector2d& b, bool doorway,
+             const GeneratorConfig& c) {
   const std::string base = "wall_" + std::to_string(h->walls.size());
   if (!doorway) {
     h->walls.push_back(WallBox(a, b, c, base));
@@ -157,9 +158,8 @@ bool TryGenerate(const PlacementModel& model, const ObjectSplits* splits,
   for (const auto& rt : model.RoomTypes())
     if (static_cast<int>(model.Receptacles(rt).size()) >= per_room) eligible.push_back(rt);
   if (static_cast<int>(eligible.size()) < spec.rooms)
-    throw std::runtime_error("layout " + spec.Name() + ": only " +
-                             std::to_string(eligible.size()) + " room types have " +
-                             std::to_string(per_room) + " receptacle types");
+    throw std::runtime_error("layout " + spec.Name() + ": only " + std::to_string(eligible.size()) +
+                             " room types have " + std::to_string(per_room) + " receptacle types");
   const std::vector<std::string> room_types = Draw(eligible, spec.rooms, rng);
 
   const double L = cfg.room_size_m;
@@ -208,10 +208,22 @@ bool TryGenerate(const PlacementModel& model, const ObjectSplits* splits,
       s.box.half = {0.5 * len, 0.5 * dep, 0.5 * sz.height_m};
       const int slot = slot_names[k][0] - '0';
       switch (slot) {
-        case 0: s.box.center = {x0 + a, y0 + off, 0}; s.box.yaw = 0; break;
-        case 1: s.box.center = {x0 + L - off, y0 + a, 0}; s.box.yaw = 0.5 * core::kPi; break;
-        case 2: s.box.center = {x0 + L - a, y0 + L - off, 0}; s.box.yaw = 0; break;
-        default: s.box.center = {x0 + off, y0 + L - a, 0}; s.box.yaw = 0.5 * core::kPi; break;
+        case 0:
+          s.box.center = {x0 + a, y0 + off, 0};
+          s.box.yaw = 0;
+          break;
+        case 1:
+          s.box.center = {x0 + L - off, y0 + a, 0};
+          s.box.yaw = 0.5 * core::kPi;
+          break;
+        case 2:
+          s.box.center = {x0 + L - a, y0 + L - off, 0};
+          s.box.yaw = 0;
+          break;
+        default:
+          s.box.center = {x0 + off, y0 + L - a, 0};
+          s.box.yaw = 0.5 * core::kPi;
+          break;
       }
       s.box.center.z() = s.box.half.z();
       h.surfaces.push_back(s);
@@ -268,14 +280,15 @@ core::Household Generate(const PlacementModel& model, const ObjectSplits* splits
                          bool adversarial) {
   const bool paper = cfg.Mode() == PlacementMode::kPaper;
   if (paper && !splits && cfg.target.empty())
-    throw std::invalid_argument("generator: mode paper needs the Housekeep splits "
-                                "(generator.splits_yaml) to draw the task object");
+    throw std::invalid_argument(
+        "generator: mode paper needs the Housekeep splits "
+        "(generator.splits_yaml) to draw the task object");
   if (paper && !cfg.target.empty() && !model.Known(cfg.target))
     throw std::invalid_argument("generator.target '" + cfg.target +
                                 "' is not a Housekeep object class");
   for (int attempt = 0; attempt < 100; ++attempt) {
-    core::Rng rng(core::DeriveSeed(seed, "generator/" + spec.Name() + "/" +
-                                             std::to_string(attempt)));
+    core::Rng rng(
+        core::DeriveSeed(seed, "generator/" + spec.Name() + "/" + std::to_string(attempt)));
     core::Household h;
     if (TryGenerate(model, splits, cfg, spec, adversarial, rng, &h)) {
       h.name = "housekeep_" + spec.Name() + "_" + std::to_string(seed) +
@@ -285,9 +298,9 @@ core::Household Generate(const PlacementModel& model, const ObjectSplits* splits
       return h;
     }
   }
-  throw std::runtime_error(
-      "generator: no valid task (target '" + (cfg.target.empty() ? cfg.target_split + " split" : cfg.target) +
-      "' placed exactly once) in 100 households of layout " + spec.Name());
+  throw std::runtime_error("generator: no valid task (target '" +
+                           (cfg.target.empty() ? cfg.target_split + " split" : cfg.target) +
+                           "' placed exactly once) in 100 households of layout " + spec.Name());
 }
 
 }  // namespace coco::generator

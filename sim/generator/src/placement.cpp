@@ -31,8 +31,7 @@ int SampleIndex(const std::vector<double>& w, core::Rng& rng) {
   return last;
 }
 
-std::vector<double> ObjectSurfaceDistribution(const PlacementModel& model,
-                                              const core::Household& h,
+std::vector<double> ObjectSurfaceDistribution(const PlacementModel& model, const core::Household& h,
                                               const std::string& object, bool adversarial) {
   if (adversarial) return std::vector<double>(h.surfaces.size(), 1.0 / h.surfaces.size());
   return model.PlacementDistribution(h, object);
@@ -80,7 +79,8 @@ double FewerThan(const std::vector<double>& p, int k, std::vector<double>* dp) {
   dp->assign(static_cast<size_t>(k), 0.0);
   (*dp)[0] = 1.0;  // dp[j] = P(exactly j successes so far), j < k
   for (double pi : p)
-    for (int j = k - 1; j >= 0; --j) (*dp)[j] = (*dp)[j] * (1.0 - pi) + (j ? (*dp)[j - 1] * pi : 0.0);
+    for (int j = k - 1; j >= 0; --j)
+      (*dp)[j] = (*dp)[j] * (1.0 - pi) + (j ? (*dp)[j - 1] * pi : 0.0);
   double sum = 0.0;
   for (double x : *dp) sum += x;
   return sum;
@@ -230,8 +230,10 @@ std::string PlaceObjectsPerObject(const PlacementModel& model, const GeneratorCo
     for (double x : p) total += x;
     if (!(total > 0.0)) {
       if (cls == target) return "";
-      spdlog::warn("generator: '{}' is implausible on every surface of this household; "
-                   "not placed", cls);
+      spdlog::warn(
+          "generator: '{}' is implausible on every surface of this household; "
+          "not placed",
+          cls);
       continue;
     }
     PlaceOnSurface(cls, cls, SampleIndex(p, rng), cfg, rng, h);
@@ -251,8 +253,8 @@ std::string PlaceObjectsPaper(const PlacementModel& model, const ObjectSplits* s
   std::map<std::string, int> count;
   for (size_t si = 0; si < h->surfaces.size(); ++si) {
     const core::Surface& s = h->surfaces[si];
-    std::vector<double> w = SurfaceObjectDistribution(
-        model, h->rooms[h->RoomIndex(s.room)].type, s.type, adversarial, &pool);
+    std::vector<double> w = SurfaceObjectDistribution(model, h->rooms[h->RoomIndex(s.room)].type,
+                                                      s.type, adversarial, &pool);
     for (int k = 0; k < cfg.objects_per_surface; ++k) {
       double total = 0.0;
       for (double x : w) total += x;
@@ -262,8 +264,8 @@ std::string PlaceObjectsPaper(const PlacementModel& model, const ObjectSplits* s
       const std::string& cls = classes[c];
       const int n = ++count[cls];
       if (n == 1) h->object_classes.push_back(cls);
-      PlaceOnSurface(n == 1 ? cls : cls + "_" + std::to_string(n), cls, static_cast<int>(si),
-                     cfg, rng, h);
+      PlaceOnSurface(n == 1 ? cls : cls + "_" + std::to_string(n), cls, static_cast<int>(si), cfg,
+                     rng, h);
     }
   }
   if (!cfg.target.empty()) return count[cfg.target] == 1 ? cfg.target : "";
@@ -286,8 +288,9 @@ std::string PlaceObjects(const PlacementModel& model, const ObjectSplits* splits
   h->object_classes.clear();
   if (cfg.Mode() == PlacementMode::kPaper) {
     if (!splits && cfg.target.empty())
-      throw std::invalid_argument("generator: mode paper needs the Housekeep splits "
-                                  "(generator.splits_yaml) to draw the task object");
+      throw std::invalid_argument(
+          "generator: mode paper needs the Housekeep splits "
+          "(generator.splits_yaml) to draw the task object");
     return PlaceObjectsPaper(model, splits, cfg, adversarial, rng, h);
   }
   return PlaceObjectsPerObject(model, cfg, adversarial, rng, h);

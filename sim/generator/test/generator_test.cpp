@@ -4,10 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <functional>
 #include <iostream>
 #include <map>
-#include <deque>
 #include <set>
 
 #include "coco/simulator/simulator.h"
@@ -18,8 +18,7 @@ namespace {
 const std::string kCsv =
     std::string(COCO_SOURCE_DIR) + "/../shared/housekeep/housekeep_rankings.csv";
 
-const std::string kSplits =
-    std::string(COCO_SOURCE_DIR) + "/../shared/housekeep/splits.yaml";
+const std::string kSplits = std::string(COCO_SOURCE_DIR) + "/../shared/housekeep/splits.yaml";
 
 // The generator's default reading (positive) unless a test says otherwise.
 const PlacementModel& Model() {
@@ -111,8 +110,7 @@ TEST(Generator, ImplausibleReceptaclesNeverReceiveTheObject) {
 }
 
 TEST(Generator, AdversarialPlacementIsUniform) {
-  const core::Household h =
-      Generate(Model(), PerObject(), LayoutSpec::Parse("4r8s"), 3, true);
+  const core::Household h = Generate(Model(), PerObject(), LayoutSpec::Parse("4r8s"), 3, true);
   const auto p = ObjectSurfaceDistribution(Model(), h, "apple", true);
   for (double v : p) EXPECT_DOUBLE_EQ(v, 1.0 / 8.0);
   EXPECT_NE(h.name.find("adversarial"), std::string::npos);
@@ -217,9 +215,7 @@ TEST(Generator, EveryRoomReachableAndEverySurfaceApproachable) {
 }  // namespace coco::generator
 
 namespace coco::generator {
-namespace {
-
-}  // namespace
+namespace {}  // namespace
 }  // namespace coco::generator
 
 namespace coco::generator {
@@ -271,7 +267,7 @@ TEST(PaperMode, EveryPlacementIsNetCorrectUnderThePositiveReading) {
 // Independent of InclusionProbability: enumerate every ordered draw sequence.
 double InclusionByEnumeration(const std::vector<double>& w, int t, int k) {
   std::function<double(std::vector<bool>&, double, int)> miss = [&](std::vector<bool>& used,
-                                                                  double left, int draws) {
+                                                                    double left, int draws) {
     if (draws == 0) return 1.0;
     double p = 0.0;
     for (size_t i = 0; i < w.size(); ++i) {
@@ -452,7 +448,8 @@ TEST(PaperMode, TargetPosteriorIsWhereTheUniqueTargetSits) {
 TEST(PaperMode, AdversarialClassesAreUniform) {
   const auto p = SurfaceObjectDistribution(Model(), "kitchen", "counter", true);
   for (double x : p) EXPECT_DOUBLE_EQ(x, 1.0 / static_cast<double>(p.size()));
-  const auto h = Generate(Model(), &Splits(), GeneratorConfig{}, LayoutSpec::Parse("4r8s"), 4, true);
+  const auto h =
+      Generate(Model(), &Splits(), GeneratorConfig{}, LayoutSpec::Parse("4r8s"), 4, true);
   EXPECT_EQ(h.objects.size(), 24u);
 }
 

@@ -7,8 +7,8 @@
 //                 search (perfect looks, surfaces visited in prior order): (S + 1) / 2 for the
 //                 uniform prior, the true surface's rank under the Human prior (the exact
 //                 posterior of the generating process, generator::TargetPosterior)
-//   saving        share of the avoidable looks the Human prior saves: 1 - (human - 1) / (uniform - 1)
-//   classes       distinct classes per household
+//   saving        share of the avoidable looks the Human prior saves: 1 - (human - 1) / (uniform -
+//   1) classes       distinct classes per household
 //
 //   coco_world_stats --housekeep ../shared/housekeep/housekeep_rankings.csv
 //       --splits ../shared/housekeep/splits.yaml --households 50
@@ -48,7 +48,7 @@ int main(int argc, char** argv) {
   namespace gen = coco::generator;
   CLI::App app{"coco_world_stats: common sense in generated households, per score reading"};
   std::string housekeep, splits, layouts_s = "4r8s,4r16s,6r12s,6r24s,8r16s,8r32s",
-                                         norms_s = "absolute,room_minmax,positive,share";
+                                 norms_s = "absolute,room_minmax,positive,share";
   int households = 50;
   uint64_t seed = 1;
   app.add_option("--housekeep", housekeep, "housekeep_rankings.csv (overrides the config)");
@@ -83,8 +83,8 @@ int main(int argc, char** argv) {
       auto row = [&](const std::string& name, const Stats& x) {
         const double lu = x.looks_uniform / x.households, lh = x.looks_human / x.households;
         std::printf("| %s | %s | %.3f | %.2f | %.2f | %.2f | %.1f |\n", norm.c_str(), name.c_str(),
-                  x.net_correct / x.placed, lu, lh, 1.0 - (lh - 1.0) / (lu - 1.0),
-                  x.classes / x.households);
+                    x.net_correct / x.placed, lu, lh, 1.0 - (lh - 1.0) / (lu - 1.0),
+                    x.classes / x.households);
       };
       for (const auto& l : layouts) {
         const auto spec = gen::LayoutSpec::Parse(l);
@@ -98,7 +98,8 @@ int main(int argc, char** argv) {
             st.placed += 1;
             st.net_correct += (e && e->score > 0) ? 1 : 0;
           }
-          const std::vector<double> p = gen::TargetPosterior(data.model, cfg, h, h.task.target, false, data.Splits());
+          const std::vector<double> p =
+              gen::TargetPosterior(data.model, cfg, h, h.task.target, false, data.Splits());
           const int truth = h.SurfaceIndex(h.objects[h.ObjectIndex(h.task.target)].surface);
           // Ties: the true surface after the others with the same prior (pessimistic).
           st.looks_human += coco::housekeep::SearchLooks(p, truth, 1.0);

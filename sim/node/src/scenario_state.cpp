@@ -1,7 +1,7 @@
 // The scenario state file of coco_sim (SimNode::EnableScenarios): which household a
 // restarted simulator of the same launch comes back in. JSON, written atomically.
-#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
+#include <nlohmann/json.hpp>
 
 #include <cstdlib>
 
@@ -26,7 +26,8 @@ std::optional<transport::SimScenario> SimNode::ReadScenarioState(const std::stri
     s.status = transport::SimScenario::Status::kLoaded;
     return s;
   } catch (const std::exception& e) {
-    spdlog::warn("{}: unreadable scenario state ({}); starting from --layout", state_path, e.what());
+    spdlog::warn("{}: unreadable scenario state ({}); starting from --layout", state_path,
+                 e.what());
     return std::nullopt;
   }
 }

@@ -32,8 +32,8 @@ std::optional<transport::ActionDone> SimNode::Run(int64_t id, const core::Action
   const sim::ExecutedAction done = sim_->ExecuteOnce(id, action, &repeated);
   if (realtime_factor_ > 0.0 && !repeated) {
     // Paced execution blocks this node's loop, like a robot busy with the action.
-    std::this_thread::sleep_for(std::chrono::duration<double>(
-        std::min(30.0, done.result.duration_s * realtime_factor_)));
+    std::this_thread::sleep_for(
+        std::chrono::duration<double>(std::min(30.0, done.result.duration_s * realtime_factor_)));
   }
   return transport::ActionDone{done.result, done.observation};
 }

@@ -16,7 +16,8 @@ void SimNode::EnableScenarios(SimulatorFactory make, std::string state_path) {
   if (!state_path_.empty()) last_answer_ = ReadScenarioState(state_path_);
   bus_->Subscribe<coco_lcm::sim_scenario_t>(
       transport::kSimScenario, [this](const coco_lcm::sim_scenario_t& m) {
-        const transport::SimScenario s = transport::DecodeSimScenario(m);  // throws naming the field
+        const transport::SimScenario s =
+            transport::DecodeSimScenario(m);  // throws naming the field
         if (s.status != transport::SimScenario::Status::kRequest) return;
         OnScenario(s);
       });

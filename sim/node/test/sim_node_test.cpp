@@ -23,9 +23,9 @@ struct Status {
 class SimNodeTest : public ::testing::Test {
  protected:
   SimNodeTest()
-      : sim_(core::LoadLayout(std::string(COCO_SOURCE_DIR) +
-                              "/config/scenarios/hsr_apartment.yaml"),
-             SimConfig{}, core::CameraConfig{}, core::RobotConfig{}, 1),
+      : sim_(
+            core::LoadLayout(std::string(COCO_SOURCE_DIR) + "/config/scenarios/hsr_apartment.yaml"),
+            SimConfig{}, core::CameraConfig{}, core::RobotConfig{}, 1),
         bus_("memq://"),
         node_(&sim_, &bus_, core::CameraConfig{}) {
     bus_.Subscribe<coco_lcm::action_status_t>(
@@ -37,16 +37,14 @@ class SimNodeTest : public ::testing::Test {
         transport::kObservation, [this](const coco_lcm::observation_t& m) {
           observations_.push_back(transport::DecodeObservation(m));
         });
-    bus_.Subscribe<coco_lcm::world_layout_t>(
-        transport::kWorld,
-        [this](const coco_lcm::world_layout_t& m) {
-          worlds_.push_back(transport::DecodeWorld(m));
-        });
-    bus_.Subscribe<coco_lcm::robot_state_t>(
-        transport::kRobotState,
-        [this](const coco_lcm::robot_state_t& m) {
-          states_.push_back(transport::DecodeRobotState(m));
-        });
+    bus_.Subscribe<coco_lcm::world_layout_t>(transport::kWorld,
+                                             [this](const coco_lcm::world_layout_t& m) {
+                                               worlds_.push_back(transport::DecodeWorld(m));
+                                             });
+    bus_.Subscribe<coco_lcm::robot_state_t>(transport::kRobotState,
+                                            [this](const coco_lcm::robot_state_t& m) {
+                                              states_.push_back(transport::DecodeRobotState(m));
+                                            });
   }
 
   void Send(int64_t id, const core::Action& a) {
@@ -80,8 +78,7 @@ TEST_F(SimNodeTest, MoveThenDetectReportsRunningThenResult) {
   ASSERT_EQ(statuses_.size(), 2u);
   EXPECT_EQ(statuses_[0].outcome, core::ActionOutcome::kRunning);
   EXPECT_EQ(statuses_[1].outcome, core::ActionOutcome::kSucceeded) << statuses_[1].reason;
-  EXPECT_NEAR(statuses_[1].duration_s,
-              MoveBaseDuration(TimeModel{}, 0.0, move.path), 1e-9);
+  EXPECT_NEAR(statuses_[1].duration_s, MoveBaseDuration(TimeModel{}, 0.0, move.path), 1e-9);
   ASSERT_FALSE(states_.empty());
   EXPECT_NEAR(states_.back().base.x, 6.0, 1e-9);
 
@@ -90,8 +87,8 @@ TEST_F(SimNodeTest, MoveThenDetectReportsRunningThenResult) {
   detect.object = "apple";
   detect.surface = "table";
   detect.room = "kitchen";
-  core::AimHead(core::CameraConfig{}, {6.0, 2.0, 0.0}, core::CameraConfig{}.min_height_m, {7.2, 2.0, 0.75}, &detect.head_pan,
-                &detect.head_tilt);
+  core::AimHead(core::CameraConfig{}, {6.0, 2.0, 0.0}, core::CameraConfig{}.min_height_m,
+                {7.2, 2.0, 0.75}, &detect.head_pan, &detect.head_tilt);
   Send(2, detect);
   ASSERT_EQ(observations_.size(), 1u);
   EXPECT_EQ(observations_[0].command_id, 2);
@@ -127,14 +124,15 @@ TEST_F(SimNodeTest, NonPositiveIdIsRejected) {
 
 TEST_F(SimNodeTest, ScenarioLoadsAnotherHouseholdWithoutRestart) {
   std::vector<transport::SimScenario> answers;
-  bus_.Subscribe<coco_lcm::sim_scenario_t>(
-      transport::kSimScenarioStatus, [&](const coco_lcm::sim_scenario_t& m) {
-        answers.push_back(transport::DecodeSimScenario(m));
-      });
+  bus_.Subscribe<coco_lcm::sim_scenario_t>(transport::kSimScenarioStatus,
+                                           [&](const coco_lcm::sim_scenario_t& m) {
+                                             answers.push_back(transport::DecodeSimScenario(m));
+                                           });
   int built = 0;
   node_.EnableScenarios([&](const core::Household& h) {
     ++built;
-    return std::make_unique<Simulator>(h, SimConfig{}, core::CameraConfig{}, core::RobotConfig{}, 2);
+    return std::make_unique<Simulator>(h, SimConfig{}, core::CameraConfig{}, core::RobotConfig{},
+                                       2);
   });
   core::Household other = sim_.truth();
   other.name = "other_household";
@@ -173,16 +171,18 @@ TEST_F(SimNodeTest, ScenarioLoadsAnotherHouseholdWithoutRestart) {
 // re-sent request finds it written.
 TEST_F(SimNodeTest, ScenarioIsRecordedBeforeItIsAnsweredAndSurvivesARestart) {
   std::vector<transport::SimScenario> answers;
-  bus_.Subscribe<coco_lcm::sim_scenario_t>(
-      transport::kSimScenarioStatus, [&](const coco_lcm::sim_scenario_t& m) {
-        answers.push_back(transport::DecodeSimScenario(m));
-      });
-  const std::string dir = ::testing::TempDir() + "/sim_node_state_" + std::to_string(core::NowUtime());
+  bus_.Subscribe<coco_lcm::sim_scenario_t>(transport::kSimScenarioStatus,
+                                           [&](const coco_lcm::sim_scenario_t& m) {
+                                             answers.push_back(transport::DecodeSimScenario(m));
+                                           });
+  const std::string dir =
+      ::testing::TempDir() + "/sim_node_state_" + std::to_string(core::NowUtime());
   const std::string state = dir + "/sim.json";  // dir does not exist yet: writes fail
   int built = 0;
   auto make = [&](const core::Household& h) {
     ++built;
-    return std::make_unique<Simulator>(h, SimConfig{}, core::CameraConfig{}, core::RobotConfig{}, 2);
+    return std::make_unique<Simulator>(h, SimConfig{}, core::CameraConfig{}, core::RobotConfig{},
+                                       2);
   };
   node_.EnableScenarios(make, state);
   core::Household other = sim_.truth();
@@ -215,15 +215,18 @@ TEST_F(SimNodeTest, ScenarioIsRecordedBeforeItIsAnsweredAndSurvivesARestart) {
   transport::Bus bus2("memq://");
   SimNode node2(&again, &bus2, core::CameraConfig{});
   int built2 = 0;
-  node2.EnableScenarios([&](const core::Household& h) {
-    ++built2;
-    return std::make_unique<Simulator>(h, SimConfig{}, core::CameraConfig{}, core::RobotConfig{}, 2);
-  }, state);
+  node2.EnableScenarios(
+      [&](const core::Household& h) {
+        ++built2;
+        return std::make_unique<Simulator>(h, SimConfig{}, core::CameraConfig{},
+                                           core::RobotConfig{}, 2);
+      },
+      state);
   std::vector<transport::SimScenario> answers2;
-  bus2.Subscribe<coco_lcm::sim_scenario_t>(
-      transport::kSimScenarioStatus, [&](const coco_lcm::sim_scenario_t& m) {
-        answers2.push_back(transport::DecodeSimScenario(m));
-      });
+  bus2.Subscribe<coco_lcm::sim_scenario_t>(transport::kSimScenarioStatus,
+                                           [&](const coco_lcm::sim_scenario_t& m) {
+                                             answers2.push_back(transport::DecodeSimScenario(m));
+                                           });
   bus2.Publish(transport::kSimScenario, transport::EncodeSimScenario(r, core::NowUtime()));
   bus2.Drain();
   ASSERT_EQ(answers2.size(), 1u);

@@ -59,11 +59,10 @@ double MoveBaseDuration(const TimeModel& t, double start_yaw,
   return core::PathLength(path) / t.base_speed_mps + turn / t.turn_rate_radps;
 }
 
-double MoveHeadDuration(const TimeModel& t, const core::RobotState& from, double pan1,
-                        double tilt1, double height1_m) {
-  const double joints =
-      std::max(std::abs(pan1 - from.head_pan), std::abs(tilt1 - from.head_tilt)) /
-      t.head_speed_radps;
+double MoveHeadDuration(const TimeModel& t, const core::RobotState& from, double pan1, double tilt1,
+                        double height1_m) {
+  const double joints = std::max(std::abs(pan1 - from.head_pan), std::abs(tilt1 - from.head_tilt)) /
+                        t.head_speed_radps;
   return std::max(joints, std::abs(height1_m - from.head_height_m) / t.lift_speed_mps);
 }
 
@@ -90,9 +89,7 @@ void Simulator::RebuildVisibility() {
                                                         visibility::VisibilityOptions{true, 0.01});
 }
 
-core::CameraPose Simulator::CameraPose() const {
-  return core::CameraOf(camera_, state_);
-}
+core::CameraPose Simulator::CameraPose() const { return core::CameraOf(camera_, state_); }
 
 bool Simulator::BaseCollides(const core::Pose2& p, std::string* what) const {
   const Eigen::Vector2d c = p.xy();
@@ -130,7 +127,8 @@ double Simulator::BestViewFraction(const std::string& name) const {
   for (double d : {0.9, 1.3, 1.8, 2.4}) {
     for (int k = 0; k < kAngles; ++k) {
       const double a = 2.0 * core::kPi * k / kAngles;
-      const Eigen::Vector2d xy = o.position.head<2>() + d * Eigen::Vector2d(std::cos(a), std::sin(a));
+      const Eigen::Vector2d xy =
+          o.position.head<2>() + d * Eigen::Vector2d(std::cos(a), std::sin(a));
       if (truth_.RoomAt(xy) < 0) continue;
       const Eigen::Vector2d to = o.position.head<2>() - xy;
       const core::Pose2 base{xy.x(), xy.y(), std::atan2(to.y(), to.x())};
@@ -161,20 +159,28 @@ int Simulator::FindObject(const std::string& n) const {
 ExecutedAction Simulator::Execute(const core::Action& a) {
   ExecutedAction out;
   switch (a.kind) {
-    case core::ActionKind::kMoveBase: out.result = MoveBase(a); break;
-    case core::ActionKind::kMoveHead: out.result = MoveHead(a); break;
+    case core::ActionKind::kMoveBase:
+      out.result = MoveBase(a);
+      break;
+    case core::ActionKind::kMoveHead:
+      out.result = MoveHead(a);
+      break;
     case core::ActionKind::kDetect: {
       core::Observation obs;
       out.result = Detect(a, &obs);
       out.observation = obs;
       break;
     }
-    case core::ActionKind::kPick: out.result = Pick(a); break;
-    case core::ActionKind::kPlace: out.result = Place(a); break;
+    case core::ActionKind::kPick:
+      out.result = Pick(a);
+      break;
+    case core::ActionKind::kPlace:
+      out.result = Place(a);
+      break;
     default:  // a row of the action table (coco/core/actions.h) the simulator cannot do
-      out.result = Fail("no simulator behaviour for action kind " +
-                        std::to_string(static_cast<int>(a.kind)) + " (" + core::ToString(a.kind) +
-                        ")");
+      out.result =
+          Fail("no simulator behaviour for action kind " +
+               std::to_string(static_cast<int>(a.kind)) + " (" + core::ToString(a.kind) + ")");
   }
   sim_time_s_ += out.result.duration_s;
   if (out.observation) out.observation->time_s = sim_time_s_;
@@ -290,8 +296,8 @@ core::ActionResult Simulator::Detect(const core::Action& a, core::Observation* o
       const int s = truth_.SurfaceIndex(a.surface);
       if (s >= 0) {
         const core::Box& b = truth_.surfaces[s].box;
-        d.position = b.ToWorld({(2 * U01(rng_) - 1) * b.half.x(), (2 * U01(rng_) - 1) * b.half.y(),
-                                0.0});
+        d.position =
+            b.ToWorld({(2 * U01(rng_) - 1) * b.half.x(), (2 * U01(rng_) - 1) * b.half.y(), 0.0});
         d.position.z() = b.TopZ() + 0.04;
         d.surface = a.surface;
       } else {
@@ -374,8 +380,8 @@ core::ActionResult Simulator::Place(const core::Action& a) {
                     ") is not on the top of '" + a.surface + "'",
                 d);
   if (std::abs(a.target.z() - b.TopZ()) > cfg_.place_height_tolerance_m)
-    return Fail("place: target z " + Fmt(a.target.z()) + " m is not at the top of '" +
-                    a.surface + "' (" + Fmt(b.TopZ()) + " m)",
+    return Fail("place: target z " + Fmt(a.target.z()) + " m is not at the top of '" + a.surface +
+                    "' (" + Fmt(b.TopZ()) + " m)",
                 d);
   if (b.TopZ() > robot_.arm_max_height_m)
     return Fail("place: the top of '" + a.surface + "' is above the arm's reach", d);

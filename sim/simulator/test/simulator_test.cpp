@@ -161,8 +161,8 @@ surfaces:
 
 TEST(Simulator, MoveHeadRespectsJointLimits) {
   Simulator sim(Layout(), Exact(), core::CameraConfig{}, core::RobotConfig{}, 7);
-  EXPECT_EQ(sim.Execute(Head(2.0, 0.0)).result.outcome, ActionOutcome::kFailed);   // pan > 1.75
-  EXPECT_EQ(sim.Execute(Head(0.0, 0.8)).result.outcome, ActionOutcome::kFailed);   // tilt > 0.52
+  EXPECT_EQ(sim.Execute(Head(2.0, 0.0)).result.outcome, ActionOutcome::kFailed);  // pan > 1.75
+  EXPECT_EQ(sim.Execute(Head(0.0, 0.8)).result.outcome, ActionOutcome::kFailed);  // tilt > 0.52
   EXPECT_EQ(sim.Execute(Head(-3.0, -1.0)).result.outcome, ActionOutcome::kSucceeded);
   EXPECT_DOUBLE_EQ(sim.state().head_pan, -3.0);
 }

@@ -73,7 +73,8 @@ std::string VisibilityText(const core::Household& h, const core::ObjectBelief& b
   for (size_t s = 0; s < b.surface_visibility.size(); ++s) {
     if (b.surface_visibility[s] <= 0.0) continue;
     char buf[96];
-    std::snprintf(buf, sizeof(buf), " v(%s)=%.2f", h.surfaces[s].name.c_str(), b.surface_visibility[s]);
+    std::snprintf(buf, sizeof(buf), " v(%s)=%.2f", h.surfaces[s].name.c_str(),
+                  b.surface_visibility[s]);
     out += buf;
   }
   return out;
@@ -93,7 +94,9 @@ class QueuePort : public executor::EpisodePort {
  public:
   std::deque<Event> events;
   void RequestPlan(const core::PlanRequest& r) override { events.push_back(PlanEvent{r}); }
-  void SendAction(int64_t id, const core::Action& a) override { events.push_back(ActionEvent{id, a}); }
+  void SendAction(int64_t id, const core::Action& a) override {
+    events.push_back(ActionEvent{id, a});
+  }
   void Report(const core::EpisodeReport&) override {}
 };
 
@@ -240,8 +243,8 @@ InProcessResult HouseholdRun::RunTask(const InProcessOptions& opt, const AnswerF
         if (opt.on_event) {
           const core::BeliefState b = session.estimator()->Export(impl_->est_cfg.summary_particles);
           if (const core::ObjectBelief* ob = b.Find(task.target_object)) {
-            emit("belief " + task.target_object + " (seq " + std::to_string(b.seq) +
-                 "): " + executor::Narrator::TopOfBelief(known, *ob, 3) + VisibilityText(known, *ob));
+            emit("belief " + task.target_object + " (seq " + std::to_string(b.seq) + "): " +
+                 executor::Narrator::TopOfBelief(known, *ob, 3) + VisibilityText(known, *ob));
           }
         }
         publish_belief();

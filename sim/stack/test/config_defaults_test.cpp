@@ -40,8 +40,10 @@ std::vector<std::string> Differences(const core::ConfigRecord& a, const core::Co
   std::vector<std::string> out;
   for (const auto& e : a.entries) {
     const auto* o = b.Find(e.key);
-    if (!o) out.push_back(e.key + " (only in the first)");
-    else if (o->value != e.value) out.push_back(e.key + ": " + e.value + " vs " + o->value);
+    if (!o)
+      out.push_back(e.key + " (only in the first)");
+    else if (o->value != e.value)
+      out.push_back(e.key + ": " + e.value + " vs " + o->value);
   }
   for (const auto& e : b.entries)
     if (!a.Find(e.key)) out.push_back(e.key + " (only in the second)");

@@ -5,15 +5,15 @@
 //   coco_episode_run --layout config/scenarios/hsr_apartment.yaml --method mcqa_comodel
 #include <CLI/CLI.hpp>
 
-#include "coco/core/cli.h"
 #include <spdlog/spdlog.h>
+#include "coco/core/cli.h"
 
 #include <iostream>
 
 #include "coco/core/util.h"
-#include "coco/stack/in_process.h"
 #include "coco/executor/narrator.h"
 #include "coco/llm/gateway.h"
+#include "coco/stack/in_process.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"coco_episode_run: one fetch episode in-process"};
@@ -21,7 +21,9 @@ int main(int argc, char** argv) {
   int replan_limit = 0;
   coco::core::ConfigOptions copts;
   coco::core::AddConfigOptions(app, &copts);
-  app.add_option("--layout", layout, "layout with ground-truth objects")->required()->check(CLI::ExistingFile);
+  app.add_option("--layout", layout, "layout with ground-truth objects")
+      ->required()
+      ->check(CLI::ExistingFile);
   app.add_option("--method", method, "estimator method");
   app.add_option("--replan-limit", replan_limit, "override executor.replan_limit");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error");
@@ -36,8 +38,8 @@ int main(int argc, char** argv) {
     opt.method = method;
     opt.replan_limit = replan_limit;
     opt.on_event = [](const std::string& e) { std::cout << "  " << e << std::endl; };
-    const auto result = coco::stack::RunInProcess(truth, cfg, opt,
-                                                     coco::stack::GatewayAnswers(&gateway));
+    const auto result =
+        coco::stack::RunInProcess(truth, cfg, opt, coco::stack::GatewayAnswers(&gateway));
     coco::executor::Narrator narrator(truth.task.target, "", &std::cout);
     narrator.OnFinished(result.report);
     return result.report.success ? 0 : 1;

@@ -19,10 +19,11 @@ int main() {
       core::LoadLayout(data + "/config/scenarios/hsr_apartment.yaml").KnownLayout();
   estimator::EstimatorConfig cfg;
   cfg.method = "baseline";
-  estimator::Session session(cfg, core::CameraConfig{}, 7,
-                             [](const core::Household&) -> std::unique_ptr<core::VisibilityModel> {
-                               return std::make_unique<core::FrustumVisibility>(core::CameraConfig{});
-                             });
+  estimator::Session session(
+      cfg, core::CameraConfig{}, 7,
+      [](const core::Household&) -> std::unique_ptr<core::VisibilityModel> {
+        return std::make_unique<core::FrustumVisibility>(core::CameraConfig{});
+      });
   session.SetWorld(known);
   session.SetTask({"apple"}, "consumer");
   if (!session.ready()) {
@@ -33,12 +34,13 @@ int main() {
   const auto msg = transport::EncodeBelief(b, known, 1, 1 << 20);
   const core::ObjectBelief* apple = b.Find("apple");
   // Uniform over 2 rooms, then over each room's surfaces: living room 2 surfaces, kitchen 1.
-  std::printf("rooms=%zu surfaces=%zu bel_table=%.4f bel_bench=%.4f detect_cost_table=%.4f "
-              "objects_on_wire=%d\n",
-              known.rooms.size(), known.surfaces.size(),
-              apple->SurfaceJoint(known, known.SurfaceIndex("table")),
-              apple->SurfaceJoint(known, known.SurfaceIndex("bench")),
-              core::DetectCost(apple->SurfaceJoint(known, known.SurfaceIndex("table")), 8.0, 1000.0),
-              msg.num_objects);
+  std::printf(
+      "rooms=%zu surfaces=%zu bel_table=%.4f bel_bench=%.4f detect_cost_table=%.4f "
+      "objects_on_wire=%d\n",
+      known.rooms.size(), known.surfaces.size(),
+      apple->SurfaceJoint(known, known.SurfaceIndex("table")),
+      apple->SurfaceJoint(known, known.SurfaceIndex("bench")),
+      core::DetectCost(apple->SurfaceJoint(known, known.SurfaceIndex("table")), 8.0, 1000.0),
+      msg.num_objects);
   return 0;
 }

@@ -28,8 +28,8 @@ struct NavigationConfig {
   /// false: one goal = the path's final waypoint (move_base plans its own path);
   /// true: every waypoint after the start is sent as a goal in turn.
   bool send_intermediate_waypoints = false;
-  double timeout_s = 120.0;        ///< default when the command's timeout_s is 0 [s]
-  double server_wait_s = 5.0;      ///< reject move_base if the server is not connected by then [s]
+  double timeout_s = 120.0;    ///< default when the command's timeout_s is 0 [s]
+  double server_wait_s = 5.0;  ///< reject move_base if the server is not connected by then [s]
   void Read(core::ConfigReader& r);
 };
 
@@ -38,13 +38,13 @@ struct HeadConfig {
   std::string topic = "/hsrb/head_trajectory_controller/command";
   std::string pan_joint = "head_pan_joint";
   std::string tilt_joint = "head_tilt_joint";
-  double move_time_s = 1.0;      ///< time_from_start of the single trajectory point [s]
-  double tolerance_rad = 0.05;   ///< |joint - target| counted as reached [rad]
+  double move_time_s = 1.0;     ///< time_from_start of the single trajectory point [s]
+  double tolerance_rad = 0.05;  ///< |joint - target| counted as reached [rad]
   /// "joint_states": succeed when both joints are within tolerance (fail at timeout_s);
   /// "time": succeed after move_time_s + settle_s regardless of joint states.
   std::string done_when = "joint_states";
-  double settle_s = 0.2;         ///< extra wait after reaching the target [s]
-  double timeout_s = 5.0;        ///< default head timeout [s]
+  double settle_s = 0.2;   ///< extra wait after reaching the target [s]
+  double timeout_s = 5.0;  ///< default head timeout [s]
   /// The torso lift that raises the head: a joint of arm.joints, commanded through the arm
   /// trajectory controller. Camera height = camera.min_height_m + height_per_lift * lift
   /// (the HSR's torso_lift_joint mimics arm_lift_joint with factor 0.5).
@@ -88,10 +88,10 @@ struct GripperConfig {
 /// The perception adapter's topic (coco_ros_msgs/DetectionArray) and the detect window.
 struct PerceptionConfig {
   std::string topic = "/coco/detections";
-  double dwell_s = 1.0;           ///< detect: collect this long after the head settles [s]
-  double min_confidence = 0.3;    ///< drop weaker detections [0,1]
-  double merge_radius_m = 0.15;   ///< same-class detections closer than this are one object [m]
-  double tf_wait_s = 0.3;         ///< wait this long for tf at a detection's stamp [s]
+  double dwell_s = 1.0;          ///< detect: collect this long after the head settles [s]
+  double min_confidence = 0.3;   ///< drop weaker detections [0,1]
+  double merge_radius_m = 0.15;  ///< same-class detections closer than this are one object [m]
+  double tf_wait_s = 0.3;        ///< wait this long for tf at a detection's stamp [s]
   /// After tf_wait_s: use the latest transform (true) or drop the detection array (false).
   bool tf_fallback_latest = true;
   /// Surface labelling: a detection belongs to a surface whose footprint (grown by this) contains
@@ -107,10 +107,10 @@ struct PerceptionConfig {
 /// The bridge process itself.
 struct BridgeConfig {
   std::string layout_file = "config/scenarios/hsr_apartment.yaml";  ///< known layout (COCO_WORLD)
-  double spin_period_s = 0.01;     ///< ros::spinOnce period [s] (100 Hz)
-  double state_period_s = 0.1;     ///< COCO_ROBOT_STATE period [s]
-  double world_period_s = 1.0;     ///< COCO_WORLD period [s]
-  double master_retry_s = 2.0;     ///< ROS master check period while unreachable [s]
+  double spin_period_s = 0.01;       ///< ros::spinOnce period [s] (100 Hz)
+  double state_period_s = 0.1;       ///< COCO_ROBOT_STATE period [s]
+  double world_period_s = 1.0;       ///< COCO_WORLD period [s]
+  double master_retry_s = 2.0;       ///< ROS master check period while unreachable [s]
   double pick_place_settle_s = 0.5;  ///< wait after each arm/gripper step beyond its move time [s]
   /// A head/arm/gripper command waits this long for the topic's first subscriber (the
   /// controller), then the action is rejected (failed if part of it already ran) [s].
@@ -135,22 +135,40 @@ struct BoxesConfig {
   double center_fraction = 0.5;  ///< depth = median over this central part, per axis (0,1]
   /// A box whose central part has fewer valid depth pixels than this fraction is dropped [0,1].
   double min_valid_fraction = 0.1;
-  double min_depth_m = 0.2;      ///< valid depth readings lie in [min_depth_m, max_depth_m] [m]
+  double min_depth_m = 0.2;  ///< valid depth readings lie in [min_depth_m, max_depth_m] [m]
   double max_depth_m = 6.0;
   double tf_wait_s = 0.2;        ///< wait this long for map <- camera at the image stamp [s]
   double stats_period_s = 30.0;  ///< period of the counts line (drops, unknown classes) [s]
   double log_throttle_s = 5.0;   ///< the same warning at most once per this [s]
   /// Detector class -> Housekeep class (the layout's object_classes). Other classes are counted
   /// and dropped. A `classes` map in the file replaces this whole table.
-  std::map<std::string, std::string> classes = {
-      {"apple", "apple"}, {"backpack", "backpack"}, {"banana", "banana"}, {"book", "book"},
-      {"bottle", "water_bottle"}, {"bowl", "bowl"}, {"cereal_box", "cereal_box"},
-      {"clock", "clock"}, {"cracker_box", "cracker_box"}, {"cup", "cup"}, {"fork", "fork"},
-      {"hair drier", "hair_dryer"}, {"handbag", "handbag"}, {"keyboard", "keyboard"},
-      {"knife", "knife"}, {"laptop", "laptop"}, {"mouse", "mouse"}, {"orange", "orange"},
-      {"potted plant", "plant"}, {"remote", "remote_control"}, {"scissors", "scissors"},
-      {"screwdriver", "screwdriver"}, {"spoon", "spoon"}, {"teddy bear", "stuffed_toy"},
-      {"toaster", "toaster"}, {"umbrella", "umbrella"}, {"vase", "vase"}};
+  std::map<std::string, std::string> classes = {{"apple", "apple"},
+                                                {"backpack", "backpack"},
+                                                {"banana", "banana"},
+                                                {"book", "book"},
+                                                {"bottle", "water_bottle"},
+                                                {"bowl", "bowl"},
+                                                {"cereal_box", "cereal_box"},
+                                                {"clock", "clock"},
+                                                {"cracker_box", "cracker_box"},
+                                                {"cup", "cup"},
+                                                {"fork", "fork"},
+                                                {"hair drier", "hair_dryer"},
+                                                {"handbag", "handbag"},
+                                                {"keyboard", "keyboard"},
+                                                {"knife", "knife"},
+                                                {"laptop", "laptop"},
+                                                {"mouse", "mouse"},
+                                                {"orange", "orange"},
+                                                {"potted plant", "plant"},
+                                                {"remote", "remote_control"},
+                                                {"scissors", "scissors"},
+                                                {"screwdriver", "screwdriver"},
+                                                {"spoon", "spoon"},
+                                                {"teddy bear", "stuffed_toy"},
+                                                {"toaster", "toaster"},
+                                                {"umbrella", "umbrella"},
+                                                {"vase", "vase"}};
   void Read(core::ConfigReader& r);
 };
 
@@ -172,18 +190,18 @@ struct RvizConfig {
   /// MarkerArray: the household memory's remembered objects (a sphere each, as opaque as the
   /// robot is sure it is still there, and a "<class> <percent>" label).
   std::string memory_topic = "/coco/rviz/memory";
-  double period_s = 0.5;         ///< a changed topic is republished at most this often [s]
-  double world_period_s = 5.0;   ///< the layout at most this often (it rarely changes) [s]
+  double period_s = 0.5;        ///< a changed topic is republished at most this often [s]
+  double world_period_s = 5.0;  ///< the layout at most this often (it rarely changes) [s]
   /// Object whose belief is drawn; "" = the target of the executor's plan requests, else the
   /// belief's first object.
   std::string object;
-  double bar_max_height_m = 0.6;  ///< bar height at probability 1 (plus bar_min_height_m) [m]
-  double bar_min_height_m = 0.01; ///< so that a zero-probability bar stays visible [m]
-  double bar_diameter_m = 0.2;    ///< [m]
-  double text_height_m = 0.18;    ///< height of an upper-case letter of the labels [m]
-  double particle_size_m = 0.03;  ///< [m]
-  double detection_size_m = 0.1;  ///< [m]
-  double view_range_m = 1.5;      ///< depth of the drawn camera frustums; 0 = camera.max_range_m [m]
+  double bar_max_height_m = 0.6;   ///< bar height at probability 1 (plus bar_min_height_m) [m]
+  double bar_min_height_m = 0.01;  ///< so that a zero-probability bar stays visible [m]
+  double bar_diameter_m = 0.2;     ///< [m]
+  double text_height_m = 0.18;     ///< height of an upper-case letter of the labels [m]
+  double particle_size_m = 0.03;   ///< [m]
+  double detection_size_m = 0.1;   ///< [m]
+  double view_range_m = 1.5;  ///< depth of the drawn camera frustums; 0 = camera.max_range_m [m]
   void Read(core::ConfigReader& r);
 };
 

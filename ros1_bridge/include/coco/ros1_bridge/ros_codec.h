@@ -86,8 +86,8 @@ bool HeadReached(double pan, double tilt, double target_pan, double target_tilt,
 /// gives that point). Frame `map_frame`, stamp 0 (= latest tf). Throws std::invalid_argument
 /// on an empty path.
 std::vector<move_base_msgs::MoveBaseGoal> MoveBaseGoals(const std::vector<core::Pose2>& path,
-                                                       bool send_intermediate_waypoints,
-                                                       const std::string& map_frame);
+                                                        bool send_intermediate_waypoints,
+                                                        const std::string& map_frame);
 
 /// actionlib terminal state -> action status. `duration_s` = measured wall time.
 core::ActionResult ActionResultFromGoalState(const actionlib::SimpleClientGoalState& state,

@@ -17,9 +17,9 @@ namespace coco::bench {
 
 /// One finished episode (a row of episodes.csv).
 struct EpisodeRow {
-  std::string layout;          ///< e.g. "6r12s"
-  uint64_t household_seed = 0; ///< DeriveSeed(base seed, layout + ":" + index)
-  std::string method;          ///< estimator method name (or "oracle"), @variant if labelled
+  std::string layout;           ///< e.g. "6r12s"
+  uint64_t household_seed = 0;  ///< DeriveSeed(base seed, layout + ":" + index)
+  std::string method;           ///< estimator method name (or "oracle"), @variant if labelled
   bool success = false;
   int replans = 0;
   double planning_s = 0.0;     ///< cumulative planner wall time [s]
@@ -32,9 +32,9 @@ struct EpisodeRow {
   /// method without them, or a reference that answers its priors itself). A stand-in model
   /// (IsStandinLlm) makes the row a reference whatever its label.
   std::string llm = {};
-  int task_index = 1;          ///< 1..K: the task's place in its household's sequence
-  bool memory = false;         ///< the estimator's household memory was on
-  std::string target = {};     ///< the task object (class)
+  int task_index = 1;       ///< 1..K: the task's place in its household's sequence
+  bool memory = false;      ///< the estimator's household memory was on
+  std::string target = {};  ///< the task object (class)
   /// The target was seen (or put down by the robot) in an earlier task of this household
   /// and nobody moved it since (living-in-a-home runs; 0 for single tasks).
   bool target_known = false;

@@ -89,10 +89,10 @@ EpisodeRow RunOne(const core::Household& truth, const stack::StackConfig& base, 
 
 //// Living in a home (coco_bench --tasks-per-household): what happens between the tasks.
 struct LivingOptions {
-  int tasks = 1;                ///< K tasks per household
-  double move_prob = 0.0;       ///< P(a person moves each object) between two tasks
+  int tasks = 1;                    ///< K tasks per household
+  double move_prob = 0.0;           ///< P(a person moves each object) between two tasks
   double between_tasks_s = 3600.0;  ///< the simulated clock advances this much between tasks [s]
-  bool adversarial = false;     ///< moves (and placements) uniform over surfaces
+  bool adversarial = false;         ///< moves (and placements) uniform over surfaces
 };
 /// The K task objects of a household: its own task's target first, then K - 1 classes of
 /// generator.target_split placed exactly once, drawn without repeats (seeded by `seed`).
@@ -146,17 +146,17 @@ class Progress {
 /// interleave), each a single episode or, with living.tasks > 1, a household's K tasks.
 struct SweepOptions {
   std::vector<std::string> layouts, methods;
-  int problems = 50;       ///< households per layout
-  uint64_t seed = 1;       ///< household i of layout L: DeriveSeed(seed, "L:i")
-  int jobs = 1;            ///< worker threads
+  int problems = 50;  ///< households per layout
+  uint64_t seed = 1;  ///< household i of layout L: DeriveSeed(seed, "L:i")
+  int jobs = 1;       ///< worker threads
   int shard_i = 0, shard_n = 1;
   std::vector<uint64_t> only_households;  ///< empty: all
   bool adversarial = false;
-  std::string variant;     ///< rows METHOD@VARIANT
-  int replan_limit = 0;    ///< <= 0: executor.replan_limit
+  std::string variant;   ///< rows METHOD@VARIANT
+  int replan_limit = 0;  ///< <= 0: executor.replan_limit
   /// Stop (exit 1) once the gateway gave more than this many fallbacks; -1 = no limit.
   int64_t max_fallbacks = 0;
-  std::string out;         ///< output folder (episodes.csv, summaries, figures)
+  std::string out;  ///< output folder (episodes.csv, summaries, figures)
   LivingOptions living;
   std::vector<bool> memory = {false};  ///< memory modes to run (living: --memory)
   /// --export-tasks: every plan request of every episode writes the task it searched as PDDL

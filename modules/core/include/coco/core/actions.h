@@ -58,15 +58,15 @@ enum class ActionKind : int8_t {
 
 struct ActionSpec {
   ActionKind kind;
-  int8_t wire;            ///< action_command_t.kind
-  const char* name;       ///< "move_base"
-  const char* pddl;       ///< the PDDL action that plans it; "" = the planner never plans it
-  int pddl_params;        ///< its parameter count (the planner checks the domain against it)
-  int surface_param;      ///< PDDL parameter positions the plan extraction reads, -1 = none
+  int8_t wire;        ///< action_command_t.kind
+  const char* name;   ///< "move_base"
+  const char* pddl;   ///< the PDDL action that plans it; "" = the planner never plans it
+  int pddl_params;    ///< its parameter count (the planner checks the domain against it)
+  int surface_param;  ///< PDDL parameter positions the plan extraction reads, -1 = none
   int point_param;
   int path_param;
   int head_param;
-  uint32_t flags;         ///< ActionFlag bits
+  uint32_t flags;           ///< ActionFlag bits
   const char* preposition;  ///< narration: "<object> <preposition> <surface>"; "" = none
   bool Has(ActionFlag f) const { return (flags & f) != 0; }
 };

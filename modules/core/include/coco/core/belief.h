@@ -18,13 +18,13 @@ struct Particle {
 };
 
 struct ObjectBelief {
-  std::string object;                     ///< task object class
-  std::vector<double> room_prob;          ///< bel(x_r), one per household room
-  std::vector<double> surface_given_room; ///< bel(x_s | x_r of s), one per surface
-  std::vector<double> surface_visibility; ///< v_s of the last look, one per surface
+  std::string object;                      ///< task object class
+  std::vector<double> room_prob;           ///< bel(x_r), one per household room
+  std::vector<double> surface_given_room;  ///< bel(x_s | x_r of s), one per surface
+  std::vector<double> surface_visibility;  ///< v_s of the last look, one per surface
   /// Pose particles per surface (possibly a heaviest-first summary), one list per surface.
   std::vector<std::vector<Particle>> particles;
-  bool found = false;                     ///< detected at least once
+  bool found = false;  ///< detected at least once
   Eigen::Vector3d found_position = Eigen::Vector3d::Zero();
   int found_surface = -1;
 
@@ -54,15 +54,15 @@ struct BeliefState {
 /// how sure it still is of each, and the move rate it has learned.
 struct MemorySummary {
   struct Object {
-    std::string cls;       ///< object class
-    std::string surface;   ///< surface it was last seen on
+    std::string cls;                                     ///< object class
+    std::string surface;                                 ///< surface it was last seen on
     Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< where [m], map
-    double last_seen_s = 0.0;  ///< when, on the robot's clock [s]
-    double p_there = 0.0;      ///< P(still on that surface now) [0,1]
+    double last_seen_s = 0.0;                            ///< when, on the robot's clock [s]
+    double p_there = 0.0;                                ///< P(still on that surface now) [0,1]
   };
-  std::string layout;           ///< the household it belongs to
-  int entries = 0;              ///< looks and placements kept
-  int64_t bytes = 0;            ///< approximate size kept [bytes]
+  std::string layout;  ///< the household it belongs to
+  int entries = 0;     ///< looks and placements kept
+  int64_t bytes = 0;   ///< approximate size kept [bytes]
   double move_rate_per_h = 0.0, move_rate_lo_per_h = 0.0, move_rate_hi_per_h = 0.0;  ///< [1/h]
   std::vector<Object> objects;
 };

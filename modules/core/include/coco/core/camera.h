@@ -30,14 +30,14 @@ struct CameraConfig {
 
 /// Robot geometry and joint limits shared by planner, simulator and bridge.
 struct RobotConfig {
-  double base_radius_m = 0.22;      ///< HSR base footprint radius [m]
-  double reach_m = 0.9;             ///< max horizontal grasp/place reach from base centre [m]
-  double min_reach_m = 0.25;        ///< min horizontal reach [m]
-  double pan_min_rad = -3.84;       ///< head_pan_joint limits [rad]
+  double base_radius_m = 0.22;  ///< HSR base footprint radius [m]
+  double reach_m = 0.9;         ///< max horizontal grasp/place reach from base centre [m]
+  double min_reach_m = 0.25;    ///< min horizontal reach [m]
+  double pan_min_rad = -3.84;   ///< head_pan_joint limits [rad]
   double pan_max_rad = 1.75;
-  double tilt_min_rad = -1.57;      ///< head_tilt_joint limits [rad]
+  double tilt_min_rad = -1.57;  ///< head_tilt_joint limits [rad]
   double tilt_max_rad = 0.52;
-  double arm_max_height_m = 1.35;   ///< highest surface top the gripper reaches [m]
+  double arm_max_height_m = 1.35;  ///< highest surface top the gripper reaches [m]
   /// The base drives over boxes whose top is at most this high (carpets, rugs: Housekeep's
   /// carpet is 2 cm) instead of around them [m]; 0 = every box is an obstacle.
   double drive_over_height_m = 0.03;
@@ -47,8 +47,8 @@ struct RobotConfig {
 /// Camera optical frame in the map: position and viewing direction (yaw, pitch).
 struct CameraPose {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< [m], map
-  double yaw = 0.0;    ///< [rad] about +z
-  double pitch = 0.0;  ///< [rad], + = up
+  double yaw = 0.0;                                    ///< [rad] about +z
+  double pitch = 0.0;                                  ///< [rad], + = up
   Eigen::Vector3d Forward() const;
 };
 

@@ -54,9 +54,8 @@ int ExitCodeFor(const std::exception& e);
 }  // namespace coco::core
 
 /// In main, instead of CLI11_PARSE: returns from main on --help, --version or a usage error.
-#define COCO_CLI_PARSE(app, argc, argv)                                     \
-  do {                                                                      \
-    if (const int coco_cli_rc = ::coco::core::ParseCli(app, argc, argv);    \
-        coco_cli_rc >= 0)                                                   \
-      return coco_cli_rc;                                                   \
+#define COCO_CLI_PARSE(app, argc, argv)                                                    \
+  do {                                                                                     \
+    if (const int coco_cli_rc = ::coco::core::ParseCli(app, argc, argv); coco_cli_rc >= 0) \
+      return coco_cli_rc;                                                                  \
   } while (false)

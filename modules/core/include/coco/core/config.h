@@ -41,8 +41,8 @@ class ConfigError : public std::runtime_error {
 
 /// Which file of a stack set each key.
 struct ConfigSources {
-  std::vector<std::string> files;            ///< in stacking order; files[0] the base
-  std::map<std::string, size_t> by_key;      ///< dotted key -> file index (set by an overlay)
+  std::vector<std::string> files;        ///< in stacking order; files[0] the base
+  std::map<std::string, size_t> by_key;  ///< dotted key -> file index (set by an overlay)
   /// The file that set `full_key` (itself or its nearest enclosing key), else the base.
   const std::string& Of(const std::string& full_key) const;
 };
@@ -121,8 +121,7 @@ class ConfigReader {
   void Get(const std::string& key, std::string* value, Presence presence = Presence::kOptional);
   /// A string that must be one of `allowed`.
   void GetChoice(const std::string& key, std::string* value,
-                 const std::vector<std::string>& allowed,
-                 Presence presence = Presence::kOptional);
+                 const std::vector<std::string>& allowed, Presence presence = Presence::kOptional);
   /// A list of numbers; `size` > 0 requires exactly that many.
   void Get(const std::string& key, std::vector<double>* value, size_t size = 0,
            Presence presence = Presence::kOptional, Range range = {});

@@ -49,11 +49,11 @@ struct EpisodeReport {
   bool finished = false;
   bool success = false;
   std::string reason;
-  int replans = 0;            ///< re-plans caused by a failed detect or a failed action
-  int plans = 0;              ///< plans received in total
-  double planning_s = 0.0;    ///< cumulative planner wall time [s]
-  double execution_s = 0.0;   ///< cumulative action duration [s]
-  double base_distance = 0.0; ///< cumulative base path length [m]
+  int replans = 0;             ///< re-plans caused by a failed detect or a failed action
+  int plans = 0;               ///< plans received in total
+  double planning_s = 0.0;     ///< cumulative planner wall time [s]
+  double execution_s = 0.0;    ///< cumulative action duration [s]
+  double base_distance = 0.0;  ///< cumulative base path length [m]
   std::vector<DetectRecord> detects;
   std::vector<std::string> fallbacks;  ///< LLM fallbacks used, with reasons
 };

@@ -28,9 +28,9 @@ struct Surface {
 
 /// A true object placement. Only the simulator (and tests) may read these.
 struct ObjectPlacement {
-  std::string name;     ///< instance name, unique, e.g. "apple"
-  std::string cls;      ///< object class, e.g. "apple"
-  std::string surface;  ///< surface it rests on
+  std::string name;                                    ///< instance name, unique, e.g. "apple"
+  std::string cls;                                     ///< object class, e.g. "apple"
+  std::string surface;                                 ///< surface it rests on
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< centre [m], map frame
   Eigen::Vector3d half = Eigen::Vector3d(0.04, 0.04, 0.04);  ///< half extents [m]
 };
@@ -53,9 +53,9 @@ struct Household {
   Pose2 robot_start;
   uint64_t seed = 0;  ///< generator seed that produced it (0 for hand-written)
 
-  int RoomIndex(const std::string& name) const;      ///< -1 if absent
-  int SurfaceIndex(const std::string& name) const;   ///< -1 if absent
-  int ObjectIndex(const std::string& name) const;    ///< -1 if absent
+  int RoomIndex(const std::string& name) const;     ///< -1 if absent
+  int SurfaceIndex(const std::string& name) const;  ///< -1 if absent
+  int ObjectIndex(const std::string& name) const;   ///< -1 if absent
   /// Room index of surface s.
   int RoomOfSurface(int s) const;
   std::vector<int> SurfacesInRoom(int room) const;

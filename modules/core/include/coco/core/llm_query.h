@@ -24,10 +24,10 @@ bool ValidQueryKind(int kind);
 
 struct LlmQuery {
   QueryKind kind = QueryKind::kPriorRoom;
-  std::string object;        ///< the class the question is about (task object for priors)
-  std::string other_object;  ///< kSimilarity: the second class
+  std::string object;                ///< the class the question is about (task object for priors)
+  std::string other_object;          ///< kSimilarity: the second class
   std::vector<std::string> options;  ///< kPrior*/kLgbu: options in order
-  std::string context;       ///< kLgbu: JSON (see LgbuContext in estimator.h)
+  std::string context;               ///< kLgbu: JSON (see LgbuContext in estimator.h)
   /// Identity of the question (kind|object|other|options...), for de-duplication.
   std::string Key() const;
 };

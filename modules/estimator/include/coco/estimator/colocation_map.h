@@ -23,11 +23,11 @@ namespace coco::estimator {
 
 /// raw similarity -> sim' (piecewise linear between knots, constant beyond the ends).
 struct ColocationMap {
-  std::string source;            ///< the similarity source it was fitted for (name, annotation, ...)
-  std::vector<double> raw;       ///< knots: increasing raw similarities
-  std::vector<double> surface;   ///< sim' at the surface level at each knot (non-decreasing)
-  std::vector<double> room;      ///< sim' at the room level at each knot (non-decreasing)
-  std::vector<int64_t> pairs;    ///< pairs behind each knot (documentation)
+  std::string source;           ///< the similarity source it was fitted for (name, annotation, ...)
+  std::vector<double> raw;      ///< knots: increasing raw similarities
+  std::vector<double> surface;  ///< sim' at the surface level at each knot (non-decreasing)
+  std::vector<double> room;     ///< sim' at the room level at each knot (non-decreasing)
+  std::vector<int64_t> pairs;   ///< pairs behind each knot (documentation)
 
   double Surface(double raw_sim) const;
   double Room(double raw_sim) const;
@@ -44,17 +44,17 @@ struct ColocationMap {
 
 /// One pair of objects placed in one household.
 struct PairSample {
-  double raw = 0.0;          ///< raw similarity of the two classes
+  double raw = 0.0;  ///< raw similarity of the two classes
   bool same_surface = false;
   bool same_room = false;
-  int surfaces = 1;          ///< n at the surface level (the household's surfaces)
-  int rooms = 1;             ///< n at the room level
+  int surfaces = 1;  ///< n at the surface level (the household's surfaces)
+  int rooms = 1;     ///< n at the room level
 };
 
 struct FitOptions {
-  int bins = 50;        ///< equal-count bins of raw similarity before pooling
-  double cap = 0.9;     ///< sim' is clamped to [-cap, cap] (the paper's c)
-  double z = 1.96;      ///< a negative pool is kept only if its mean + z se < 0
+  int bins = 50;     ///< equal-count bins of raw similarity before pooling
+  double cap = 0.9;  ///< sim' is clamped to [-cap, cap] (the paper's c)
+  double z = 1.96;   ///< a negative pool is kept only if its mean + z se < 0
 };
 
 /// The monotone fit: equal-count bins, per-bin mean of (1[same] - 1/n) / (1 - 1/n), pooled

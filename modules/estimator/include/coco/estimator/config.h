@@ -19,10 +19,10 @@ const char* ToString(PriorSource p);
 
 /// What a method name means (docs/design.md method table).
 struct MethodSpec {
-  std::string name;                       ///< e.g. "mcqa_comodel"
+  std::string name;  ///< e.g. "mcqa_comodel"
   PriorSource prior = PriorSource::kUniform;
-  bool colocation = false;                ///< eqs. 5-9 and eq. 15
-  bool lgbu = false;                      ///< Appendix C: the LLM replaces the discrete update
+  bool colocation = false;  ///< eqs. 5-9 and eq. 15
+  bool lgbu = false;        ///< Appendix C: the LLM replaces the discrete update
 };
 
 /// All method names, in the order of the design table.
@@ -42,32 +42,32 @@ struct EstimatorConfig {
   /// similarity_transform calibrated: the map coco_fit_colocation wrote (raw similarity ->
   /// sim' at the surface and room level), relative to the working directory.
   std::string colocation_map = "config/colocation/housekeep_name.yaml";
-  double sim_scale = 2.0;        ///< a in clamp(a (sim - b), -c, c)
+  double sim_scale = 2.0;  ///< a in clamp(a (sim - b), -c, c)
   /// b: the raw cosine that maps to 0 (no co-location). 0.20 = mean all-MiniLM-L6-v2 cosine
   /// of Housekeep object pairs (measured, docs/estimator.md); the reference used 0.57 with
   /// another embedding model.
   double sim_offset = 0.20;
-  double sim_clamp = 0.9;        ///< c, in [0,1]
-  double same_class_sim = 0.95;  ///< similarity used for two instances of one class
-  double toggle_threshold = 0.5; ///< P(spread through house) above this switches co-location off
+  double sim_clamp = 0.9;         ///< c, in [0,1]
+  double same_class_sim = 0.95;   ///< similarity used for two instances of one class
+  double toggle_threshold = 0.5;  ///< P(spread through house) above this switches co-location off
 
   // Pose particle filter (Algorithm 1).
-  int num_particles = 1000;              ///< N per (task object, surface)
-  double particle_height_m = 0.04;       ///< particles sit this far above the surface top [m]
-  double measurement_sigma_m = 0.05;     ///< sigma of the Gaussian detection model, eq. 13 [m]
-  double colocation_lambda_m = 0.5;      ///< lambda of eq. 15 [m]
+  int num_particles = 1000;           ///< N per (task object, surface)
+  double particle_height_m = 0.04;    ///< particles sit this far above the surface top [m]
+  double measurement_sigma_m = 0.05;  ///< sigma of the Gaussian detection model, eq. 13 [m]
+  double colocation_lambda_m = 0.5;   ///< lambda of eq. 15 [m]
   std::vector<double> jitter_sigma_m = {0.05, 0.05, 0.0};  ///< resampling jitter x,y,z [m]
 
-  double lgbu_floor = 0.01;   ///< floor on LGBU answers before normalising (Appendix C)
-  double prior_floor = 0.01;  ///< floor on MCQA priors before normalising (0 = none)
+  double lgbu_floor = 0.01;             ///< floor on LGBU answers before normalising (Appendix C)
+  double prior_floor = 0.01;            ///< floor on MCQA priors before normalising (0 = none)
   bool human_prior_colocation = false;  ///< human_prior method uses the co-location model
   /// Apply an object's co-location evidence once per placement (its first sighting there),
   /// not at every look that sees it again (objects are stationary; docs/estimator.md).
   bool colocation_once_per_object = true;
 
-  int summary_particles = 64;           ///< particles per surface in the exported belief
-  double detected_object_half_m = 0.04; ///< half extent of a detected object's occluder box [m]
-  int64_t seed = 0;                     ///< 0 = derive from the top-level seed
+  int summary_particles = 64;            ///< particles per surface in the exported belief
+  double detected_object_half_m = 0.04;  ///< half extent of a detected object's occluder box [m]
+  int64_t seed = 0;                      ///< 0 = derive from the top-level seed
   /// The household memory (section estimator.memory): what earlier tasks saw, as evidence
   /// at the start of a new task (coco/estimator/memory.h, docs/estimator.md).
   MemoryConfig memory;
@@ -77,9 +77,9 @@ struct EstimatorConfig {
   core::DetectCostConfig detect_cost;  ///< section detect_cost: (DetectCost's c_a, clip, radius)
 
   // Node (coco_estimator) only.
-  double node_resend_period_s = 1.0;    ///< re-ask unanswered LLM queries this often [s]
-  double node_publish_period_s = 1.0;   ///< re-publish the belief this often [s]
-  double node_memory_period_s = 2.0;    ///< publish the household memory (COCO_MEMORY) [s]
+  double node_resend_period_s = 1.0;   ///< re-ask unanswered LLM queries this often [s]
+  double node_publish_period_s = 1.0;  ///< re-publish the belief this often [s]
+  double node_memory_period_s = 2.0;   ///< publish the household memory (COCO_MEMORY) [s]
 
   void Read(core::ConfigReader& r);
 };

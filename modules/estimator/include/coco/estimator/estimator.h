@@ -37,7 +37,7 @@ enum class LgbuLevel { kRoom, kSurface };
 
 struct UpdateReport {
   UpdateStatus status = UpdateStatus::kApplied;
-  int64_t seq = 0;                              ///< belief seq after the update
+  int64_t seq = 0;  ///< belief seq after the update
   std::vector<std::string> detected_task_objects;
   /// LGBU methods: one room and one surface query per task object; answer them with
   /// ApplyLgbu. Empty for the Bayes methods.
@@ -194,7 +194,7 @@ class Estimator {
   SemanticInputs inputs_;
   std::vector<std::string> task_names_;
   std::vector<ObjectState> objects_;
-  std::optional<ColocationMap> colocation_map_;  // similarity_transform: calibrated
+  std::optional<ColocationMap> colocation_map_;     // similarity_transform: calibrated
   std::map<std::string, DetectedObject> detected_;  // object_id -> last seen box
   std::set<int64_t> applied_commands_;
   int64_t seq_ = 0;

@@ -61,12 +61,12 @@ struct MemoryEntry {
   enum class Kind : int { kLook = 1, kPlaced = 2 };
   struct Seen {
     std::string cls;
-    int cell = -1;                                    ///< index into the memory's cells
+    int cell = -1;                                       ///< index into the memory's cells
     Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< [m], map
   };
   Kind kind = Kind::kLook;
-  double time_s = 0.0;   ///< the last event merged into it [s]
-  std::string episode;   ///< the task it happened in (looks of one task merge)
+  double time_s = 0.0;  ///< the last event merged into it [s]
+  std::string episode;  ///< the task it happened in (looks of one task merge)
   int surface = -1;
   /// kLook: the visible fraction [0,1] of each cell of `surface` (its cells in order).
   std::vector<double> coverage;
@@ -115,7 +115,9 @@ class HouseholdMemory {
   int CellAt(int surface, const Eigen::Vector3d& p) const;
   /// 2 x 2 sample points per cell of `surface` (map frame, particle height), cell-major: the
   /// visible fraction of cell i is the share of points 4i..4i+3 that are visible.
-  const std::vector<Eigen::Vector3d>& SamplePoints(int surface) const { return samples_.at(surface); }
+  const std::vector<Eigen::Vector3d>& SamplePoints(int surface) const {
+    return samples_.at(surface);
+  }
 
   /// A detect's look. `coverage`: surface index -> visible fraction of each of its cells
   /// (from SamplePoints); `seen`: (class, surface, position) of every detection. Looks of the
@@ -129,8 +131,8 @@ class HouseholdMemory {
                   const std::map<int, std::vector<double>>& coverage,
                   const std::vector<Detection>& seen);
   /// The robot put `cls` down at `position` on `surface` (a successful place).
-  void RecordPlaced(double time_s, const std::string& episode, const std::string& cls,
-                    int surface, const Eigen::Vector3d& position);
+  void RecordPlaced(double time_s, const std::string& episode, const std::string& cls, int surface,
+                    const Eigen::Vector3d& position);
   void Clear();
 
   /// The belief over cells of class `cls` at `now_s`: its prior over surfaces
@@ -140,8 +142,9 @@ class HouseholdMemory {
                                  double now_s) const;
   /// The same for one move rate (no averaging) [1/h]; `loglik` (optional) receives the log
   /// likelihood of the class's observations under that rate.
-  std::vector<double> CellBeliefAtRate(const std::string& cls, const std::vector<double>& cell_prior,
-                                       double now_s, double rate_per_h, double* loglik = nullptr) const;
+  std::vector<double> CellBeliefAtRate(const std::string& cls,
+                                       const std::vector<double>& cell_prior, double now_s,
+                                       double rate_per_h, double* loglik = nullptr) const;
 
   /// The posterior over the move-rate grid (normalised weights), and the grid [1/h].
   const std::vector<double>& RatePosterior() const;

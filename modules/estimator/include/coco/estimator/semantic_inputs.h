@@ -25,7 +25,7 @@ using core::ToString;
 /// The semantic inputs of one episode. Priors are over the household's rooms / surfaces in
 /// household order (not normalised yet; the estimator floors and normalises).
 struct SemanticInputs {
-  std::map<std::string, std::vector<double>> room_prior;     ///< task object -> per room
+  std::map<std::string, std::vector<double>> room_prior;  ///< task object -> per room
   /// task object -> per surface (a distribution over all surfaces, e.g. the MCQA answer to
   /// "coffee table in living room", ...); bel(x_s | x_r) is it normalised within each room.
   std::map<std::string, std::vector<double>> surface_prior;

@@ -44,8 +44,7 @@ class Session {
                double time_s = std::numeric_limits<double>::quiet_NaN());
   /// An action's final result: a successful place tells the memory where the robot put the
   /// object (it knows that without looking).
-  void OnActionResult(const core::Action& action, const core::ActionResult& result,
-                      double time_s);
+  void OnActionResult(const core::Action& action, const core::ActionResult& result, double time_s);
   /// Forgets the household memory on purpose (coco_run_task --forget); the belief of the
   /// running task stays.
   void Forget(const std::string& reason);

@@ -9,8 +9,8 @@
 #include <cstdint>
 #include <deque>
 #include <map>
-#include <vector>
 #include <string>
+#include <vector>
 
 #include "coco/core/config.h"
 #include "coco/core/episode.h"
@@ -19,9 +19,9 @@
 namespace coco::executor {
 
 struct ExecutorConfig {
-  int replan_limit = 100;          ///< give up after this many replans (the paper: 100)
-  double plan_budget_s = 5.0;      ///< planner wall-time budget per call [s]
-  double plan_timeout_s = 15.0;    ///< no plan yet: ask again (a new request) after this [s]
+  int replan_limit = 100;        ///< give up after this many replans (the paper: 100)
+  double plan_budget_s = 5.0;    ///< planner wall-time budget per call [s]
+  double plan_timeout_s = 15.0;  ///< no plan yet: ask again (a new request) after this [s]
   /// No plan yet: send the same request again this often [s] (a lost request or plan; the
   /// planner answers a repeated request from the plan it made). LCM is UDP: a message lost
   /// on a bad link used to cost the whole plan_timeout_s.
@@ -40,7 +40,7 @@ struct ExecutorConfig {
   /// between: replanning on an unchanged belief rarely finds what the last calls did not,
   /// and spinning to replan_limit hides why the episode failed. 0 = never.
   int no_plan_limit = 5;
-  uint64_t seed = 1;               ///< base seed for plan requests (seed + plan index)
+  uint64_t seed = 1;  ///< base seed for plan requests (seed + plan index)
   void Read(core::ConfigReader& r);
 };
 
@@ -120,19 +120,19 @@ class Episode {
   std::deque<core::Action> queue_;  ///< actions of the current plan still to send
   core::Action in_flight_;
   int64_t in_flight_id_ = 0;
-  double sent_at_s_ = 0.0;       ///< the in-flight command was last sent [s]
-  bool running_ = false;         ///< RUNNING came for the in-flight command
+  double sent_at_s_ = 0.0;  ///< the in-flight command was last sent [s]
+  bool running_ = false;    ///< RUNNING came for the in-flight command
   int64_t request_id_ = 0;
-  double requested_at_s_ = 0.0;  ///< the request was first sent [s]
-  double resent_at_s_ = 0.0;     ///< ... and last sent, or the detect last re-sent [s]
-  core::PlanRequest request_;    ///< the plan request in flight (re-sent as it is)
-  int64_t belief_seq_ = 0;        ///< newest belief seen
-  int64_t wait_for_command_ = 0;  ///< detect whose belief we wait for
+  double requested_at_s_ = 0.0;      ///< the request was first sent [s]
+  double resent_at_s_ = 0.0;         ///< ... and last sent, or the detect last re-sent [s]
+  core::PlanRequest request_;        ///< the plan request in flight (re-sent as it is)
+  int64_t belief_seq_ = 0;           ///< newest belief seen
+  int64_t wait_for_command_ = 0;     ///< detect whose belief we wait for
   int64_t last_belief_command_ = 0;  ///< newest detect folded into a belief we saw
   double wait_since_s_ = 0.0;
   int64_t next_command_id_ = 1;
-  int no_plan_streak_ = 0;  ///< planner failures since the last solved plan
-  bool paused_ = false;     ///< restored, waiting for Resume()
+  int no_plan_streak_ = 0;                       ///< planner failures since the last solved plan
+  bool paused_ = false;                          ///< restored, waiting for Resume()
   std::map<int64_t, ObservedClasses> observed_;  ///< recent observations by command id
 };
 

@@ -3,8 +3,8 @@
 // acknowledged, not restarted; the episode persisted after every event and resumed after a
 // restart; LLM fallbacks that arrive before the start kept for the report. What an episode sends
 // (plan requests, commands, reports) goes out only once the state that sent it is written, so
-// a restart never forgets a command it sent (a full disk holds the episode, it does not lose it). The LCM node
-// (executor_node.cpp) and the in-process harness (sim/stack) both drive this class.
+// a restart never forgets a command it sent (a full disk holds the episode, it does not lose it).
+// The LCM node (executor_node.cpp) and the in-process harness (sim/stack) both drive this class.
 #pragma once
 
 #include <memory>

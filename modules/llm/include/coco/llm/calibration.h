@@ -107,7 +107,8 @@ struct LevelFit {
 };
 /// Maximises sum over items of sum_i reference_i log p_i (p = cal.Apply(model, base, floor))
 /// over a in [0, 8], b in [-4, 4], w in [0, 0.95]: a grid (steps 0.5, 0.5, 0.1), then a
-/// pattern search from its best point refined to 0.001. Deterministic. Throws std::invalid_argument on an empty or inconsistent item.
+/// pattern search from its best point refined to 0.001. Deterministic. Throws std::invalid_argument
+/// on an empty or inconsistent item.
 LevelFit FitLevel(const std::vector<CalibrationItem>& items, double floor);
 /// The calibration of a room fit and a surface fit, with the provenance `fit` (world, split,
 /// model, command) completed by the fits' question counts and log-likelihoods.

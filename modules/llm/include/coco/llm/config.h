@@ -1,8 +1,9 @@
 // Configuration of the LLM gateway (section `llm:` of config/coco.yaml).
 //
 // Two OpenAI-compatible servers: one for completions/chat (llama-server by default, or a hosted
-// model such as GPT-4o) and one for embeddings (modules/llm/model_servers/embed_server.py by default).
-// The API key is never in config: `api_key_env` names the environment variable that holds it.
+// model such as GPT-4o) and one for embeddings (modules/llm/model_servers/embed_server.py by
+// default). The API key is never in config: `api_key_env` names the environment variable that holds
+// it.
 #pragma once
 
 #include <string>
@@ -10,14 +11,14 @@
 
 #include "coco/core/shared_config.h"
 
-
 namespace coco::llm {
 
 struct LlmConfig {
   // --- servers ---
-  std::string completions_base_url = "http://127.0.0.1:18081/v1";  ///< /completions, /chat/completions
-  std::string embeddings_base_url = "http://127.0.0.1:18082/v1";   ///< /embeddings
-  std::string model = "gemma-3-270m-q4_k_m";        ///< model name sent for completions/chat
+  std::string completions_base_url =
+      "http://127.0.0.1:18081/v1";  ///< /completions, /chat/completions
+  std::string embeddings_base_url = "http://127.0.0.1:18082/v1";  ///< /embeddings
+  std::string model = "gemma-3-270m-q4_k_m";         ///< model name sent for completions/chat
   std::string embedding_model = "all-MiniLM-L6-v2";  ///< model name sent for embeddings
   std::string api_key_env = "";  ///< NAME of the env var holding the API key ("" = no key)
 
@@ -33,21 +34,21 @@ struct LlmConfig {
   int64_t max_reply_bytes = 4 << 20;
   /// coco_llm_gateway: a cache that cannot be opened (a full disk) is tried again this often [s].
   double cache_retry_s = 30.0;
-  int seed = 1;                     ///< seeds backoff jitter and the model's sampler
+  int seed = 1;  ///< seeds backoff jitter and the model's sampler
 
   // --- priors (Sec. III-A) ---
   /// cloze | mcqa | embedding. mcqa needs a strong model (GPT-4o); embedding = softmax of the
   /// cosine between the object's and each option's name embeddings / embedding_temperature.
   std::string prior_mode = "cloze";
-  double embedding_temperature = 0.05;  ///< softmax temperature on cosines (prior_mode embedding)
-  int mcqa_orders = 4;               ///< cyclic option orders averaged (1 = as given)
-  int mcqa_top_logprobs = 20;        ///< top_logprobs asked for (OpenAI allows <= 20)
-  std::string mcqa_endpoint = "chat";  ///< chat | completions
+  double embedding_temperature = 0.05;   ///< softmax temperature on cosines (prior_mode embedding)
+  int mcqa_orders = 4;                   ///< cyclic option orders averaged (1 = as given)
+  int mcqa_top_logprobs = 20;            ///< top_logprobs asked for (OpenAI allows <= 20)
+  std::string mcqa_endpoint = "chat";    ///< chat | completions
   std::vector<double> letter_token_ids;  ///< token ids of "A","B",... for logit_bias (empty = none)
-  double logit_bias = 100.0;         ///< bias added to the letter tokens
-  double prob_floor = 0.01;          ///< every option gets at least this before normalising
-  int cloze_logprobs = 500;          ///< top-N first tokens asked for in one request
-  int cloze_max_tokens = 1;          ///< option tokens scored (1 = first token only)
+  double logit_bias = 100.0;             ///< bias added to the letter tokens
+  double prob_floor = 0.01;              ///< every option gets at least this before normalising
+  int cloze_logprobs = 500;              ///< top-N first tokens asked for in one request
+  int cloze_max_tokens = 1;              ///< option tokens scored (1 = first token only)
   std::string cloze_room_template = "In a house, {a_object} is usually found in the";
   std::string cloze_surface_template = "In {a_room}, {a_object} is usually found on the";
   std::string cloze_null_object = "thing";  ///< content-free subject for calibration
@@ -86,15 +87,40 @@ struct LlmConfig {
   // --- toggler (Appendix B) ---
   /// top_logprobs for the toggler: small models put True/False far down the list (OpenAI: <= 20).
   int toggle_top_logprobs = 500;
-  std::string toggle_mode = "list";  ///< llm | list (list: the small model is at chance, docs/llm.md)
+  std::string toggle_mode =
+      "list";  ///< llm | list (list: the small model is at chance, docs/llm.md)
   /// Classes spread through a house (co-location model off for them). Used by toggle_mode
   /// list and as the fallback when the model fails.
-  std::vector<std::string> toggle_spread_classes = {
-      "light_switch", "doorknob", "door_handle", "power_outlet", "smoke_detector",
-      "light_bulb", "lamp", "trash_can", "wastebasket", "tissue_box", "clock",
-      "picture_frame", "cushion", "candle", "plant", "houseplant", "rug", "curtain",
-      "towel", "battery", "remote_control", "charger", "phone", "book", "cup", "mug",
-      "water_bottle", "shoe", "coat_hanger", "mirror"};
+  std::vector<std::string> toggle_spread_classes = {"light_switch",
+                                                    "doorknob",
+                                                    "door_handle",
+                                                    "power_outlet",
+                                                    "smoke_detector",
+                                                    "light_bulb",
+                                                    "lamp",
+                                                    "trash_can",
+                                                    "wastebasket",
+                                                    "tissue_box",
+                                                    "clock",
+                                                    "picture_frame",
+                                                    "cushion",
+                                                    "candle",
+                                                    "plant",
+                                                    "houseplant",
+                                                    "rug",
+                                                    "curtain",
+                                                    "towel",
+                                                    "battery",
+                                                    "remote_control",
+                                                    "charger",
+                                                    "phone",
+                                                    "book",
+                                                    "cup",
+                                                    "mug",
+                                                    "water_bottle",
+                                                    "shoe",
+                                                    "coat_hanger",
+                                                    "mirror"};
 
   // --- LGBU (Appendix C) ---
   /// cloze | mcqa: how the LGBU answer is read (as prior_mode: cloze scores each option's

@@ -25,7 +25,6 @@
 #include "coco/llm/openai.h"
 #include "coco/llm/prior_data.h"
 
-
 namespace coco::llm {
 
 class HttpClient;
@@ -43,9 +42,9 @@ struct Reply {
   std::string model;    ///< model (or "config list"/"fallback") that produced the answer
   std::vector<std::string> options;  ///< echoed options (Prior, Lgbu)
   std::vector<double> distribution;  ///< probabilities in option order, sum 1 (Prior, Lgbu)
-  double value = 0;          ///< Similarity: cosine [-1,1]; Toggle: P(spread through house)
-  std::vector<float> vector;  ///< Embedding
-  std::string text;          ///< Description: the model's three sentences
+  double value = 0;                  ///< Similarity: cosine [-1,1]; Toggle: P(spread through house)
+  std::vector<float> vector;         ///< Embedding
+  std::string text;                  ///< Description: the model's three sentences
   bool ok() const { return status == ReplyStatus::kOk; }
 };
 
@@ -140,12 +139,12 @@ class Gateway {
                          const std::string* prior_object = nullptr);
   Reply PriorMcqa(const std::string& object, const std::vector<std::string>& options);
   Reply PriorEmbedding(const std::string& object, const std::vector<std::string>& options);
-  Reply McqaOverOrders(const std::string& system_prompt,
-                       const std::vector<std::string>& options, int orders,
+  Reply McqaOverOrders(const std::string& system_prompt, const std::vector<std::string>& options,
+                       int orders,
                        const std::function<std::string(const std::vector<std::string>&)>& prompt);
   using ClozeMemo = std::map<std::string, TopLogprobs>;  // prompt -> first-position top list
-  double ClozeOptionLogprob(const std::string& prefix, const std::string& option,
-                            ClozeMemo* memo, Tally* t, std::string* fail, bool* found);
+  double ClozeOptionLogprob(const std::string& prefix, const std::string& option, ClozeMemo* memo,
+                            Tally* t, std::string* fail, bool* found);
   Reply Fallback(Reply r, const std::string& reason);
 
   /// The few-shot lines before a cloze prompt for `room` (empty room: the room prior).

@@ -46,12 +46,12 @@ const char* ToString(HttpStatus s);
 
 struct HttpResponse {
   HttpStatus status = HttpStatus::kTransportError;
-  long code = 0;         ///< HTTP status code of the last attempt (0 if none)
-  std::string body;      ///< body of the last attempt
-  std::string reason;    ///< human-readable failure reason ("" on kOk); never holds the key
-  int attempts = 0;      ///< HTTP attempts made
-  bool transient = false; ///< a transport error worth another attempt (empty reply, reset)
-  double waited_s = 0;   ///< total backoff sleep [s]
+  long code = 0;           ///< HTTP status code of the last attempt (0 if none)
+  std::string body;        ///< body of the last attempt
+  std::string reason;      ///< human-readable failure reason ("" on kOk); never holds the key
+  int attempts = 0;        ///< HTTP attempts made
+  bool transient = false;  ///< a transport error worth another attempt (empty reply, reset)
+  double waited_s = 0;     ///< total backoff sleep [s]
 };
 
 class HttpClient {

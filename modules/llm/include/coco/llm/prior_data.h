@@ -49,14 +49,13 @@ class PriorData {
   /// and the key of a missing, malformed or inconsistent field. A non-empty
   /// `expected_split` / `expected_normalisation` must equal the file's provenance.split /
   /// provenance.normalisation (the config's llm.prior_data_split / _normalisation).
-  static std::shared_ptr<const PriorData> LoadDerived(const std::string& path,
-                                                      const std::string& expected_split = "",
-                                                      const std::string& expected_normalisation = "");
+  static std::shared_ptr<const PriorData> LoadDerived(
+      const std::string& path, const std::string& expected_split = "",
+      const std::string& expected_normalisation = "");
   /// The same from YAML text; `source` names it in messages.
-  static std::shared_ptr<const PriorData> ParseDerived(const std::string& yaml_text,
-                                                       const std::string& source,
-                                                       const std::string& expected_split = "",
-                                                       const std::string& expected_normalisation = "");
+  static std::shared_ptr<const PriorData> ParseDerived(
+      const std::string& yaml_text, const std::string& source,
+      const std::string& expected_split = "", const std::string& expected_normalisation = "");
   /// The derived file's text (doubles as %.17g: they read back exactly). An empty
   /// provenance.normalisation is filled in; a different one than the data's is refused
   /// (std::invalid_argument).
@@ -98,7 +97,8 @@ class PriorData {
 
 /// The prior data the config names: llm.prior_data_file if set (derived, checked against
 /// llm.prior_data_split and llm.prior_data_normalisation; "llm.prior_data_file: cannot read
-/// '<path>'" if absent), else the annotations (llm.prior_data_csv, _splits, _split, _normalisation).
+/// '<path>'" if absent), else the annotations (llm.prior_data_csv, _splits, _split,
+/// _normalisation).
 std::shared_ptr<const PriorData> LoadPriorData(const LlmConfig& cfg);
 
 /// "living room" -> "living_room" (the inverse of Humanize for the data's type names).

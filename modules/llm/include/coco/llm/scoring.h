@@ -37,8 +37,7 @@ double FirstTokenLogprob(const TopLogprobs& top, const std::string& continuation
 
 /// Calibrated cloze distribution: softmax((lp_object - lp_null) / temperature) over options.
 std::vector<double> ClozeDistribution(const std::vector<double>& lp_object,
-                                      const std::vector<double>& lp_null,
-                                      double temperature = 1.0);
+                                      const std::vector<double>& lp_null, double temperature = 1.0);
 
 /// P("True") from the first-position top logprobs: true/false variants (case-insensitive,
 /// "yes"/"no" too) are summed; returns -1 if neither appears.

@@ -39,13 +39,13 @@ class StreamEvaluator {
 
 struct FocusedOptions {
   SearchOptions search;
-  int max_level = 3;          ///< max optimistic depth of a stream instance
-  int max_failures = 2;       ///< empty calls before an instance is exhausted
+  int max_level = 3;     ///< max optimistic depth of a stream instance
+  int max_failures = 2;  ///< empty calls before an instance is exhausted
   /// Retire (exhaust) an instance after this many of its samples were inputs of a stream call
   /// that failed (0: never). Bounds the re-binding of one cheap skeleton to fresh samples.
   int max_fruitless = 0;
   int max_iterations = 50;
-  double cost_slack = 0.0;    ///< accept a real plan within (1 + slack) x the optimistic bound
+  double cost_slack = 0.0;       ///< accept a real plan within (1 + slack) x the optimistic bound
   double deadline_s = kInfCost;  ///< core::MonotonicSeconds() deadline
 };
 

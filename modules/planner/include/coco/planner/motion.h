@@ -14,11 +14,12 @@
 namespace coco::planner {
 
 struct MotionOptions {
-  double radius_m = 0.25;      ///< base radius incl. clearance used for validity [m]
-  double footprint_radius_m = 0.22;  ///< bare base radius, used only if the start violates radius_m [m]
-  double step_m = 0.02;        ///< collision-check spacing along segments [m]
+  double radius_m = 0.25;  ///< base radius incl. clearance used for validity [m]
+  double footprint_radius_m =
+      0.22;              ///< bare base radius, used only if the start violates radius_m [m]
+  double step_m = 0.02;  ///< collision-check spacing along segments [m]
   std::string planner = "rrtconnect";  ///< "rrtconnect" or "prm"
-  double max_time_s = 0.5;     ///< OMPL time per query [s] (also bounded by the deadline)
+  double max_time_s = 0.5;             ///< OMPL time per query [s] (also bounded by the deadline)
   bool simplify = true;
 };
 
@@ -32,13 +33,14 @@ void SeedOmplOnce(uint64_t seed);
 class BaseMotionPlanner {
  public:
   /// `grid` (optional, may be null) offers a shortcut grid path before OMPL is called.
-  BaseMotionPlanner(const CollisionWorld& world, MotionOptions options, GeodesicMap* grid = nullptr);
+  BaseMotionPlanner(const CollisionWorld& world, MotionOptions options,
+                    GeodesicMap* grid = nullptr);
   /// Plans a to b; on success `path` holds waypoints from a to b (yaw of b at the end).
   /// `deadline_s` is a core::MonotonicSeconds() time. OMPL samples with `seed`, and the
   /// shortcutting is deterministic, so the result depends only on (a, b, seed) unless the
   /// time limit cuts the search short.
-  MotionStatus Plan(const core::Pose2& a, const core::Pose2& b, double deadline_s,
-                    uint64_t seed, std::vector<core::Pose2>* path) const;
+  MotionStatus Plan(const core::Pose2& a, const core::Pose2& b, double deadline_s, uint64_t seed,
+                    std::vector<core::Pose2>* path) const;
   int64_t num_ompl_calls() const { return ompl_calls_; }
 
  private:

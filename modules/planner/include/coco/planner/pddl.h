@@ -35,25 +35,25 @@ struct CostTerm {
 };
 
 struct TypedName {
-  std::string name;           ///< "?x" for variables
+  std::string name;  ///< "?x" for variables
   std::string type = "object";
 };
 
 struct ActionSchema {
   std::string name;
   std::vector<TypedName> params;
-  std::vector<Atom> pre;              ///< conjunction; negated atoms are negative preconditions
+  std::vector<Atom> pre;  ///< conjunction; negated atoms are negative preconditions
   std::vector<Atom> add, del;
-  std::vector<CostTerm> cost;         ///< summed; empty = cost 0
+  std::vector<CostTerm> cost;  ///< summed; empty = cost 0
 };
 
 struct Domain {
   std::string name;
-  std::string source;                          ///< file name used in messages
+  std::string source;  ///< file name used in messages
   std::vector<std::string> requirements;
   std::map<std::string, std::string> type_parent;  ///< type -> supertype ("object" is the root)
-  std::map<std::string, int> predicates;       ///< name -> arity
-  std::map<std::string, int> functions;        ///< name -> arity (total-cost has arity 0)
+  std::map<std::string, int> predicates;           ///< name -> arity
+  std::map<std::string, int> functions;            ///< name -> arity (total-cost has arity 0)
   std::vector<TypedName> constants;
   std::vector<ActionSchema> actions;
   /// Whether `type` equals `super` or descends from it.
@@ -86,9 +86,9 @@ struct Problem {
   std::string name;
   std::string domain_name;
   std::vector<TypedName> objects;
-  std::vector<Atom> init;               ///< positive ground atoms
-  std::vector<FunctionValue> functions; ///< (= (f a b) 3)
-  std::vector<Atom> goal;               ///< positive ground atoms (conjunction)
+  std::vector<Atom> init;                ///< positive ground atoms
+  std::vector<FunctionValue> functions;  ///< (= (f a b) 3)
+  std::vector<Atom> goal;                ///< positive ground atoms (conjunction)
   bool minimize_total_cost = false;
 };
 

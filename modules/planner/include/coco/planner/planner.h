@@ -1,8 +1,8 @@
 // The belief-space TAMP planner (SS-Replan style determinised replanning, CoCo-TAMP Sec. II):
 // PDDL domain + streams (config/pddl/), a focused stream solver (focused.h), streams in C++
 // (belief poses, inverse visibility, grasp, simplified HSR inverse kinematics, place poses,
-// OMPL base motion with FCL collisions). DetectCost = c_a / bel(x_r, x_s) (core::DetectCost), MoveCost = 1 + base
-// distance, pick and place cost 0.
+// OMPL base motion with FCL collisions). DetectCost = c_a / bel(x_r, x_s) (core::DetectCost),
+// MoveCost = 1 + base distance, pick and place cost 0.
 //
 // The plan achieves the goal under the most-likely determinisation (the detect succeeds and
 // the object is at the detected belief pose); the executor runs it up to and including the
@@ -38,16 +38,16 @@ using core::PlanStatus;
 
 struct PlanResult {
   PlanStatus status;
-  std::string reason;               ///< why, for anything but kSolved (or an early stop)
+  std::string reason;  ///< why, for anything but kSolved (or an early stop)
   std::vector<core::Action> actions;
   double total_cost = 0.0;
-  double planning_time_s = 0.0;     ///< wall time of Solve [s]
-  int iterations = 0;               ///< focused-solver iterations
+  double planning_time_s = 0.0;  ///< wall time of Solve [s]
+  int iterations = 0;            ///< focused-solver iterations
   int stream_calls = 0;
   int stream_failures = 0;
   int64_t ompl_calls = 0;
-  double search_s = 0.0;            ///< of planning_time_s: in the task search [s]
-  double ground_s = 0.0;            ///< of planning_time_s: grounding the tasks [s]
+  double search_s = 0.0;  ///< of planning_time_s: in the task search [s]
+  double ground_s = 0.0;  ///< of planning_time_s: grounding the tasks [s]
 };
 
 class Planner {

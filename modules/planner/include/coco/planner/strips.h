@@ -44,10 +44,10 @@ using CostFunction =
     std::function<double(const std::string& function, const std::vector<int>& args)>;
 
 struct GroundAction {
-  int schema = -1;             ///< index into Domain::actions
-  std::vector<int> args;       ///< object ids, one per schema parameter
-  std::vector<int> pre, neg;   ///< fluent fact ids (static ones are checked while grounding)
-  std::vector<int> add, del;   ///< fluent fact ids
+  int schema = -1;            ///< index into Domain::actions
+  std::vector<int> args;      ///< object ids, one per schema parameter
+  std::vector<int> pre, neg;  ///< fluent fact ids (static ones are checked while grounding)
+  std::vector<int> add, del;  ///< fluent fact ids
   double cost = 0.0;
 };
 
@@ -56,8 +56,8 @@ struct GroundTask {
   std::vector<std::vector<int>> facts;  ///< fact id -> [predicate index, arg ids...]
   std::vector<std::string> predicates;  ///< predicate index -> name
   std::vector<GroundAction> actions;
-  std::vector<int> init;   ///< true fluent facts
-  std::vector<int> goal;   ///< fluent facts that must hold
+  std::vector<int> init;          ///< true fluent facts
+  std::vector<int> goal;          ///< fluent facts that must hold
   bool goal_unreachable = false;  ///< a static goal fact is false (or a goal is never added)
   int num_facts() const { return static_cast<int>(facts.size()); }
   std::string FactName(int f, const ObjectTable& objects) const;
@@ -75,7 +75,7 @@ const char* ToString(Heuristic h);
 
 struct SearchOptions {
   Heuristic heuristic = Heuristic::kHff;
-  double weight = 1.0;        ///< f = g + weight * h; weight < 0 means greedy best-first (f = h)
+  double weight = 1.0;           ///< f = g + weight * h; weight < 0 means greedy best-first (f = h)
   double deadline_s = kInfCost;  ///< core::MonotonicSeconds() deadline
   int64_t max_expansions = 1000000;
   /// Deferred heuristic evaluation: a successor is queued with its parent's h minus the edge

@@ -27,14 +27,14 @@ constexpr double kExportCostScale = 1000.0;
 int64_t ExportCost(double cost);
 
 struct TaskExport {
-  std::string domain;              ///< PDDL domain (:action-costs, function-valued costs)
-  std::string problem;             ///< PDDL problem (integer cost values, :metric)
-  std::vector<std::string> plan;   ///< the given plan, one "(action arg ...)" per step
-  int64_t plan_cost = 0;           ///< sum of ExportCost of its steps' costs
-  int num_objects = 0;             ///< real objects written
-  int num_facts = 0;               ///< initial facts written (without cost values)
-  int num_cost_values = 0;         ///< (= (f args) n) written
-  int num_actions = 0;             ///< reachable ground actions (relaxed), what they price
+  std::string domain;             ///< PDDL domain (:action-costs, function-valued costs)
+  std::string problem;            ///< PDDL problem (integer cost values, :metric)
+  std::vector<std::string> plan;  ///< the given plan, one "(action arg ...)" per step
+  int64_t plan_cost = 0;          ///< sum of ExportCost of its steps' costs
+  int num_objects = 0;            ///< real objects written
+  int num_facts = 0;              ///< initial facts written (without cost values)
+  int num_cost_values = 0;        ///< (= (f args) n) written
+  int num_actions = 0;            ///< reachable ground actions (relaxed), what they price
 };
 
 /// Writes a task over the objects that `facts`, `goal` and `plan` name. `objects`: the
@@ -56,8 +56,8 @@ std::string WritePlan(const std::vector<std::string>& steps, int64_t cost);
 
 struct PlanCheck {
   bool valid = false;
-  std::string reason;   ///< why not, naming the step ("step 3 (pick ...): ...")
-  double cost = 0.0;    ///< sum of the steps' costs (exported tasks: integer units)
+  std::string reason;  ///< why not, naming the step ("step 3 (pick ...): ...")
+  double cost = 0.0;   ///< sum of the steps' costs (exported tasks: integer units)
   int steps = 0;
 };
 

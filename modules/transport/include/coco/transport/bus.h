@@ -31,11 +31,11 @@ class InvalidMessage : public std::runtime_error {
 };
 
 struct BusStats {
-  int64_t received = 0;      ///< messages decoded and handled
-  int64_t decode_errors = 0; ///< undecodable (truncated, wrong type/fingerprint)
-  int64_t invalid = 0;       ///< decoded but rejected by the handler
+  int64_t received = 0;       ///< messages decoded and handled
+  int64_t decode_errors = 0;  ///< undecodable (truncated, wrong type/fingerprint)
+  int64_t invalid = 0;        ///< decoded but rejected by the handler
   int64_t published = 0;
-  std::string last_error;    ///< text of the most recent error, with channel
+  std::string last_error;  ///< text of the most recent error, with channel
 };
 
 class Bus {
@@ -90,8 +90,7 @@ class Bus {
       if (decoded < 0) {
         ++stats_.decode_errors;
         NoteError(channel, "cannot decode " + std::to_string(size) + " bytes as " +
-                               std::string(Msg::getTypeName()) +
-                               " (truncated or wrong type)");
+                               std::string(Msg::getTypeName()) + " (truncated or wrong type)");
         return;
       }
       handler(msg);

@@ -42,8 +42,8 @@ coco_lcm::action_status_t EncodeActionStatus(const core::ActionResult& r, int64_
                                              core::ActionKind kind, int64_t utime);
 core::ActionResult DecodeActionStatus(const coco_lcm::action_status_t& msg);
 
-coco_lcm::observation_t EncodeObservation(const core::Observation& o,
-                                          const core::CameraConfig& cam, int64_t utime);
+coco_lcm::observation_t EncodeObservation(const core::Observation& o, const core::CameraConfig& cam,
+                                          int64_t utime);
 core::Observation DecodeObservation(const coco_lcm::observation_t& msg);
 
 /// `known` gives the room/surface names and order; `max_particles_per_surface` truncates the

@@ -44,8 +44,8 @@ Intrinsics IntrinsicsFromCameraInfo(const sensor_msgs::CameraInfo& info);
 
 /// One registered depth image with its intrinsics, ready to sample.
 struct DepthFrame {
-  ros::Time stamp;        ///< capture time (the image's header.stamp)
-  std::string frame_id;   ///< the camera optical frame of the image
+  ros::Time stamp;       ///< capture time (the image's header.stamp)
+  std::string frame_id;  ///< the camera optical frame of the image
   Intrinsics k;
   cv_bridge::CvImageConstPtr image;  ///< CV_16UC1 [mm] or CV_32FC1 [m]; shares the message
 };
@@ -77,8 +77,8 @@ PixelBox CentralRegion(const PixelBox& b, double fraction);
 
 struct DepthSample {
   double depth_m = std::numeric_limits<double>::quiet_NaN();  ///< median; NaN if no valid pixel
-  int64_t valid = 0;  ///< pixels with a valid reading
-  int64_t total = 0;  ///< pixels in the region
+  int64_t valid = 0;                                          ///< pixels with a valid reading
+  int64_t total = 0;                                          ///< pixels in the region
 };
 /// Median of the valid depths in `region` (inside the image) of a CV_16UC1 [mm] or CV_32FC1 [m]
 /// image, in metres. Valid: finite, not 0, within [min_m, max_m]. An even count gives the mean
@@ -194,12 +194,12 @@ class LogThrottle {
 
 /// Totals since the node started, printed every boxes.stats_period_s.
 struct BoxesStats {
-  uint64_t depth_frames = 0;      ///< depth + camera_info pairs accepted
-  uint64_t box_sets = 0;          ///< BoundingBoxes messages received
-  uint64_t arrays = 0;            ///< DetectionArrays published (also the empty ones)
-  uint64_t detections = 0;        ///< detections in them
-  uint64_t empty_from_count = 0;  ///< empty arrays published for an ObjectCount of 0
-  std::map<std::string, uint64_t> dropped;          ///< reason -> boxes, frames or box sets
+  uint64_t depth_frames = 0;                ///< depth + camera_info pairs accepted
+  uint64_t box_sets = 0;                    ///< BoundingBoxes messages received
+  uint64_t arrays = 0;                      ///< DetectionArrays published (also the empty ones)
+  uint64_t detections = 0;                  ///< detections in them
+  uint64_t empty_from_count = 0;            ///< empty arrays published for an ObjectCount of 0
+  std::map<std::string, uint64_t> dropped;  ///< reason -> boxes, frames or box sets
   std::map<std::string, uint64_t> unknown_classes;  ///< detector class -> boxes dropped
   void Count(const std::vector<BoxResult>& results);
   /// "12 depth frames, 10 box sets -> 10 arrays (9 detections, 2 empty from ObjectCount);

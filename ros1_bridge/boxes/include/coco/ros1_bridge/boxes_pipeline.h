@@ -23,7 +23,8 @@ class BoxesPipeline {
   using Arrays = std::vector<coco_ros_msgs::DetectionArray>;
   /// map <- camera optical frame `frame_id` at `stamp`; throws (any std::exception, e.g.
   /// tf2::TransformException) if unknown. The boxes of that frame are then dropped ("no_tf").
-  using LookupFn = std::function<Eigen::Isometry3d(const std::string& frame_id, const ros::Time& stamp)>;
+  using LookupFn =
+      std::function<Eigen::Isometry3d(const std::string& frame_id, const ros::Time& stamp)>;
 
   BoxesPipeline(HsrConfig cfg, LookupFn lookup);
 

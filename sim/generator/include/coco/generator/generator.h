@@ -29,10 +29,10 @@ namespace coco::generator {
 // coco_prior_eval; the generator's callers keep naming it coco::generator::PlacementModel.
 using housekeep::IncorrectOrder;
 using housekeep::Normalisation;
+using housekeep::ObjectSplits;
 using housekeep::ParseIncorrectOrder;
 using housekeep::ParseNormalisation;
 using housekeep::PlacementEntry;
-using housekeep::ObjectSplits;
 using housekeep::PlacementModel;
 
 /// Plausible box size of a receptacle type [m] (length along the wall, depth, height).
@@ -49,9 +49,9 @@ struct GeneratorConfig {
   /// absolute | room_minmax | positive | share (coco_housekeep; docs/simulator.md: positive
   /// is the reading under which sampled placements are common sense).
   std::string normalisation = "positive";
-  std::string incorrect_rank1 = "least_likely"; ///< CSV incorrect rank 1: least_likely (paper)
-  std::string mode = "paper";        ///< paper | per_object (see the file comment)
-  int objects_per_surface = 3;       ///< paper mode: distinct classes drawn per surface
+  std::string incorrect_rank1 = "least_likely";  ///< CSV incorrect rank 1: least_likely (paper)
+  std::string mode = "paper";                    ///< paper | per_object (see the file comment)
+  int objects_per_surface = 3;                   ///< paper mode: distinct classes drawn per surface
   /// paper mode: the task object is drawn from this split's objects (train | val | test |
   /// all), so priors fitted on train objects are judged on unseen ones.
   std::string target_split = "test";
@@ -59,25 +59,27 @@ struct GeneratorConfig {
   /// test). coco_fit_colocation fits on households of train objects only.
   std::string object_split = "all";
   /// per_object mode: the classes placed in every household, one instance each.
-  std::vector<std::string> object_classes = {"apple",   "banana", "orange",     "lemon",
-                                             "peach",   "mug",    "bowl",       "book",
-                                             "cracker_box", "flat_screwdriver", "hammer",
-                                             "toothbrush_holder"};
+  std::vector<std::string> object_classes = {"apple",       "banana",
+                                             "orange",      "lemon",
+                                             "peach",       "mug",
+                                             "bowl",        "book",
+                                             "cracker_box", "flat_screwdriver",
+                                             "hammer",      "toothbrush_holder"};
   /// Task object class. "" = drawn (paper: uniformly among the placed target-split classes
   /// that occur once; per_object: from object_classes). Paper mode with a class: households
   /// are re-drawn until that class occurs exactly once.
   std::string target;
-  int obstacles_per_surface = 1;     ///< thin occluders on each surface top
-  double obstacle_height_m = 0.25;   ///< occluder height above the surface top [m]
-  double obstacle_thickness_m = 0.04;///< occluder depth [m]
-  double obstacle_length_frac = 0.5; ///< occluder length as a fraction of the surface edge
-  double room_size_m = 5.0;          ///< square room side [m]
-  int grid_columns = 2;              ///< rooms per grid row
-  double doorway_m = 1.0;            ///< doorway width between neighbouring rooms [m]
-  double wall_thickness_m = 0.1;     ///< [m]
-  double wall_height_m = 2.0;        ///< [m]
-  double wall_gap_m = 0.1;           ///< gap between a surface's back and its wall [m]
-  double object_size_m = 0.08;       ///< object cube side [m]
+  int obstacles_per_surface = 1;       ///< thin occluders on each surface top
+  double obstacle_height_m = 0.25;     ///< occluder height above the surface top [m]
+  double obstacle_thickness_m = 0.04;  ///< occluder depth [m]
+  double obstacle_length_frac = 0.5;   ///< occluder length as a fraction of the surface edge
+  double room_size_m = 5.0;            ///< square room side [m]
+  int grid_columns = 2;                ///< rooms per grid row
+  double doorway_m = 1.0;              ///< doorway width between neighbouring rooms [m]
+  double wall_thickness_m = 0.1;       ///< [m]
+  double wall_height_m = 2.0;          ///< [m]
+  double wall_gap_m = 0.1;             ///< gap between a surface's back and its wall [m]
+  double object_size_m = 0.08;         ///< object cube side [m]
   /// Objects lie within this distance of the surface's front edge (the one facing the room
   /// centre; the back is against a wall), where a person would put them and the robot can
   /// reach them: the arm reaches 0.9 m from a base centre at least 0.25 m off the edge
@@ -131,8 +133,7 @@ void PlaceOnSurface(const std::string& name, const std::string& cls, int si,
 
 /// per_object mode: the surface-sampling distribution Generate() uses for an object in
 /// household h (placement distribution, or uniform if adversarial). Sums to 1 (or all 0).
-std::vector<double> ObjectSurfaceDistribution(const PlacementModel& model,
-                                              const core::Household& h,
+std::vector<double> ObjectSurfaceDistribution(const PlacementModel& model, const core::Household& h,
                                               const std::string& object, bool adversarial);
 
 /// paper mode: the class distribution Generate() draws a surface's objects from,

@@ -31,8 +31,8 @@ double FootprintDistance(const core::Box& b, const Eigen::Vector2d& p);
 double MoveBaseDuration(const TimeModel& t, double start_yaw, const std::vector<core::Pose2>& path);
 /// move_head: max(|d pan| / head speed, |d tilt| / head speed, |d height| / lift speed): the
 /// head joints and the torso lift move simultaneously.
-double MoveHeadDuration(const TimeModel& t, const core::RobotState& from, double pan1,
-                        double tilt1, double height1_m);
+double MoveHeadDuration(const TimeModel& t, const core::RobotState& from, double pan1, double tilt1,
+                        double height1_m);
 
 /// The result of one action, with its observation for detect.
 struct ExecutedAction {

@@ -13,8 +13,8 @@
 #include "coco/core/camera.h"
 #include "coco/core/episode.h"
 #include "coco/core/household.h"
-#include "coco/estimator/config.h"
 #include "coco/core/llm_query.h"
+#include "coco/estimator/config.h"
 #include "coco/executor/episode.h"
 #include "coco/llm/config.h"
 #include "coco/planner/planner.h"
@@ -64,9 +64,9 @@ AnswerFn GatewayAnswers(llm::Gateway* gateway);
 struct InProcessOptions {
   std::string method = "mcqa_comodel";
   std::string episode_id = "in-process";
-  std::string target;       ///< "" = the household's task
-  std::string goal_surface; ///< "" = the household's task
-  int replan_limit = 0;     ///< <= 0: executor config
+  std::string target;        ///< "" = the household's task
+  std::string goal_surface;  ///< "" = the household's task
+  int replan_limit = 0;      ///< <= 0: executor config
   /// For the oracle / human_prior methods: priors over rooms and surfaces (household order)
   /// given by the caller instead of the LLM.
   std::vector<double> given_room_prior, given_surface_prior;
