@@ -16,8 +16,6 @@ namespace coco::estimator {
 
 namespace {
 
-constexpr const char* kMemoryFormat = "coco_household_memory";
-constexpr int kMemoryVersion = 1;
 /// The robot put the object there itself: the chance it is elsewhere right after (spread by
 /// the prior).
 constexpr double kPlacedElsewhere = 1e-6;

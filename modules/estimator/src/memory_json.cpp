@@ -12,6 +12,9 @@
 namespace coco::estimator {
 namespace {
 
+constexpr const char* kMemoryFormat = "coco_household_memory";
+constexpr int kMemoryVersion = 1;
+
 std::string At(const std::string& path, const char* key) { return path + "." + key; }
 
 const nlohmann::json& Field(const nlohmann::json& j, const char* key, const std::string& path) {
