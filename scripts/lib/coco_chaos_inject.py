@@ -10,22 +10,13 @@ import threading
 import time
 
 from coco_chaos_common import NET_KEYS, STATE_FILES, log
+from coco_soak_proc import pgroup_stat_lines
 from coco_chaos_state import _cbor_item, check_estimator_snapshot, check_executor_state, leftover_tmp
 
 
 def _pgroup_members(pgid):
-    out = []
-    for d in os.listdir("/proc"):
-        if not d.isdigit():
-            continue
-        try:
-            with open("/proc/%s/stat" % d) as f:
-                st = f.read()
-            if int(st[st.rfind(")") + 2:].split()[2]) == pgid:
-                out.append((int(d), st[st.find("(") + 1:st.rfind(")")]))
-        except (OSError, ValueError, IndexError):
-            continue
-    return sorted(out)
+    """(pid, command name) of every live process in process group `pgid`, by pid."""
+    return sorted((pid, st[st.find("(") + 1:st.rfind(")")]) for pid, st in pgroup_stat_lines(pgid))
 
 
 class Chaos:

@@ -5,29 +5,39 @@ import os
 CLK_TCK = os.sysconf("SC_CLK_TCK")
 
 
-def proc_group_stats(pgid):
-    """RSS [kB], fds, threads, CPU [s] summed over the process group (the model servers are
-    a shell and its children)."""
-    rss = fds = threads = 0
-    cpu = 0.0
-    pids = []
+def pgroup_stat_lines(pgid):
+    """(pid, the text of /proc/PID/stat) of every live process in process group `pgid`."""
+    out = []
     for d in os.listdir("/proc"):
         if not d.isdigit():
             continue
         try:
             with open("/proc/%s/stat" % d) as f:
                 st = f.read()
+            if int(st[st.rfind(")") + 2:].split()[2]) == pgid:  # field 5: pgrp
+                out.append((int(d), st))
+        except (OSError, ValueError, IndexError):
+            continue
+    return out
+
+
+def proc_group_stats(pgid):
+    """RSS [kB], fds, threads, CPU [s] summed over the process group (the model servers are
+    a shell and its children)."""
+    rss = fds = threads = 0
+    cpu = 0.0
+    pids = []
+    for pid, st in pgroup_stat_lines(pgid):
+        try:
             fields = st[st.rfind(")") + 2:].split()
-            if int(fields[2]) != pgid:  # field 5: pgrp
-                continue
             cpu += (int(fields[11]) + int(fields[12])) / CLK_TCK
             threads += int(fields[17])
-            with open("/proc/%s/status" % d) as f:
+            with open("/proc/%s/status" % pid) as f:
                 for line in f:
                     if line.startswith("VmRSS:"):
                         rss += int(line.split()[1])
-            fds += len(os.listdir("/proc/%s/fd" % d))
-            pids.append(int(d))
+            fds += len(os.listdir("/proc/%s/fd" % pid))
+            pids.append(pid)
         except (FileNotFoundError, ProcessLookupError, PermissionError, IndexError, ValueError):
             continue
     return {"rss_kb": rss, "fds": fds, "threads": threads, "cpu_s": cpu, "pids": len(pids)}
