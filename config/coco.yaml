@@ -223,6 +223,8 @@ detect_cost:                    # DetectCost = min(max, c_a / bel) (Sec. II): pl
                                 # the paper's order of looks (docs/planner.md)
   max: 1000.0                   # the clip (a belief of 0 costs this)
   radius_m: 0.35                # bel(x_p): particle mass within this of the aimed pose [m]
+  view_share: true              # planner: bel(x_r, x_s, x_p0) = bel(x_r, x_s) x the share of the
+                                # surface's belief the view sees (false: 1 / bel(x_r, x_s))
 
 prior:                          # how a model's answer becomes the initial belief (docs/priors.md)
   source: calibrated            # model (the paper's: the answer as it is) | base_rate |

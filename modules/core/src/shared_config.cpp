@@ -6,6 +6,7 @@ void DetectCostConfig::Read(ConfigReader& r) {
   r.Get("c_a", &c_a, Range::Positive());
   r.Get("max", &max, Range::Positive());
   r.Get("radius_m", &radius_m, Range::Positive());
+  r.Get("view_share", &view_share);
 }
 
 void PriorConfig::Read(ConfigReader& r) {

@@ -23,7 +23,8 @@ struct Payload {
   double slack = 0.0;
   int q1 = -1, q2 = -1;                                             ///< trajectory end confs
   enum Role { kNoRole, kStart, kView, kGraspConf } role = kNoRole;  ///< confs
-  int pose = -1;  ///< view / grasp confs: the pose object they were made for
+  int pose = -1;        ///< view / grasp confs: the pose object they were made for
+  double share = -1.0;  ///< view confs: share of the surface belief the view sees (-1 unknown)
 };
 
 }  // namespace coco::planner

@@ -25,6 +25,9 @@ StreamKind KindOf(const std::string& name) {
 
 namespace {
 double HalfDiagonal(const core::Box& b) { return std::hypot(b.half.x(), b.half.y()); }
+// A view that sees almost none of the surface's belief still costs a finite c_a / (bel x
+// 1e-3) before the clip, so the planner can rank two such views.
+constexpr double kMinViewShare = 1e-3;
 }  // namespace
 
 void FetchStreams::OnOptimistic(const StreamDecl& s, const std::vector<int>& in,
@@ -114,7 +117,8 @@ bool FetchStreams::Evaluate(const StreamDecl& s, const std::vector<int>& in, int
       const Payload pb = At(in[1]);
       core::Pose2 base;
       Payload head;
-      if (!InverseVisibility(pb, &rng, &base, &head)) return false;
+      double share = -1.0;
+      if (!InverseVisibility(pb, &rng, &base, &head, &share)) return false;
       for (int k = 0; k < 2; ++k) {
         Payload& hq = At(add(k == 0 ? "hq" : "ht"));
         hq.kind = Payload::kHead;
@@ -126,6 +130,7 @@ bool FetchStreams::Evaluate(const StreamDecl& s, const std::vector<int>& in, int
       SetConf(q, base);
       At(q).role = Payload::kView;
       At(q).pose = in[1];
+      At(q).share = share;
       return true;
     }
     case StreamKind::kGrasp: {
@@ -182,7 +187,14 @@ bool FetchStreams::Relevant(const StreamDecl& s, const std::vector<int>& in) {
 
 double FetchStreams::Cost(const std::string& fn, const std::vector<int>& args) {
   if (fn == "detectcost") {
-    const double bel = belief_ ? belief_->SurfaceJoint(h_, At(args[1]).index) : 0.0;
+    // bel(x_r, x_s, x_p0): the surface's belief times the share of it the view sees
+    // (detect_cost.view_share; the share InverseVisibility chose the view by). An
+    // optimistic view has no share yet (-1) and keeps c_a / bel(x_r, x_s), a lower bound.
+    double bel = belief_ ? belief_->SurfaceJoint(h_, At(args[1]).index) : 0.0;
+    if (cfg_.detect_cost.view_share && args.size() > 4) {
+      const double share = At(args[4]).share;
+      if (share >= 0.0) bel *= std::max(share, kMinViewShare);
+    }
     return core::DetectCost(bel, cfg_.detect_cost.c_a, cfg_.detect_cost.max);
   }
   if (fn == "movecost") {
@@ -268,7 +280,7 @@ double FetchStreams::Coverage(const core::CameraPose& cp,
 // view covers the largest share of the surface's belief, the lowest unless a higher one
 // gains view_height_min_gain (a 1.3 m shelf top is invisible from a 1.0 m head).
 bool FetchStreams::InverseVisibility(const Payload& pb, core::Rng* rng, core::Pose2* base,
-                                     Payload* head) {
+                                     Payload* head, double* share_out) {
   std::uniform_real_distribution<double> ur(cfg_.vis_min_dist_m, cfg_.vis_max_dist_m);
   std::uniform_real_distribution<double> ua(-core::kPi, core::kPi);
   const int surface_room = h_.RoomOfSurface(pb.index);
@@ -333,6 +345,7 @@ bool FetchStreams::InverseVisibility(const Payload& pb, core::Rng* rng, core::Po
       best = &c;
   *base = best->base;
   *head = best->head;
+  if (share_out) *share_out = probes ? best->share : -1.0;
   return true;
 }
 

@@ -95,7 +95,8 @@ class FetchStreams : public StreamEvaluator {
   // (pan, tilt, camera height) that sees it. The height is chosen per base pose: the one whose
   // view covers the largest share of the surface's belief, the lowest unless a higher one
   // gains view_height_min_gain (a 1.3 m shelf top is invisible from a 1.0 m head).
-  bool InverseVisibility(const Payload& pb, core::Rng* rng, core::Pose2* base, Payload* head);
+  bool InverseVisibility(const Payload& pb, core::Rng* rng, core::Pose2* base, Payload* head,
+                         double* share = nullptr);
   // The arm reaches over furniture and clutter but not through a wall: true iff the
   // straight reach from the base centre to the point crosses a wall footprint (2 cm steps).
   bool ArmCrossesWall(const Eigen::Vector2d& from, const Eigen::Vector2d& to) const;

@@ -32,7 +32,7 @@ TEST(Pddl, ParsesTheRepositoryDomainAndStreams) {
   ASSERT_EQ(detect.cost.size(), 1u);
   EXPECT_FALSE(detect.cost[0].is_number);
   EXPECT_EQ(detect.cost[0].function, "detectcost");
-  EXPECT_EQ(detect.cost[0].args, (std::vector<std::string>{"?o", "?s", "?r", "?pb"}));
+  EXPECT_EQ(detect.cost[0].args, (std::vector<std::string>{"?o", "?s", "?r", "?pb", "?bq"}));
   int negated = 0;
   for (const auto& a : detect.pre) negated += a.negated;
   EXPECT_EQ(negated, 1);

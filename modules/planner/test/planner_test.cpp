@@ -147,6 +147,45 @@ TEST_F(ApartmentTest, DetectCarriesTheBeliefItWasChargedFor) {
   ASSERT_NE(FirstDetect(p), nullptr);
 }
 
+TEST_F(ApartmentTest, DetectCostDividesByTheShareOfTheBeliefTheViewSees) {
+  // bel(living, coffee table) = 0.9 x 1. Of the coffee table's 16 particles, 8 on its top
+  // carry 0.8 of the weight and 8 50 m under the floor 0.2: no camera on the ring around
+  // the table sees those, so a view's share is at most 0.8 and DetectCost (c_a = 1) is at
+  // least 1 / (0.9 x 0.8) = 1.39, against 1 / 0.9 = 1.11 without the share. The share is
+  // recomputed here from the plan's base pose and head (frustum only: no Bullet model).
+  auto b = Belief(h, {0.9, 0.1}, {1.0, 0.0, 1.0});
+  for (int i = 0; i < 16; ++i) {
+    core::Particle& pt = b.particles[0][i];
+    pt.weight = i < 8 ? 0.1 : 0.025;
+    if (i >= 8) pt.position.z() = -50.0;
+  }
+  const TestRequest req = Request(h, b);
+  for (const bool view_share : {true, false}) {
+    PlannerConfig c = Config();
+    c.detect_cost.view_share = view_share;
+    Planner ps(h, c, cam, robot, nullptr);
+    const PlanResult p = SolveReq(ps, req);
+    ASSERT_EQ(p.status, PlanStatus::kSolved) << p.reason;
+    const core::Action* d = FirstDetect(p);
+    ASSERT_NE(d, nullptr);
+    ASSERT_EQ(d->surface, "coffee_table");
+    EXPECT_DOUBLE_EQ(d->belief, 0.9);  // the report stays bel(x_r, x_s)
+    const core::CameraPose cp =
+        core::CameraFromRobot(cam, BaseAt(req, p, d), d->head_pan, d->head_tilt, d->head_height_m);
+    double seen = 0.0;
+    for (const auto& pt : b.particles[0])
+      if (core::InFrustum(cam, cp, pt.position)) seen += pt.weight;
+    if (!view_share) {
+      EXPECT_DOUBLE_EQ(d->cost, 1.0 / 0.9);
+      continue;
+    }
+    EXPECT_GT(seen, 0.0);
+    EXPECT_LE(seen, 0.8 + 1e-12);
+    EXPECT_NEAR(d->cost, 1.0 / (0.9 * seen), 1e-9) << "share " << seen;
+    EXPECT_GE(d->cost, 1.0 / (0.9 * 0.8) - 1e-9);
+  }
+}
+
 TEST_F(ApartmentTest, UniformBeliefFromTheKitchenStillLooksAtTheGoalSurface) {
   // All surfaces 1/3 (DetectCost 3), robot at the far side of the kitchen table
   // (8.4, 2.0, pi). Looking at the table first costs at least 3 + 1 (move) + 1 (to the pick

@@ -24,7 +24,7 @@
     (Holding ?o ?g)
     (At ?o ?s))
   (:functions
-    (DetectCost ?o ?s ?r ?pb)   ; 1 / bel(x_r, x_s), clipped
+    (DetectCost ?o ?s ?r ?pb ?bq) ; c_a / (bel(x_r, x_s) x view share), clipped
     (MoveCost ?t))              ; 1 + length of ?t [m]
 
   (:action move_base
@@ -40,7 +40,7 @@
                        (Vis ?o ?pb ?bq ?hq ?ht) (not (Found ?o)))
     :effect (and (Supported ?o ?pb ?s) (AtPoseB ?o ?pb) (Found ?o)
                  (At ?o ?s)  ; seen on the goal surface = task done
-                 (increase (total-cost) (DetectCost ?o ?s ?r ?pb))))
+                 (increase (total-cost) (DetectCost ?o ?s ?r ?pb ?bq))))
 
   (:action pick
     :parameters (?o ?p ?s ?g ?q)

@@ -18,6 +18,9 @@ struct DetectCostConfig {
   double c_a = 8.0;
   double max = 1000.0;     ///< the clip: DetectCost = min(max, c_a / bel); bel 0 gives it
   double radius_m = 0.35;  ///< bel(x_p): the particle mass within this of the aimed pose [m]
+  /// The planner's bel(x_r, x_s, x_p0) includes the share of the surface's belief the chosen
+  /// view sees (DetectCost = c_a / (bel(x_r, x_s) x share)); false: c_a / bel(x_r, x_s).
+  bool view_share = true;
   void Read(ConfigReader& r);
 };
 
