@@ -28,6 +28,8 @@ Block kinds:
   file SET NAME            a committed text file as it is (e.g. a tool's table on stdout)
   paper_table LABEL        a table of the paper (../shared/paper/coco-tamp.tex, by its \label)
   paper_apartment          the paper's real-world times (Sec. IV-B), one row per method
+  c_a SET                  per detect cost scale c_a (SET/ca<N>/, bench/sweep/c_a_apartment.sh)
+                           each method's replans, detects and time on the apartment
 Value kinds:
   summary SETS layout= method= col= [pct=D | digits=D]   a cell of summary.csv
   living SETS layout= method= memory= tasks= col= [pct=D | digits=D]   a cell of living.csv
@@ -56,7 +58,7 @@ import yaml
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 DATA = os.path.join(ROOT, "docs", "data")
 DOCS = ["docs/results.md", "docs/priors.md", "docs/reliability.md", "docs/evaluation.md",
-        "docs/estimator.md", "docs/llm.md"]
+        "docs/estimator.md", "docs/llm.md", "docs/planner.md"]
 BLOCK = re.compile(r"(<!-- gen:(?P<spec>.*?) -->\n)(?P<body>.*?)(<!-- /gen -->)", re.S)
 VALUE = re.compile(r"(<!-- val:(?P<spec>.*?) -->)(?P<body>.*?)(<!-- /val -->)", re.S)
 
@@ -192,6 +194,8 @@ def gen_block(data, spec):
         return paper_table(pos[0])
     if kind == "paper_apartment":
         return paper_apartment()
+    if kind == "c_a":
+        return c_a_table(data, pos[0])
     raise DocError(f"unknown block kind '{kind}'")
 
 
@@ -212,6 +216,32 @@ def gen_value(data, spec):
         rows = data.rows(pos[0])
         return str(len(pick(rows, kw, ["method", "success", "layout", "memory", "task_index"])))
     raise DocError(f"unknown value kind '{kind}'")
+
+
+C_A_METHODS = [("baseline", "Baseline"), ("comodel", "Co-Model"), ("mcqa", "MCQA"),
+               ("mcqa_comodel", "MCQA with Co-Model")]
+
+
+def c_a_table(data, name):
+    """One row per c_a (SET/ca<N>/episodes.csv.gz): replans, detects, time per method."""
+    base = data.path(name)
+    values = sorted(int(d[2:]) for d in os.listdir(base) if re.fullmatch(r"ca\d+", d))
+    if not values:
+        raise DocError(f"no ca<N>/ folder in docs/data/{name}")
+    out = ["| c_a | " + " | ".join(label for _, label in C_A_METHODS) + " |",
+           "|---|" + "---|" * len(C_A_METHODS)]
+    for v in values:
+        rows = data.rows(f"{name}/ca{v}")
+        cells = []
+        for m, _ in C_A_METHODS:
+            hit = [r for r in rows if r["method"] == m]
+            if len(hit) != 1:
+                raise DocError(f"docs/data/{name}/ca{v}: {len(hit)} rows of {m}")
+            r = hit[0]
+            t = float(r["planning_s"]) + float(r["execution_s"])
+            cells.append(f"{r['replans']} ({r['detects']} detects, {t:.0f} s)")
+        out.append(f"| {v} | " + " | ".join(cells) + " |")
+    return "\n".join(out) + "\n"
 
 
 PAPER = os.path.join(ROOT, "..", "shared", "paper", "coco-tamp.tex")
