@@ -85,6 +85,8 @@ estimator:
   method: mcqa_comodel          # baseline | comodel | lgbu | mcqa | mcqa_comodel | mcqa_lgbu | oracle | human_prior
   p_fn: 0.01                    # detector false-negative rate (Sec. III-B)
   p_fp: 0.01                    # detector false-positive rate
+  room_visibility: belief_weighted  # v_r of eq. 3: mean (n_{s,0} = N on every surface, the paper's
+                                # formula as written) | belief_weighted (sum bel(s|r) v_s)
   similarity_transform: affine_clamp   # identity | affine_clamp: clamp(a (sim - b), -c, c) |
                                 # calibrated: the fitted map below (docs/estimator.md)
   colocation_map: config/colocation/housekeep_name.yaml  # calibrated: raw sim -> sim' (fitted)

@@ -7,7 +7,7 @@
 #   bench/sweep/rerun.sh [--only NAME[,NAME...]] [OUT]       # default OUT build/artifacts/sweep
 #   scripts/docs/collect_data.sh OUT                         # then: the data into docs/data/
 #
-# Steps (names): main gemma_raw standin_q1 standin_q1_raw standin_q05 standin_q05_raw
+# Steps (names): main main_paper_literal gemma_raw standin_q1 standin_q1_raw standin_q05 standin_q05_raw
 # lgbu_gemma adversarial5 adversarial50 adversarial50_standin apartment living_p01
 # living_p01_adversarial living_p1 living_p0. 6 layouts x 50 test households (seed 1) unless
 # a step says otherwise; the stand-in rows are references (docs/llm.md).
@@ -49,6 +49,9 @@ step() {  # step NAME coco_bench-args...
 FIFTY=(--problems 50 --seed 1)
 SIX="baseline,comodel,mcqa,mcqa_comodel,lgbu,mcqa_lgbu"
 step main "${P[@]}" "${FIFTY[@]}" --methods baseline,comodel,mcqa,mcqa_comodel,oracle,human_prior,human_comodel,human_answers
+# The paper's eq. 3 and DetectCost as they read (config/paper_literal.yaml), the methods of
+# Table II: what the two exact readings (the defaults) change.
+step main_paper_literal "${P[@]}" "${FIFTY[@]}" --config config/coco.yaml --config config/paper_literal.yaml --methods baseline,comodel,mcqa,mcqa_comodel,oracle,human_prior --variant paper_literal
 step gemma_raw "${P[@]}" "${FIFTY[@]}" --prior-source model --methods mcqa,mcqa_comodel --variant gemma_raw
 step standin_q1 "${P[@]}" "${FIFTY[@]}" "${Q1[@]}" --methods mcqa,mcqa_comodel,lgbu,mcqa_lgbu --variant standin_q1
 step standin_q1_raw "${P[@]}" "${FIFTY[@]}" "${Q1[@]}" --prior-source model --methods mcqa,mcqa_comodel,mcqa_lgbu --variant standin_q1_raw

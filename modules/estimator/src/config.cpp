@@ -55,6 +55,7 @@ void EstimatorConfig::Read(core::ConfigReader& r) {
   r.GetChoice("method", &method, MethodNames());
   r.Get("p_fn", &p_fn, core::Range::Between(0.0, 0.5));
   r.Get("p_fp", &p_fp, core::Range::Between(0.0, 0.5));
+  r.GetChoice("room_visibility", &room_visibility, {"mean", "belief_weighted"});
   r.GetChoice("similarity_transform", &similarity_transform,
               {"identity", "affine_clamp", "calibrated"});
   r.Get("colocation_map", &colocation_map);

@@ -160,12 +160,20 @@ void Estimator::UpdateDiscrete(ObjectState& o, int det_s, const std::vector<CoDe
   const double pfn = cfg_.p_fn, pfp = cfg_.p_fp;
   std::vector<double> vs = o.visibility;
   if (det_s >= 0) vs[det_s] = std::max(vs[det_s], kMinDetectionVisibility);
-  // Eq. 3, room level: sum of seen particles over the room's surfaces / sum of n_{s,0};
-  // every n_{s,0} is N, so it is the mean of v_s over the room's surfaces.
+  // Eq. 3, room level: sum of seen particles over the room's surfaces / sum of n_{s,0}.
+  // room_visibility mean: every n_{s,0} is N, so v_r is the mean of v_s over the room's
+  // surfaces. belief_weighted: n_{s,0} in proportion to bel(x_s | x_r) (this update's prior),
+  // so v_r = sum_s bel(x_s | x_r) v_s, the chance the look would have seen the object given
+  // it is in the room. With a peaked belief the mean is far too small: a full miss on the
+  // surface holding nearly all of a room's mass left the room nearly unchanged and moved the
+  // mass to the room's other surfaces, look after look.
+  const bool weighted = cfg_.room_visibility == "belief_weighted";
   std::vector<double> vr(R, 0.0);
   for (int r = 0; r < R; ++r) {
-    for (int s : room_surfaces_[r]) vr[r] += o.visibility[s];
-    vr[r] /= room_surfaces_[r].size();
+    for (int s : room_surfaces_[r])
+      vr[r] += (weighted ? o.surface_given_room[s] : 1.0) * o.visibility[s];
+    if (!weighted) vr[r] /= room_surfaces_[r].size();
+    vr[r] = std::min(1.0, std::max(0.0, vr[r]));
   }
   const int det_r = det_s >= 0 ? known_.RoomOfSurface(det_s) : -1;
   if (det_r >= 0) vr[det_r] = std::max(vr[det_r], kMinDetectionVisibility);

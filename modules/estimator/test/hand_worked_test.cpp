@@ -125,6 +125,38 @@ TEST(HandWorked, MissAtPartialVisibility) {
   EXPECT_NEAR(a.room_prob[kKitchen], 0.9985 / 1.85, kTol);
 }
 
+TEST(HandWorked, MissOnTheRoomsLikelySurfaceLowersTheRoom) {
+  // A peaked prior: room answer (0.5, 0.5), surface answer (0.45, 0.05, 0.5) -> living room
+  // (coffee 0.9, bench 0.1), kitchen (table 1). Miss on the coffee table at v = 1.
+  //   Surface level as above: coffee 0.9*0.01 / (0.009 + 0.1*0.99) = 0.009 / 0.108.
+  //   room_visibility belief_weighted: v_living = 0.9*1 + 0.1*0 = 0.9: living (1 - 0.9) +
+  //   0.9*0.01 = 0.109, kitchen 1 - 0.9*0.01 = 0.991 -> living 0.109 / 1.1 = 0.0990909...
+  //   room_visibility mean (eq. 3 with n_{s,0} = N): v_living = 0.5 -> living 0.505 / 1.5 =
+  //   0.3366..., as with a uniform prior.
+  //   Exact Bayes over the three surfaces: (0.45*0.01 + 0.05*0.99) / (0.0045 + 0.0495 +
+  //   0.5*0.99) = 0.054 / 0.549 = 0.0984: the weighted v_r is the hierarchy's exact marginal.
+  for (const std::string mode : {"belief_weighted", "mean"}) {
+    Fixture f("mcqa");
+    f.cfg.room_visibility = mode;
+    f.est = std::make_unique<Estimator>(f.house, f.cfg, f.cam, &f.vis, 7);
+    SemanticInputs in;
+    in.room_prior["apple"] = {0.5, 0.5};
+    in.surface_prior["apple"] = {0.45, 0.05, 0.5};
+    f.Init(in);
+    ASSERT_NEAR(f.Apple().surface_given_room[kCoffee], 0.9, kTol);
+    f.vis.Set("coffee_table", 1.0);
+    f.est->Update(f.Look("coffee_table", 1));
+    const auto& a = f.Apple();
+    EXPECT_NEAR(a.surface_given_room[kCoffee], 0.009 / 0.108, kTol) << mode;
+    if (mode == "mean") {
+      EXPECT_NEAR(a.room_prob[kLiving], 0.505 / 1.5, kTol);
+    } else {
+      EXPECT_NEAR(a.room_prob[kLiving], 0.109 / 1.1, kTol);
+      EXPECT_NEAR(a.room_prob[kLiving], 0.054 / 0.549, 1e-3);
+    }
+  }
+}
+
 SemanticInputs Sim(double s) {
   SemanticInputs in;
   in.similarity[{"apple", "banana"}] = s;

@@ -35,6 +35,12 @@ struct EstimatorConfig {
   std::string method = "mcqa_comodel";  ///< one of MethodNames()
   double p_fn = 0.01;                   ///< false-negative rate of the detector (Sec. III-B)
   double p_fp = 0.01;                   ///< false-positive rate of the detector (Sec. III-B)
+  /// v_r of eq. 3 (docs/estimator.md, "Room visibility"): mean = sum of seen particles over
+  /// the room's surfaces / sum of n_{s,0} with n_{s,0} = N on every surface (the paper's
+  /// formula as written: the mean of v_s); belief_weighted = sum_s bel(x_s | x_r) v_s, the
+  /// same formula with the room's particles drawn by its surface belief (the exact marginal
+  /// of the surface likelihood).
+  std::string room_visibility = "belief_weighted";
 
   // Similarity transform applied to the gateway's raw cosine before eqs. 8-9 and 15.
   /// identity | affine_clamp | calibrated (the fitted map in colocation_map; docs/estimator.md)
