@@ -25,7 +25,8 @@ Block kinds:
                            in a data set or a figure's CSV under docs/)
   prior_eval SET           coco_prior_eval's table of every candidate (its --csv file)
   soak SET                 scripts/soak.sh's summary.txt
-  file SET NAME            a committed text file as it is (e.g. a tool's table on stdout)
+  file SET NAME [code=1]   a committed text file as it is (e.g. a tool's table on stdout);
+                           code=1 puts it in a code block
   paper_table LABEL        a table of the paper (../shared/paper/coco-tamp.tex, by its \label)
   paper_apartment          the paper's real-world times (Sec. IV-B), one row per method
   c_a SET                  per detect cost scale c_a (SET/ca<N>/, bench/sweep/c_a_apartment.sh)
@@ -189,7 +190,8 @@ def gen_block(data, spec):
     if kind == "soak":
         return "```\n" + open(data.path(pos[0], "summary.txt")).read().rstrip("\n") + "\n```\n"
     if kind == "file":
-        return open(data.path(pos[0], pos[1])).read()
+        text = open(data.path(pos[0], pos[1])).read()
+        return "```\n" + text.rstrip("\n") + "\n```\n" if kw.get("code") == "1" else text
     if kind == "paper_table":
         return paper_table(pos[0])
     if kind == "paper_apartment":
