@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# e2e: a small coco_bench sweep (2 layouts x 5 households x all 10 methods) writes one CSV row per
+# e2e: a small coco_bench sweep (2 layouts x 3 households x all 10 methods) writes one CSV row per
 # episode, summary.md with Tables II and III for every method (cells recomputed here from the
 # CSV: paired difference to the best method, t-interval with df = n - 1), the figures; a rerun
 # appends nothing (resume), a row cut short by a kill is re-run, shards + merge give the same
@@ -36,10 +36,13 @@ llm:
   completions_base_url: "http://127.0.0.1:$LLM_PORT/v1"
   embeddings_base_url: "http://127.0.0.1:$EMBED_PORT/v1"
 YAML
+# 3 households: the LGBU rows ask Gemma two questions per replan, cold on a fresh machine, and
+# are most of this test's time (5 households took 13 min on shared cores).
+PROBLEMS=3
 ARGS=(--housekeep "$HK" --config config/coco.yaml --config "$OUT/servers.yaml"
-      --layouts 4r8s,6r12s --problems 5 --methods all --jobs 2)
+      --layouts 4r8s,6r12s --problems $PROBLEMS --methods all --jobs 2)
 N_METHODS=10  # baseline comodel mcqa mcqa_comodel lgbu mcqa_lgbu oracle human_prior human_comodel human_answers
-EXPECT=$((2 * 5 * N_METHODS))
+EXPECT=$((2 * PROBLEMS * N_METHODS))
 
 echo "== sweep"
 t0=$(date +%s.%N)
@@ -60,7 +63,7 @@ dups=$(tail -n +2 "$CSV" | cut -d, -f1-3 | sort | uniq -d | wc -l)
 for l in 4r8s 6r12s; do
   for m in baseline comodel mcqa mcqa_comodel lgbu mcqa_lgbu oracle human_prior human_comodel human_answers; do
     n=$(awk -F, -v l=$l -v m=$m '$1 == l && $3 == m' "$CSV" | wc -l)
-    (( n == 5 )) || fail "$l/$m has $n rows, expected 5"
+    (( n == PROBLEMS )) || fail "$l/$m has $n rows, expected $PROBLEMS"
   done
 done
 grep -q "episodes/s" "$OUT/run.log" || fail "no progress lines on stderr"
