@@ -6,6 +6,10 @@
 # machine, the wall time coco_bench reported).
 #
 #   scripts/docs/collect_data.sh OUT [NAME...]     # default: every step folder in OUT
+#
+# A NAME may be nested (apartment_c_a/ca8: OUT/apartment_c_a/ca8/ and its .cmd, .commit,
+# .log beside it). COCO_COLLECT_BY names the script that made the sets (default
+# bench/sweep/rerun.sh, whose step NAME is the README's "Made by").
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 OUT="${1:?usage: collect_data.sh OUT [NAME...]}"; shift
@@ -22,13 +26,14 @@ for n in "${names[@]}"; do
   rows=$(( $(wc -l < "$src") - 1 ))
   cmd="$(cat "$OUT/$n.cmd" 2>/dev/null || grep -m1 -oE 'coco_bench .*' "$OUT/$n.log" 2>/dev/null || echo '?')"
   commit="$(cat "$OUT/$n.commit" 2>/dev/null || echo '?')"
+  by="${COCO_COLLECT_BY:-bench/sweep/rerun.sh --only $n}"
   took="$(grep -oE 'done in [0-9]+ min [0-9]+ s' "$OUT/$n.log" 2>/dev/null | tail -n 1 || true)"
   cat > "$dst/README.md" <<EOT
 # docs/data/$n
 
 $rows rows of coco_bench's episodes.csv (header: \`$(head -n 1 "$src")\`), gzip -9.
 
-- Made by: \`bench/sweep/rerun.sh --only $n\`, i.e. \`$cmd\`
+- Made by: \`$by\`, i.e. \`$cmd\`
 - Commit: $commit
 - Date: $(date -u -r "$src" +%Y-%m-%d)
 - Machine: $machine

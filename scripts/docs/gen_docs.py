@@ -164,6 +164,10 @@ def pick(rows, kw, keys):
     return hits
 
 
+def code_block(text):
+    return "```\n" + text.rstrip("\n") + "\n```\n"
+
+
 def gen_block(data, spec):
     kind, pos, kw = parse_spec(spec)
     if kind in ("bench", "living"):
@@ -188,10 +192,10 @@ def gen_block(data, spec):
     if kind == "prior_eval":
         return prior_eval_table(data.path(pos[0], "prior_eval.csv"))
     if kind == "soak":
-        return "```\n" + open(data.path(pos[0], "summary.txt")).read().rstrip("\n") + "\n```\n"
+        return code_block(open(data.path(pos[0], "summary.txt")).read())
     if kind == "file":
         text = open(data.path(pos[0], pos[1])).read()
-        return "```\n" + text.rstrip("\n") + "\n```\n" if kw.get("code") == "1" else text
+        return code_block(text) if kw.get("code") == "1" else text
     if kind == "paper_table":
         return paper_table(pos[0])
     if kind == "paper_apartment":

@@ -173,7 +173,7 @@ void Estimator::UpdateDiscrete(ObjectState& o, int det_s, const std::vector<CoDe
     for (int s : room_surfaces_[r])
       vr[r] += (weighted ? o.surface_given_room[s] : 1.0) * o.visibility[s];
     if (!weighted) vr[r] /= room_surfaces_[r].size();
-    vr[r] = std::min(1.0, std::max(0.0, vr[r]));
+    vr[r] = std::clamp(vr[r], 0.0, 1.0);
   }
   const int det_r = det_s >= 0 ? known_.RoomOfSurface(det_s) : -1;
   if (det_r >= 0) vr[det_r] = std::max(vr[det_r], kMinDetectionVisibility);
