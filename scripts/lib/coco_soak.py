@@ -124,6 +124,9 @@ def write_launch(src, dst, state, out, plan_path, logger_split_mb):
 
 
 def cmd_run(args):
+    # Until the stack runs (run_stack forwards signals to it), a SIGTERM still unwinds through
+    # the finally blocks (the state disk is unmounted).
+    signal.signal(signal.SIGTERM, lambda *a: sys.exit(143))
     build = os.path.abspath(os.environ.get("COCO_BUILD_DIR", os.path.join(ROOT, "build")))
     for b in ["coco_llm_gateway", "coco_sim", "coco_estimator", "coco_planner", "coco_executor",
               "coco_run_task", "coco_generate", "coco_flood", "coco_ping"]:
@@ -136,6 +139,12 @@ def cmd_run(args):
         chaos = coco_chaos.plan_from_args(args, build)
     except ValueError as e:
         log(str(e))
+        return 2
+    # The output folder is cleared for the new run, but only if it is one a soak wrote (its
+    # launch.log) or empty: a mistyped --out never deletes the user's files.
+    if os.path.isdir(out) and os.listdir(out) and not os.path.exists(os.path.join(out, "launch.log")):
+        log("--out %s: folder exists, is not empty and is not a soak's output (no launch.log);"
+            " give a new or empty folder" % out)
         return 2
     # Where the stack keeps its state (snapshots, episode, LLM cache, recording): the state
     # folder, or with --chaos --disk-mb a small tmpfs in it that the chaos fills.
@@ -199,9 +208,26 @@ def run_stack(args, build, state, sdir, out, cache, chaos):
         ",".join(flood) or "off", plan["launch_log"]))
     t0 = time.time()
     with open(plan["launch_log"], "w") as lf:
-        code = subprocess.call([os.path.join(ROOT, "scripts/coco-launch"), launch, "--isolated",
+        sup = subprocess.Popen([os.path.join(ROOT, "scripts/coco-launch"), launch, "--isolated",
                                 "--build-dir", build, "--status-file", plan["status_file"]],
                                stdout=lf, stderr=subprocess.STDOUT, env=env, cwd=ROOT)
+        # A stop of the soak (SIGTERM, SIGINT, SIGHUP) is a stop of its stack: the signal goes
+        # on to the supervisor, which stops every process and leaves the namespace, and the
+        # soak waits for it (so that the state disk is unmounted after the stack is gone, and
+        # the driver writes the summary of the tasks done so far).
+        stopping = []
+
+        def forward(signum, _frame):
+            if not stopping:
+                log("%s: stopping the stack (coco-launch pid %d)" % (signal.Signals(signum).name, sup.pid))
+            stopping.append(signum)
+            sup.send_signal(signum)
+        for s in (signal.SIGTERM, signal.SIGINT, signal.SIGHUP):
+            signal.signal(s, forward)
+        code = sup.wait()
+        if stopping:
+            log("stopped by %s after %.0f s" % (signal.Signals(stopping[0]).name, time.time() - t0))
+            code = 128 + stopping[0]
     summary_path = os.path.join(out, "summary.txt")
     if not os.path.exists(summary_path):
         log("no summary (coco-launch exit %d, %.0f s); last lines of %s:" % (code, time.time() - t0, plan["launch_log"]))

@@ -43,22 +43,24 @@ def proc_group_stats(pgid):
     return {"rss_kb": rss, "fds": fds, "threads": threads, "cpu_s": cpu, "pids": len(pids)}
 
 
+def file_bytes(path):
+    """Size of a file, 0 if it is gone: the stack renames its snapshot temp files into place
+    while the sampler lists the folder."""
+    try:
+        return os.path.getsize(path)
+    except FileNotFoundError:
+        return 0
+
+
 def dir_bytes(path):
-    total = 0
-    for dp, _, files in os.walk(path):
-        for f in files:
-            try:
-                total += os.path.getsize(os.path.join(dp, f))
-            except FileNotFoundError:
-                pass
-    return total
+    return sum(file_bytes(os.path.join(dp, f)) for dp, _, files in os.walk(path) for f in files)
 
 
 def disk_usage(plan):
     state = plan.get("sdir", plan["state"])
-    cache = sum(os.path.getsize(os.path.join(state, f)) for f in os.listdir(state)
-                if f.startswith("llm_cache.sqlite"))
-    snaps = sum(os.path.getsize(os.path.join(state, f)) for f in os.listdir(state)
+    names = os.listdir(state)
+    cache = sum(file_bytes(os.path.join(state, f)) for f in names if f.startswith("llm_cache.sqlite"))
+    snaps = sum(file_bytes(os.path.join(state, f)) for f in names
                 if f.startswith("estimator.snapshot") or f.startswith("executor.json"))
     lcmlog = dir_bytes(os.path.join(state, "lcmlog"))
     launch_log = os.path.getsize(plan["launch_log"]) if os.path.exists(plan["launch_log"]) else 0

@@ -46,4 +46,36 @@ for ch in COCO_OBSERVATION COCO_PLAN_REQUEST; do
     fail "no node logged the $ch flood in a summary line"
 done
 echo "soak_test: $N tasks in $(( $(date +%s) - start )) s"
+
+# Part 2: a stopped soak stops its stack. SIGTERM to soak.sh while a task runs: it exits 143
+# within a minute, no process of its stack is left (each has STATE2 on its command line), and
+# the tasks done so far are written. An --out folder that a soak did not write is refused and
+# its files are left alone.
+STATE2="$BUILD/state/soak-ctest-stop"
+OUT2="$BUILD/artifacts/e2e/soak-stop"
+mkdir -p "$OUT2" && rm -f "$OUT2/launch.log" && echo keep > "$OUT2/user_file.txt"
+COCO_BUILD_DIR="$BUILD" "$ROOT/scripts/soak.sh" --tasks 3 --state "$STATE2" --out "$OUT2" \
+  >/dev/null 2>"$OUT2.err" && fail "soak.sh --out over a folder with a user's file ran"
+grep -q "is not a soak's output" "$OUT2.err" || fail "no error naming the --out folder: $(cat "$OUT2.err")"
+[ "$(cat "$OUT2/user_file.txt" 2>/dev/null)" = keep ] || fail "soak.sh deleted a file of --out"
+rm -rf "$OUT2"
+COCO_BUILD_DIR="$BUILD" "$ROOT/scripts/soak.sh" --tasks 50 --households 2 --state "$STATE2" \
+  --out "$OUT2" >/dev/null 2>"$OUT2.err" &
+soak_pid=$!
+for _ in $(seq 1 240); do
+  grep -q "stack ready" "$OUT2/launch.log" 2>/dev/null && break
+  sleep 0.5
+done
+grep -q "stack ready" "$OUT2/launch.log" 2>/dev/null || { kill -TERM $soak_pid; fail "the second soak never got ready"; }
+sleep 3
+kill -TERM $soak_pid
+for _ in $(seq 1 120); do kill -0 $soak_pid 2>/dev/null || break; sleep 0.5; done
+kill -0 $soak_pid 2>/dev/null && { kill -KILL $soak_pid; fail "soak.sh still running 60 s after SIGTERM"; }
+wait $soak_pid; stop_code=$?
+[ "$stop_code" = 143 ] || fail "soak.sh exited $stop_code after SIGTERM (want 143)"
+sleep 1
+left="$(pgrep -af -- "$STATE2" | grep -v pgrep || true)"
+[ -z "$left" ] || { pkill -KILL -f -- "$STATE2"; fail "processes of the stopped soak left running: $left"; }
+[ -s "$OUT2/summary.txt" ] || fail "the stopped soak wrote no summary"
+echo "soak_test: SIGTERM stopped the soak and its stack"
 echo "PASS"
