@@ -214,11 +214,19 @@ void Estimator::ApplyMemory(const HouseholdMemory& memory, double now_s) {
     NormalizeInPlace(&o.room_prob, "memory room belief");
     // Particles: where the memory knows more than "somewhere on the surface" (a remembered
     // sighting, a partly seen top), from its cells; elsewhere the uniform draw stays.
+    // In the cell of its last sighting the object sits where it was seen (the detection's
+    // position, eq. 13's sigma), not anywhere on the cell: a view that sees the cell but not
+    // that spot is not mistaken for a look at the object.
+    const std::optional<RememberedObject> seen = memory.LastSeen(o.name);
     for (int s = 0; s < S; ++s) {
       const auto first = cells.begin() + memory.FirstCell(s);
       const std::vector<double> w(first, first + memory.CellsOf(s));
       const auto [lo, hi] = std::minmax_element(w.begin(), w.end());
-      if (*hi > *lo * (1.0 + 1e-9))
+      if (seen && seen->surface == s)
+        o.filters[s].InitFromCells(rng_, memory.GridX(s), memory.GridY(s), w,
+                                   memory.CellAt(s, seen->position) - memory.FirstCell(s),
+                                   seen->position, cfg_.measurement_sigma_m);
+      else if (*hi > *lo * (1.0 + 1e-9))
         o.filters[s].InitFromCells(rng_, memory.GridX(s), memory.GridY(s), w);
     }
   }

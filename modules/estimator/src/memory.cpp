@@ -360,6 +360,13 @@ std::vector<double> HouseholdMemory::CellBelief(const std::string& cls,
   return out;
 }
 
+std::optional<RememberedObject> HouseholdMemory::LastSeen(const std::string& cls) const {
+  for (auto e = entries_.rbegin(); e != entries_.rend(); ++e)
+    for (const auto& s : e->seen)
+      if (s.cls == cls) return RememberedObject{cls, e->surface, s.position, e->time_s, 0.0};
+  return std::nullopt;
+}
+
 std::vector<RememberedObject> HouseholdMemory::Remembered(double now_s) const {
   std::map<std::string, RememberedObject> last;
   for (const auto& e : entries_)

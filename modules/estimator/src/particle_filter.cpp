@@ -28,6 +28,13 @@ void SurfaceParticleFilter::InitUniform(core::Rng& rng) {
 
 void SurfaceParticleFilter::InitFromCells(core::Rng& rng, int nx, int ny,
                                           const std::vector<double>& cell_weights) {
+  InitFromCells(rng, nx, ny, cell_weights, -1, Eigen::Vector3d::Zero(), 0.0);
+}
+
+void SurfaceParticleFilter::InitFromCells(core::Rng& rng, int nx, int ny,
+                                          const std::vector<double>& cell_weights,
+                                          int focus_cell, const Eigen::Vector3d& focus,
+                                          double focus_sigma_m) {
   if (nx < 1 || ny < 1 || cell_weights.size() != static_cast<size_t>(nx) * ny)
     throw std::invalid_argument("InitFromCells: " + std::to_string(cell_weights.size()) +
                                 " weights for a " + std::to_string(nx) + " x " +
@@ -46,6 +53,16 @@ void SurfaceParticleFilter::InitFromCells(core::Rng& rng, int nx, int ny,
         std::min(cum.size() - 1,
                  static_cast<size_t>(std::upper_bound(cum.begin(), cum.end(), u01(rng) * sum) -
                                      cum.begin()));
+    if (static_cast<int>(c) == focus_cell) {
+      std::normal_distribution<double> g(0.0, 1.0);
+      Eigen::Vector3d p = focus;
+      p.x() += focus_sigma_m * g(rng);
+      p.y() += focus_sigma_m * g(rng);
+      Eigen::Vector3d l = surface_.ToLocal(ClipToTop(p));
+      l.z() = z;
+      positions_[i] = surface_.ToWorld(l);
+      continue;
+    }
     const int cx = static_cast<int>(c) % nx, cy = static_cast<int>(c) / nx;
     const double x = -surface_.half.x() + (cx + u01(rng)) * lx;
     const double y = -surface_.half.y() + (cy + u01(rng)) * ly;

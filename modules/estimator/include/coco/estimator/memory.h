@@ -150,6 +150,9 @@ class HouseholdMemory {
   const std::vector<double>& RatePosterior() const;
   const std::vector<double>& RateGrid() const { return rates_per_h_; }
   MoveRateEstimate MoveRate() const;
+  /// Where `cls` was last seen or put down (surface, position, time; p_there is not computed),
+  /// if ever.
+  std::optional<RememberedObject> LastSeen(const std::string& cls) const;
   /// Every class seen at least once, with where and how sure the robot still is.
   std::vector<RememberedObject> Remembered(double now_s) const;
   /// What COCO_MEMORY carries: Remembered(now_s), the move rate, the size.

@@ -26,6 +26,11 @@ class SurfaceParticleFilter {
   /// the top face (cell j * nx + i spans the i-th x and j-th y interval of the box frame),
   /// `cell_weights` unnormalised; weights 1/N. (The household memory's belief.)
   void InitFromCells(core::Rng& rng, int nx, int ny, const std::vector<double>& cell_weights);
+  /// The same, except that particles drawn in cell `focus_cell` (the cell of a remembered
+  /// sighting) sit at `focus` + N(0, focus_sigma_m^2) in x and y (clipped to the top face)
+  /// instead of uniform in the cell: the memory knows where on the cell the object was seen.
+  void InitFromCells(core::Rng& rng, int nx, int ny, const std::vector<double>& cell_weights,
+                     int focus_cell, const Eigen::Vector3d& focus, double focus_sigma_m);
 
   /// Eq. 13: w_i = exp(-d_i^2 / (2 sigma^2)), computed in the log domain so that a detection
   /// far from every particle still ranks them by distance instead of underflowing to 0.
