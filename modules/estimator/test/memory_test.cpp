@@ -238,6 +238,45 @@ TEST(SessionMemory, TheSecondTaskStartsFromWhatTheFirstSawAndTheSnapshotRoundTri
   EXPECT_TRUE(r.memory()->empty());
 }
 
+// A remembered sighting places the next task's particles where the object was seen, not
+// anywhere on its memory cell: the banana seen 0.1 m off the centre of the table's middle cell
+// (0.7 m top, 3 x 3 cells of 0.233 m; the cell spans +-0.117 m around the centre). Uniform in
+// the cell the particles' mean would be the cell's centre, 0.14 m from the sighting; drawn
+// around the sighting with eq. 13's sigma (0.05 m) it is the sighting, and nearly every
+// particle is within 3 sigma of it.
+TEST(SessionMemory, ARememberedSightingPutsTheParticlesWhereTheObjectWasSeen) {
+  core::CameraConfig cam;
+  EstimatorConfig cfg;
+  cfg.method = "baseline";
+  cfg.num_particles = 400;
+  Session s(cfg, cam, 5, Analytic(cam), 100);
+  s.SetWorld(test::TwoRoomHouse());
+  s.SetTask({"apple"}, "ep1", 0.0);
+  AnswerAll(&s);
+  ASSERT_TRUE(s.ready());
+  core::Observation look = LookAtTable(1, 10.0, true);
+  const Eigen::Vector3d seen(7.6, 2.6, 0.74);
+  look.detections[0].position = seen;
+  s.OnObservation(look);
+  s.SetTask({"banana"}, "ep2", 20.0);
+  AnswerAll(&s);
+  ASSERT_TRUE(s.ready());
+  const auto b = s.estimator()->Export().objects.at(0);
+  const auto& ps = b.particles.at(2);  // the table
+  ASSERT_FALSE(ps.empty());
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  double w = 0.0;
+  int near = 0;
+  for (const auto& p : ps) {
+    mean += p.weight * p.position.head<2>();
+    w += p.weight;
+    near += (p.position.head<2>() - seen.head<2>()).norm() < 3.0 * cfg.measurement_sigma_m;
+  }
+  mean /= w;
+  EXPECT_LT((mean - seen.head<2>()).norm(), 0.03) << mean.transpose();
+  EXPECT_GT(near, 0.95 * static_cast<double>(ps.size()));
+}
+
 // A corrupt memory in a snapshot is an error naming the file and the field; the estimator
 // keeps its belief and starts without memory.
 TEST(SessionMemory, ACorruptMemoryIsNamedAndTheEstimatorStartsWithoutIt) {
