@@ -91,4 +91,32 @@ def report(d, baseline_task=20):
             worst["threads"] = max(worst["threads"], int(last["threads"]) - int(base["threads"]))
     out.append("stack (not the recorder) from task %d: rss growth max %+.1f %%, fd growth max %d, thread growth max %d"
                % (base_n, worst["rss"], worst["fds"], worst["threads"]))
+    # Under kills the line above compares two instances of a process (a fresh one against one
+    # that has worked). By instance: the instances (pids) that started from task base_n on,
+    # split at the middle of the run by their start; the median start RSS and the median
+    # peak RSS of each half. A leak shows as a later half that starts or peaks higher.
+    import statistics
+    mid = base_n + (n - base_n) / 2.0
+    worst_peak = None
+    for name, ss in sorted(by.items()):
+        inst = {}
+        for s in ss:
+            if s["rss_kb"]:
+                inst.setdefault(s["pid"], []).append((int(s["tasks_done"]), int(s["rss_kb"])))
+        halves = ([], [])
+        for v in inst.values():
+            if v[0][0] >= base_n:
+                halves[v[0][0] >= mid].append((v[0][1], max(x for _, x in v)))
+        if len(halves[0]) < 2 or len(halves[1]) < 2:
+            continue
+        st = [statistics.median(a for a, _ in h) for h in halves]
+        pk = [statistics.median(b for _, b in h) for h in halves]
+        g = 100.0 * (pk[1] - pk[0]) / max(1.0, pk[0])
+        out.append("%s by instance (%d + %d started from task %d, split at task %.0f): start rss median %.0f -> %.0f kB,"
+                   " peak median %.0f -> %.0f kB (%+.1f %%)" % (name, len(halves[0]), len(halves[1]), base_n, mid,
+                                                               st[0], st[1], pk[0], pk[1], g))
+        if name != "logger":
+            worst_peak = g if worst_peak is None else max(worst_peak, g)
+    if worst_peak is not None:
+        out.append("stack (not the recorder) by instance: peak rss growth max %+.1f %%" % worst_peak)
     return out
