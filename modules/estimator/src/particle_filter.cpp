@@ -32,9 +32,8 @@ void SurfaceParticleFilter::InitFromCells(core::Rng& rng, int nx, int ny,
 }
 
 void SurfaceParticleFilter::InitFromCells(core::Rng& rng, int nx, int ny,
-                                          const std::vector<double>& cell_weights,
-                                          int focus_cell, const Eigen::Vector3d& focus,
-                                          double focus_sigma_m) {
+                                          const std::vector<double>& cell_weights, int focus_cell,
+                                          const Eigen::Vector3d& focus, double focus_sigma_m) {
   if (nx < 1 || ny < 1 || cell_weights.size() != static_cast<size_t>(nx) * ny)
     throw std::invalid_argument("InitFromCells: " + std::to_string(cell_weights.size()) +
                                 " weights for a " + std::to_string(nx) + " x " +
