@@ -187,6 +187,13 @@ void AnswerAll(Session* s) {
   }
 }
 
+// A new task for `cls` with every LLM question answered; true when the session is ready.
+bool StartTask(Session* s, const std::string& cls, const std::string& episode, double t) {
+  s->SetTask({cls}, episode, t);
+  AnswerAll(s);
+  return s->ready();
+}
+
 core::Observation LookAtTable(int64_t id, double t, bool banana) {
   core::Observation obs;
   obs.command_id = id;
@@ -212,16 +219,12 @@ TEST(SessionMemory, TheSecondTaskStartsFromWhatTheFirstSawAndTheSnapshotRoundTri
   cfg.num_particles = 100;
   Session s(cfg, cam, 5, Analytic(cam), 100);
   s.SetWorld(test::TwoRoomHouse());
-  s.SetTask({"apple"}, "ep1", 0.0);
-  AnswerAll(&s);
-  ASSERT_TRUE(s.ready());
+  ASSERT_TRUE(StartTask(&s, "apple", "ep1", 0.0));
   s.OnObservation(LookAtTable(1, 10.0, true));
   ASSERT_NE(s.memory(), nullptr);
   EXPECT_EQ(s.memory()->size(), 1u);
   // The banana's task, an hour later: the kitchen table holds most of its belief.
-  s.SetTask({"banana"}, "ep2", 3610.0);
-  AnswerAll(&s);
-  ASSERT_TRUE(s.ready());
+  ASSERT_TRUE(StartTask(&s, "banana", "ep2", 3610.0));
   const auto b = s.estimator()->Export().objects.at(0);
   EXPECT_GT(b.room_prob[test::kKitchen], 0.8);
   const std::string snap = s.Snapshot();
@@ -251,16 +254,12 @@ TEST(SessionMemory, ARememberedSightingPutsTheParticlesWhereTheObjectWasSeen) {
   cfg.num_particles = 400;
   Session s(cfg, cam, 5, Analytic(cam), 100);
   s.SetWorld(test::TwoRoomHouse());
-  s.SetTask({"apple"}, "ep1", 0.0);
-  AnswerAll(&s);
-  ASSERT_TRUE(s.ready());
+  ASSERT_TRUE(StartTask(&s, "apple", "ep1", 0.0));
   core::Observation look = LookAtTable(1, 10.0, true);
   const Eigen::Vector3d seen(7.6, 2.6, 0.74);
   look.detections[0].position = seen;
   s.OnObservation(look);
-  s.SetTask({"banana"}, "ep2", 20.0);
-  AnswerAll(&s);
-  ASSERT_TRUE(s.ready());
+  ASSERT_TRUE(StartTask(&s, "banana", "ep2", 20.0));
   const auto b = s.estimator()->Export().objects.at(0);
   const auto& ps = b.particles.at(2);  // the table
   ASSERT_FALSE(ps.empty());
