@@ -120,6 +120,8 @@ estimator:
     move_rate_min_per_h: 0.0001 # the grid the rate is learned on [1/h]
     move_rate_max_per_h: 100.0
     move_rate_grid: 25
+    coverage_full: 0.6          # a cell seen this well (share of its points) is a full look: an object shows from part of it
+    occluder_min_p_there: 0.5   # what earlier tasks saw occludes from a task's start while P(still there) >= this
 
 executor:
   replan_limit: 100             # the episode fails after this many replans (the paper: 100)

@@ -9,7 +9,7 @@ if(TARGET coco_stack AND TARGET coco_generator AND TARGET coco_render)
   # command line: include/coco/bench/runner.h.
   coco_library(NAME coco_bench_run
     SOURCES src/answers.cpp src/run.cpp src/living.cpp src/sweep.cpp src/report.cpp src/offline.cpp
-      src/scenario.cpp
+      src/scenario.cpp src/coverage_calibration.cpp
     DEPS coco_bench_lib coco_stack coco_generator
     PRIVATE_DEPS spdlog::spdlog coco_housekeep)
   target_compile_definitions(coco_bench_run PRIVATE COCO_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -79,6 +79,10 @@ int main(int argc, char** argv) {
   app.add_option("--between-tasks-s", o.living.between_tasks_s,
                  "simulated time between two tasks [s] (default 3600)")
       ->check(CLI::NonNegativeNumber);
+  app.add_flag("--coverage-calibration", o.coverage_calibration,
+               "living runs: tally every look's objects by the memory's coverage of their cell "
+               "against the simulated detector into OUT/coverage_calibration.csv "
+               "(estimator.memory.coverage_full is read from it)");
   app.add_option("--memory", memory_s,
                  "the estimator's household memory: on, off or both (paired rows; living runs "
                  "default to both, single tasks to off)")
@@ -167,6 +171,10 @@ int main(int argc, char** argv) {
     if (memory_s.empty()) memory_s = o.living.tasks > 1 ? "both" : "off";
     o.memory =
         memory_s == "both" ? std::vector<bool>{false, true} : std::vector<bool>{memory_s == "on"};
+    if (o.coverage_calibration && (o.living.tasks == 1 || memory_s == "off"))
+      throw std::invalid_argument(
+          "--coverage-calibration: the memory's coverage needs a living run with the memory on "
+          "(--tasks-per-household K > 1, --memory on or both)");
     if (o.living.tasks == 1 && o.living.move_prob > 0.0)
       throw std::invalid_argument(
           "--move-prob: people move things between tasks; give "

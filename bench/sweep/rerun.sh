@@ -9,7 +9,8 @@
 #
 # Steps (names): main main_paper_literal gemma_raw standin_q1 standin_q1_raw standin_q05 standin_q05_raw
 # lgbu_gemma adversarial5 adversarial50 adversarial50_standin apartment living_p01
-# living_p01_adversarial living_p1 living_p0. 6 layouts x 50 test households (seed 1) unless
+# living_p01_adversarial living_p1 living_p1_adversarial living_p0 coverage_calibration
+# coverage_calibration_adversarial. 6 layouts x 50 test households (seed 1) unless
 # a step says otherwise; the stand-in rows are references (docs/llm.md).
 # Needs the model servers on loopback (started here if not up): run_model_servers.sh (Gemma,
 # MiniLM) and run_model_servers.sh --only standin. Measured times: docs/results.md.
@@ -77,4 +78,9 @@ step living_p01_adversarial "${P[@]}" "${L[@]}" --move-prob 0.1 --adversarial --
 step living_p1 "${P[@]}" "${L[@]}" --move-prob 1 --methods baseline,mcqa_comodel,oracle
 step living_p1_adversarial "${P[@]}" "${L[@]}" --move-prob 1 --adversarial --methods baseline,mcqa_comodel
 step living_p0 "${P[@]}" "${L[@]}" --move-prob 0 --methods baseline,mcqa_comodel,oracle
+# The memory's miss model against the simulated detector (estimator.memory.coverage_full is
+# read from these): households of seed 2, not the reported seed 1.
+C=(--layouts 6r12s,8r32s --problems 30 --seed 2 --tasks-per-household 10 --memory on --move-prob 0.1 --methods baseline --coverage-calibration)
+step coverage_calibration "${P[@]}" "${C[@]}"
+step coverage_calibration_adversarial "${P[@]}" "${C[@]}" --adversarial
 echo "==> [rerun] all steps done; data in $O (scripts/docs/collect_data.sh $O)" >&2

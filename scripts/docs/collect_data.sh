@@ -23,6 +23,9 @@ for n in "${names[@]}"; do
   [ -f "$src" ] || { echo "collect_data: $src missing" >&2; exit 1; }
   dst="$ROOT/docs/data/$n"; mkdir -p "$dst"
   gzip -9 -n -c "$src" > "$dst/episodes.csv.gz"
+  for extra in coverage_calibration.csv coverage_calibration.md; do  # --coverage-calibration
+    [ -f "$OUT/$n/$extra" ] && cp "$OUT/$n/$extra" "$dst/$extra"
+  done
   rows=$(( $(wc -l < "$src") - 1 ))
   cmd="$(cat "$OUT/$n.cmd" 2>/dev/null || grep -m1 -oE 'coco_bench .*' "$OUT/$n.log" 2>/dev/null || echo '?')"
   commit="$(cat "$OUT/$n.commit" 2>/dev/null || echo '?')"

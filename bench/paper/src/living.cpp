@@ -7,6 +7,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "coco/bench/coverage_calibration.h"
 #include "coco/bench/runner.h"
 #include "coco/core/util.h"
 #include "coco/simulator/simulator.h"
@@ -151,6 +152,9 @@ std::vector<EpisodeRow> RunHousehold(const core::Household& truth, const stack::
     opt.target = target;
     opt.goal_surface = goal;
     opt.replan_limit = replan_limit;
+    if (CoverageCalibration* c = living.calibration)
+      opt.on_look = [c](const core::Observation& look, const estimator::Session& session,
+                        const core::Household& now_truth) { c->Add(look, session, now_truth); };
     auto fallbacks = std::make_shared<int>(0);
     auto asked = std::make_shared<bool>(false);
     const stack::AnswerFn answers =

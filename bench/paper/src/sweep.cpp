@@ -5,10 +5,12 @@
 #include <algorithm>
 #include <atomic>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <set>
 #include <thread>
 
+#include "coco/bench/coverage_calibration.h"
 #include "coco/bench/runner.h"
 #include "coco/core/cli.h"
 #include "coco/core/util.h"
@@ -52,6 +54,9 @@ int RunSweep(const SweepOptions& o, const stack::StackConfig& cfg,
   std::set<EpisodeKey> done;
   for (const auto& r : ReadEpisodes(csv)) done.insert(KeyOf(r));
   const bool living = o.living.tasks > 1;
+  CoverageCalibration calibration;
+  LivingOptions living_opts = o.living;
+  if (o.coverage_calibration) living_opts.calibration = &calibration;
 
   // Episode index: layouts x households x methods x memory modes (shards interleave).
   std::vector<Job> todo;
@@ -108,7 +113,7 @@ int RunSweep(const SweepOptions& o, const stack::StackConfig& cfg,
                 done.count({job.layout, job.seed, job.label, o.living.tasks, job.memory}) > 0;
           }
           if (!all_there)
-            rows = RunHousehold(truth, cfg, job, o.living, targets, o.replan_limit, &gateway,
+            rows = RunHousehold(truth, cfg, job, living_opts, targets, o.replan_limit, &gateway,
                                 data.model, data.Splits(), gcfg, &bench);
         } else {
           const auto truth = generator::Generate(data.model, data.Splits(), gcfg,
@@ -151,6 +156,15 @@ int RunSweep(const SweepOptions& o, const stack::StackConfig& cfg,
   std::vector<std::string> labels;
   for (const auto& m : o.methods) labels.push_back(o.variant.empty() ? m : m + "@" + o.variant);
   WriteSummary(o.out, ReadEpisodes(csv), o.layouts, labels, o.adversarial);
+  if (o.coverage_calibration) {
+    const std::string path = o.out + "/coverage_calibration.csv";
+    calibration.WriteCsv(path);
+    const std::string md = o.out + "/coverage_calibration.md";
+    std::ofstream(md) << calibration.Table();
+    std::cerr << "coco_bench: " << path << " and " << md << " (" << calibration.samples()
+              << " object-looks of the episodes run now):\n"
+              << calibration.Table();
+  }
   const llm::GatewayStats st = gateway.stats();
   std::cerr << "coco_bench: LLM " << st.http_calls << " HTTP calls, " << st.cache_hits
             << " cache hits, " << st.fallbacks << " fallbacks (cache "

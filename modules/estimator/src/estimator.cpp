@@ -230,6 +230,19 @@ void Estimator::ApplyMemory(const HouseholdMemory& memory, double now_s) {
         o.filters[s].InitFromCells(rng_, memory.GridX(s), memory.GridY(s), w);
     }
   }
+  // What the robot saw in earlier tasks and is probably still there hides what is behind it:
+  // the looks of this task are weighed, and its views chosen, with those objects in the way.
+  for (const RememberedObject& r : memory.Remembered(now_s)) {
+    if (std::find(task_names_.begin(), task_names_.end(), r.cls) != task_names_.end()) continue;
+    if (r.p_there < memory.config().occluder_min_p_there) continue;
+    core::Box b;
+    b.name = "remembered:" + r.cls;
+    b.center = r.position;
+    for (int k = 0; k < 3; ++k)
+      b.half[k] = r.size[k] > 0.0 ? 0.5 * r.size[k] : cfg_.detected_object_half_m;
+    detected_[b.name] = {b, r.cls, true};
+  }
+  RefreshOccluders();
 }
 
 std::map<int, std::vector<double>> Estimator::CellCoverage(const core::CameraPose& camera,

@@ -70,8 +70,23 @@ UpdateReport Estimator::Update(const core::Observation& obs) {
     }
   }
 
+  // A remembered occluder (ApplyMemory) gives way to what this look says: its class detected
+  // (the detection is the occluder now), or its place in view without it (it was moved).
+  bool changed = false;
+  for (auto it = detected_.begin(); it != detected_.end();) {
+    const bool seen_now = std::any_of(dets.begin(), dets.end(), [&](const ResolvedDetection& r) {
+      return r.d->object_class == it->second.cls;
+    });
+    if (it->second.remembered &&
+        (seen_now || core::InFrustum(camera_, obs.camera, it->second.box.center))) {
+      it = detected_.erase(it);
+      changed = true;
+    } else {
+      ++it;
+    }
+  }
   // Detected objects become dynamic occluders, for this look and later ones.
-  if (!dets.empty()) {
+  if (!dets.empty() || changed) {
     for (const auto& r : dets) {
       const std::string id = r.d->object_id.empty() ? r.d->object_class : r.d->object_id;
       core::Box b;

@@ -27,7 +27,8 @@ constexpr double kContradicts = 0.5;
 // look touches only the cells it saw. Returns log P(observations of cls | rate).
 double Forward(const std::vector<MemoryEntry>& entries, const std::vector<int>& first_cell,
                const std::string& cls, const std::vector<double>& pi, double now_s,
-               double rate_per_s, double p_fn, double p_fp, std::vector<double>* alpha_out) {
+               double rate_per_s, double p_fn, double p_fp, double coverage_full,
+               std::vector<double>* alpha_out) {
   const size_t X = pi.size();
   std::vector<double> u(X, 0.0);
   double g = 1.0, m = 1.0, loglik = 0.0;
@@ -69,7 +70,9 @@ double Forward(const std::vector<MemoryEntry>& entries, const std::vector<int>& 
       touched.push_back({mine->cell, (1.0 - p_fn) / p_fp});  // eq. 6, Det.: Case 1 / Case 2
     } else {
       for (size_t i = 0; i < e.coverage.size(); ++i) {
-        const double v = e.coverage[i];
+        // The chance an object in the cell is in view: the share of its sample points seen,
+        // saturating at coverage_full (an object shows itself from part of a cell).
+        const double v = std::min(1.0, e.coverage[i] / coverage_full);
         // eq. 6, No Det.: ((1 - v) + v p_fn) / (1 - v p_fp): here / elsewhere.
         if (v > 0.0)
           touched.push_back(
@@ -111,6 +114,8 @@ void MemoryConfig::Read(core::ConfigReader& r) {
   r.Get("move_rate_min_per_h", &move_rate_min_per_h, core::Range::Positive());
   r.Get("move_rate_max_per_h", &move_rate_max_per_h, core::Range::Positive());
   r.Get("move_rate_grid", &move_rate_grid, core::Range::Between(2, 1000));
+  r.Get("coverage_full", &coverage_full, core::Range::Between(1e-3, 1.0));
+  r.Get("occluder_min_p_there", &occluder_min_p_there, core::Range::NonNegative());
   if (!(move_rate_max_per_h > move_rate_min_per_h))
     r.Fail("move_rate_max_per_h", "must be larger than move_rate_min_per_h");
 }
@@ -199,7 +204,7 @@ void HouseholdMemory::RecordLook(double time_s, const std::string& episode,
     e.surface = d.surface;
     auto it = std::find_if(e.seen.begin(), e.seen.end(),
                            [&](const MemoryEntry::Seen& x) { return x.cls == d.cls; });
-    const MemoryEntry::Seen s{d.cls, CellAt(d.surface, d.position), d.position};
+    const MemoryEntry::Seen s{d.cls, CellAt(d.surface, d.position), d.position, d.size};
     if (it == e.seen.end())
       e.seen.push_back(s);
     else
@@ -302,7 +307,7 @@ std::vector<double> HouseholdMemory::CellBeliefAtRate(const std::string& cls,
                                                       double* loglik) const {
   std::vector<double> alpha;
   const double ll = Forward(entries_, first_cell_, cls, cell_prior, now_s, rate_per_h / 3600.0,
-                            p_fn_, p_fp_, &alpha);
+                            p_fn_, p_fp_, cfg_.coverage_full, &alpha);
   if (loglik) *loglik = ll;
   return alpha;
 }
@@ -317,7 +322,7 @@ const std::vector<double>& HouseholdMemory::RatePosterior() const {
   for (const auto& c : classes)
     for (size_t g = 0; g < rates_per_h_.size(); ++g)
       logw[g] += Forward(entries_, first_cell_, c, pi, 0.0, rates_per_h_[g] / 3600.0, p_fn_, p_fp_,
-                         nullptr);
+                         cfg_.coverage_full, nullptr);
   const double best = *std::max_element(logw.begin(), logw.end());
   std::vector<double> w(logw.size());
   double sum = 0.0;
@@ -363,7 +368,8 @@ std::vector<double> HouseholdMemory::CellBelief(const std::string& cls,
 std::optional<RememberedObject> HouseholdMemory::LastSeen(const std::string& cls) const {
   for (auto e = entries_.rbegin(); e != entries_.rend(); ++e)
     for (const auto& s : e->seen)
-      if (s.cls == cls) return RememberedObject{cls, e->surface, s.position, e->time_s, 0.0};
+      if (s.cls == cls)
+        return RememberedObject{cls, e->surface, s.position, s.size, e->time_s, 0.0};
   return std::nullopt;
 }
 
@@ -375,6 +381,7 @@ std::vector<RememberedObject> HouseholdMemory::Remembered(double now_s) const {
       r.cls = s.cls;
       r.surface = e.surface;
       r.position = s.position;
+      r.size = s.size;
       r.last_seen_s = e.time_s;
     }
   std::vector<RememberedObject> out;

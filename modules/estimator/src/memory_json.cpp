@@ -49,7 +49,8 @@ nlohmann::json HouseholdMemory::ToJson() const {
     for (const auto& s : e.seen)
       seen.push_back({{"class", s.cls},
                       {"cell", s.cell},
-                      {"position", {s.position.x(), s.position.y(), s.position.z()}}});
+                      {"position", {s.position.x(), s.position.y(), s.position.z()}},
+                      {"size", {s.size.x(), s.size.y(), s.size.z()}}});
     je["seen"] = seen;
     es.push_back(je);
   }
@@ -132,6 +133,14 @@ void HouseholdMemory::FromJson(const nlohmann::json& j) {
           throw std::invalid_argument(q + ".position: not [x, y, z]");
         s.position = {pos[0].get<double>(), pos[1].get<double>(), pos[2].get<double>()};
         if (!s.position.allFinite()) throw std::invalid_argument(q + ".position: not finite");
+        if (seen[k].contains("size")) {  // optional: memories written before it had none
+          const auto& size = seen[k]["size"];
+          if (!size.is_array() || size.size() != 3)
+            throw std::invalid_argument(q + ".size: not [x, y, z]");
+          s.size = {size[0].get<double>(), size[1].get<double>(), size[2].get<double>()};
+          if (!s.size.allFinite() || (s.size.array() < 0.0).any())
+            throw std::invalid_argument(q + ".size: not finite and >= 0");
+        }
         e.seen.push_back(std::move(s));
       }
       if (e.kind == MemoryEntry::Kind::kPlaced && e.seen.size() != 1)

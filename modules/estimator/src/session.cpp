@@ -253,7 +253,7 @@ std::optional<UpdateReport> Session::OnObservation(const core::Observation& obs)
     std::vector<HouseholdMemory::Detection> seen;
     for (const auto& d : obs.detections) {
       const int s = est_->ResolveSurface(d);
-      if (s >= 0) seen.push_back({d.object_class, s, d.position});
+      if (s >= 0) seen.push_back({d.object_class, s, d.position, d.size});
     }
     memory_->RecordLook(obs.time_s, episode_, est_->CellCoverage(obs.camera, *memory_), seen);
   }

@@ -88,7 +88,8 @@ nlohmann::json Estimator::SnapshotJson() const {
                    {"center", Vec3(d.box.center)},
                    {"half", Vec3(d.box.half)},
                    {"yaw", d.box.yaw},
-                   {"class", d.cls}});
+                   {"class", d.cls},
+                   {"remembered", d.remembered}});
   j["detected"] = det;
   nlohmann::json objs = nlohmann::json::array();
   for (const auto& o : objects_) {
@@ -182,7 +183,8 @@ void Estimator::RestoreJson(const nlohmann::json& j) {
       b.half = Vec3(d.at("half"));
       b.yaw = d.at("yaw").get<double>();
       const std::string id = d.at("id").get<std::string>();
-      det[id] = {b, d.value("class", id)};  // "class" since the occluder export
+      // "class" since the occluder export, "remembered" since the memory's occluders
+      det[id] = {b, d.value("class", id), d.value("remembered", false)};
     }
     core::Rng rng;
     std::istringstream rs(j.at("rng").get<std::string>());

@@ -52,7 +52,9 @@ TEST(HouseholdMemory, CellsCoverEverySurface) {
 // One hour later at a rate of ln 2 per hour the mug stayed with s = 0.5, else moved to a cell
 // of the prior: alpha(a) = 0.5 * 0.173333 + 0.5 * 0.5 = 0.336667, alpha(b) = 0.663333.
 TEST(HouseholdMemory, OneMissThenOneTransitionByHand) {
-  HouseholdMemory m(TwoSmallSurfaces(), MemoryConfig{}, 0.01, 0.01, 0.04);
+  MemoryConfig cfg;
+  cfg.coverage_full = 1.0;  // v is the coverage itself
+  HouseholdMemory m(TwoSmallSurfaces(), cfg, 0.01, 0.01, 0.04);
   ASSERT_EQ(m.num_cells(), 2);
   m.RecordLook(0.0, "task1", {{0, {0.8}}}, {});
   ASSERT_EQ(m.size(), 1u);
@@ -72,6 +74,26 @@ TEST(HouseholdMemory, OneMissThenOneTransitionByHand) {
   m.RecordLook(10.0, "task1", {{0, {0.5}}}, {});
   EXPECT_EQ(m.size(), 1u);
   EXPECT_NEAR(m.CellBeliefAtRate("mug", {0.5, 0.5}, 10.0, 0.0)[0], 0.173333, 1e-6);
+}
+
+// The miss model saturates: an object shows itself from part of its cell, so a coverage of
+// coverage_full (default 0.6) or more is a full look. Coverage 0.3 is v = 0.5: here
+// (1 - 0.5) + 0.5 * 0.01 = 0.505, elsewhere 1 - 0.5 * 0.01 = 0.995, alpha(a) = 0.505 / 1.5;
+// coverage 0.6 is v = 1: 0.01 / (0.01 + 0.99) = 0.01. With the share itself (coverage_full 1)
+// a look at 0.6 would leave 0.4 + 0.006 = 0.406 against 0.994: alpha(a) = 0.406 / 1.4.
+TEST(HouseholdMemory, APartialLookCountsInFullFromCoverageFull) {
+  HouseholdMemory m(TwoSmallSurfaces(), MemoryConfig{}, 0.01, 0.01, 0.04);
+  ASSERT_DOUBLE_EQ(m.config().coverage_full, 0.6);
+  m.RecordLook(0.0, "task1", {{0, {0.3}}}, {});
+  EXPECT_NEAR(m.CellBeliefAtRate("mug", {0.5, 0.5}, 0.0, 0.0)[0], 0.505 / 1.5, 1e-12);
+  HouseholdMemory full(TwoSmallSurfaces(), MemoryConfig{}, 0.01, 0.01, 0.04);
+  full.RecordLook(0.0, "task1", {{0, {0.6}}}, {});
+  EXPECT_NEAR(full.CellBeliefAtRate("mug", {0.5, 0.5}, 0.0, 0.0)[0], 0.01, 1e-12);
+  MemoryConfig linear;
+  linear.coverage_full = 1.0;
+  HouseholdMemory share(TwoSmallSurfaces(), linear, 0.01, 0.01, 0.04);
+  share.RecordLook(0.0, "task1", {{0, {0.6}}}, {});
+  EXPECT_NEAR(share.CellBeliefAtRate("mug", {0.5, 0.5}, 0.0, 0.0)[0], 0.406 / 1.4, 1e-12);
 }
 
 // A detection, then the robot's own placement: seen on a is (1 - p_fn) / p_fp = 99 times
@@ -274,6 +296,46 @@ TEST(SessionMemory, ARememberedSightingPutsTheParticlesWhereTheObjectWasSeen) {
   mean /= w;
   EXPECT_LT((mean - seen.head<2>()).norm(), 0.03) << mean.transpose();
   EXPECT_GT(near, 0.95 * static_cast<double>(ps.size()));
+}
+
+// An object seen in an earlier task and probably still there is an occluder from the next
+// task's start (the planner gets it with the belief), with the detector's extent; a look at
+// its place that does not see it removes it (people moved it). With occluder_min_p_there
+// above 1 nothing remembered occludes.
+TEST(SessionMemory, ARememberedObjectOccludesUntilALookSaysItIsGone) {
+  core::CameraConfig cam;
+  EstimatorConfig cfg;
+  cfg.method = "baseline";
+  cfg.num_particles = 100;
+  Session s(cfg, cam, 5, Analytic(cam), 100);
+  s.SetWorld(test::TwoRoomHouse());
+  ASSERT_TRUE(StartTask(&s, "apple", "ep1", 0.0));
+  core::Observation look = LookAtTable(1, 10.0, true);
+  look.detections[0].size = {0.1, 0.3, 0.2};
+  s.OnObservation(look);
+  ASSERT_TRUE(StartTask(&s, "mug", "ep2", 20.0));
+  const auto occ = s.estimator()->Export().occluders;
+  ASSERT_EQ(occ.size(), 1u);
+  EXPECT_EQ(occ[0].name, "remembered:banana");
+  EXPECT_EQ(occ[0].center, Eigen::Vector3d(7.5, 2.5, 0.74));
+  EXPECT_EQ(occ[0].half, Eigen::Vector3d(0.05, 0.15, 0.1));
+  // It survives a restart of the estimator as what it is.
+  Session r(cfg, cam, 5, Analytic(cam), 100);
+  r.SetPendingSnapshot(s.Snapshot(), "state/estimator.snapshot");
+  r.SetWorld(test::TwoRoomHouse());
+  ASSERT_TRUE(r.ready());
+  ASSERT_EQ(r.estimator()->Export().occluders.size(), 1u);
+  // The table in view, no banana: it was moved, it hides nothing any more.
+  r.OnObservation(LookAtTable(2, 30.0, false));
+  EXPECT_TRUE(r.estimator()->Export().occluders.empty());
+
+  cfg.memory.occluder_min_p_there = 1.5;
+  Session off(cfg, cam, 5, Analytic(cam), 100);
+  off.SetWorld(test::TwoRoomHouse());
+  ASSERT_TRUE(StartTask(&off, "apple", "ep1", 0.0));
+  off.OnObservation(look);
+  ASSERT_TRUE(StartTask(&off, "mug", "ep2", 20.0));
+  EXPECT_TRUE(off.estimator()->Export().occluders.empty());
 }
 
 // A corrupt memory in a snapshot is an error naming the file and the field; the estimator

@@ -230,6 +230,7 @@ InProcessResult HouseholdRun::RunTask(const InProcessOptions& opt, const AnswerF
           out.seen_classes.insert(d.object_class);
           target_seen = target_seen || d.object_class == task.target_object;
         }
+        if (opt.on_look) opt.on_look(*ex.observation, session, simulator.truth());
         session.OnObservation(*ex.observation);
         answer_pending();  // LGBU round trips and classes seen for the first time
         session.TakeChanges();

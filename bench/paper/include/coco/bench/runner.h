@@ -25,6 +25,8 @@ class Gateway;
 
 namespace coco::bench {
 
+class CoverageCalibration;
+
 extern const std::vector<std::string> kAllLayouts;
 /// The paper's table order, then the references. The estimator's own oracle / human_prior
 /// (PriorSource::kGiven) are not usable in-process (Session refuses given priors), so the
@@ -93,6 +95,8 @@ struct LivingOptions {
   double move_prob = 0.0;           ///< P(a person moves each object) between two tasks
   double between_tasks_s = 3600.0;  ///< the simulated clock advances this much between tasks [s]
   bool adversarial = false;         ///< moves (and placements) uniform over surfaces
+  /// Every look of every task is tallied here (coco_bench --coverage-calibration); may be null.
+  CoverageCalibration* calibration = nullptr;
 };
 /// The K task objects of a household: its own task's target first, then K - 1 classes of
 /// generator.target_split placed exactly once, drawn without repeats (seeded by `seed`).
@@ -162,6 +166,9 @@ struct SweepOptions {
   /// --export-tasks: every plan request of every episode writes the task it searched as PDDL
   /// into export_tasks/<layout>/<household seed>/<method>/ (planner.export_dir).
   std::string export_tasks;
+  /// --coverage-calibration: living runs write out/coverage_calibration.csv (the detector
+  /// against the memory's cell coverage; coco/bench/coverage_calibration.h).
+  bool coverage_calibration = false;
 };
 /// Runs the sweep's missing episodes (resumable: rows already in out/episodes.csv are kept),
 /// then writes the summaries. Exit status as coco_bench's.

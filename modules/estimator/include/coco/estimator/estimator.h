@@ -170,6 +170,9 @@ class Estimator {
   struct DetectedObject {
     core::Box box;
     std::string cls;  ///< its class (task objects are not exported as occluders)
+    /// From the household memory (seen in an earlier task), not detected in this one: it is
+    /// dropped when this task detects its class or looks at where it was without seeing it.
+    bool remembered = false;
   };
 
   ObjectState& Obj(const std::string& name);

@@ -9,6 +9,7 @@
 //   else people moved it to a cell drawn from its prior pi (common sense: the method's prior,
 //   uniform within a surface):     alpha <- s alpha + (1 - s) pi
 //   a look that did not see k:      alpha(x) *= (1 - v_x (1 - p_fn)) / (1 - v_x p_fp)   (eq. 6)
+//     with v_x = min(1, coverage_x / coverage_full): the chance k in cell x was in view
 //   a look that saw k in cell c:    alpha(c) *= (1 - p_fn) / p_fp                        (eq. 6)
 //   the robot put k in cell c:      alpha <- delta_c (a known move: no likelihood)
 //
@@ -53,6 +54,15 @@ struct MemoryConfig {
   double move_rate_min_per_h = 1e-4;  ///< the grid of lambda [1/h], log-spaced
   double move_rate_max_per_h = 100.0;
   int move_rate_grid = 25;
+  /// A look's cell coverage (the share of the cell's sample points in view) from which an
+  /// object in the cell counts as in view: the miss model of eq. 6 takes
+  /// v = min(1, coverage / coverage_full). 1: the share itself. 0.6: fitted to the
+  /// simulated detector (coco_bench --coverage-calibration, docs/estimator.md).
+  double coverage_full = 0.6;
+  /// A remembered object other than the task's is an occluder from the task's start (the
+  /// estimator's visibility and the planner's views look past it) while the memory gives
+  /// P(still there) >= this. Above 1: only what this task detected occludes.
+  double occluder_min_p_there = 0.5;
   void Read(core::ConfigReader& r);
 };
 
@@ -63,6 +73,7 @@ struct MemoryEntry {
     std::string cls;
     int cell = -1;                                       ///< index into the memory's cells
     Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< [m], map
+    Eigen::Vector3d size = Eigen::Vector3d::Zero();      ///< the detector's extent; 0 = unknown
   };
   Kind kind = Kind::kLook;
   double time_s = 0.0;  ///< the last event merged into it [s]
@@ -78,6 +89,7 @@ struct RememberedObject {
   std::string cls;
   int surface = -1;
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< where it was last seen [m]
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();      ///< its extent then [m]; 0 = unknown
   double last_seen_s = 0.0;
   double p_there = 0.0;  ///< P(still on that surface now), uniform prior elsewhere
 };
@@ -126,6 +138,7 @@ class HouseholdMemory {
     std::string cls;
     int surface = -1;
     Eigen::Vector3d position = Eigen::Vector3d::Zero();
+    Eigen::Vector3d size = Eigen::Vector3d::Zero();  ///< [m]; 0 = unknown
   };
   void RecordLook(double time_s, const std::string& episode,
                   const std::map<int, std::vector<double>>& coverage,

@@ -75,6 +75,12 @@ struct InProcessOptions {
   /// Called before the simulator runs each command, with the estimator's belief at that
   /// moment (e.g. to check what the report says about a look); may be empty.
   std::function<void(const core::Action& action, const core::BeliefState& belief)> on_command;
+  /// Called with every look before the estimator applies it, with the estimator's session
+  /// and the simulator's truth (to calibrate the observation model against what the
+  /// simulated detector does: coco_bench --coverage-calibration); may be empty.
+  std::function<void(const core::Observation& look, const estimator::Session& session,
+                     const core::Household& truth)>
+      on_look;
 };
 
 struct InProcessResult {
