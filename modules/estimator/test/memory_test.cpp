@@ -325,6 +325,9 @@ TEST(SessionMemory, ARememberedObjectOccludesUntilALookSaysItIsGone) {
   r.SetWorld(test::TwoRoomHouse());
   ASSERT_TRUE(r.ready());
   ASSERT_EQ(r.estimator()->Export().occluders.size(), 1u);
+  ASSERT_NE(r.memory(), nullptr);
+  ASSERT_EQ(r.memory()->entries().at(0).seen.size(), 1u);
+  EXPECT_EQ(r.memory()->entries()[0].seen[0].size, Eigen::Vector3d(0.1, 0.3, 0.2));
   // The table in view, no banana: it was moved, it hides nothing any more.
   r.OnObservation(LookAtTable(2, 30.0, false));
   EXPECT_TRUE(r.estimator()->Export().occluders.empty());
