@@ -46,8 +46,12 @@ echo "demo: method=$METHOD scenario=$SCENARIO (all process output: $LOG)"
 # The narration comes from the 'task' process; everything goes to the log. The supervisor's
 # own messages after the task ends are kept out of the last line.
 set +e
+# Emptied here, before tail follows it: truncated by the background job's own redirection it
+# could still hold the previous run when tail starts (seen under load: the narration of the
+# last demo, then "file truncated", then this one).
+: >"$LOG"
 "$ROOT/scripts/coco-launch" "$ROOT/config/launch/sim.yaml" --isolated --build-dir "$BUILD" \
-  >"$LOG" 2>&1 &
+  >>"$LOG" 2>&1 &
 LAUNCH=$!
 trap 'kill -INT $LAUNCH 2>/dev/null; wait $LAUNCH' INT TERM
 tail -n +1 -f "$LOG" --pid=$LAUNCH | grep --line-buffered -E '^ *task +[|]|^ *coco-launch +[|].*(gave up|error|failed)' \
