@@ -159,11 +159,11 @@ int RunSweep(const SweepOptions& o, const stack::StackConfig& cfg,
   if (o.coverage_calibration) {
     const std::string path = o.out + "/coverage_calibration.csv";
     calibration.WriteCsv(path);
-    const std::string md = o.out + "/coverage_calibration.md";
-    std::ofstream(md) << calibration.Table();
+    const std::string md = o.out + "/coverage_calibration.md", table = calibration.Table();
+    std::ofstream(md) << table;
     std::cerr << "coco_bench: " << path << " and " << md << " (" << calibration.samples()
               << " object-looks of the episodes run now):\n"
-              << calibration.Table();
+              << table;
   }
   const llm::GatewayStats st = gateway.stats();
   std::cerr << "coco_bench: LLM " << st.http_calls << " HTTP calls, " << st.cache_hits

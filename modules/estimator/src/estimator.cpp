@@ -45,8 +45,18 @@ void NormalizeInPlace(std::vector<double>* v, const char* what) {
     throw std::invalid_argument(std::string(what) + ": no positive mass to normalise");
   for (double& x : *v) x /= sum;
 }
+
+core::Box ObjectOccluder(const std::string& name, const Eigen::Vector3d& center,
+                         const Eigen::Vector3d& size, double default_half_m) {
+  core::Box b;
+  b.name = name;
+  b.center = center;
+  for (int k = 0; k < 3; ++k) b.half[k] = size[k] > 0.0 ? 0.5 * size[k] : default_half_m;
+  return b;
+}
 }  // namespace detail
 using detail::NormalizeInPlace;
+using detail::ObjectOccluder;
 
 const char* ToString(UpdateStatus s) {
   switch (s) {
@@ -235,12 +245,9 @@ void Estimator::ApplyMemory(const HouseholdMemory& memory, double now_s) {
   for (const RememberedObject& r : memory.Remembered(now_s)) {
     if (std::find(task_names_.begin(), task_names_.end(), r.cls) != task_names_.end()) continue;
     if (r.p_there < memory.config().occluder_min_p_there) continue;
-    core::Box b;
-    b.name = "remembered:" + r.cls;
-    b.center = r.position;
-    for (int k = 0; k < 3; ++k)
-      b.half[k] = r.size[k] > 0.0 ? 0.5 * r.size[k] : cfg_.detected_object_half_m;
-    detected_[b.name] = {b, r.cls, true};
+    const std::string id = "remembered:" + r.cls;
+    detected_[id] = {ObjectOccluder(id, r.position, r.size, cfg_.detected_object_half_m), r.cls,
+                     true};
   }
   RefreshOccluders();
 }

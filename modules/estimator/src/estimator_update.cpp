@@ -26,6 +26,7 @@ constexpr double kMinDetectionVisibility = 1e-3;
 }  // namespace
 
 using detail::NormalizeInPlace;
+using detail::ObjectOccluder;
 
 std::vector<Estimator::ResolvedDetection> Estimator::ResolveDetections(
     const core::Observation& obs) const {
@@ -74,11 +75,11 @@ UpdateReport Estimator::Update(const core::Observation& obs) {
   // (the detection is the occluder now), or its place in view without it (it was moved).
   bool changed = false;
   for (auto it = detected_.begin(); it != detected_.end();) {
-    const bool seen_now = std::any_of(dets.begin(), dets.end(), [&](const ResolvedDetection& r) {
+    const auto of_class = [&](const ResolvedDetection& r) {
       return r.d->object_class == it->second.cls;
-    });
-    if (it->second.remembered &&
-        (seen_now || core::InFrustum(camera_, obs.camera, it->second.box.center))) {
+    };
+    if (it->second.remembered && (core::InFrustum(camera_, obs.camera, it->second.box.center) ||
+                                  std::any_of(dets.begin(), dets.end(), of_class))) {
       it = detected_.erase(it);
       changed = true;
     } else {
@@ -89,13 +90,10 @@ UpdateReport Estimator::Update(const core::Observation& obs) {
   if (!dets.empty() || changed) {
     for (const auto& r : dets) {
       const std::string id = r.d->object_id.empty() ? r.d->object_class : r.d->object_id;
-      core::Box b;
-      b.name = "detected:" + id;
-      b.center = r.d->position;
       // The detector's extent when it gives one (a 2-D box and depth), else a small cube.
-      for (int k = 0; k < 3; ++k)
-        b.half[k] = r.d->size[k] > 0.0 ? 0.5 * r.d->size[k] : cfg_.detected_object_half_m;
-      detected_[id] = {b, r.d->object_class};
+      detected_[id] = {
+          ObjectOccluder("detected:" + id, r.d->position, r.d->size, cfg_.detected_object_half_m),
+          r.d->object_class};
     }
     RefreshOccluders();
   }

@@ -210,6 +210,24 @@ void AnswerAll(Session* s) {
 }
 
 // A new task for `cls` with every LLM question answered; true when the session is ready.
+/// The session tests' estimator config: Baseline (no LLM question), `particles` per surface.
+EstimatorConfig BaselineConfig(int particles) {
+  EstimatorConfig cfg;
+  cfg.method = "baseline";
+  cfg.num_particles = particles;
+  return cfg;
+}
+
+/// A session in the two-room house with the analytic visibility model; `snapshot`, if given,
+/// is restored as the node restores its file at start (before the world).
+std::unique_ptr<Session> InHouse(const EstimatorConfig& cfg, const std::string& snapshot = "") {
+  const core::CameraConfig cam;
+  auto s = std::make_unique<Session>(cfg, cam, 5, Analytic(cam), 100);
+  if (!snapshot.empty()) s->SetPendingSnapshot(snapshot, "state/estimator.snapshot");
+  s->SetWorld(test::TwoRoomHouse());
+  return s;
+}
+
 bool StartTask(Session* s, const std::string& cls, const std::string& episode, double t) {
   s->SetTask({cls}, episode, t);
   AnswerAll(s);
@@ -235,32 +253,26 @@ core::Observation LookAtTable(int64_t id, double t, bool banana) {
 // Two tasks in one home: the memory of the first is evidence for the second; the node's
 // snapshot holds both and round-trips bit-exactly through a restarted session.
 TEST(SessionMemory, TheSecondTaskStartsFromWhatTheFirstSawAndTheSnapshotRoundTrips) {
-  core::CameraConfig cam;
-  EstimatorConfig cfg;
-  cfg.method = "baseline";
-  cfg.num_particles = 100;
-  Session s(cfg, cam, 5, Analytic(cam), 100);
-  s.SetWorld(test::TwoRoomHouse());
-  ASSERT_TRUE(StartTask(&s, "apple", "ep1", 0.0));
-  s.OnObservation(LookAtTable(1, 10.0, true));
-  ASSERT_NE(s.memory(), nullptr);
-  EXPECT_EQ(s.memory()->size(), 1u);
+  EstimatorConfig cfg = BaselineConfig(100);
+  const auto s = InHouse(cfg);
+  ASSERT_TRUE(StartTask(s.get(), "apple", "ep1", 0.0));
+  s->OnObservation(LookAtTable(1, 10.0, true));
+  ASSERT_NE(s->memory(), nullptr);
+  EXPECT_EQ(s->memory()->size(), 1u);
   // The banana's task, an hour later: the kitchen table holds most of its belief.
-  ASSERT_TRUE(StartTask(&s, "banana", "ep2", 3610.0));
-  const auto b = s.estimator()->Export().objects.at(0);
+  ASSERT_TRUE(StartTask(s.get(), "banana", "ep2", 3610.0));
+  const auto b = s->estimator()->Export().objects.at(0);
   EXPECT_GT(b.room_prob[test::kKitchen], 0.8);
-  const std::string snap = s.Snapshot();
-  Session r(cfg, cam, 5, Analytic(cam), 100);
-  r.SetPendingSnapshot(snap, "state/estimator.snapshot");
-  r.SetWorld(test::TwoRoomHouse());
-  ASSERT_TRUE(r.ready());
-  ASSERT_NE(r.memory(), nullptr);
-  EXPECT_EQ(r.memory()->size(), 1u);
-  EXPECT_EQ(r.Snapshot(), snap);  // bit-exact: doubles as bytes
-  EXPECT_TRUE(r.memory_error().empty());
+  const std::string snap = s->Snapshot();
+  const auto r = InHouse(cfg, snap);
+  ASSERT_TRUE(r->ready());
+  ASSERT_NE(r->memory(), nullptr);
+  EXPECT_EQ(r->memory()->size(), 1u);
+  EXPECT_EQ(r->Snapshot(), snap);  // bit-exact: doubles as bytes
+  EXPECT_TRUE(r->memory_error().empty());
   // A new world (another layout) clears the memory; Forget does on purpose.
-  r.Forget("test");
-  EXPECT_TRUE(r.memory()->empty());
+  r->Forget("test");
+  EXPECT_TRUE(r->memory()->empty());
 }
 
 // A remembered sighting places the next task's particles where the object was seen, not
@@ -270,19 +282,15 @@ TEST(SessionMemory, TheSecondTaskStartsFromWhatTheFirstSawAndTheSnapshotRoundTri
 // around the sighting with eq. 13's sigma (0.05 m) it is the sighting, and nearly every
 // particle is within 3 sigma of it.
 TEST(SessionMemory, ARememberedSightingPutsTheParticlesWhereTheObjectWasSeen) {
-  core::CameraConfig cam;
-  EstimatorConfig cfg;
-  cfg.method = "baseline";
-  cfg.num_particles = 400;
-  Session s(cfg, cam, 5, Analytic(cam), 100);
-  s.SetWorld(test::TwoRoomHouse());
-  ASSERT_TRUE(StartTask(&s, "apple", "ep1", 0.0));
+  EstimatorConfig cfg = BaselineConfig(400);
+  const auto s = InHouse(cfg);
+  ASSERT_TRUE(StartTask(s.get(), "apple", "ep1", 0.0));
   core::Observation look = LookAtTable(1, 10.0, true);
   const Eigen::Vector3d seen(7.6, 2.6, 0.74);
   look.detections[0].position = seen;
-  s.OnObservation(look);
-  ASSERT_TRUE(StartTask(&s, "banana", "ep2", 20.0));
-  const auto b = s.estimator()->Export().objects.at(0);
+  s->OnObservation(look);
+  ASSERT_TRUE(StartTask(s.get(), "banana", "ep2", 20.0));
+  const auto b = s->estimator()->Export().objects.at(0);
   const auto& ps = b.particles.at(2);  // the table
   ASSERT_FALSE(ps.empty());
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
@@ -303,70 +311,57 @@ TEST(SessionMemory, ARememberedSightingPutsTheParticlesWhereTheObjectWasSeen) {
 // its place that does not see it removes it (people moved it). With occluder_min_p_there
 // above 1 nothing remembered occludes.
 TEST(SessionMemory, ARememberedObjectOccludesUntilALookSaysItIsGone) {
-  core::CameraConfig cam;
-  EstimatorConfig cfg;
-  cfg.method = "baseline";
-  cfg.num_particles = 100;
-  Session s(cfg, cam, 5, Analytic(cam), 100);
-  s.SetWorld(test::TwoRoomHouse());
-  ASSERT_TRUE(StartTask(&s, "apple", "ep1", 0.0));
+  EstimatorConfig cfg = BaselineConfig(100);
+  const auto s = InHouse(cfg);
+  ASSERT_TRUE(StartTask(s.get(), "apple", "ep1", 0.0));
   core::Observation look = LookAtTable(1, 10.0, true);
   look.detections[0].size = {0.1, 0.3, 0.2};
-  s.OnObservation(look);
-  ASSERT_TRUE(StartTask(&s, "mug", "ep2", 20.0));
-  const auto occ = s.estimator()->Export().occluders;
+  s->OnObservation(look);
+  ASSERT_TRUE(StartTask(s.get(), "mug", "ep2", 20.0));
+  const auto occ = s->estimator()->Export().occluders;
   ASSERT_EQ(occ.size(), 1u);
   EXPECT_EQ(occ[0].name, "remembered:banana");
   EXPECT_EQ(occ[0].center, Eigen::Vector3d(7.5, 2.5, 0.74));
   EXPECT_EQ(occ[0].half, Eigen::Vector3d(0.05, 0.15, 0.1));
   // It survives a restart of the estimator as what it is.
-  Session r(cfg, cam, 5, Analytic(cam), 100);
-  r.SetPendingSnapshot(s.Snapshot(), "state/estimator.snapshot");
-  r.SetWorld(test::TwoRoomHouse());
-  ASSERT_TRUE(r.ready());
-  ASSERT_EQ(r.estimator()->Export().occluders.size(), 1u);
-  ASSERT_NE(r.memory(), nullptr);
-  ASSERT_EQ(r.memory()->entries().at(0).seen.size(), 1u);
-  EXPECT_EQ(r.memory()->entries()[0].seen[0].size, Eigen::Vector3d(0.1, 0.3, 0.2));
+  const auto r = InHouse(cfg, s->Snapshot());
+  ASSERT_TRUE(r->ready());
+  ASSERT_EQ(r->estimator()->Export().occluders.size(), 1u);
+  ASSERT_NE(r->memory(), nullptr);
+  ASSERT_EQ(r->memory()->entries().at(0).seen.size(), 1u);
+  EXPECT_EQ(r->memory()->entries()[0].seen[0].size, Eigen::Vector3d(0.1, 0.3, 0.2));
   // The table in view, no banana: it was moved, it hides nothing any more.
-  r.OnObservation(LookAtTable(2, 30.0, false));
-  EXPECT_TRUE(r.estimator()->Export().occluders.empty());
+  r->OnObservation(LookAtTable(2, 30.0, false));
+  EXPECT_TRUE(r->estimator()->Export().occluders.empty());
 
   cfg.memory.occluder_min_p_there = 1.5;
-  Session off(cfg, cam, 5, Analytic(cam), 100);
-  off.SetWorld(test::TwoRoomHouse());
-  ASSERT_TRUE(StartTask(&off, "apple", "ep1", 0.0));
-  off.OnObservation(look);
-  ASSERT_TRUE(StartTask(&off, "mug", "ep2", 20.0));
-  EXPECT_TRUE(off.estimator()->Export().occluders.empty());
+  const auto off = InHouse(cfg);
+  ASSERT_TRUE(StartTask(off.get(), "apple", "ep1", 0.0));
+  off->OnObservation(look);
+  ASSERT_TRUE(StartTask(off.get(), "mug", "ep2", 20.0));
+  EXPECT_TRUE(off->estimator()->Export().occluders.empty());
 }
 
 // A corrupt memory in a snapshot is an error naming the file and the field; the estimator
 // keeps its belief and starts without memory.
 TEST(SessionMemory, ACorruptMemoryIsNamedAndTheEstimatorStartsWithoutIt) {
-  core::CameraConfig cam;
-  EstimatorConfig cfg;
-  cfg.method = "baseline";
-  cfg.num_particles = 100;
-  Session s(cfg, cam, 5, Analytic(cam), 100);
-  s.SetWorld(test::TwoRoomHouse());
-  s.SetTask({"apple"}, "ep1", 0.0);
-  AnswerAll(&s);
-  s.OnObservation(LookAtTable(1, 10.0, true));
-  const std::string snap = s.Snapshot();
+  EstimatorConfig cfg = BaselineConfig(100);
+  const auto s = InHouse(cfg);
+  s->SetTask({"apple"}, "ep1", 0.0);
+  AnswerAll(s.get());
+  s->OnObservation(LookAtTable(1, 10.0, true));
+  const std::string snap = s->Snapshot();
   nlohmann::json j = nlohmann::json::from_cbor(std::vector<uint8_t>(snap.begin(), snap.end()));
   j["memory"]["entries"][0]["coverage"] = nlohmann::json::binary({1, 2, 3});
   const std::vector<uint8_t> bad = nlohmann::json::to_cbor(j);
-  Session r(cfg, cam, 5, Analytic(cam), 100);
-  r.SetPendingSnapshot(std::string(bad.begin(), bad.end()), "state/estimator.snapshot");
-  r.SetWorld(test::TwoRoomHouse());
-  EXPECT_TRUE(r.ready());  // the belief came back
-  ASSERT_NE(r.memory(), nullptr);
-  EXPECT_TRUE(r.memory()->empty());
-  EXPECT_NE(r.memory_error().find("state/estimator.snapshot"), std::string::npos)
-      << r.memory_error();
-  EXPECT_NE(r.memory_error().find("memory.entries[0].coverage"), std::string::npos)
-      << r.memory_error();
+  const auto r = InHouse(cfg, std::string(bad.begin(), bad.end()));
+  EXPECT_TRUE(r->ready());  // the belief came back
+  ASSERT_NE(r->memory(), nullptr);
+  EXPECT_TRUE(r->memory()->empty());
+  EXPECT_NE(r->memory_error().find("state/estimator.snapshot"), std::string::npos)
+      << r->memory_error();
+  EXPECT_NE(r->memory_error().find("memory.entries[0].coverage"), std::string::npos)
+      << r->memory_error();
   HouseholdMemory m(test::TwoRoomHouse(), MemoryConfig{}, 0.01, 0.01, 0.04);
   try {
     m.FromJson(j["memory"]);
