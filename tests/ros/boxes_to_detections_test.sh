@@ -38,6 +38,7 @@ LOG="$ROS_STACK_DIR"
 NODE="$COCO_BUILD_DIR/bin/coco_boxes_to_detections"
 SCENE="$COCO_BUILD_DIR/bin/coco_boxes_scene"
 FAILS=0
+FAILED=()  # the descriptions of the failed checks, repeated on the last line (CI shows the tail)
 # config/hsr.yaml with a 1 s stats line and a short log throttle (test run time only).
 HSR="$LOG/hsr_test.yaml"
 cat >"$HSR" <<'EOF'
@@ -52,6 +53,7 @@ check() {  # check DESCRIPTION COMMAND...
   else
     echo "FAIL $what"
     FAILS=$((FAILS + 1))
+    FAILED+=("$what")
   fi
 }
 # scene CASE [flags]: runs the scene tool, output in $LOG/scene_CASE.out, returns its exit code.
@@ -160,10 +162,13 @@ for t in /coco/detections /darknet_ros/bounding_boxes /hsrb/head_rgbd_sensor/dep
 done
 ros_start_proc boxes_replay "$NODE" --hsr-config "$HSR"
 check "replay node ready" wait_log "$LOG/boxes_replay.log" "\] ready \(ROS master" 15
-"$SCENE" --listen-s 7 --min-arrays 8 --hsr-config "$HSR" >"$LOG/scene_replay.out" 2>&1 &
+# The listener stops once it has 8 arrays and none came for 2 s (--quiet-s), at the latest after
+# 60 s, instead of a fixed 7 s window a slow replay could outlast; rosbag play waits 3 s after
+# advertising so the node's subscriptions are up before the first frame.
+"$SCENE" --listen-s 60 --quiet-s 2 --min-arrays 8 --hsr-config "$HSR" >"$LOG/scene_replay.out" 2>&1 &
 LISTEN=$!
 sleep 1.5
-rosbag play -q -d 1 "$BAG" --topics /darknet_ros/bounding_boxes /darknet_ros/found_object \
+rosbag play -q -d 3 "$BAG" --topics /darknet_ros/bounding_boxes /darknet_ros/found_object \
   /hsrb/head_rgbd_sensor/depth_registered/image_rect_raw \
   /hsrb/head_rgbd_sensor/depth_registered/camera_info /tf /tf_static >"$LOG/rosbag_play.out" 2>&1
 echo "    [rosbag play] exit $?"
@@ -174,7 +179,9 @@ check "replayed inputs give the detections again (within 2 cm)" test "$REPLAY_RC
 
 echo "logs in $LOG"
 if ((FAILS > 0)); then
-  echo "boxes_to_detections_test: $FAILS check(s) failed"
+  printf 'boxes_to_detections_test: %d check(s) failed:' "$FAILS"
+  printf ' [%s]' "${FAILED[@]}"
+  echo
   exit 1
 fi
 echo "boxes_to_detections_test: all checks passed"

@@ -29,9 +29,10 @@
 //   empty              BoundingBoxes without boxes: empty arrays; ObjectCount 0: one empty array
 //                      stamped with the count's stamp
 //
-//   coco_boxes_scene --listen-s 6 --min-arrays 6
+//   coco_boxes_scene --listen-s 60 --quiet-s 2 --min-arrays 6
 // publishes nothing and checks the arrays that arrive (e.g. from a replayed bag of "good"): at
-// least --min-arrays, each with one apple within 2 cm of P.
+// least --min-arrays, each with one apple within 2 cm of P. It listens until it has
+// --min-arrays and none came for --quiet-s, or for --listen-s at most.
 #include <CLI/CLI.hpp>
 
 #include <ros/ros.h>
@@ -200,7 +201,7 @@ int main(int argc, char** argv) {
   CLI::App app{"coco_boxes_scene: synthetic RGB-D scene + check for coco_boxes_to_detections"};
   std::string case_name = "good", hsr_path = "config/hsr.yaml";
   int frames = 8;
-  double rate_hz = 10.0, connect_timeout_s = 15.0, listen_s = 0.0;
+  double rate_hz = 10.0, connect_timeout_s = 15.0, listen_s = 0.0, quiet_s = 0.0;
   int min_arrays = 1;
   app.add_option("--case", case_name,
                  "good, good_float, no_depth, nan_depth, outside, "
@@ -212,6 +213,9 @@ int main(int argc, char** argv) {
   app.add_option("--connect-timeout", connect_timeout_s, "wait this long for the node [s]");
   app.add_option("--listen-s", listen_s, "only listen this long and check the arrays (replay)");
   app.add_option("--min-arrays", min_arrays, "--listen-s: arrays needed");
+  app.add_option("--quiet-s", quiet_s,
+                 "--listen-s: stop early once --min-arrays arrived and none came for this long "
+                 "(0: listen the whole --listen-s)");
   COCO_CLI_PARSE(app, argc, argv);
 
   const std::map<std::string, Case> cases = {
@@ -319,8 +323,18 @@ int main(int argc, char** argv) {
     std::printf("listening %.1f s on %s\n", listen_s, cfg.perception.topic.c_str());
     std::fflush(stdout);
     const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(listen_s);
+    size_t seen = 0;
+    ros::WallTime last_new = ros::WallTime::now();
     while (ros::ok() && ros::WallTime::now() < until) {
       ros::spinOnce();
+      if (got.size() != seen) {
+        seen = got.size();
+        last_new = ros::WallTime::now();
+      }
+      if (quiet_s > 0.0 && static_cast<int>(seen) >= min_arrays &&
+          (ros::WallTime::now() - last_new).toSec() >= quiet_s) {
+        break;
+      }
       ros::WallDuration(0.02).sleep();
     }
     for (const auto& [stamp, array] : got) stamps.push_back(stamp);
