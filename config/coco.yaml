@@ -119,7 +119,7 @@ estimator:
     move_rate_prior_log10_sd: 1.0   # ... and its spread (log10); learned from surprises
     move_rate_min_per_h: 0.0001 # the grid the rate is learned on [1/h]
     move_rate_max_per_h: 100.0
-    move_rate_grid: 25
+    move_rate_grid: 61          # 10 points a decade (the 5-95 % interval is read on it)
     coverage_full: 0.6          # a cell seen this well (share of its points) is a full look: an object shows from part of it
     occluder_min_p_there: 0.5   # what earlier tasks saw occludes from a task's start while P(still there) >= this
 

@@ -51,9 +51,10 @@ t1=$(date +%s.%N)
 echo "sweep wall time: $(awk -v a="$t0" -v b="$t1" 'BEGIN { print b - a }') s"
 CSV="$OUT/run/episodes.csv"
 # coco_bench's columns (docs/evaluation.md): the paper's, the model that answered, and the
-# living-in-a-home ones (task_index 1 and memory 0 in a single-task run).
-HEADER='layout,household_seed,method,success,replans,planning_s,execution_s,detects,base_distance,fallbacks,llm,task_index,memory,target,target_known,moves_before_found'
-NCOL=16
+# living-in-a-home ones (task_index 1 and memory 0 in a single-task run; the learned move rate
+# empty).
+HEADER='layout,household_seed,method,success,replans,planning_s,execution_s,detects,base_distance,fallbacks,llm,task_index,memory,target,target_known,moves_before_found,move_rate_per_h,move_rate_lo_per_h,move_rate_hi_per_h,true_move_rate_per_h'
+NCOL=20
 head -1 "$CSV" | grep -qx "$HEADER" || fail "bad header: $(head -1 "$CSV")"
 rows=$(($(wc -l <"$CSV") - 1))
 (( rows == EXPECT )) || fail "episodes.csv has $rows rows, expected $EXPECT"

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -16,12 +18,29 @@ namespace {
 const char* kHeaderV1 =
     "layout,household_seed,method,success,replans,planning_s,execution_s,detects,"
     "base_distance,fallbacks";
-constexpr size_t kFieldsV1 = 10, kFields = 16;
+// ... and of the versions before the learned move rate.
+const std::string& HeaderV2() {
+  static const std::string h =
+      std::string(kHeaderV1) + ",llm,task_index,memory,target,target_known,moves_before_found";
+  return h;
+}
+constexpr size_t kFieldsV1 = 10, kFieldsV2 = 16, kFields = 20;
+
+// A rate field: empty for NaN (none), else %.6g ("inf" for a process that moves everything).
+std::string RateField(double v) {
+  if (std::isnan(v)) return "";
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.6g", v);
+  return buf;
+}
+double ReadRate(const std::string& f) {
+  return f.empty() ? std::numeric_limits<double>::quiet_NaN() : std::stod(f);
+}
 }  // namespace
 
 const std::string& CsvHeader() {
   static const std::string h =
-      std::string(kHeaderV1) + ",llm,task_index,memory,target,target_known,moves_before_found";
+      HeaderV2() + ",move_rate_per_h,move_rate_lo_per_h,move_rate_hi_per_h,true_move_rate_per_h";
   return h;
 }
 
@@ -35,7 +54,10 @@ std::string ToCsvLine(const EpisodeRow& r) {
                 r.success ? 1 : 0, r.replans, r.planning_s, r.execution_s, r.detects,
                 r.base_distance, r.fallbacks);
   return buf + r.llm + "," + std::to_string(r.task_index) + "," + (r.memory ? "1" : "0") + "," +
-         r.target + "," + (r.target_known ? "1" : "0") + "," + std::to_string(r.moves_before_found);
+         r.target + "," + (r.target_known ? "1" : "0") + "," +
+         std::to_string(r.moves_before_found) + "," + RateField(r.move_rate_per_h) + "," +
+         RateField(r.move_rate_lo_per_h) + "," + RateField(r.move_rate_hi_per_h) + "," +
+         RateField(r.true_move_rate_per_h);
 }
 
 namespace {
@@ -65,6 +87,8 @@ std::vector<EpisodeRow> ReadEpisodes(const std::string& path) {
     if (n == 1) {
       if (line == kHeaderV1) {
         fields = kFieldsV1;
+      } else if (line == HeaderV2()) {
+        fields = kFieldsV2;
       } else if (line != CsvHeader()) {
         throw std::runtime_error(path + ":1: header is '" + line + "', expected '" + CsvHeader() +
                                  "'");
@@ -77,7 +101,10 @@ std::vector<EpisodeRow> ReadEpisodes(const std::string& path) {
       if (in.peek() == EOF) break;
       throw std::runtime_error(path + ":" + std::to_string(n) + ": " + std::to_string(f.size()) +
                                " fields, expected " + std::to_string(fields) + " (" +
-                               (fields == kFields ? CsvHeader() : std::string(kHeaderV1)) + ")");
+                               (fields == kFields     ? CsvHeader()
+                                : fields == kFieldsV2 ? HeaderV2()
+                                                      : std::string(kHeaderV1)) +
+                               ")");
     }
     try {
       EpisodeRow r;
@@ -91,13 +118,19 @@ std::vector<EpisodeRow> ReadEpisodes(const std::string& path) {
       r.detects = std::stoi(f[7]);
       r.base_distance = std::stod(f[8]);
       r.fallbacks = std::stoi(f[9]);
-      if (fields == kFields) {
+      if (fields >= kFieldsV2) {
         r.llm = f[10];
         r.task_index = std::stoi(f[11]);
         r.memory = std::stoi(f[12]) != 0;
         r.target = f[13];
         r.target_known = std::stoi(f[14]) != 0;
         r.moves_before_found = std::stoi(f[15]);
+      }
+      if (fields == kFields) {
+        r.move_rate_per_h = ReadRate(f[16]);
+        r.move_rate_lo_per_h = ReadRate(f[17]);
+        r.move_rate_hi_per_h = ReadRate(f[18]);
+        r.true_move_rate_per_h = ReadRate(f[19]);
       }
       rows.push_back(r);
     } catch (const std::exception& e) {

@@ -2,6 +2,8 @@
 // household, the robot starting each where the last ended, people moving things between
 // them, with and without the estimator's household memory (docs/evaluation.md).
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <map>
 #include <stdexcept>
 
@@ -10,6 +12,8 @@
 #include "coco/bench/coverage_calibration.h"
 #include "coco/bench/runner.h"
 #include "coco/core/util.h"
+#include "coco/estimator/memory.h"
+#include "coco/estimator/session.h"
 #include "coco/simulator/simulator.h"
 
 namespace coco::bench {
@@ -62,6 +66,13 @@ core::ObjectPlacement PutDown(const core::Household& h,
 }
 
 }  // namespace
+
+double TrueMoveRatePerHour(const LivingOptions& o) {
+  if (!(o.move_prob > 0.0)) return 0.0;
+  if (o.move_prob >= 1.0 || !(o.between_tasks_s > 0.0))
+    return std::numeric_limits<double>::infinity();
+  return -std::log1p(-o.move_prob) / (o.between_tasks_s / 3600.0);
+}
 
 std::set<std::string> MovePeople(sim::Simulator* sim, const generator::PlacementModel& model,
                                  const generator::GeneratorConfig& gcfg, const LivingOptions& o,
@@ -161,9 +172,20 @@ std::vector<EpisodeRow> RunHousehold(const core::Household& truth, const stack::
         CountedAnswers(AnswersFor(job.method, now, gateway, &model, splits, gcfg,
                                   cfg.prior.room_from_surfaces, asked),
                        fallbacks);
+    // What the memory has learned of how often people move things, before this task's looks.
+    estimator::MoveRateEstimate rate;
+    const estimator::HouseholdMemory* memory = run.session().memory();
+    const bool has_rate = job.memory && memory && !memory->empty();
+    if (has_rate) rate = memory->MoveRate();
     const stack::InProcessResult res = run.RunTask(opt, answers);
     EpisodeRow r = RowOf(job, cfg, res, *fallbacks, *asked);
     r.task_index = t;
+    if (has_rate) {
+      r.move_rate_per_h = rate.mean_per_h;
+      r.move_rate_lo_per_h = rate.lo_per_h;
+      r.move_rate_hi_per_h = rate.hi_per_h;
+      r.true_move_rate_per_h = TrueMoveRatePerHour(living);
+    }
     r.target_known = known[target];
     rows.push_back(r);
     for (const auto& c : res.seen_classes) known[c] = true;

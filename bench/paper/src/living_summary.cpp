@@ -91,6 +91,66 @@ std::map<uint64_t, double> Times(const Cells& c, const std::string& l, const std
   return out;
 }
 
+std::string Sig3(double v) {
+  if (std::isinf(v)) return "inf";
+  if (!std::isfinite(v)) return "n/a";
+  char b[32];
+  std::snprintf(b, sizeof(b), "%.3g", v);
+  return b;
+}
+
+// The memory's learned move rate against the benchmark's (the rows' move_rate_* fields):
+// per task index the median over households of the posterior mean, and at the last task how
+// many households' 5-95 % intervals hold the benchmark's rate, and how many lie below it.
+// Empty when no row has a rate (memory off, or rows of a version before the field).
+std::string LearnedRate(const Cells& c, const std::vector<EpisodeRow>& rows,
+                        const std::vector<std::string>& layouts,
+                        const std::vector<std::string>& methods, int K) {
+  std::set<double> truths;
+  for (const auto& r : rows)
+    if (r.memory && !std::isnan(r.move_rate_per_h)) truths.insert(r.true_move_rate_per_h);
+  if (truths.empty()) return "";
+  std::ostringstream o;
+  o << "\n## Learned move rate (memory on)\n\n"
+    << "The rate the memory had learned when task t began: the median over households of its "
+       "posterior mean [1/h]. The benchmark moved things at ";
+  bool first = true;
+  for (double t : truths) o << (first ? "" : ", ") << Sig3(t), first = false;
+  o << " per hour (-ln(1 - move probability) per hour between tasks; the tasks' own time is "
+       "not in it). Last columns: households whose 5-95 % interval at task "
+    << K << " holds that rate, and whose interval lies below it.\n\n| layout | method |";
+  for (int t = 2; t <= K; ++t) o << " " << t << " |";
+  o << " holds | below |\n|---|---|";
+  for (int t = 2; t <= K; ++t) o << "---|";
+  o << "---|---|\n";
+  for (const auto& l : layouts)
+    for (const auto& m : methods) {
+      if (!c.count({l, m, true, K})) continue;
+      o << "| " << l << " | " << DisplayName(m) << " |";
+      for (int t = 2; t <= K; ++t) {
+        std::vector<double> v;
+        const auto it = c.find({l, m, true, t});
+        if (it != c.end())
+          for (const auto& [seed, r] : it->second)
+            if (!std::isnan(r->move_rate_per_h)) v.push_back(r->move_rate_per_h);
+        std::sort(v.begin(), v.end());
+        const size_t n = v.size();
+        o << " " << (n == 0 ? "-" : Sig3(n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2])))
+          << " |";
+      }
+      int holds = 0, below = 0, n = 0;
+      for (const auto& [seed, r] : c.at({l, m, true, K})) {
+        if (std::isnan(r->move_rate_per_h)) continue;
+        ++n;
+        holds += r->move_rate_lo_per_h <= r->true_move_rate_per_h &&
+                 r->true_move_rate_per_h <= r->move_rate_hi_per_h;
+        below += r->move_rate_hi_per_h < r->true_move_rate_per_h;
+      }
+      o << " " << holds << " of " << n << " | " << below << " of " << n << " |\n";
+    }
+  return o.str();
+}
+
 }  // namespace
 
 bool IsLiving(const std::vector<EpisodeRow>& rows) {
@@ -241,6 +301,7 @@ std::string LivingMarkdown(const std::vector<EpisodeRow>& rows,
         o << "| " << l << " | " << DisplayName(m) << " | " << n << " | " << direct << " | "
           << Fixed(100.0 * direct / n, 1) << " % |\n";
     }
+  o << LearnedRate(c, rows, layouts, methods, K);
   return o.str();
 }
 

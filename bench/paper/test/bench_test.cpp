@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include "coco/bench/bench.h"
 
@@ -205,6 +206,10 @@ TEST(BenchCsv, NewColumnsRoundTripAndTheOldHeaderIsRead) {
   a.target = "alarm_clock";
   a.target_known = true;
   a.moves_before_found = 1;
+  a.move_rate_per_h = 0.0731234;
+  a.move_rate_lo_per_h = 0.0316228;
+  a.move_rate_hi_per_h = 0.125893;
+  a.true_move_rate_per_h = 0.105361;
   {
     EpisodeWriter w(path);
     w.Append(a);
@@ -217,7 +222,25 @@ TEST(BenchCsv, NewColumnsRoundTripAndTheOldHeaderIsRead) {
   EXPECT_EQ(rows[0].target, "alarm_clock");
   EXPECT_TRUE(rows[0].target_known);
   EXPECT_EQ(rows[0].moves_before_found, 1);
+  EXPECT_DOUBLE_EQ(rows[0].move_rate_per_h, 0.0731234);
+  EXPECT_DOUBLE_EQ(rows[0].true_move_rate_per_h, 0.105361);
   EXPECT_EQ(ToCsvLine(rows[0]), ToCsvLine(a));
+  // No rate (memory off, single tasks): empty fields, read back as NaN.
+  EpisodeRow none = a;
+  none.move_rate_per_h = none.move_rate_lo_per_h = none.move_rate_hi_per_h =
+      none.true_move_rate_per_h = std::numeric_limits<double>::quiet_NaN();
+  const std::string line = ToCsvLine(none);
+  EXPECT_EQ(line.substr(line.size() - 4), ",,,,");
+  // A file of the version before the rate columns is read with them empty.
+  const std::string v2 = dir + "/v2.csv";
+  std::ofstream(v2) << "layout,household_seed,method,success,replans,planning_s,execution_s,"
+                       "detects,base_distance,fallbacks,llm,task_index,memory,target,"
+                       "target_known,moves_before_found\n"
+                       "6r12s,7,baseline,1,3,0.25,100.5,4,12.5,0,,2,1,mug,1,1\n";
+  const auto r2 = ReadEpisodes(v2);
+  ASSERT_EQ(r2.size(), 1u);
+  EXPECT_EQ(r2[0].task_index, 2);
+  EXPECT_TRUE(std::isnan(r2[0].move_rate_per_h));
   const std::string old = dir + "/old.csv";
   std::ofstream(old) << "layout,household_seed,method,success,replans,planning_s,execution_s,"
                         "detects,base_distance,fallbacks\n4r8s,5,baseline,1,2,0.5,10,3,4.5,0\n";
@@ -230,6 +253,36 @@ TEST(BenchCsv, NewColumnsRoundTripAndTheOldHeaderIsRead) {
   EpisodeRow bad = a;
   bad.target = "a,b";
   EXPECT_THROW(ToCsvLine(bad), std::invalid_argument);
+}
+
+// living.md's learned-rate table, by hand: three households, two tasks, memory on. At task 2
+// the memory had learned 0.05 [0.04, 0.08], 0.1 [0.08, 0.126] and 0.2 [0.1, 0.3] against the
+// benchmark's 0.105: median 0.1, two intervals hold it, one lies below it.
+TEST(LivingSummary, TheLearnedRateAgainstTheBenchmarksByHand) {
+  std::vector<EpisodeRow> rows;
+  const double rate[3][3] = {{0.05, 0.04, 0.08}, {0.1, 0.08, 0.126}, {0.2, 0.1, 0.3}};
+  for (int h = 0; h < 3; ++h)
+    for (const bool mem : {false, true})
+      for (int t = 1; t <= 2; ++t) {
+        EpisodeRow r{"6r12s", static_cast<uint64_t>(h + 1), "baseline", true, 1, 0.0, 100.0, 1, 1.0,
+                     0};
+        r.task_index = t;
+        r.memory = mem;
+        if (mem && t == 2) {
+          r.move_rate_per_h = rate[h][0];
+          r.move_rate_lo_per_h = rate[h][1];
+          r.move_rate_hi_per_h = rate[h][2];
+          r.true_move_rate_per_h = 0.105;
+        }
+        rows.push_back(r);
+      }
+  const std::string md = LivingMarkdown(rows, {"6r12s"}, {"baseline"});
+  EXPECT_NE(md.find("moved things at 0.105 per hour"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 6r12s | Baseline | 0.1 | 2 of 3 | 1 of 3 |"), std::string::npos) << md;
+  // Without rates (memory off, or an older file) there is no such table.
+  for (auto& r : rows) r.move_rate_per_h = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(LivingMarkdown(rows, {"6r12s"}, {"baseline"}).find("Learned move rate"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -66,17 +66,25 @@ double Forward(const std::vector<MemoryEntry>& entries, const std::vector<int>& 
       m = kPlacedElsewhere;
       continue;
     }
+    // The chance an object in cell i is in view: the share of its sample points seen,
+    // saturating at coverage_full (an object shows itself from part of a cell).
+    auto in_view = [&](size_t i) { return std::min(1.0, e.coverage[i] / coverage_full); };
+    // p_fp is a look's chance of a spurious detection of the class; it lands in one of the
+    // cells the look saw, so per cell it is p_fp / n_view. Read per cell, a spurious
+    // detection was as likely as a real move there, and a remembered object seen elsewhere
+    // hardly moved the belief or the rate (which came out ~30 % low on the benchmark).
+    double n_view = 0.0;
+    for (size_t i = 0; i < e.coverage.size(); ++i) n_view += in_view(i);
+    const double fp_cell = p_fp / std::max(1.0, n_view);
     if (mine) {
-      touched.push_back({mine->cell, (1.0 - p_fn) / p_fp});  // eq. 6, Det.: Case 1 / Case 2
+      touched.push_back({mine->cell, (1.0 - p_fn) / fp_cell});  // eq. 6, Det.: Case 1 / Case 2
     } else {
       for (size_t i = 0; i < e.coverage.size(); ++i) {
-        // The chance an object in the cell is in view: the share of its sample points seen,
-        // saturating at coverage_full (an object shows itself from part of a cell).
-        const double v = std::min(1.0, e.coverage[i] / coverage_full);
-        // eq. 6, No Det.: ((1 - v) + v p_fn) / (1 - v p_fp): here / elsewhere.
+        const double v = in_view(i);
+        // eq. 6, No Det.: ((1 - v) + v p_fn) / (1 - v p_fp): here / elsewhere (per cell).
         if (v > 0.0)
           touched.push_back(
-              {c0 + static_cast<int>(i), (1.0 - v * (1.0 - p_fn)) / (1.0 - v * p_fp)});
+              {c0 + static_cast<int>(i), (1.0 - v * (1.0 - p_fn)) / (1.0 - v * fp_cell)});
       }
     }
     transition(e.time_s);

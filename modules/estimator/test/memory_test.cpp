@@ -158,6 +158,86 @@ TEST(HouseholdMemory, TheMoveRateConvergesToTheTrueRate) {
   }
 }
 
+// Surface a of 2 x 2 cells (0.4 m square), surface b of one; prior (0.5, 0.5), so each cell
+// of a has 0.125. A full look at a (n_view = 4 cells in view) sees the mug in cell a0. A
+// spurious detection lands in one of the 4 cells: p_fp / 4 = 0.0025 per cell, so a0 is
+// (1 - p_fn) / 0.0025 = 396 times likelier (a look that saw the class touches only its
+// cell): alpha(a0) = 0.125 * 396 / (0.125 * 396 + 3 * 0.125 + 0.5) = 49.5 / 50.375 =
+// 0.982630. (Read per cell, p_fp = 0.01 gave 99 and 12.375 / 13.25 = 0.933962.)
+TEST(HouseholdMemory, ASpuriousDetectionLandsInOneOfTheCellsInView) {
+  core::Household h = TwoSmallSurfaces();
+  h.surfaces[0].box.half = {0.2, 0.2, h.surfaces[0].box.half.z()};
+  HouseholdMemory m(h, MemoryConfig{}, 0.01, 0.01, 0.04);
+  ASSERT_EQ(m.CellsOf(0), 4);
+  ASSERT_EQ(m.CellsOf(1), 1);
+  const Eigen::Vector3d at(0.9, 0.9, 0.74);  // the corner cell of a
+  const int a0 = m.CellAt(0, at);
+  m.RecordLook(0.0, "t1", {{0, {1.0, 1.0, 1.0, 1.0}}}, {{"mug", 0, at}});
+  const auto b = m.CellBelief("mug", {0.5, 0.5}, 0.0);  // one entry, now: no transition
+  EXPECT_NEAR(b[a0], 49.5 / 50.375, 1e-12);
+  EXPECT_NEAR(b[a0], 0.982630, 1e-6);
+  EXPECT_NEAR(b[m.FirstCell(1)], 0.5 / 50.375, 1e-12);
+}
+
+// The rate from partial looks: 30 objects on 12 surfaces of 2 x 2 cells, two surfaces looked
+// at (fully) per hour, so a moved object is mostly seen again elsewhere before its old place
+// is looked at. Each look also makes, per class not in view, a spurious detection with
+// probability p_fp in one of its cells (the memory's own model). lambda* = 0.5 per hour, 200
+// hours: the posterior mean is within 15 % of it (0.501). With p_fp read per cell it came out
+// at 0.383, its 90 % interval [0.355, 0.398] below the truth.
+TEST(HouseholdMemory, TheRateIsLearnedFromObjectsSeenElsewhere) {
+  core::Household h;
+  h.name = "grid4";
+  core::Room r{"hall", "hall", {}};
+  r.bounds.min = {0, 0};
+  r.bounds.max = {30, 5};
+  h.rooms = {r};
+  const int S = 12, N = 30, C = 4;
+  for (int s = 0; s < S; ++s)
+    h.surfaces.push_back(
+        test::MakeSurface("s" + std::to_string(s), "hall", 1.0 + 2.0 * s, 1.0, 0.2, 0.2));
+  MemoryConfig cfg;
+  cfg.move_rate_grid = 121;
+  cfg.max_entries = 100000;
+  HouseholdMemory m(h, cfg, 0.01, 0.01, 0.04);
+  ASSERT_EQ(m.CellsOf(0), C);
+  // The centre of cell c of surface s.
+  auto centre = [&](int s, int c) {
+    const Eigen::Vector3d o = h.surfaces[s].box.center;
+    return Eigen::Vector3d(o.x() + (c % 2 ? 0.1 : -0.1), o.y() + (c / 2 ? 0.1 : -0.1), 0.74);
+  };
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  auto pick = [&](int n) { return std::min(n - 1, static_cast<int>(u(rng) * n)); };
+  const double truth = 0.5;
+  std::vector<std::pair<int, int>> where(N);
+  for (auto& w : where) w = {pick(S), pick(C)};
+  for (int t = 0; t < 200; ++t) {
+    if (t > 0)
+      for (auto& w : where)
+        if (u(rng) < 1.0 - std::exp(-truth)) w = {pick(S), pick(C)};
+    const int s1 = pick(S);
+    int s2 = pick(S - 1);
+    if (s2 >= s1) ++s2;
+    for (const int s : {s1, s2}) {
+      std::vector<HouseholdMemory::Detection> seen;
+      for (int k = 0; k < N; ++k) {
+        const std::string cls = "obj" + std::to_string(k);
+        if (where[k].first == s) {
+          if (u(rng) < 0.99) seen.push_back({cls, s, centre(s, where[k].second)});
+        } else if (u(rng) < 0.01) {
+          seen.push_back({cls, s, centre(s, pick(C))});
+        }
+      }
+      m.RecordLook(3600.0 * t + 30.0 * (s == s2), "task" + std::to_string(t),
+                   {{s, std::vector<double>(C, 1.0)}}, seen);
+    }
+  }
+  const MoveRateEstimate e = m.MoveRate();
+  std::printf("true %.3f: mean %.3f [%.3f, %.3f]\n", truth, e.mean_per_h, e.lo_per_h, e.hi_per_h);
+  EXPECT_NEAR(e.mean_per_h, truth, 0.15 * truth);
+}
+
 // The prior alone (no surprises yet) is the configured log-normal: its median at the grid
 // point nearest move_rate_prior_per_h.
 TEST(HouseholdMemory, WithoutSurprisesTheRateIsThePrior) {

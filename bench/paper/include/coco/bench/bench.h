@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <set>
@@ -39,6 +40,14 @@ struct EpisodeRow {
   /// and nobody moved it since (living-in-a-home runs; 0 for single tasks).
   bool target_known = false;
   int moves_before_found = 0;  ///< move_base actions before the first detect that saw the target
+  /// Living runs with the memory on: the move rate the memory had learned when the task began
+  /// (posterior mean and its 5-95 % interval, HouseholdMemory::MoveRate) and the rate at which
+  /// the benchmark moved things (-ln(1 - move_prob) per between-tasks interval) [1/h]. NaN
+  /// (an empty field) where there is none: memory off, nothing remembered yet, single tasks.
+  double move_rate_per_h = std::numeric_limits<double>::quiet_NaN();
+  double move_rate_lo_per_h = std::numeric_limits<double>::quiet_NaN();
+  double move_rate_hi_per_h = std::numeric_limits<double>::quiet_NaN();
+  double true_move_rate_per_h = std::numeric_limits<double>::quiet_NaN();
   double time_s() const { return planning_s + execution_s; }
 };
 
@@ -46,8 +55,8 @@ struct EpisodeRow {
 const std::string& CsvHeader();
 std::string ToCsvLine(const EpisodeRow& r);
 /// Throws std::runtime_error naming path:line for a malformed row or a wrong header. Files
-/// with the 10-column header of earlier versions are read with the new fields at their
-/// defaults.
+/// with the 10- or 16-column headers of earlier versions are read with the new fields at
+/// their defaults.
 std::vector<EpisodeRow> ReadEpisodes(const std::string& path);
 
 /// layout, seed, method, task index, memory.

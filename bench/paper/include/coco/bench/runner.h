@@ -98,6 +98,11 @@ struct LivingOptions {
   /// Every look of every task is tallied here (coco_bench --coverage-calibration); may be null.
   CoverageCalibration* calibration = nullptr;
 };
+/// The rate at which MovePeople moves an object, as the memory's per-hour rate:
+/// -ln(1 - move_prob) per between_tasks_s (0 for move_prob 0, infinity for 1) [1/h]. The
+/// tasks' own durations are not in it (nobody moves things during a task), so a memory that
+/// learns perfectly reads a little less (by the tasks' share of the clock).
+double TrueMoveRatePerHour(const LivingOptions& o);
 /// The K task objects of a household: its own task's target first, then K - 1 classes of
 /// generator.target_split placed exactly once, drawn without repeats (seeded by `seed`).
 /// Empty if the household has fewer.

@@ -8,9 +8,11 @@
 //   between two events dt apart, k stays where it is with probability s = exp(-lambda dt),
 //   else people moved it to a cell drawn from its prior pi (common sense: the method's prior,
 //   uniform within a surface):     alpha <- s alpha + (1 - s) pi
-//   a look that did not see k:      alpha(x) *= (1 - v_x (1 - p_fn)) / (1 - v_x p_fp)   (eq. 6)
+//   a look that did not see k:      alpha(x) *= (1 - v_x (1 - p_fn)) / (1 - v_x f)       (eq. 6)
 //     with v_x = min(1, coverage_x / coverage_full): the chance k in cell x was in view
-//   a look that saw k in cell c:    alpha(c) *= (1 - p_fn) / p_fp                        (eq. 6)
+//   a look that saw k in cell c:    alpha(c) *= (1 - p_fn) / f                           (eq. 6)
+//     f = p_fp / max(1, n_view): a look's spurious detection of k (p_fp) lands in one of the
+//     n_view = sum_x v_x cells it saw, so per cell it is that much rarer than p_fp
 //   the robot put k in cell c:      alpha <- delta_c (a known move: no likelihood)
 //
 // The move rate lambda (per home) is not a constant: its posterior on a log grid is the prior
@@ -53,7 +55,7 @@ struct MemoryConfig {
   double move_rate_prior_log10_sd = 1.0;
   double move_rate_min_per_h = 1e-4;  ///< the grid of lambda [1/h], log-spaced
   double move_rate_max_per_h = 100.0;
-  int move_rate_grid = 25;
+  int move_rate_grid = 61;  ///< 10 points a decade: quantiles a factor 1.26 apart
   /// A look's cell coverage (the share of the cell's sample points in view) from which an
   /// object in the cell counts as in view: the miss model of eq. 6 takes
   /// v = min(1, coverage / coverage_full). 1: the share itself. 0.6: fitted to the
