@@ -139,14 +139,20 @@ std::string LearnedRate(const Cells& c, const std::vector<EpisodeRow>& rows,
           << " |";
       }
       int holds = 0, below = 0, n = 0;
+      bool positive = true;  // a rate of 0 (p = 0) or infinity (p = 1) no interval can hold
       for (const auto& [seed, r] : c.at({l, m, true, K})) {
         if (std::isnan(r->move_rate_per_h)) continue;
         ++n;
+        positive =
+            positive && r->true_move_rate_per_h > 0.0 && std::isfinite(r->true_move_rate_per_h);
         holds += r->move_rate_lo_per_h <= r->true_move_rate_per_h &&
                  r->true_move_rate_per_h <= r->move_rate_hi_per_h;
         below += r->move_rate_hi_per_h < r->true_move_rate_per_h;
       }
-      o << " " << holds << " of " << n << " | " << below << " of " << n << " |\n";
+      if (positive)
+        o << " " << holds << " of " << n << " | " << below << " of " << n << " |\n";
+      else
+        o << " - | - |\n";
     }
   return o.str();
 }

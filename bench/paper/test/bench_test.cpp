@@ -279,6 +279,12 @@ TEST(LivingSummary, TheLearnedRateAgainstTheBenchmarksByHand) {
   const std::string md = LivingMarkdown(rows, {"6r12s"}, {"baseline"});
   EXPECT_NE(md.find("moved things at 0.105 per hour"), std::string::npos) << md;
   EXPECT_NE(md.find("| 6r12s | Baseline | 0.1 | 2 of 3 | 1 of 3 |"), std::string::npos) << md;
+  // Nothing moved (p = 0): no interval can hold a rate of 0, and the table says so.
+  for (auto& r : rows)
+    if (!std::isnan(r.move_rate_per_h)) r.true_move_rate_per_h = 0.0;
+  EXPECT_NE(
+      LivingMarkdown(rows, {"6r12s"}, {"baseline"}).find("| 6r12s | Baseline | 0.1 | - | - |"),
+      std::string::npos);
   // Without rates (memory off, or an older file) there is no such table.
   for (auto& r : rows) r.move_rate_per_h = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(LivingMarkdown(rows, {"6r12s"}, {"baseline"}).find("Learned move rate"),
