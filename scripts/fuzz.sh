@@ -29,6 +29,10 @@ targets=$(cd "$ROOT/tests/fuzz/corpus" && ls -d */ | tr -d / | sed 's/^/fuzz_/')
 ninja -C "$B" -j"${COCO_JOBS:-2}" $targets
 mkdir -p "$B/artifacts"
 status=0
+# The run as data (docs/reliability.md renders a committed copy): libFuzzer's final stats.
+csv="$B/fuzz_run.csv"
+echo "target,seconds,executions,new_units,peak_rss_mb,result" >"$csv"
+final_stat() { sed -nE "s/^stat::$1: *([0-9]+).*/\1/p" "$2" | tail -n 1; }
 for t in $targets; do
   name="${t#fuzz_}"
   mkdir -p "$B/corpus/$name"
@@ -37,8 +41,13 @@ for t in $targets; do
       -artifact_prefix="$B/artifacts/$t-" "$B/corpus/$name" "$ROOT/tests/fuzz/corpus/$name" \
       >"$B/artifacts/$t.log" 2>&1; then
     echo "!!! [fuzz] $t crashed: see $B/artifacts/$t.log"; tail -n 30 "$B/artifacts/$t.log"; status=1
+    result=crashed
   else
     grep -E "stat::number_of_executed_units|stat::new_units_added" "$B/artifacts/$t.log" | tr '\n' ' '; echo
+    result=ok
   fi
+  log="$B/artifacts/$t.log"
+  echo "$t,$SECONDS_EACH,$(final_stat number_of_executed_units "$log"),$(final_stat new_units_added "$log"),$(final_stat peak_rss_mb "$log"),$result" >>"$csv"
 done
+echo "==> [fuzz] $csv"
 exit $status

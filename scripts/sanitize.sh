@@ -21,9 +21,9 @@
 #   executor_test               the episode state machine and narrator
 #   simulator_test, visibility_test, generator_test, render_test, sim_scenario_test   the sim
 # Left out: the node processes and the integration/e2e scripts (namespaces, supervisors); run
-# them with --all. Measured cold (CCACHE_DISABLE=1, fresh dir) on the 2-vCPU VM with some
-# other work on it: 140-157 s build + 8 s tests with clang (281-288 s CPU); gcc 12: 191 s +
-# 9 s (384 s CPU). Figures and commands: docs/reliability.md, "Sanitizers".
+# them with --all. Every run writes DIR/sanitize_run.csv (build / test / CPU seconds, load,
+# compiler) and DIR/sanitize_binaries.csv (per binary); a committed cold run is in
+# docs/data/sanitize_subset, rendered in docs/reliability.md, "Sanitizers".
 #
 # Compiler: clang when installed and CXX is unset (scripts/setup.sh installs clang for the
 # fuzzers), else gcc / $CXX; clang 14 builds this subset with 25% less CPU than gcc 12. The
@@ -53,6 +53,9 @@ SUBSET=(core_test transport_test housekeep_test estimator_test planner_test llm_
         executor_test simulator_test visibility_test generator_test render_test sim_scenario_test)
 
 start=$(date +%s)
+fresh=0
+[ -f "$B/build.ninja" ] || fresh=1
+load_start=$(cut -d' ' -f1 /proc/loadavg)
 if [ ! -f "$B/build.ninja" ]; then
   if [ -z "${CXX:-}" ] && command -v clang++ >/dev/null; then export CC=clang CXX=clang++; fi
   cmake -S "$ROOT" -B "$B" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
@@ -94,15 +97,40 @@ built=$(date +%s)
 echo "==> [sanitize] build of ${SUBSET[*]} took $(( built - start )) s"
 cd "$ROOT"  # the tests name config/ files relative to the source root
 status=0
+# The run as data (docs/reliability.md, "Sanitizers", renders a committed copy): one row per
+# binary, and the run's build / test / CPU times.
+rows="$B/sanitize_binaries.csv"
+echo "binary,tests_passed,result,seconds" >"$rows"
+clean=0
 for t in "${SUBSET[@]}"; do
   log="$B/sanitize-$t.log"
+  t0=$(date +%s.%N)
   if "$B/bin/$t" --gtest_brief=1 >"$log" 2>&1; then
     echo "==> [sanitize] $t: $(grep -E '^\[  PASSED  \]' "$log" | head -n 1)"
+    result=clean
+    clean=$((clean + 1))
   else
     echo "!!! [sanitize] $t failed (sanitizer report or test failure): $log"
     grep -E "ERROR: (Address|Leak)Sanitizer|runtime error:|SUMMARY:|\[  FAILED  \]" "$log" | head -n 20
+    result=failed
     status=1
   fi
+  passed=$(sed -nE 's/^\[  PASSED  \] ([0-9]+) tests?\.$/\1/p' "$log" | head -n 1)
+  printf '%s,%s,%s,%s\n' "$t" "${passed:-0}" "$result" \
+    "$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }')" >>"$rows"
 done
-echo "==> [sanitize] tests took $(( $(date +%s) - built )) s; total $(( $(date +%s) - start )) s"
+end=$(date +%s)
+echo "==> [sanitize] tests took $(( end - built )) s; total $(( end - start )) s"
+# CPU of everything this script started (the compiler and the tests): bash's children times.
+# (times in this shell, not in a $( ) subshell, which has no children of its own).
+times >"$B/sanitize.times"
+cpu=$(sed -n 2p "$B/sanitize.times" | awk '{ split($1, u, /[ms]/); split($2, s, /[ms]/); printf "%.0f", u[1] * 60 + u[2] + s[1] * 60 + s[2] }')
+compiler=$(sed -nE 's/^CMAKE_CXX_COMPILER:FILEPATH=(.*)$/\1/p' "$B/CMakeCache.txt")
+version=$("$compiler" --version | head -n 1)
+{
+  echo "compiler,fresh_build_dir,ccache_disabled,load_avg_at_start,build_s,tests_s,total_s,cpu_s,binaries,clean"
+  printf '"%s",%d,%d,%s,%d,%d,%d,%s,%d,%d\n' "$version" "$fresh" "$([ -n "${CCACHE_DISABLE:-}" ] && echo 1 || echo 0)" \
+    "$load_start" $((built - start)) $((end - built)) $((end - start)) "$cpu" "${#SUBSET[@]}" "$clean"
+} >"$B/sanitize_run.csv"
+echo "==> [sanitize] $B/sanitize_run.csv and $B/sanitize_binaries.csv"
 exit $status

@@ -27,6 +27,7 @@ Block kinds:
   soak SET                 scripts/soak.sh's summary.txt
   file SET NAME [code=1]   a committed text file as it is (e.g. a tool's table on stdout);
                            code=1 puts it in a code block
+  csv SET NAME             a committed CSV file as a markdown table, its header the columns
   paper_table LABEL        a table of the paper (../shared/paper/coco-tamp.tex, by its \label)
   paper_apartment          the paper's real-world times (Sec. IV-B), one row per method
   c_a SET                  per detect cost scale c_a (SET/ca<N>/, bench/sweep/c_a_apartment.sh)
@@ -196,6 +197,14 @@ def gen_block(data, spec):
     if kind == "file":
         text = open(data.path(pos[0], pos[1])).read()
         return code_block(text) if kw.get("code") == "1" else text
+    if kind == "csv":
+        with open(data.path(pos[0], pos[1]), newline="") as f:
+            rows = list(csv.reader(f))
+        if not rows:
+            raise DocError(f"{pos[0]}/{pos[1]}: empty CSV")
+        out = ["| " + " | ".join(rows[0]) + " |", "|" + "---|" * len(rows[0])]
+        out += ["| " + " | ".join(r) + " |" for r in rows[1:]]
+        return "\n".join(out) + "\n"
     if kind == "paper_table":
         return paper_table(pos[0])
     if kind == "paper_apartment":
