@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <optional>
 #include <stdexcept>
 
 #include <spdlog/spdlog.h>
@@ -173,17 +174,17 @@ std::vector<EpisodeRow> RunHousehold(const core::Household& truth, const stack::
                                   cfg.prior.room_from_surfaces, asked),
                        fallbacks);
     // What the memory has learned of how often people move things, before this task's looks.
-    estimator::MoveRateEstimate rate;
-    const estimator::HouseholdMemory* memory = run.session().memory();
-    const bool has_rate = job.memory && memory && !memory->empty();
-    if (has_rate) rate = memory->MoveRate();
+    std::optional<estimator::MoveRateEstimate> rate;
+    if (const estimator::HouseholdMemory* memory = run.session().memory();
+        job.memory && memory && !memory->empty())
+      rate = memory->MoveRate();
     const stack::InProcessResult res = run.RunTask(opt, answers);
     EpisodeRow r = RowOf(job, cfg, res, *fallbacks, *asked);
     r.task_index = t;
-    if (has_rate) {
-      r.move_rate_per_h = rate.mean_per_h;
-      r.move_rate_lo_per_h = rate.lo_per_h;
-      r.move_rate_hi_per_h = rate.hi_per_h;
+    if (rate) {
+      r.move_rate_per_h = rate->mean_per_h;
+      r.move_rate_lo_per_h = rate->lo_per_h;
+      r.move_rate_hi_per_h = rate->hi_per_h;
       r.true_move_rate_per_h = TrueMoveRatePerHour(living);
     }
     r.target_known = known[target];

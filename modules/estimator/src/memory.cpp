@@ -25,10 +25,34 @@ constexpr double kContradicts = 0.5;
 // The forward pass of one class through the entries, in the lazy form
 // alpha(x) = g u(x) + m pi(x) (sum 1): a transition scales g and moves mass into m in O(1), a
 // look touches only the cells it saw. Returns log P(observations of cls | rate).
+// The chance an object in cell i of entry e is in view: the share of its sample points seen,
+// saturating at coverage_full (an object shows itself from part of a cell).
+double InView(const MemoryEntry& e, size_t i, double coverage_full) {
+  return std::min(1.0, e.coverage[i] / coverage_full);
+}
+
+// Per entry, the chance of a spurious detection of a class in one given cell. p_fp is a look's
+// chance of a spurious detection of the class; it lands in one of the n_view cells the look
+// saw, so per cell it is p_fp / n_view. Read per cell, a spurious detection was as likely as a
+// real move there, and a remembered object seen elsewhere hardly moved the belief or the rate
+// (which came out ~30 % low on the benchmark). The same for every class and rate: computed
+// once per set of forward passes.
+std::vector<double> SpuriousPerCell(const std::vector<MemoryEntry>& entries, double p_fp,
+                                    double coverage_full) {
+  std::vector<double> out;
+  out.reserve(entries.size());
+  for (const MemoryEntry& e : entries) {
+    double n_view = 0.0;
+    for (size_t i = 0; i < e.coverage.size(); ++i) n_view += InView(e, i, coverage_full);
+    out.push_back(p_fp / std::max(1.0, n_view));
+  }
+  return out;
+}
+
 double Forward(const std::vector<MemoryEntry>& entries, const std::vector<int>& first_cell,
                const std::string& cls, const std::vector<double>& pi, double now_s,
-               double rate_per_s, double p_fn, double p_fp, double coverage_full,
-               std::vector<double>* alpha_out) {
+               double rate_per_s, double p_fn, const std::vector<double>& spurious,
+               double coverage_full, std::vector<double>* alpha_out) {
   const size_t X = pi.size();
   std::vector<double> u(X, 0.0);
   double g = 1.0, m = 1.0, loglik = 0.0;
@@ -49,7 +73,8 @@ double Forward(const std::vector<MemoryEntry>& entries, const std::vector<int>& 
     }
   };
   std::vector<std::pair<int, double>> touched;  // (cell, likelihood ratio)
-  for (const MemoryEntry& e : entries) {
+  for (size_t k = 0; k < entries.size(); ++k) {
+    const MemoryEntry& e = entries[k];
     touched.clear();
     const int c0 = first_cell.at(e.surface);
     const MemoryEntry::Seen* mine = nullptr;
@@ -66,21 +91,12 @@ double Forward(const std::vector<MemoryEntry>& entries, const std::vector<int>& 
       m = kPlacedElsewhere;
       continue;
     }
-    // The chance an object in cell i is in view: the share of its sample points seen,
-    // saturating at coverage_full (an object shows itself from part of a cell).
-    auto in_view = [&](size_t i) { return std::min(1.0, e.coverage[i] / coverage_full); };
-    // p_fp is a look's chance of a spurious detection of the class; it lands in one of the
-    // cells the look saw, so per cell it is p_fp / n_view. Read per cell, a spurious
-    // detection was as likely as a real move there, and a remembered object seen elsewhere
-    // hardly moved the belief or the rate (which came out ~30 % low on the benchmark).
-    double n_view = 0.0;
-    for (size_t i = 0; i < e.coverage.size(); ++i) n_view += in_view(i);
-    const double fp_cell = p_fp / std::max(1.0, n_view);
+    const double fp_cell = spurious[k];
     if (mine) {
       touched.push_back({mine->cell, (1.0 - p_fn) / fp_cell});  // eq. 6, Det.: Case 1 / Case 2
     } else {
       for (size_t i = 0; i < e.coverage.size(); ++i) {
-        const double v = in_view(i);
+        const double v = InView(e, i, coverage_full);
         // eq. 6, No Det.: ((1 - v) + v p_fn) / (1 - v p_fp): here / elsewhere (per cell).
         if (v > 0.0)
           touched.push_back(
@@ -314,8 +330,9 @@ std::vector<double> HouseholdMemory::CellBeliefAtRate(const std::string& cls,
                                                       double now_s, double rate_per_h,
                                                       double* loglik) const {
   std::vector<double> alpha;
-  const double ll = Forward(entries_, first_cell_, cls, cell_prior, now_s, rate_per_h / 3600.0,
-                            p_fn_, p_fp_, cfg_.coverage_full, &alpha);
+  const double ll =
+      Forward(entries_, first_cell_, cls, cell_prior, now_s, rate_per_h / 3600.0, p_fn_,
+              SpuriousPerCell(entries_, p_fp_, cfg_.coverage_full), cfg_.coverage_full, &alpha);
   if (loglik) *loglik = ll;
   return alpha;
 }
@@ -326,11 +343,12 @@ const std::vector<double>& HouseholdMemory::RatePosterior() const {
   for (const auto& e : entries_)
     for (const auto& s : e.seen) classes.insert(s.cls);
   const std::vector<double> pi = UniformCellPrior();
+  const std::vector<double> spurious = SpuriousPerCell(entries_, p_fp_, cfg_.coverage_full);
   std::vector<double> logw = log_rate_prior_;
   for (const auto& c : classes)
     for (size_t g = 0; g < rates_per_h_.size(); ++g)
-      logw[g] += Forward(entries_, first_cell_, c, pi, 0.0, rates_per_h_[g] / 3600.0, p_fn_, p_fp_,
-                         cfg_.coverage_full, nullptr);
+      logw[g] += Forward(entries_, first_cell_, c, pi, 0.0, rates_per_h_[g] / 3600.0, p_fn_,
+                         spurious, cfg_.coverage_full, nullptr);
   const double best = *std::max_element(logw.begin(), logw.end());
   std::vector<double> w(logw.size());
   double sum = 0.0;
@@ -361,10 +379,13 @@ std::vector<double> HouseholdMemory::CellBelief(const std::string& cls,
   const std::vector<double> pi = CellPrior(surface_prior);
   if (entries_.empty()) return pi;
   const auto& w = RatePosterior();
+  const std::vector<double> spurious = SpuriousPerCell(entries_, p_fp_, cfg_.coverage_full);
   std::vector<double> out(pi.size(), 0.0);
+  std::vector<double> a;
   for (size_t g = 0; g < w.size(); ++g) {
     if (w[g] < 1e-12) continue;  // negligible rates are not worth a pass
-    const std::vector<double> a = CellBeliefAtRate(cls, pi, now_s, rates_per_h_[g]);
+    Forward(entries_, first_cell_, cls, pi, now_s, rates_per_h_[g] / 3600.0, p_fn_, spurious,
+            cfg_.coverage_full, &a);
     for (size_t x = 0; x < out.size(); ++x) out[x] += w[g] * a[x];
   }
   double sum = 0.0;

@@ -30,6 +30,21 @@ core::Household TwoSmallSurfaces() {
   return h;
 }
 
+// S square surfaces of half side `half` in a row in one hall (cell_m 0.25: 0.1 gives one cell
+// each, 0.2 a 2 x 2 grid).
+core::Household HallOfSurfaces(const std::string& name, int S, double half) {
+  core::Household h;
+  h.name = name;
+  core::Room r{"hall", "hall", {}};
+  r.bounds.min = {0, 0};
+  r.bounds.max = {2.0 * S + 6.0, 5};
+  h.rooms = {r};
+  for (int s = 0; s < S; ++s)
+    h.surfaces.push_back(
+        test::MakeSurface("s" + std::to_string(s), "hall", 1.0 + 2.0 * s, 1.0, half, half));
+  return h;
+}
+
 TEST(HouseholdMemory, CellsCoverEverySurface) {
   const core::Household h = test::TwoRoomHouse();  // 0.7 m x 0.7 m tops
   HouseholdMemory m(h, MemoryConfig{}, 0.01, 0.01, 0.04);
@@ -118,16 +133,8 @@ TEST(HouseholdMemory, ADetectionAndThePlacementByHand) {
 // 1 - exp(-lambda* 1 h) to a uniform surface. With a few hundred moves the posterior mean is
 // within 15 % of lambda* (its sampling error is about 5 %).
 TEST(HouseholdMemory, TheMoveRateConvergesToTheTrueRate) {
-  core::Household h;
-  h.name = "grid";
-  core::Room r{"hall", "hall", {}};
-  r.bounds.min = {0, 0};
-  r.bounds.max = {20, 5};
-  h.rooms = {r};
   const int S = 8, N = 20;
-  for (int s = 0; s < S; ++s)
-    h.surfaces.push_back(
-        test::MakeSurface("s" + std::to_string(s), "hall", 1.0 + 2.0 * s, 1.0, 0.1, 0.1));
+  const core::Household h = HallOfSurfaces("grid", S, 0.1);
   for (const double truth : {0.05, 0.3, 1.5}) {
     MemoryConfig cfg;
     cfg.move_rate_grid = 121;  // 20 points per decade
@@ -186,16 +193,8 @@ TEST(HouseholdMemory, ASpuriousDetectionLandsInOneOfTheCellsInView) {
 // hours: the posterior mean is within 15 % of it (0.501). With p_fp read per cell it came out
 // at 0.383, its 90 % interval [0.355, 0.398] below the truth.
 TEST(HouseholdMemory, TheRateIsLearnedFromObjectsSeenElsewhere) {
-  core::Household h;
-  h.name = "grid4";
-  core::Room r{"hall", "hall", {}};
-  r.bounds.min = {0, 0};
-  r.bounds.max = {30, 5};
-  h.rooms = {r};
   const int S = 12, N = 30, C = 4;
-  for (int s = 0; s < S; ++s)
-    h.surfaces.push_back(
-        test::MakeSurface("s" + std::to_string(s), "hall", 1.0 + 2.0 * s, 1.0, 0.2, 0.2));
+  const core::Household h = HallOfSurfaces("grid4", S, 0.2);
   MemoryConfig cfg;
   cfg.move_rate_grid = 121;
   cfg.max_entries = 100000;
